@@ -1,0 +1,62 @@
+# Jupyter Book 1 configuration for twoport-haptics
+title: "Two-port haptics: an executable companion to Adams & Hannaford (1998)"
+author: "The twoport-haptics project"
+copyright: "2026"
+logo: ""
+only_build_toc_files: true
+exclude_patterns:
+  - ".venv/**"
+  - "_build/**"
+  - "pkg/**"
+  - "tests/**"
+  - "benchmarks/**"
+  - "figures/**"
+  - "README.md"
+  - ".ci/**"
+  - "**.ipynb_checkpoints"
+
+execute:
+  execute_notebooks: cache
+  timeout: 120
+  allow_errors: false
+  stderr_output: error
+
+bibtex_bibfiles:
+  - book/references.bib
+
+parse:
+  myst_enable_extensions:
+    - amsmath
+    - dollarmath
+    - colon_fence
+    - deflist
+    - substitution
+
+sphinx:
+  extra_extensions:
+    - sphinx_exercise
+  config:
+    numfig: true
+    math_numfig: true
+    math_eqref_format: "Eq. ({number})"
+    numfig_secnum_depth: 1
+    bibtex_reference_style: author_year
+    bibtex_default_style: plain
+    nb_execution_show_tb: true
+    nb_execution_raise_on_error: true
+    suppress_warnings: []
+    html_show_copyright: false
+
+repository:
+  url: ""
+  branch: main
+
+html:
+  use_issues_button: false
+  use_repository_button: false
+  home_page_in_navbar: true
+
+launch_buttons:
+  notebook_interface: classic
+  binderhub_url: ""
+  colab_url: ""

@@ -1,0 +1,20 @@
+format: jb-book
+root: book/intro
+parts:
+  - caption: The paper, chapter by chapter
+    chapters:
+      - file: book/twoports
+      - file: book/device
+      - file: book/impedance
+      - file: book/admittance
+      - file: book/duality
+      - file: book/zwidth
+  - caption: Beyond the paper
+    chapters:
+      - file: book/sampled_data
+      - file: book/toy
+  - caption: Reference
+    chapters:
+      - file: book/errata
+      - file: book/equation_index
+      - file: book/bibliography

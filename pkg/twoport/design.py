@@ -1,0 +1,404 @@
+"""Design procedures for the virtual couplings (the paper's "explicit design procedure").
+
+Impedance display (Section III.A)
+---------------------------------
+Write ``x = w T/2``, ``u = cos x`` (``u -> 1`` is ``w -> 0``, ``u -> 0`` is the
+Nyquist frequency), ``K = k_c T/2`` and ``a = b_c - K = Re Z_cI``.  On the unit
+circle ``Z_cI = a - j K cot x`` and the bound (12) is ``u (1 - u)/(2 b)``, so
+(12) is, after multiplying by ``2 b (a^2 + K^2 cot^2 x) > 0``::
+
+    a^2 u (1 - u) + K^2 u^3/(1 + u) <= 2 b a        for all u in (0, 1).   (*)
+
+For fixed ``b_c`` this is a convex quadratic inequality in ``K`` at each ``u``,
+so the admissible ``k_c`` form an interval, computed here from the roots of
+the quadratics on a dense ``u`` grid with a Brent refinement.  The end
+``u = 1`` is the exact limit ``w -> 0``: ``K^2 <= 4 a b``, i.e.
+``k_c^2 T^2 <= 16 b (b_c - k_c T/2)``.  ``k_c = 0`` is admissible only for
+``b_c <= 8 b``; beyond, the lower end of the interval is positive.
+
+(*) is invariant under ``a -> a/b``, ``K -> K/b``, so the stiffest coupling
+is ``k_c = 2 kappa b/T``, ``b_c = (alpha + kappa) b`` for universal numbers.
+Maximising ``kappa`` over ``alpha`` gives, in closed form (derived in the
+book, checked with sympy in the tests), ``u* = (sqrt(17) - 1)/4``,
+``alpha* = 1/(u*(1 - u*))``, ``kappa*^2 = alpha*(1 + u*)/u*^3``.  The bound is
+then tight at ``w* = (2/T) arccos(u*)``.  The device mass ``m`` plays no role:
+Tustin's rule makes ``Re Z_dI = b`` at every frequency.
+
+Admittance display (Section III.B)
+----------------------------------
+With ``beta = 1/b_c``, ``tau = T/(2 m_c)`` and ``a = beta - tau``,
+``Y_cA = a - j tau cot x`` and (21) reads ``R a^2 - a + R tau^2 cot^2 x <= 0`` with
+``R(w)`` the right-hand side of (21), again an interval in ``a`` per frequency.
+As ``w -> 0`` the bound tends to ``b^2/(4 (b + K_p - K_i T))`` (for ``K_i > 0``)
+while ``Re Z_cA -> 0`` for every finite ``m_c``: with ``b > 0`` and ``K_i > 0``
+the series mass-damper of Fig. 6 is infeasible and only ``m_c = inf`` (a pure
+damper) remains.  See the book's errata chapter.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from . import _validate as v
+from .admittance import admittance_interface_alt_hybrid, bound_21, bound_21_nyquist_limit, inner_loop_poles
+from .discrete import w_grid, z_of_w
+from .impedance import impedance_interface_hybrid
+from .llewellyn import abs_plus_re, llewellyn_eta, llewellyn_terms
+
+__all__ = [
+    "U_STAR",
+    "ALPHA_STAR",
+    "KAPPA_STAR",
+    "ImpedanceDesign",
+    "AdmittanceDesign",
+    "CheckResult",
+    "design_impedance",
+    "max_stiffness_coupling",
+    "design_admittance",
+    "min_impedance_admittance_coupling",
+    "check_impedance",
+    "check_admittance",
+    "impedance_margin_u",
+]
+
+#: Where the stiffest coupling's bound is tight: ``u* = cos(w* T/2) = (sqrt(17) - 1)/4``.
+U_STAR = (math.sqrt(17.0) - 1.0) / 4.0
+#: ``(b_c - k_c T/2)/b`` of the stiffest coupling.
+ALPHA_STAR = 1.0 / (U_STAR * (1.0 - U_STAR))
+#: ``(k_c T/2)/b`` of the stiffest coupling.
+KAPPA_STAR = math.sqrt(ALPHA_STAR * (1.0 + U_STAR) / U_STAR**3)
+
+_N_GRID = 4001
+
+
+@dataclass(frozen=True)
+class ImpedanceDesign:
+    """Admissible spring stiffness for a spring-damper coupling, from (12).
+
+    ``k_c_min <= k_c <= k_c_max`` (N/m) with the given ``b_c`` (N s/m) satisfies
+    (12) at every frequency.  ``worst_w`` (rad/s) is where (12) is tight at
+    ``k_c_max``; 0 when it is tight only in the limit ``w -> 0``.
+    ``feasible`` is False with a ``reason`` when no ``k_c`` works.
+    """
+
+    feasible: bool
+    b_c: float
+    k_c_min: float = math.nan
+    k_c_max: float = math.nan
+    worst_w: float = math.nan
+    reason: str = ""
+
+
+@dataclass(frozen=True)
+class AdmittanceDesign:
+    """Admissible coupling damping for a mass-damper coupling, from (21).
+
+    ``b_c_min <= b_c <= b_c_max`` (N s/m; ``b_c_max`` may be ``inf``) with the
+    given ``m_c`` (kg, ``inf`` for a pure damper).  ``worst_w`` (rad/s) is
+    where (21) is tight at ``b_c_min``; 0 when only as ``w -> 0``.
+    """
+
+    feasible: bool
+    m_c: float
+    b_c_min: float = math.nan
+    b_c_max: float = math.nan
+    worst_w: float = math.nan
+    reason: str = ""
+
+
+@dataclass(frozen=True)
+class CheckResult:
+    """Llewellyn's test (1) applied to a complete interface on a dense grid.
+
+    ``ratio_min`` is the smallest ``2 Re p11 Re p22 / (|p12 p21| + Re p12 p21)``
+    (>= 1 where the second condition of (1) holds); ``worst_w`` (rad/s) is
+    where it is smallest, 0 when that is the low-frequency end of the grid.
+    """
+
+    unconditionally_stable: bool
+    eta_min: float
+    ratio_min: float
+    worst_w: float
+    reason: str = ""
+
+
+# --------------------------------------------------------------------- helpers
+
+def _refine(f, grid, values, mode):
+    """Extremum of ``f`` over the closed interval spanned by ``grid`` (sorted).
+
+    Grid search, then a bounded Brent search between the neighbours of the
+    best grid point.  ``mode`` is 'min' or 'max'.  Returns ``(x, f(x))``.
+    """
+    sgn = 1.0 if mode == "min" else -1.0
+    i = int(np.argmin(sgn * values))
+    x0, f0 = grid[i], values[i]
+    if 0 < i < len(grid) - 1:
+        res = minimize_scalar(lambda x: sgn * f(x), bounds=(grid[i - 1], grid[i + 1]),
+                              method="bounded", options={"xatol": 1e-13 * max(1.0, abs(x0))})
+        if sgn * res.fun < sgn * f0:
+            return float(res.x), float(sgn * res.fun)
+    return float(x0), float(f0)
+
+
+def _quadratic_roots(A, B, C):
+    """Roots (lo, hi) of ``A K^2 + B K + C`` (A > 0), stable form; NaN where complex."""
+    D = B * B - 4.0 * A * C
+    with np.errstate(invalid="ignore", divide="ignore"):
+        sq = np.sqrt(np.where(D >= 0, D, np.nan))
+        q = -0.5 * (B + np.where(B >= 0, 1.0, -1.0) * sq)
+        r1 = q / A
+        r2 = C / q
+    return np.minimum(r1, r2), np.maximum(r1, r2)
+
+
+def _impedance_quadratic(u, b, b_c):
+    """Coefficients of (*) as ``A K^2 + B K + C <= 0``."""
+    g = u * (1.0 - u)
+    return u / (1.0 + u), 2.0 * b - 2.0 * b_c * g, b_c * b_c * g - 2.0 * b * b_c
+
+
+def impedance_margin_u(u, b, k_c, b_c, T):
+    """``2 b a - a^2 u(1 - u) - K^2 u^3/(1 + u)``: (12) holds at ``u = cos(w T/2)`` iff it is >= 0."""
+    K = 0.5 * k_c * T
+    a = b_c - K
+    u = np.asarray(u, dtype=float)
+    return 2.0 * b * a - a * a * u * (1.0 - u) - K * K * u**3 / (1.0 + u)
+
+
+def _w_from_u(u, T):
+    return 0.0 if u >= 1.0 else 2.0 * math.acos(u) / T
+
+
+# ------------------------------------------------------------ impedance design
+
+def design_impedance(m: float, b: float, T: float, b_c: float) -> ImpedanceDesign:
+    """The interval of ``k_c`` for which the spring-damper coupling satisfies (12).
+
+    Parameters
+    ----------
+    m : float
+        Device mass (kg), > 0.  (It does not enter (12); validated for consistency.)
+    b : float
+        Device damping (N s/m), >= 0.  ``b = 0`` is infeasible (Re Z_dI = 0).
+    T : float
+        Sample period (s), > 0.
+    b_c : float
+        Coupling damping (N s/m), >= 0.
+
+    Returns
+    -------
+    ImpedanceDesign
+        Accurate to about 1e-9 relative (grid of 4001 points in ``u``
+        refined by Brent's method; the ``w -> 0`` end is the exact limit).
+    """
+    v.positive("m", m, "kg")
+    b = v.nonnegative("b", b, "N s/m")
+    T = v.positive("T", T, "s")
+    b_c = v.nonnegative("b_c", b_c, "N s/m")
+    if b == 0:
+        return ImpedanceDesign(False, b_c, reason="b = 0: Re(Z_dI) = b must be positive for unconditional stability (first observation after (11))")
+    if b_c == 0:
+        return ImpedanceDesign(False, b_c, reason="b_c = 0: Re(Z_cI) = b_c - k_c T/2 must be positive (condition (10)), so no spring is admissible")
+    u = np.linspace(0.0, 1.0, _N_GRID)[1:]
+
+    def roots(uu):
+        return _quadratic_roots(*_impedance_quadratic(np.asarray(uu, dtype=float), b, b_c))
+
+    lo, hi = roots(u)
+    if np.any(np.isnan(lo)):
+        return ImpedanceDesign(False, b_c, reason=f"b_c = {b_c:.6g} N s/m is too large for b = {b:.6g} N s/m: (12) fails for every k_c near u = {u[np.argmax(np.isnan(lo))]:.4g}")
+    u_hi, K_hi = _refine(lambda x: float(roots(x)[1]), u, hi, "min")
+    _, K_lo = _refine(lambda x: float(roots(x)[0]), u, lo, "max")
+    K_lo = max(K_lo, 0.0)
+    if K_lo > K_hi * (1 + 1e-12):
+        return ImpedanceDesign(False, b_c, reason=f"b_c = {b_c:.6g} N s/m is too large for b = {b:.6g} N s/m: the admissible k_c interval is empty")
+    return ImpedanceDesign(True, b_c, 2.0 * K_lo / T, 2.0 * K_hi / T, _w_from_u(u_hi, T))
+
+
+def max_stiffness_coupling(m: float, b: float, T: float) -> ImpedanceDesign:
+    """The spring-damper coupling with the largest ``k_c`` that satisfies (12).
+
+    Closed form: ``k_c = 2 KAPPA_STAR b/T`` (about ``9.35 b/T``),
+    ``b_c = (ALPHA_STAR + KAPPA_STAR) b`` (about ``10.52 b``), tight at
+    ``w* = (2/T) arccos(U_STAR)`` (about ``0.2148/T`` Hz).  The returned
+    ``k_c_min`` is the lower end of the interval at that ``b_c``.
+    """
+    v.positive("m", m, "kg")
+    b = v.nonnegative("b", b, "N s/m")
+    T = v.positive("T", T, "s")
+    if b == 0:
+        return ImpedanceDesign(False, 0.0, reason="b = 0: Re(Z_dI) = b must be positive for unconditional stability (first observation after (11))")
+    b_c = (ALPHA_STAR + KAPPA_STAR) * b
+    k_c_max = 2.0 * KAPPA_STAR * b / T
+    interval = design_impedance(m, b, T, b_c)
+    return ImpedanceDesign(True, b_c, interval.k_c_min, k_c_max, 2.0 * math.acos(U_STAR) / T)
+
+
+# ----------------------------------------------------------- admittance design
+
+def _admittance_checks(m, b, T, K_p, K_i):
+    poles = inner_loop_poles(m, b, T, K_p, K_i)
+    r = float(np.max(np.abs(poles)))
+    if r >= 1.0:
+        return f"the PI velocity loop is unstable (largest pole modulus {r:.6g} >= 1): the display (16) itself is unstable"
+    if b + min(K_p - K_i * T, 0.0) <= 0:
+        return (f"Re(Z_dA) = b + cos^2(wT/2)(K_p - K_i T) must be positive (condition (19)); "
+                f"here b + K_p - K_i T = {b + K_p - K_i * T:.6g} N s/m")
+    return ""
+
+
+def _bound_21_grid(m, b, T, K_p, K_i, n=_N_GRID):
+    w = w_grid(T, n, w_min=1e-7 * math.pi / T)
+    return w, bound_21(w, m, b, T, K_p, K_i)
+
+
+def design_admittance(m: float, b: float, T: float, K_p: float, K_i: float, m_c: float) -> AdmittanceDesign:
+    """The interval of ``b_c`` for which the mass-damper coupling satisfies (21).
+
+    Parameters
+    ----------
+    m, b, T : float
+        Device mass (kg, > 0), damping (N s/m, >= 0), sample period (s, > 0).
+    K_p, K_i : float
+        PI velocity-loop gains (N s/m and N/m, >= 0).
+    m_c : float
+        Coupling mass (kg), in (0, inf]; ``inf`` is a pure damper.
+
+    Returns
+    -------
+    AdmittanceDesign
+        Infeasible, with the reason, when the inner loop is unstable, when
+        ``Re(1/Z_dA) < 0``, or when the mass-damper cannot meet (21) near
+        DC (finite ``m_c`` with ``b > 0`` and ``K_i > 0``).
+    """
+    m = v.positive("m", m, "kg")
+    b = v.nonnegative("b", b, "N s/m")
+    T = v.positive("T", T, "s")
+    K_p = v.nonnegative("K_p", K_p, "N s/m")
+    K_i = v.nonnegative("K_i", K_i, "N/m")
+    m_c = v.positive_or_inf("m_c", m_c, "kg")
+    why = _admittance_checks(m, b, T, K_p, K_i)
+    if why:
+        return AdmittanceDesign(False, m_c, reason=why)
+    w, R = _bound_21_grid(m, b, T, K_p, K_i)
+    if not np.all(np.isfinite(R)):
+        return AdmittanceDesign(False, m_c, reason="Re(1/Z_dA) vanishes inside the band: the bound (21) is unbounded")
+    logw = np.log(w)
+    Rf = lambda lw: float(bound_21(np.array([math.exp(lw)]), m, b, T, K_p, K_i)[0])
+    R0 = b * b / (4.0 * (b + K_p - K_i * T)) if K_i > 0 else 0.0
+    if math.isinf(m_c):
+        lw, Rmax = _refine(Rf, logw, R, "max")
+        worst = math.exp(lw)
+        if R0 >= Rmax * (1.0 - 1e-9):
+            Rmax, worst = R0, 0.0
+        if b > 0:
+            R_nyq = bound_21_nyquist_limit(m, b, T, K_p, K_i)
+            if R_nyq >= Rmax * (1.0 - 1e-9):
+                Rmax, worst = R_nyq, math.pi / T
+        if Rmax <= 0:
+            return AdmittanceDesign(False, m_c, reason="the bound (21) is zero: any b_c > 0 works, there is no smallest one")
+        return AdmittanceDesign(True, m_c, Rmax, math.inf, worst)
+    if K_i > 0 and b > 0:
+        return AdmittanceDesign(False, m_c, reason=(
+            f"a finite coupling mass cannot satisfy (21) near DC: Re(Z_cA) -> 0 as w -> 0 while the bound tends to "
+            f"b^2/(4(b + K_p - K_i T)) = {R0:.6g} N s/m > 0; use m_c = inf (a pure damper), K_i = 0 or b = 0"))
+    tau = T / (2.0 * m_c)
+
+    def a_roots(lw):
+        lw = np.atleast_1d(lw)
+        ww = np.exp(lw)
+        RR = bound_21(ww, m, b, T, K_p, K_i)
+        c2 = (tau / np.tan(0.5 * ww * T)) ** 2
+        disc = 1.0 - 4.0 * RR * RR * c2
+        with np.errstate(invalid="ignore", divide="ignore"):
+            sq = np.sqrt(np.where(disc >= 0, disc, np.nan))
+            hi = np.where(RR > 0, (1.0 + sq) / (2.0 * np.where(RR > 0, RR, 1.0)), np.inf)
+            lo = c2 / hi
+        return lo, hi
+
+    lo, hi = a_roots(logw)
+    if np.any(np.isnan(lo)):
+        f = w[np.argmax(np.isnan(lo))] / (2 * math.pi)
+        return AdmittanceDesign(False, m_c, reason=f"m_c = {m_c:.6g} kg is too small: (21) fails for every b_c near {f:.6g} Hz")
+    lw_hi, a_hi = _refine(lambda x: float(a_roots(x)[1][0]), logw, hi, "min")
+    _, a_lo = _refine(lambda x: float(a_roots(x)[0][0]), logw, lo, "max")
+    if a_lo > a_hi:
+        return AdmittanceDesign(False, m_c, reason=f"m_c = {m_c:.6g} kg: the admissible b_c interval is empty")
+    b_c_min = 1.0 / (tau + a_hi)
+    b_c_max = 1.0 / (tau + a_lo)
+    worst = 0.0 if lw_hi <= logw[0] else math.exp(lw_hi)
+    return AdmittanceDesign(True, m_c, b_c_min, b_c_max, worst)
+
+
+def min_impedance_admittance_coupling(m, b, T, K_p, K_i, m_c_grid=None) -> AdmittanceDesign:
+    """The mass-damper coupling that presents the least damping in free motion.
+
+    In free motion the operator feels ``Z_cA`` at low and middle frequencies
+    (``T(z) ~ 1``); its high-frequency value is ``b_c``.  This returns the
+    feasible coupling with the smallest ``b_c``: over ``m_c`` in
+    ``m_c_grid`` (default: 60 values from ``T b`` to ``1e4 m`` kg) and
+    ``m_c = inf``.  With ``b > 0`` and ``K_i > 0`` only ``m_c = inf`` is feasible.
+    """
+    m = v.positive("m", m, "kg")
+    T = v.positive("T", T, "s")
+    if m_c_grid is None:
+        m_c_grid = np.geomspace(max(T * 1e-3, 1e-9), 1e4 * m, 60)
+    best = design_admittance(m, b, T, K_p, K_i, math.inf)
+    for m_c in m_c_grid:
+        d = design_admittance(m, b, T, K_p, K_i, float(m_c))
+        if d.feasible and (not best.feasible or d.b_c_min < best.b_c_min):
+            best = d
+    return best
+
+
+# ------------------------------------------------------------------- checks
+
+def _ratio(p):
+    """``2 Re p11 Re p22 / (|p12 p21| + Re p12 p21)`` per frequency (>= 1 iff the 2nd condition of (1) holds)."""
+    re11, re22, _ = llewellyn_terms(p)
+    rhs = abs_plus_re(p[0, 1] * p[1, 0])
+    lhs = 2.0 * re11 * re22
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(rhs > 0, lhs / np.where(rhs > 0, rhs, 1.0), np.where(lhs >= 0, np.inf, -np.inf))
+
+
+def _check(build, T, n):
+    """Llewellyn's test on a log grid from ``1e-4 pi/T``, the worst point refined by Brent's method."""
+    w = w_grid(T, n, w_min=1e-4 * math.pi / T)
+    p = build(w).p
+    ratio = _ratio(p)
+    lw, r_min = _refine(lambda x: float(_ratio(build(np.array([math.exp(x)])).p)[0]), np.log(w), ratio, "min")
+    c1 = bool(np.all(p[0, 0].real >= 0))
+    ok = c1 and r_min >= 1.0 - 1e-9
+    # Tight only as w -> 0 when the lowest grid point is (to 1e-6) as tight as the minimum.
+    dc = ratio[0] - r_min <= 1e-6 * abs(r_min)
+    worst = 0.0 if dc else math.exp(lw)
+    eta = llewellyn_eta(p)
+    return CheckResult(ok, float(np.min(eta)), float(r_min), worst, "" if c1 else "Re(p11) < 0 at some frequency")
+
+
+def check_impedance(m, b, T, k_c, b_c, n: int = _N_GRID) -> CheckResult:
+    """Llewellyn's criteria (1) for the impedance interface (9) on a dense log grid from ``1e-4 pi/T``, refined at the worst point."""
+    T = v.positive("T", T, "s")
+    res = _check(lambda w: impedance_interface_hybrid(w, m, b, T, k_c, b_c), T, n)
+    if b_c - 0.5 * k_c * T <= 0:
+        return CheckResult(False, res.eta_min, res.ratio_min, res.worst_w,
+                           "Re(Z_cI) = b_c - k_c T/2 <= 0: the coupling's pole z = 1 - k_c T/b_c is not inside the unit circle")
+    return res
+
+
+def check_admittance(m, b, T, K_p, K_i, m_c, b_c, n: int = _N_GRID) -> CheckResult:
+    """Llewellyn's criteria (1) for the admittance interface (18), plus the stability of the inner loop."""
+    T = v.positive("T", T, "s")
+    res = _check(lambda w: admittance_interface_alt_hybrid(w, m, b, T, K_p, K_i, m_c, b_c), T, n)
+    why = _admittance_checks(m, b, T, K_p, K_i)
+    if why:
+        return CheckResult(False, res.eta_min, res.ratio_min, res.worst_w, why)
+    if not math.isinf(m_c) and 1.0 / b_c - T / (2.0 * m_c) <= 0:
+        return CheckResult(False, res.eta_min, res.ratio_min, res.worst_w,
+                           "Re(Y_cA) = 1/b_c - T/(2 m_c) <= 0: the coupling is not passive")
+    return res

@@ -1,0 +1,137 @@
+"""Discretisation helpers: frequency grids on the unit circle, Tustin and
+rectangular substitutions, and the zero-order-hold approximation (5).
+
+Sampled transfer functions are evaluated at ``z = exp(j w T)``.  The
+integrators of (8), (13) and (17) have a pole at ``z = 1`` (``w = 0``) and the
+Tustin device model (4) has one at ``z = -1`` (``w = pi/T``, the Nyquist
+frequency), so every grid here is *open*: it lies strictly inside
+``(0, pi/T)``.  Behaviour at the two ends is obtained as a limit (closed
+forms in :mod:`twoport.design`), never by evaluating at a pole.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from . import _validate as v
+
+__all__ = [
+    "w_grid",
+    "z_of_w",
+    "z_minus_1",
+    "z_plus_1",
+    "tustin",
+    "rectangular",
+    "ZOH",
+    "zoh_exact",
+]
+
+
+def w_grid(T: float, n: int = 2000, spacing: str = "log", w_min: float | None = None) -> np.ndarray:
+    """An open grid of angular frequencies in (0, pi/T), in rad/s.
+
+    Parameters
+    ----------
+    T : float
+        Sample period (s), > 0.
+    n : int
+        Number of points, >= 2.
+    spacing : {'log', 'linear'}
+        'log': geometric from ``w_min`` (default ``1e-5 pi/T``) to
+        ``(1 - 1e-9) pi/T``.  'linear': the midpoints of ``n`` equal cells
+        of ``(0, pi/T)``, so both ends are avoided by half a cell.
+    """
+    T = v.positive("T", T, "s")
+    if not isinstance(n, (int, np.integer)) or n < 2:
+        raise ValueError(f"n must be an integer >= 2, got {n!r}")
+    wn = np.pi / T
+    if spacing == "log":
+        lo = 1e-5 * wn if w_min is None else v.positive("w_min", w_min, "rad/s")
+        if lo >= wn:
+            raise ValueError(f"w_min must be in (0, pi/T) = (0, {wn:.6g}) rad/s, got {lo}")
+        return np.geomspace(lo, (1.0 - 1e-9) * wn, int(n))
+    if spacing == "linear":
+        return (np.arange(int(n)) + 0.5) * (wn / int(n))
+    raise ValueError(f"spacing must be 'log' or 'linear', got {spacing!r}")
+
+
+def z_of_w(w, T: float) -> np.ndarray:
+    """``z = exp(j w T)`` for angular frequencies ``w`` (rad/s) in the open interval (0, pi/T)."""
+    T = v.positive("T", T, "s")
+    w = v.frequencies(w, T)
+    return np.exp(1j * w * T)
+
+
+def _on_circle(z):
+    return np.abs(np.abs(z) - 1.0) < 1e-12
+
+
+def z_minus_1(z):
+    """``z - 1``, to full relative precision on the unit circle.
+
+    For ``z = exp(j theta)`` the direct difference loses the real part
+    (``cos theta - 1 ~ -theta^2/2``) to rounding near DC; there it is
+    computed as ``2 j sin(theta/2) exp(j theta/2)``.  Off the circle it is
+    the plain difference.
+    """
+    z = np.asarray(z, dtype=complex)
+    th = np.angle(z)
+    exact = 2j * np.sin(0.5 * th) * np.exp(0.5j * th)
+    return np.where(_on_circle(z), exact, z - 1.0)
+
+
+def z_plus_1(z):
+    """``z + 1``, to full relative precision on the unit circle (near Nyquist: ``2 cos(theta/2) exp(j theta/2)``)."""
+    z = np.asarray(z, dtype=complex)
+    th = np.angle(z)
+    exact = 2.0 * np.cos(0.5 * th) * np.exp(0.5j * th)
+    return np.where(_on_circle(z), exact, z + 1.0)
+
+
+def tustin(z, T: float):
+    """Tustin (bilinear) substitution ``s = (2/T) (z - 1)/(z + 1)``, used in (4).
+
+    On the unit circle this is ``j (2/T) tan(w T / 2)``; it maps the left
+    half-plane onto the unit disc and so preserves passivity.
+    """
+    T = v.positive("T", T, "s")
+    z = np.asarray(z, dtype=complex)
+    if np.any(z == -1):
+        raise ValueError("z = -1 (the Nyquist frequency) is a pole of the Tustin substitution")
+    return (2.0 / T) * z_minus_1(z) / z_plus_1(z)
+
+
+def rectangular(z, T: float):
+    """Rectangular (backward-difference numerator) substitution ``s = (z - 1)/T``, used in (8) and (17).
+
+    An integrator ``1/s`` becomes ``T/(z - 1)``: the forward-Euler
+    accumulator ``x[k+1] = x[k] + T u[k]``.
+    """
+    T = v.positive("T", T, "s")
+    return z_minus_1(z) / T
+
+
+def ZOH(z):
+    """The zero-order-hold approximation, eq. (5): ``ZOH(z) = (z + 1)/(2 z)``.
+
+    Unity gain at DC and 90 degrees of phase lag at the Nyquist frequency;
+    on the unit circle ``ZOH = cos(w T/2) exp(-j w T/2)``.
+    """
+    z = np.asarray(z, dtype=complex)
+    if np.any(z == 0):
+        raise ValueError("z = 0 is a pole of ZOH(z)")
+    return z_plus_1(z) / (2.0 * z)
+
+
+def zoh_exact(w, T: float):
+    """Frequency response of a true zero-order hold, normalised to unity DC gain.
+
+    ``(1 - exp(-j w T)) / (j w T) = sinc(w T / 2 pi) exp(-j w T/2)``: the same
+    linear phase as (5) but magnitude ``sin(x)/x`` instead of ``cos(x)``
+    (``x = w T/2``).  Valid for any ``w > 0`` (the hold is a continuous-time
+    operator, so ``w`` is not limited to the Nyquist band).
+    """
+    T = v.positive("T", T, "s")
+    w = np.asarray(w, dtype=float)
+    if not np.all(np.isfinite(w)) or np.any(w < 0):
+        raise ValueError("w must contain finite angular frequencies >= 0 rad/s")
+    return np.sinc(w * T / (2 * np.pi)) * np.exp(-0.5j * w * T)

@@ -1,0 +1,79 @@
+"""The duality between impedance and admittance displays (Section III.B).
+
+The *dual* of a two-port exchanges efforts and flows at both ports:
+``F -> v``, ``v -> F``.  With the paper's sign convention (port-2 flow
+counted into the network) the hybrid matrix ``H`` of a network and the
+alternate hybrid matrix ``G'`` of its dual are related by::
+
+    G' = D H D,    D = diag(1, -1),    i.e.  [[h11, -h12], [-h21, h22]]
+
+(and likewise ``Y' = D Z D``, ``Z' = D Y D``, ``H' = D G D``).  The
+products ``p12 p21`` and the real parts of ``p11, p22`` are unchanged, so
+Llewellyn's ``eta`` is invariant under duality.
+
+Applied to the impedance display (7), ``[[Z_dI, ZOH], [-1, 0]]``, the dual is
+``[[Z_dI, -ZOH], [1, 0]]`` as a G matrix; (16) is
+``[[1/Z_dA, -T(z)], [1, 0]]``.  They coincide under the substitutions
+
+* impedance function ``Z_dI(z)`` -> admittance function ``1/Z_dA(z)``,
+* force transfer ``ZOH(z)`` -> velocity transfer ``T(z)``,
+
+and for the couplings (9) -> (18): ``1/Z_cI`` -> ``Z_cA``, i.e.
+``b_c -> 1/b_c`` and ``k_c -> 1/m_c`` (spring in parallel with damper ->
+mass in series with damper), both discretised by the same rectangular rule.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .immittance import TwoPort, _check
+
+__all__ = [
+    "DUAL_FORM",
+    "dual",
+    "dual_matrix",
+    "dual_coupling_parameters",
+    "dual_substitutions",
+]
+
+#: Form of the dual network for each form of the original.
+DUAL_FORM = {"z": "y", "y": "z", "h": "g", "g": "h"}
+
+
+def dual_matrix(p):
+    """``D P D`` with ``D = diag(1, -1)``: parameters of the dual network (form swapped by :data:`DUAL_FORM`)."""
+    p = _check(p).copy()
+    p[0, 1] = -p[0, 1]
+    p[1, 0] = -p[1, 0]
+    return p
+
+
+def dual(tp: TwoPort) -> TwoPort:
+    """The dual two-port (efforts <-> flows): Z <-> Y, H <-> G."""
+    return TwoPort(dual_matrix(tp.p), DUAL_FORM[tp.form], tp.w)
+
+
+def dual_coupling_parameters(k_c: float, b_c: float):
+    """Mass-damper ``(m_c, b_c')`` dual to the spring-damper ``(k_c, b_c)``: ``m_c = 1/k_c``, ``b_c' = 1/b_c``.
+
+    With these, ``Z_cA(z) = 1/Z_cI(z)`` at every ``z`` (same rectangular rule).
+    """
+    if not (k_c > 0 and b_c > 0):
+        raise ValueError(f"k_c and b_c must be in (0, inf); got k_c={k_c}, b_c={b_c}")
+    return 1.0 / k_c, 1.0 / b_c
+
+
+def dual_substitutions():
+    """The paper's correspondence table, as (impedance display, admittance display) pairs."""
+    return [
+        ("F_h (force at the operator)", "v_h (velocity at the operator)"),
+        ("v_h", "F_h"),
+        ("Z_dI(z), device impedance", "1/Z_dA(z), display admittance"),
+        ("ZOH(z), force transfer", "T(z), velocity transfer"),
+        ("-1, velocity transfer", "1, force transfer"),
+        ("1/Z_cI(z), coupling admittance", "Z_cA(z), coupling impedance"),
+        ("k_c, spring stiffness", "1/m_c, inverse coupling mass"),
+        ("b_c, coupling damping", "1/b_c, coupling damper's admittance"),
+        ("hybrid matrix H, eq. (7)/(9)", "alternate hybrid matrix G, eq. (16)/(18)"),
+        ("bound (12) on Re(1/Z_cI)", "bound (21) on Re(Z_cA)"),
+    ]

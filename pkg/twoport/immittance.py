@@ -1,0 +1,273 @@
+"""Two-port immittance algebra (Section II.B of the paper).
+
+A two-port relates the *efforts* ``e1, e2`` (forces) and *flows* ``f1, f2``
+(velocities) at its two terminals.  Following the paper, the flow at port 2
+is counted *into* the network, so for the haptic interface
+``(e2, f2) = (F_e, -v_e)``; the power delivered to the two-port is
+``e1 f1 + e2 f2`` (Section II.B: ``y^T u = F_1 v_1 + F_2 (-v_2)``).
+
+The four immittance forms are
+
+====  ==========================  ==========================
+form  output                      input
+====  ==========================  ==========================
+Z     ``[e1, e2]``                ``[f1, f2]``
+Y     ``[f1, f2]``                ``[e1, e2]``
+H     ``[e1, f2]``                ``[f1, e2]``
+G     ``[f1, e2]``                ``[e1, f2]``
+====  ==========================  ==========================
+
+Arrays of parameters have shape ``(2, 2, ...)``: the 2x2 matrix first,
+frequency (or any batch) on the trailing axes, as in python-control.
+All twelve conversions are built from three exact primitives: full
+inversion (Z<->Y, H<->G), partial inversion of port 2 (Z<->H, Y<->G) and
+partial inversion of port 1 (Z<->G, Y<->H).  A conversion that does not
+exist (division by a zero parameter) raises :class:`ValueError`.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = [
+    "FORMS",
+    "TwoPort",
+    "as_matrix",
+    "z2y", "y2z", "h2g", "g2h",
+    "z2h", "h2z", "y2g", "g2y",
+    "z2g", "g2z", "y2h", "h2y",
+    "convert",
+    "to_abcd", "from_abcd", "cascade",
+    "input_impedance",
+    "perfect_transparency",
+]
+
+FORMS = ("z", "y", "h", "g")
+
+
+def as_matrix(p11, p12, p21, p22) -> np.ndarray:
+    """Stack four parameters (scalars or arrays) into a ``(2, 2, ...)`` array."""
+    p11, p12, p21, p22 = np.broadcast_arrays(*(np.asarray(p, dtype=complex) for p in (p11, p12, p21, p22)))
+    return np.array([[p11, p12], [p21, p22]])
+
+
+def _check(p) -> np.ndarray:
+    p = np.asarray(p, dtype=complex)
+    if p.ndim < 2 or p.shape[:2] != (2, 2):
+        raise ValueError(f"two-port parameters must have shape (2, 2, ...), got {p.shape}")
+    if not np.all(np.isfinite(p)):
+        raise ValueError("two-port parameters must be finite (no NaN or inf)")
+    return p
+
+
+def _divide(num, den, what):
+    if np.any(den == 0):
+        raise ValueError(f"conversion does not exist: {what} = 0 at some frequency")
+    return num / den
+
+
+def _invert(p):
+    """Full inversion: Z<->Y and H<->G."""
+    p = _check(p)
+    det = p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]
+    out = np.array([[p[1, 1], -p[0, 1]], [-p[1, 0], p[0, 0]]])
+    return _divide(out, det, "the determinant")
+
+
+def _swap2(p):
+    """Partial inversion of port 2 (exchange e2 and f2): Z<->H and Y<->G."""
+    p = _check(p)
+    d = p[1, 1]
+    det = p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]
+    out = np.array([[det, p[0, 1]], [-p[1, 0], np.ones_like(d)]])
+    return _divide(out, d, "p22")
+
+
+def _swap1(p):
+    """Partial inversion of port 1 (exchange e1 and f1): Z<->G and Y<->H."""
+    p = _check(p)
+    d = p[0, 0]
+    det = p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]
+    out = np.array([[np.ones_like(d), -p[0, 1]], [p[1, 0], det]])
+    return _divide(out, d, "p11")
+
+
+def z2y(z):
+    """Impedance matrix to admittance matrix, ``Y = Z^-1``."""
+    return _invert(z)
+
+
+def y2z(y):
+    """Admittance matrix to impedance matrix, ``Z = Y^-1``."""
+    return _invert(y)
+
+
+def h2g(h):
+    """Hybrid matrix to alternate hybrid matrix, ``G = H^-1``."""
+    return _invert(h)
+
+
+def g2h(g):
+    """Alternate hybrid matrix to hybrid matrix, ``H = G^-1``."""
+    return _invert(g)
+
+
+def z2h(z):
+    """Impedance matrix to hybrid matrix: ``H = [[det Z, z12], [-z21, 1]] / z22``."""
+    return _swap2(z)
+
+
+def h2z(h):
+    """Hybrid matrix to impedance matrix: ``Z = [[det H, h12], [-h21, 1]] / h22``."""
+    return _swap2(h)
+
+
+def y2g(y):
+    """Admittance matrix to alternate hybrid matrix (partial inversion of port 2)."""
+    return _swap2(y)
+
+
+def g2y(g):
+    """Alternate hybrid matrix to admittance matrix (partial inversion of port 2)."""
+    return _swap2(g)
+
+
+def z2g(z):
+    """Impedance matrix to alternate hybrid matrix: ``G = [[1, -z12], [z21, det Z]] / z11``."""
+    return _swap1(z)
+
+
+def g2z(g):
+    """Alternate hybrid matrix to impedance matrix (partial inversion of port 1)."""
+    return _swap1(g)
+
+
+def y2h(y):
+    """Admittance matrix to hybrid matrix (partial inversion of port 1)."""
+    return _swap1(y)
+
+
+def h2y(h):
+    """Hybrid matrix to admittance matrix (partial inversion of port 1)."""
+    return _swap1(h)
+
+
+_CONVERT = {
+    ("z", "y"): z2y, ("y", "z"): y2z, ("h", "g"): h2g, ("g", "h"): g2h,
+    ("z", "h"): z2h, ("h", "z"): h2z, ("y", "g"): y2g, ("g", "y"): g2y,
+    ("z", "g"): z2g, ("g", "z"): g2z, ("y", "h"): y2h, ("h", "y"): h2y,
+}
+
+
+def convert(p, src: str, dst: str):
+    """Convert parameters ``p`` from form ``src`` to form ``dst`` (each one of 'z', 'y', 'h', 'g')."""
+    for name, f in (("src", src), ("dst", dst)):
+        if f not in FORMS:
+            raise ValueError(f"{name} must be one of {FORMS}, got {f!r}")
+    if src == dst:
+        return _check(p).copy()
+    return _CONVERT[(src, dst)](p)
+
+
+def to_abcd(p, form: str):
+    """Chain (ABCD) matrix: ``[e1, f1] = [[A, B], [C, D]] [e2, -f2]``.
+
+    The chain form is the one in which cascades multiply.  Computed from the
+    hybrid form: ``ABCD = -[[det H, h11], [h22, 1]] / h21``.
+    """
+    h = convert(p, form, "h")
+    det = h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0]
+    return -_divide(np.array([[det, h[0, 0]], [h[1, 1], np.ones_like(det)]]), h[1, 0], "h21")
+
+
+def from_abcd(t, form: str):
+    """Inverse of :func:`to_abcd`: ``H = [[B, det T], [-1, C]] / D``, then to ``form``."""
+    t = _check(t)
+    det = t[0, 0] * t[1, 1] - t[0, 1] * t[1, 0]
+    h = _divide(np.array([[t[0, 1], det], [-np.ones_like(det), t[1, 0]]]), t[1, 1], "D")
+    return convert(h, "h", form)
+
+
+def cascade(a, form_a: str, b, form_b: str, form: str = "h"):
+    """Cascade two two-ports (port 2 of ``a`` drives port 1 of ``b``); result in ``form``."""
+    ta = to_abcd(a, form_a)
+    tb = to_abcd(b, form_b)
+    return from_abcd(np.einsum("ij...,jk...->ik...", ta, tb), form)
+
+
+def input_impedance(p, form: str, Z_L=None, Y_L=None):
+    """Driving-point impedance at port 1 when port 2 is terminated by a one-port.
+
+    The load obeys ``F_2 = Z_L v_2`` (``e2 = -Z_L f2``), i.e. it is passive when
+    ``Re Z_L >= 0``.  Give exactly one of ``Z_L`` (use ``np.inf`` for a rigid
+    constraint) or ``Y_L = 1/Z_L`` (use ``np.inf`` for a free end, ``Z_L = 0``).
+
+    Per form: ``Z_in = z11 - z12 z21/(z22 + Z_L)``, ``Z_in = h11 - h12 h21/(h22 + Y_L)``,
+    ``1/Z_in = y11 - y12 y21/(y22 + Y_L)``, ``1/Z_in = g11 - g12 g21/(g22 + Z_L)``.
+    Returns ``np.inf`` where the result is unbounded.
+    """
+    if form not in FORMS:
+        raise ValueError(f"form must be one of {FORMS}, got {form!r}")
+    if (Z_L is None) == (Y_L is None):
+        raise ValueError("give exactly one of Z_L or Y_L")
+    p = _check(p)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if Z_L is not None:
+            Z_L = np.asarray(Z_L, dtype=complex)
+            Y_L = np.where(np.isinf(Z_L), 0.0, 1.0 / np.where(Z_L == 0, 1.0, Z_L))
+            Y_L = np.where(Z_L == 0, np.inf, Y_L)
+        else:
+            Y_L = np.asarray(Y_L, dtype=complex)
+            Z_L = np.where(np.isinf(Y_L), 0.0, 1.0 / np.where(Y_L == 0, 1.0, Y_L))
+            Z_L = np.where(Y_L == 0, np.inf, Z_L)
+        load = Z_L if form in ("z", "g") else Y_L
+        den = p[1, 1] + load
+        frac = np.where(np.isinf(load), 0.0, p[0, 1] * p[1, 0] / np.where(den == 0, 1.0, den))
+        frac = np.where(den == 0, np.inf, frac)
+        out = p[0, 0] - frac
+        if form in ("y", "g"):
+            out = np.where(out == 0, np.inf, 1.0 / np.where(out == 0, 1.0, out))
+    return out
+
+
+def perfect_transparency():
+    """The hybrid matrix of a perfectly transparent interface, eq. (2).
+
+    ``[F_h, -v_e] = [[0, 1], [-1, 0]] [v_h, F_e]``: the operator feels the
+    environment's force and the environment moves with the operator.
+    """
+    return np.array([[0.0, 1.0], [-1.0, 0.0]], dtype=complex)
+
+
+@dataclass(frozen=True)
+class TwoPort:
+    """A linear two-port sampled on a frequency grid.
+
+    Parameters
+    ----------
+    p : ndarray, shape (2, 2, N)
+        Immittance parameters, frequency on the last axis.
+    form : {'z', 'y', 'h', 'g'}
+        Which immittance matrix ``p`` is.
+    w : ndarray, shape (N,)
+        Angular frequencies in rad/s.
+    """
+
+    p: np.ndarray
+    form: str
+    w: np.ndarray
+
+    def __post_init__(self):
+        if self.form not in FORMS:
+            raise ValueError(f"form must be one of {FORMS}, got {self.form!r}")
+        object.__setattr__(self, "p", _check(self.p))
+        object.__setattr__(self, "w", np.asarray(self.w, dtype=float))
+
+    def to(self, form: str) -> "TwoPort":
+        """The same network in another immittance form."""
+        return TwoPort(convert(self.p, self.form, form), form, self.w)
+
+    def input_impedance(self, Z_L=None, Y_L=None):
+        """Impedance seen at port 1 with port 2 terminated (see :func:`input_impedance`)."""
+        return input_impedance(self.p, self.form, Z_L=Z_L, Y_L=Y_L)

@@ -1,0 +1,154 @@
+"""Llewellyn's criteria for unconditional stability, eq. (1) of the paper.
+
+A linear two-port is unconditionally stable (no pair of passive terminating
+one-ports makes the system unstable) if and only if, at every frequency, in
+any of its immittance forms ``P``::
+
+    Re(p11) >= 0
+    2 Re(p11) Re(p22) >= |p12 p21| + Re(p12 p21)          (1)
+
+Both imply ``Re(p22) >= 0``.  The second inequality is equivalent to
+Llewellyn's ``eta >= 1`` with::
+
+    eta = (2 Re p11 Re p22 - Re(p12 p21)) / |p12 p21|
+
+(when ``p12 p21 != 0``), which equals the Rollett stability factor ``K`` of
+microwave theory.  The criteria hold in each of the four forms and give the
+same answer in each (``eta`` is invariant under the conversions).
+The criteria also assume the two-port has no poles in the closed right
+half-plane (outside the unit circle for sampled systems): that is a
+property of the model, not of the frequency response, and is checked
+separately where the model is built.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .immittance import _check
+
+__all__ = [
+    "abs_plus_re",
+    "abs_minus_re",
+    "llewellyn_terms",
+    "llewellyn_eta",
+    "llewellyn_margin",
+    "LlewellynResult",
+    "llewellyn_test",
+    "is_unconditionally_stable",
+]
+
+
+def abs_plus_re(x):
+    """``|x| + Re x = |x| (1 + cos(angle x))``, accurate also when ``x`` is near the negative real axis.
+
+    Uses ``Im(x)^2 / (|x| - Re x)`` where ``Re x < 0``, which avoids the
+    cancellation of the direct sum (the interfaces (9) and (18) have
+    ``p12 p21 -> -1`` as ``w -> 0``).
+    """
+    x = np.asarray(x, dtype=complex)
+    a, r = np.abs(x), x.real
+    with np.errstate(divide="ignore", invalid="ignore"):
+        stable = x.imag**2 / (a - r)
+    return np.where(r < 0, stable, a + r)
+
+
+def abs_minus_re(x):
+    """``|x| - Re x = |x| (1 - cos(angle x))``, accurate also when ``x`` is near the positive real axis."""
+    return abs_plus_re(-np.asarray(x, dtype=complex))
+
+
+def llewellyn_terms(p):
+    """The three quantities of eq. (1) per frequency.
+
+    Returns
+    -------
+    re11, re22 : ndarray
+        ``Re p11`` and ``Re p22``.
+    lhs_minus_rhs : ndarray
+        ``2 Re p11 Re p22 - |p12 p21| - Re(p12 p21)``; the second condition
+        of (1) holds where it is ``>= 0``.
+    """
+    p = _check(p)
+    prod = p[0, 1] * p[1, 0]
+    re11 = p[0, 0].real
+    re22 = p[1, 1].real
+    return re11, re22, 2.0 * re11 * re22 - abs_plus_re(prod)
+
+
+def llewellyn_eta(p):
+    """Llewellyn's stability factor (Rollett's K) per frequency.
+
+    ``eta = (2 Re p11 Re p22 - Re(p12 p21)) / |p12 p21|``; ``+inf`` where
+    ``p12 p21 = 0`` and the numerator is positive (a unilateral network).
+    """
+    p = _check(p)
+    prod = p[0, 1] * p[1, 0]
+    num = 2.0 * p[0, 0].real * p[1, 1].real - prod.real
+    den = np.abs(prod)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        eta = np.where(den > 0, num / np.where(den > 0, den, 1.0), np.sign(num) * np.inf)
+    return eta
+
+
+def llewellyn_margin(p):
+    """Normalised margin of the second condition of (1): ``(lhs - rhs)/(lhs + rhs)``.
+
+    Dimensionless and finite in [-1, 1] where defined; ``>= 0`` exactly
+    where the second condition of (1) holds.  Unlike ``eta - 1`` it stays
+    bounded when ``p12 p21 -> 0``.
+    """
+    p = _check(p)
+    prod = p[0, 1] * p[1, 0]
+    lhs = 2.0 * p[0, 0].real * p[1, 1].real
+    rhs = abs_plus_re(prod)
+    scale = np.abs(lhs) + rhs
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(scale > 0, (lhs - rhs) / np.where(scale > 0, scale, 1.0), 0.0)
+
+
+@dataclass(frozen=True)
+class LlewellynResult:
+    """Outcome of Llewellyn's test on a frequency grid.
+
+    Attributes
+    ----------
+    unconditionally_stable : bool
+        Both conditions of (1) hold at every grid frequency (to ``tol``).
+    eta_min : float
+        Smallest ``eta`` over the grid.
+    worst_w : float
+        Angular frequency (rad/s) where the normalised margin is smallest.
+    condition1, condition2 : bool
+        Each condition of (1) on its own.
+    """
+
+    unconditionally_stable: bool
+    eta_min: float
+    worst_w: float
+    condition1: bool
+    condition2: bool
+
+
+def llewellyn_test(p, w, tol: float = 1e-12) -> LlewellynResult:
+    """Apply Llewellyn's criteria (1) on the grid ``w`` (rad/s, last axis of ``p``).
+
+    ``tol`` is a relative tolerance on the normalised margin, so that a
+    coupling designed exactly onto the bound (equality in (1)) passes.
+    """
+    p = _check(p)
+    w = np.asarray(w, dtype=float)
+    re11, re22, _ = llewellyn_terms(p)
+    scale = np.maximum(np.abs(p[0, 0]), 1e-300)
+    c1 = bool(np.all(re11 >= -tol * scale))
+    margin = llewellyn_margin(p)
+    c2 = bool(np.all(margin >= -tol))
+    eta = llewellyn_eta(p)
+    i = int(np.argmin(margin))
+    return LlewellynResult(c1 and c2, float(np.min(eta)), float(w[i]), c1, c2)
+
+
+def is_unconditionally_stable(p, w, tol: float = 1e-12) -> bool:
+    """Yes/no answer of Llewellyn's criteria (1) on the grid ``w``."""
+    return llewellyn_test(p, w, tol).unconditionally_stable
