@@ -21,13 +21,14 @@ from .admittance import *  # noqa: F401,F403
 from .duality import *  # noqa: F401,F403
 from .design import *  # noqa: F401,F403
 from .zwidth import *  # noqa: F401,F403
+from .passivity import *  # noqa: F401,F403
 from . import defaults  # noqa: F401
-from . import immittance, llewellyn, discrete, device, impedance, admittance, duality, design, zwidth
+from . import immittance, llewellyn, discrete, device, impedance, admittance, duality, design, zwidth, passivity
 
 __version__ = "0.1.0"
 
 __all__ = (
     immittance.__all__ + llewellyn.__all__ + discrete.__all__ + device.__all__
     + impedance.__all__ + admittance.__all__ + duality.__all__ + design.__all__
-    + zwidth.__all__ + ["defaults"]
+    + zwidth.__all__ + passivity.__all__ + ["defaults"]
 )
