@@ -72,7 +72,12 @@ def _coupling_mass_damper(m_c, b_c):
 
 
 def Y_cA(z, m_c: float, b_c: float, T: float):
-    """Coupling admittance, eq. (17): ``1/b_c + 1/(m_c s)`` with ``s = (z - 1)/T``; ``m_c = inf`` is a pure damper."""
+    """Coupling admittance, eq. (17): ``1/b_c + 1/(m_c s)`` with ``s = (z - 1)/T``; ``m_c = inf`` is a pure damper.
+
+    On the unit circle ``Y_cA = (1/b_c - T/(2 m_c)) - j (T/(2 m_c)) cot(w T/2)``:
+    the discretised coupling is passive only if ``m_c > b_c T/2`` (checked
+    by :func:`twoport.design.check_admittance`, not here).
+    """
     m_c, b_c = _coupling_mass_damper(m_c, b_c)
     T = v.positive("T", T, "s")
     z = np.asarray(z, dtype=complex)
@@ -140,16 +145,20 @@ def bound_21_dc_limit(b, T, K_p, K_i):
     Derived in the book (admittance chapter) from the expansions
     ``T(z) = 1 - j b w/K_i + O(w^2)`` and
     ``Re(1/Z_dA) = (b + K_p - K_i T) w^2/K_i^2 + O(w^4)``; requires
-    ``K_i > 0`` and ``b + K_p - K_i T > 0``.  It is positive whenever
+    ``b + K_p - K_i T > 0``.  Without integrator (``K_i = 0``) the limit is 0.  It is positive whenever
     ``b > 0``, while ``Re Z_cA -> 0`` for any finite coupling mass: then no
     series mass-damper satisfies (21) near DC.
     """
     b = v.nonnegative("b", b, "N s/m")
     T = v.positive("T", T, "s")
     K_p, K_i = _gains(K_p, K_i)
-    if K_i <= 0:
-        raise ValueError("K_i must be in (0, inf) N/m for the DC limit of (21)")
     d = b + K_p - K_i * T
+    if K_i == 0:
+        # No integrator: T(1) = K_p/(b + K_p) is real and Re(1/Z_dA) -> 1/(b + K_p) > 0,
+        # so the bound vanishes at DC.
+        if b + K_p <= 0:
+            raise ValueError("b + K_p must be > 0 for the DC limit of (21) (Z_dA(1) = 0 otherwise)")
+        return 0.0
     if d <= 0:
         raise ValueError(f"b + K_p - K_i T must be > 0 (got {d:.6g} N s/m): Re(1/Z_dA) < 0 near DC")
     return b * b / (4.0 * d)

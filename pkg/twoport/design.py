@@ -43,7 +43,8 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from . import _validate as v
-from .admittance import admittance_interface_alt_hybrid, bound_21, bound_21_nyquist_limit, inner_loop_poles
+from .admittance import (admittance_interface_alt_hybrid, bound_21, bound_21_dc_limit,
+                         bound_21_nyquist_limit, inner_loop_poles)
 from .discrete import w_grid, z_of_w
 from .impedance import impedance_interface_hybrid
 from .llewellyn import abs_plus_re, llewellyn_eta, llewellyn_terms
@@ -289,7 +290,7 @@ def design_admittance(m: float, b: float, T: float, K_p: float, K_i: float, m_c:
         return AdmittanceDesign(False, m_c, reason="Re(1/Z_dA) vanishes inside the band: the bound (21) is unbounded")
     logw = np.log(w)
     Rf = lambda lw: float(bound_21(np.array([math.exp(lw)]), m, b, T, K_p, K_i)[0])
-    R0 = b * b / (4.0 * (b + K_p - K_i * T)) if K_i > 0 else 0.0
+    R0 = bound_21_dc_limit(b, T, K_p, K_i)
     if math.isinf(m_c):
         lw, Rmax = _refine(Rf, logw, R, "max")
         worst = math.exp(lw)
@@ -340,17 +341,37 @@ def min_impedance_admittance_coupling(m, b, T, K_p, K_i, m_c_grid=None) -> Admit
     In free motion the operator feels ``Z_cA`` at low and middle frequencies
     (``T(z) ~ 1``); its high-frequency value is ``b_c``.  This returns the
     feasible coupling with the smallest ``b_c``: over ``m_c`` in
-    ``m_c_grid`` (default: 60 values from ``T b`` to ``1e4 m`` kg) and
-    ``m_c = inf``.  With ``b > 0`` and ``K_i > 0`` only ``m_c = inf`` is feasible.
+    ``m_c_grid`` (default: 60 values from ``1e-3 T`` to ``1e4 m`` kg) and
+    ``m_c = inf``, then a bisection to the smallest feasible mass (where
+    ``b_c_min``, which grows with ``m_c``, is least).  With ``b > 0`` and
+    ``K_i > 0`` only ``m_c = inf`` is feasible.
     """
     m = v.positive("m", m, "kg")
     T = v.positive("T", T, "s")
     if m_c_grid is None:
         m_c_grid = np.geomspace(max(T * 1e-3, 1e-9), 1e4 * m, 60)
     best = design_admittance(m, b, T, K_p, K_i, math.inf)
-    for m_c in m_c_grid:
-        d = design_admittance(m, b, T, K_p, K_i, float(m_c))
+    m_c_grid = np.sort(np.asarray(m_c_grid, dtype=float))
+    designs = [design_admittance(m, b, T, K_p, K_i, float(m_c)) for m_c in m_c_grid]
+    for d in designs:
         if d.feasible and (not best.feasible or d.b_c_min < best.b_c_min):
+            best = d
+    # b_c_min grows with m_c, so the optimum sits at the smallest feasible mass:
+    # bisect between the last infeasible and the first feasible grid mass.
+    ok = [d.feasible for d in designs]
+    if any(ok) and not ok[0]:
+        j = ok.index(True)
+        lo, hi = float(m_c_grid[j - 1]), float(m_c_grid[j])
+        for _ in range(60):
+            mid = math.sqrt(lo * hi)
+            if design_admittance(m, b, T, K_p, K_i, mid).feasible:
+                hi = mid
+            else:
+                lo = mid
+            if hi - lo <= 1e-10 * hi:
+                break
+        d = design_admittance(m, b, T, K_p, K_i, hi)
+        if d.feasible and d.b_c_min < best.b_c_min:
             best = d
     return best
 
@@ -367,8 +388,8 @@ def _ratio(p):
 
 
 def _check(build, T, n):
-    """Llewellyn's test on a log grid from ``1e-4 pi/T``, the worst point refined by Brent's method."""
-    w = w_grid(T, n, w_min=1e-4 * math.pi / T)
+    """Llewellyn's test on a log grid from ``1e-7 pi/T``, the worst point refined by Brent's method."""
+    w = w_grid(T, n, w_min=1e-7 * math.pi / T)
     p = build(w).p
     ratio = _ratio(p)
     lw, r_min = _refine(lambda x: float(_ratio(build(np.array([math.exp(x)])).p)[0]), np.log(w), ratio, "min")
@@ -382,7 +403,7 @@ def _check(build, T, n):
 
 
 def check_impedance(m, b, T, k_c, b_c, n: int = _N_GRID) -> CheckResult:
-    """Llewellyn's criteria (1) for the impedance interface (9) on a dense log grid from ``1e-4 pi/T``, refined at the worst point."""
+    """Llewellyn's criteria (1) for the impedance interface (9) on a dense log grid from ``1e-7 pi/T``, refined at the worst point."""
     T = v.positive("T", T, "s")
     res = _check(lambda w: impedance_interface_hybrid(w, m, b, T, k_c, b_c), T, n)
     if b_c - 0.5 * k_c * T <= 0:
@@ -401,4 +422,10 @@ def check_admittance(m, b, T, K_p, K_i, m_c, b_c, n: int = _N_GRID) -> CheckResu
     if not math.isinf(m_c) and 1.0 / b_c - T / (2.0 * m_c) <= 0:
         return CheckResult(False, res.eta_min, res.ratio_min, res.worst_w,
                            "Re(Y_cA) = 1/b_c - T/(2 m_c) <= 0: the coupling is not passive")
+    if not math.isinf(m_c) and K_i > 0 and b > 0:
+        # Exact limit: the bound (21) tends to b^2/(4(b + K_p - K_i T)) > 0 while Re Z_cA -> 0,
+        # so (20) fails on some band (0, w_0), however far below the grid it lies.
+        return CheckResult(False, res.eta_min, min(res.ratio_min, 0.0), 0.0,
+                           "a finite coupling mass violates (21) as w -> 0 (Re Z_cA -> 0, bound -> "
+                           f"{bound_21_dc_limit(b, T, K_p, K_i):.6g} N s/m)")
     return res

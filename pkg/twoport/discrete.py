@@ -97,7 +97,11 @@ def tustin(z, T: float):
     z = np.asarray(z, dtype=complex)
     if np.any(z == -1):
         raise ValueError("z = -1 (the Nyquist frequency) is a pole of the Tustin substitution")
-    return (2.0 / T) * z_minus_1(z) / z_plus_1(z)
+    th = np.angle(z)
+    # On the circle s is exactly imaginary: j (2/T) tan(theta/2), with no rounding in its real part.
+    with np.errstate(divide="ignore", invalid="ignore"):
+        general = z_minus_1(z) / z_plus_1(z)
+    return (2.0 / T) * np.where(_on_circle(z), 1j * np.tan(0.5 * th), general)
 
 
 def rectangular(z, T: float):

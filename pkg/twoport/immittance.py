@@ -224,8 +224,7 @@ def input_impedance(p, form: str, Z_L=None, Y_L=None):
         load = Z_L if form in ("z", "g") else Y_L
         den = p[1, 1] + load
         frac = np.where(np.isinf(load), 0.0, p[0, 1] * p[1, 0] / np.where(den == 0, 1.0, den))
-        frac = np.where(den == 0, np.inf, frac)
-        out = p[0, 0] - frac
+        out = np.where(den == 0, np.inf, p[0, 0] - frac)
         if form in ("y", "g"):
             out = np.where(out == 0, np.inf, 1.0 / np.where(out == 0, 1.0, out))
     return out

@@ -121,7 +121,8 @@ class LlewellynResult:
     worst_w : float
         Angular frequency (rad/s) where the normalised margin is smallest.
     condition1, condition2 : bool
-        Each condition of (1) on its own.
+        Each condition of (1) on its own; ``condition1`` includes
+        ``Re p22 >= 0``, which (1) implies only where ``Re p11 > 0``.
     """
 
     unconditionally_stable: bool
@@ -140,8 +141,11 @@ def llewellyn_test(p, w, tol: float = 1e-12) -> LlewellynResult:
     p = _check(p)
     w = np.asarray(w, dtype=float)
     re11, re22, _ = llewellyn_terms(p)
-    scale = np.maximum(np.abs(p[0, 0]), 1e-300)
-    c1 = bool(np.all(re11 >= -tol * scale))
+    # Re p22 >= 0 is checked explicitly: (1) implies it only where Re p11 > 0
+    # (with Re p11 = 0 the second inequality reduces to 0 >= |x| + Re x and
+    # says nothing about p22).
+    c1 = bool(np.all(re11 >= -tol * np.maximum(np.abs(p[0, 0]), 1e-300))
+              and np.all(re22 >= -tol * np.maximum(np.abs(p[1, 1]), 1e-300)))
     margin = llewellyn_margin(p)
     c2 = bool(np.all(margin >= -tol))
     eta = llewellyn_eta(p)

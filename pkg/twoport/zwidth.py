@@ -9,8 +9,11 @@ terminated by the environment.  Its two extremes are a free environment
 * admittance display + mass-damper (18): ``Z_free = 1/(1/Z_dA + T/Z_cA)``
   (the coupling sets a floor on free-motion impedance), ``Z_rigid = Z_dA``.
 
-Every passive environment gives an impedance between these in the sense
-of the Z-width of Colgate and Brown [12].
+These two terminations delimit the Z-width of Colgate and Brown [12]: the
+range from the softest to the stiffest environment the interface can
+present.  The edges are not ordered in magnitude at every frequency: near
+the resonance of the coupling spring with the device mass the rigid edge of
+the impedance display can have a *smaller* magnitude than the free one.
 """
 from __future__ import annotations
 
