@@ -1,0 +1,254 @@
+"""Tests of twoport.figures: the committed PNGs, determinism, parameter checks,
+and the plotted data against independent closed forms.
+
+The committed files in figures/ are the reference: regenerating them must
+give the same images (``compare_images`` RMS <= 1 on a 0-255 scale).  After
+an intended change of a figure, regenerate with ``make figures`` and commit.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import matplotlib
+import numpy as np
+import pytest
+
+matplotlib.use("Agg")
+
+from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.testing.compare import compare_images  # noqa: E402
+
+import twoport as tp  # noqa: E402
+from twoport import figures  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+COMMITTED = REPO / "figures"
+EXPECTED_NAMES = [
+    "fig1_haptic_simulation.png",
+    "fig2_benchmark_device.png",
+    "fig3_impedance_interface.png",
+    "fig4_spring_damper_coupling.png",
+    "fig5_admittance_interface.png",
+    "fig6_mass_damper_coupling.png",
+    "bound12.png",
+    "bound21.png",
+    "zwidth.png",
+    "zoh_comparison.png",
+]
+IMP = tp.defaults.IMPEDANCE
+ADM = tp.defaults.ADMITTANCE
+
+
+@pytest.fixture(scope="module")
+def generated(tmp_path_factory):
+    """All figures written once by write_all (shared by the tests below)."""
+    out = tmp_path_factory.mktemp("figs")
+    return out, figures.write_all(out)
+
+
+def _line(fig, gid, axis=None):
+    axes = fig.axes if axis is None else [fig.axes[axis]]
+    found = [ln for ax in axes for ln in ax.get_lines() if ln.get_gid() == gid]
+    assert len(found) == 1, f"expected one line with gid {gid!r}, found {len(found)}"
+    x, y = found[0].get_data()
+    return np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+
+
+# ------------------------------------------------------------ files written
+
+def test_write_all_returns_exactly_the_ten_files(generated):
+    out, paths = generated
+    assert [p.name for p in paths] == EXPECTED_NAMES
+    assert all(Path(p).parent == out for p in paths)
+    assert sorted(q.name for q in out.iterdir()) == sorted(EXPECTED_NAMES)
+    for p in paths:
+        data = Path(p).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n", p
+        assert 5_000 < len(data) < 300_000, (p, len(data))
+        assert b"Software" not in data, f"{p} carries a Software metadata chunk"
+
+
+@pytest.mark.parametrize("name", EXPECTED_NAMES)
+def test_regression_against_committed_png(generated, name):
+    out, _ = generated
+    expected = COMMITTED / name
+    if not expected.exists():
+        pytest.fail(f"{expected} is missing: run `make figures` and commit the result")
+    diff = compare_images(str(expected), str(out / name), tol=1.0)
+    assert diff is None, diff
+
+
+def test_regenerating_gives_identical_bytes(generated, tmp_path):
+    """A second run in the same process, through the CLI, writes the same bytes."""
+    from twoport.cli import run
+
+    _, first = generated
+    result = run(["figures", "--out", str(tmp_path / "again")])
+    second = [Path(p) for p in result["written"]]
+    assert [p.name for p in second] == EXPECTED_NAMES
+    for a, b in zip(first, second):
+        assert Path(a).read_bytes() == b.read_bytes(), b.name
+
+
+def test_style_is_restored_after_building():
+    before = dict(matplotlib.rcParams)
+    fig = figures.zoh_comparison_plot(IMP["T"])
+    assert isinstance(fig, Figure)
+    after = dict(matplotlib.rcParams)
+    assert {k for k in before if before[k] != after[k]} == set()
+
+
+def test_figure_functions_return_figures_of_fixed_size():
+    for build in (figures.fig1_haptic_simulation, figures.fig4_spring_damper_coupling):
+        f1, f2 = build(), build()
+        assert isinstance(f1, Figure)
+        assert tuple(f1.get_size_inches()) == tuple(f2.get_size_inches())
+        assert f1.dpi == figures.DPI
+
+
+# --------------------------------------------------------- bad parameters
+
+BAD = [
+    (figures.bound12_plot, (-0.1, 1.0, 1e-3), {}, r"^m must be in \(0, inf\)"),
+    (figures.bound12_plot, (0.1, math.nan, 1e-3), {}, r"^b must be a real number"),
+    (figures.bound12_plot, (0.1, 1.0, 0.0), {}, r"^T must be in \(0, inf\)"),
+    (figures.bound12_plot, (0.1, 0.0, 1e-3), {}, r"b = 0"),
+    (figures.bound12_plot, (0.1, 1.0, 1e-3), {"n": 1}, r"^n must be an integer >= 2"),
+    (figures.bound21_plot, (0.1, 1.0, 1e-3, -20.0, 500.0), {}, r"^K_p must be in \[0, inf\)"),
+    (figures.bound21_plot, (0.1, 1.0, 1e-3, 20.0, math.inf), {}, r"^K_i must be in \[0, inf\)"),
+    (figures.bound21_plot, (0.1, 1.0, 1e-3, 20.0, 500.0), {"m_c_example": -1.0}, r"^m_c must be in \(0, inf\]"),
+    (figures.bound21_plot, (0.1, 1.0, 1e-3, 0.0, 5000.0), {}, r"PI velocity loop is unstable"),
+    (figures.zwidth_plot, (0.0, 1.0, 1e-3, 20.0, 500.0), {}, r"^m must be in \(0, inf\)"),
+    (figures.zwidth_plot, (0.1, 1.0, -1e-3, 20.0, 500.0), {}, r"^T must be in \(0, inf\)"),
+    (figures.zwidth_plot, (0.1, 1.0, 1e-3, 20.0, "x"), {}, r"^K_i must be a real number"),
+    (figures.zoh_comparison_plot, (0.0,), {}, r"^T must be in \(0, inf\)"),
+    (figures.zoh_comparison_plot, (math.inf,), {}, r"^T must be in \(0, inf\)"),
+    (figures.zoh_comparison_plot, (True,), {}, r"^T must be a real number"),
+]
+
+
+@pytest.mark.parametrize("func, args, kwargs, match", BAD,
+                         ids=[f"{f.__name__}-{i}" for i, (f, *_rest) in enumerate(BAD)])
+def test_plot_functions_reject_bad_parameters(func, args, kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        func(*args, **kwargs)
+
+
+# ----------------------------------------- plotted data, independent forms
+
+def test_bound12_plot_data():
+    m, b, T = IMP["m"], IMP["b"], IMP["T"]
+    fig = figures.bound12_plot(m, b, T)
+    f, rhs = _line(fig, "bound_12")
+    x = math.pi * f * T  # = w T / 2
+    # (12) for the benchmark: angle ZOH = -x, |ZOH| = cos x, Re Z_dI = b.
+    np.testing.assert_allclose(rhs, (1.0 - np.cos(x)) * np.cos(x) / (2.0 * b), rtol=1e-9)
+    assert f[-1] < 0.5 / T and f[0] > 0
+
+    _, g_stiff = _line(fig, "conductance_stiff")
+    _, g_soft = _line(fig, "conductance_soft")
+    ratio_stiff, ratio_soft = g_stiff / rhs, g_soft / rhs
+    # the stiffest coupling touches the bound (grid of 1200 points) and never crosses it
+    assert ratio_stiff.min() >= 1.0 - 1e-9
+    assert ratio_stiff.min() <= 1.0 + 1e-4
+    assert ratio_soft.min() > 1.01
+    # the plotted ratio panel is the same quotient
+    np.testing.assert_allclose(_line(fig, "ratio_stiff")[1], ratio_stiff, rtol=1e-12)
+    # the worst-frequency marker sits where the stiffest coupling is tightest, on the bound,
+    # at cos(w T/2) = (sqrt(17) - 1)/4
+    (fx,), (fy,) = _line(fig, "worst_frequency")
+    u_star = (math.sqrt(17.0) - 1.0) / 4.0
+    assert fx == pytest.approx(math.acos(u_star) / (math.pi * T), rel=1e-9)
+    assert abs(math.log(fx / f[np.argmin(ratio_stiff)])) < 0.02
+    assert fy == pytest.approx((1 - math.cos(math.pi * fx * T)) * math.cos(math.pi * fx * T) / (2 * b), rel=1e-9)
+    # a stiffer spring gives less "give" at low frequency: Re(1/Z_cI) ~ (b_c - k_c T/2) (w/k_c)^2
+    assert g_stiff[0] < g_soft[0]
+
+
+def _bound21_direct(w, m, b, T, K_p, K_i):
+    """(21) from the definitions (14), (15) with K_PI = K_p + K_i T/(z-1), direct formulas."""
+    z = np.exp(1j * w * T)
+    zoh = (z + 1) / (2 * z)
+    Zd = m * (2 / T) * (z - 1) / (z + 1) + b
+    K = K_p + K_i * T / (z - 1)
+    Tz = zoh * K / (Zd + zoh * K)
+    ZdA = Zd + K * zoh
+    return (np.abs(Tz) - Tz.real) / (2 * (1 / ZdA).real)
+
+
+def test_bound21_plot_data():
+    m, b, T, K_p, K_i = ADM["m"], ADM["b"], ADM["T"], ADM["K_p"], ADM["K_i"]
+    m_c = 10.0
+    fig = figures.bound21_plot(m, b, T, K_p, K_i, m_c_example=m_c)
+    f, rhs = _line(fig, "bound_21")
+    w = 2 * math.pi * f
+    mid = (f > 1.0) & (f < 0.4 / T)  # away from the cancellations at both ends
+    np.testing.assert_allclose(rhs[mid], _bound21_direct(w[mid], m, b, T, K_p, K_i), rtol=1e-7)
+
+    dc = b * b / (4 * (b + K_p - K_i * T))
+    nyq = 2 * m * (K_p - K_i * T / 2) / (b * T)
+    (_,), (dc_y,) = _line(fig, "dc_limit")
+    (nyq_x,), (nyq_y,) = _line(fig, "nyquist_limit")
+    assert dc_y == pytest.approx(dc, rel=1e-12)
+    assert nyq_y == pytest.approx(nyq, rel=1e-12)
+    assert nyq_x == pytest.approx(0.5 / T)
+    # the curve tends to both limits at the ends of the grid
+    assert rhs[0] == pytest.approx(dc, rel=1e-3)
+    assert rhs[-1] == pytest.approx(nyq, rel=1e-3)
+
+    # the pure damper is a constant at the bound's supremum (the Nyquist limit), above the bound
+    _, re_zc = _line(fig, "re_Z_cA")
+    np.testing.assert_allclose(re_zc, nyq, rtol=1e-9)
+    assert np.all(re_zc >= rhs * (1 - 1e-9))
+    # a finite mass with the same b_c: Re of 1/(1/b_c + T/(m_c (z - 1))) drops below the bound near DC
+    _, re_m = _line(fig, "re_Z_cA_finite_mass")
+    z = np.exp(1j * w * T)
+    np.testing.assert_allclose(re_m, (1 / (1 / nyq + T / (m_c * (z - 1)))).real, rtol=1e-6)
+    assert re_m[0] < rhs[0]
+
+
+def test_zwidth_plot_data():
+    m, b, T, K_p, K_i = ADM["m"], ADM["b"], ADM["T"], ADM["K_p"], ADM["K_i"]
+    fig = figures.zwidth_plot(m, b, T, K_p, K_i)
+    assert len(fig.axes) == 2
+    f, zf = _line(fig, "Z_free", axis=0)
+    _, zr = _line(fig, "Z_rigid", axis=0)
+    w = 2 * math.pi * f
+    z = np.exp(1j * w * T)
+    zoh = (z + 1) / (2 * z)
+    # free environment: the operator feels the device, b + j (2m/T) tan(wT/2)
+    np.testing.assert_allclose(zf, np.abs(b + 1j * (2 * m / T) * np.tan(w * T / 2)), rtol=1e-9)
+    # rigid environment: the coupling spring-damper is clamped: Z_dI + ZOH Z_cI with the stiffest coupling
+    u = (math.sqrt(17.0) - 1.0) / 4.0
+    alpha = 1 / (u * (1 - u))
+    kappa = math.sqrt(alpha * (1 + u) / u**3)
+    k_c, b_c = 2 * kappa * b / T, (alpha + kappa) * b
+    Zd = b + 1j * (2 * m / T) * np.tan(w * T / 2)
+    ok = f < 0.45 / T
+    np.testing.assert_allclose(zr[ok], np.abs(Zd + zoh * (b_c + k_c * T / (z - 1)))[ok], rtol=1e-6)
+
+    fa, zfa = _line(fig, "Z_free", axis=1)
+    _, zra = _line(fig, "Z_rigid", axis=1)
+    np.testing.assert_array_equal(fa, f)
+    K = K_p + K_i * T / (z - 1)
+    ZdA = Zd + K * zoh
+    Tz = zoh * K / ZdA
+    bc_a = 2 * m * (K_p - K_i * T / 2) / (b * T)
+    np.testing.assert_allclose(zra[ok], np.abs(ZdA)[ok], rtol=1e-6)
+    np.testing.assert_allclose(zfa[ok], np.abs(1 / (1 / ZdA + Tz / bc_a))[ok], rtol=1e-6)
+
+
+def test_zoh_comparison_plot_data():
+    T = 2e-3
+    fig = figures.zoh_comparison_plot(T)
+    f, mag5 = _line(fig, "zoh5_magnitude")
+    _, magx = _line(fig, "zoh_exact_magnitude")
+    _, ph5 = _line(fig, "zoh5_phase")
+    _, phx = _line(fig, "zoh_exact_phase")
+    x = math.pi * f * T
+    assert 0 < f[0] and f[-1] < 0.5 / T
+    np.testing.assert_allclose(mag5, np.cos(x), rtol=1e-9)
+    np.testing.assert_allclose(magx, np.sin(x) / x, rtol=1e-9)
+    np.testing.assert_allclose(ph5, -np.degrees(x), rtol=1e-9)
+    np.testing.assert_allclose(phx, -np.degrees(x), rtol=1e-9)
