@@ -1,0 +1,154 @@
+"""The notebook checks bite, and the committed notebooks are clean.
+
+Every chapter prints its key numbers in cells marked ``# NBVAL_CHECK_OUTPUT``
+and ``pytest --nbval-lax`` re-executes the notebook and compares those
+outputs with the stored ones.  That comparison is only worth something if
+it fails when a number changes, so here a copy of a chapter with one
+stored digit changed is run through nbval in a subprocess and must fail,
+while the unmodified copy must pass.
+
+The remaining tests inspect every committed notebook in ``book/``: at least
+one checked cell (each with an output), no error or stderr outputs, every
+code cell executed, and no SVG images (the book is PNG only).
+"""
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+BOOK = ROOT / "book"
+SANITIZE = ROOT / "tests" / "sanitize.cfg"
+MARK = "# NBVAL_CHECK_OUTPUT"
+
+NOTEBOOKS = sorted(BOOK.glob("*.ipynb"))
+# Chapter used for the bite test: small and fast, with many checked numbers.  (One chapter
+# suffices to show the mechanism; each nbval run costs a kernel start and a full execution.)
+BITE_CHAPTERS = [BOOK / "device.ipynb"]
+
+
+def _read(path: Path):
+    return nbformat.read(path, as_version=4)
+
+
+def _is_checked(cell) -> bool:
+    return cell.cell_type == "code" and cell.source.lstrip().splitlines()[:1] == [MARK]
+
+
+def _change_one_digit(nb) -> str:
+    """Change the first digit of the first stream output of a checked cell, in place.
+
+    Returns a description of the change.  The digit is taken from text that
+    the sanitizers in tests/sanitize.cfg leave alone (not a hex address).
+    """
+    for index, cell in enumerate(nb.cells):
+        if not _is_checked(cell):
+            continue
+        for out in cell.get("outputs", []):
+            if out.get("output_type") != "stream" or out.get("name") != "stdout":
+                continue
+            text = out["text"]
+            for m in re.finditer(r"\d", text):
+                if re.search(r"0x[0-9a-fA-F]*$", text[: m.start() + 1]):
+                    continue
+                new_digit = str((int(m.group()) + 1) % 10)
+                out["text"] = text[: m.start()] + new_digit + text[m.end():]
+                line = out["text"].splitlines()[text.count("\n", 0, m.start())]
+                return f"cell {index}: {m.group()} -> {new_digit} in line {line!r}"
+    raise AssertionError("no digit found in the stdout of any # NBVAL_CHECK_OUTPUT cell")
+
+
+def _run_nbval(notebook: Path, workdir: Path) -> subprocess.CompletedProcess:
+    """Run nbval on ``notebook`` with an explicit, minimal configuration.
+
+    An empty ini file passed with ``-c`` keeps the repository's pyproject
+    addopts out; the options that matter are given explicitly (the same as
+    the repository's, with the sanitizer file by absolute path).
+    """
+    ini = workdir / "pytest.ini"
+    ini.write_text("[pytest]\n", encoding="utf-8")
+    cmd = [
+        sys.executable, "-m", "pytest",
+        "-c", str(ini), "--rootdir", str(workdir),
+        "--nbval-lax", "--nbval-current-env",
+        "--nbval-sanitize-with", str(SANITIZE),
+        "-p", "no:cacheprovider",
+        "-W", "error::RuntimeWarning",
+        "-q", str(notebook),
+    ]
+    env = dict(os.environ, MPLBACKEND="Agg")
+    return subprocess.run(cmd, cwd=notebook.parent, env=env, capture_output=True, text=True,
+                          timeout=600)
+
+
+def _copy(src: Path, tmp_path: Path, nb=None) -> Path:
+    # Keep the book layout (book/<name>.ipynb next to figures/) so relative paths still work.
+    (tmp_path / "book").mkdir(exist_ok=True)
+    figures = tmp_path / "figures"
+    if not figures.exists() and (ROOT / "figures").is_dir():
+        figures.symlink_to(ROOT / "figures", target_is_directory=True)
+    dst = tmp_path / "book" / src.name
+    nbformat.write(nb if nb is not None else _read(src), dst)
+    return dst
+
+
+@pytest.mark.parametrize("chapter", BITE_CHAPTERS, ids=lambda p: p.stem)
+def test_unmodified_copy_passes_nbval(chapter, tmp_path):
+    assert chapter.exists(), f"{chapter} is missing"
+    result = _run_nbval(_copy(chapter, tmp_path), tmp_path)
+    report = result.stdout + result.stderr
+    assert result.returncode == 0, report
+    assert re.search(r"\b\d+ passed\b", report) and "failed" not in report, report
+
+
+@pytest.mark.parametrize("chapter", BITE_CHAPTERS, ids=lambda p: p.stem)
+def test_one_changed_digit_fails_nbval(chapter, tmp_path):
+    assert chapter.exists(), f"{chapter} is missing"
+    nb = _read(chapter)
+    change = _change_one_digit(nb)
+    result = _run_nbval(_copy(chapter, tmp_path, nb), tmp_path)
+    report = result.stdout + result.stderr
+    # Exit code 1 = tests ran and some failed (not a usage or collection error).
+    assert result.returncode == 1, f"{change}\n{report}"
+    assert re.search(r"\b1 failed\b", report), f"{change}\n{report}"
+    assert "Cell outputs differ" in report, f"{change}\n{report}"
+
+
+def test_there_are_notebooks():
+    assert NOTEBOOKS, "no notebooks in book/"
+    for chapter in BITE_CHAPTERS:
+        assert chapter in NOTEBOOKS
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_has_checked_cells(path):
+    nb = _read(path)
+    checked = [c for c in nb.cells if _is_checked(c)]
+    assert checked, f"{path.name}: no cell starts with {MARK!r}"
+    empty = [c.source.splitlines()[1:2] for c in checked if not c.get("outputs")]
+    assert not empty, f"{path.name}: checked cells without output (they check nothing): {empty}"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_is_executed_and_clean(path):
+    nb = _read(path)
+    code_cells = [c for c in nb.cells if c.cell_type == "code"]
+    assert code_cells, f"{path.name}: no code cells"
+    not_run = [i for i, c in enumerate(nb.cells) if c.cell_type == "code" and c.get("execution_count") is None]
+    assert not not_run, f"{path.name}: code cells without execution_count: {not_run}"
+    for i, cell in enumerate(nb.cells):
+        for out in cell.get("outputs", []):
+            kind = out.get("output_type")
+            assert kind != "error", f"{path.name}, cell {i}: error output {out.get('ename')}: {out.get('evalue')}"
+            assert not (kind == "stream" and out.get("name") == "stderr"), \
+                f"{path.name}, cell {i}: stderr output {out.get('text', '')[:200]!r}"
+            data = out.get("data", {})
+            assert "image/svg+xml" not in data, f"{path.name}, cell {i}: SVG output"
+        for name, bundle in (cell.get("attachments") or {}).items():
+            assert "image/svg+xml" not in bundle, f"{path.name}, cell {i}: SVG attachment {name}"
