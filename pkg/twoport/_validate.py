@@ -14,21 +14,32 @@ import numpy as np
 __all__ = ["positive", "nonnegative", "finite_real", "positive_or_inf", "frequencies"]
 
 
-def _scalar(name, value):
+def _scalar(name, value, rule):
+    """``value`` as float, or ValueError naming ``name`` and its ``rule`` (e.g. 'must be in (0, inf) kg')."""
+    as_number = ("must be a finite real number" if rule == "must be finite"
+                 else rule.replace("must be", "must be a real number", 1))
     if isinstance(value, (bool, np.bool_)):
-        raise ValueError(f"{name} must be a real number, got {value!r}")
+        raise ValueError(f"{name} {as_number}, got {value!r}")
     try:
         x = float(value)
     except (TypeError, ValueError):
-        raise ValueError(f"{name} must be a real number, got {value!r}") from None
+        raise ValueError(f"{name} {as_number}, got {value!r}") from None
     if math.isnan(x):
-        raise ValueError(f"{name} must be a real number, got NaN")
+        raise ValueError(f"{name} {rule}, got NaN")
+    return x
+
+
+def _check(name, value, interval, unit, ok):
+    rule = f"must be in {interval} {unit}" if unit else f"must be in {interval}"
+    x = _scalar(name, value, rule)
+    if not ok(x):
+        raise ValueError(f"{name} {rule}, got {x}")
     return x
 
 
 def finite_real(name: str, value) -> float:
     """Return ``value`` as float; it must be finite."""
-    x = _scalar(name, value)
+    x = _scalar(name, value, "must be finite")
     if not math.isfinite(x):
         raise ValueError(f"{name} must be finite, got {x}")
     return x
@@ -36,29 +47,17 @@ def finite_real(name: str, value) -> float:
 
 def positive(name: str, value, unit: str = "") -> float:
     """Return ``value`` as float; it must satisfy 0 < value < inf."""
-    x = _scalar(name, value)
-    if not (0.0 < x < math.inf):
-        u = f" {unit}" if unit else ""
-        raise ValueError(f"{name} must be in (0, inf){u}, got {x}")
-    return x
+    return _check(name, value, "(0, inf)", unit, lambda x: 0.0 < x < math.inf)
 
 
 def nonnegative(name: str, value, unit: str = "") -> float:
     """Return ``value`` as float; it must satisfy 0 <= value < inf."""
-    x = _scalar(name, value)
-    if not (0.0 <= x < math.inf):
-        u = f" {unit}" if unit else ""
-        raise ValueError(f"{name} must be in [0, inf){u}, got {x}")
-    return x
+    return _check(name, value, "[0, inf)", unit, lambda x: 0.0 <= x < math.inf)
 
 
 def positive_or_inf(name: str, value, unit: str = "") -> float:
     """Return ``value`` as float; it must satisfy 0 < value <= inf."""
-    x = _scalar(name, value)
-    if not x > 0.0:
-        u = f" {unit}" if unit else ""
-        raise ValueError(f"{name} must be in (0, inf]{u}, got {x}")
-    return x
+    return _check(name, value, "(0, inf]", unit, lambda x: x > 0.0)
 
 
 def frequencies(w, T: float) -> np.ndarray:

@@ -163,7 +163,17 @@ def _impedance_quadratic(u, b, b_c):
 
 
 def impedance_margin_u(u, b, k_c, b_c, T):
-    """``2 b a - a^2 u(1 - u) - K^2 u^3/(1 + u)``: (12) holds at ``u = cos(w T/2)`` iff it is >= 0."""
+    """``2 b a - a^2 u(1 - u) - K^2 u^3/(1 + u)``: (12) holds at ``u = cos(w T/2)`` iff it is >= 0.
+
+    ``u`` must lie in [0, 1]; ``K = k_c T/2``, ``a = b_c - K``.
+    """
+    b = v.nonnegative("b", b, "N s/m")
+    k_c = v.nonnegative("k_c", k_c, "N/m")
+    b_c = v.nonnegative("b_c", b_c, "N s/m")
+    T = v.positive("T", T, "s")
+    uu = np.asarray(u, dtype=float)
+    if not np.all((uu >= 0) & (uu <= 1)):
+        raise ValueError("u = cos(w T/2) must lie in [0, 1]")
     K = 0.5 * k_c * T
     a = b_c - K
     u = np.asarray(u, dtype=float)

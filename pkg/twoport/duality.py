@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import _validate as v
 from .immittance import TwoPort, _check
 
 __all__ = [
@@ -58,8 +59,8 @@ def dual_coupling_parameters(k_c: float, b_c: float):
 
     With these, ``Z_cA(z) = 1/Z_cI(z)`` at every ``z`` (same rectangular rule).
     """
-    if not (k_c > 0 and b_c > 0):
-        raise ValueError(f"k_c and b_c must be in (0, inf); got k_c={k_c}, b_c={b_c}")
+    k_c = v.positive("k_c", k_c, "N/m")
+    b_c = v.positive("b_c", b_c, "N s/m")
     return 1.0 / k_c, 1.0 / b_c
 
 
