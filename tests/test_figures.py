@@ -111,7 +111,7 @@ def test_figure_functions_return_figures_of_fixed_size():
 
 BAD = [
     (figures.bound12_plot, (-0.1, 1.0, 1e-3), {}, r"^m must be in \(0, inf\)"),
-    (figures.bound12_plot, (0.1, math.nan, 1e-3), {}, r"^b must be a real number"),
+    (figures.bound12_plot, (0.1, math.nan, 1e-3), {}, r"^b must be in \[0, inf\) N s/m, got NaN"),
     (figures.bound12_plot, (0.1, 1.0, 0.0), {}, r"^T must be in \(0, inf\)"),
     (figures.bound12_plot, (0.1, 0.0, 1e-3), {}, r"b = 0"),
     (figures.bound12_plot, (0.1, 1.0, 1e-3), {"n": 1}, r"^n must be an integer >= 2"),

@@ -9,7 +9,8 @@ Prints one JSON object on stdout, SI units, frequencies in Hz::
     python -m twoport figures [--out DIR]
 
 ``worst_frequency_hz`` is where the bound is tight (0 when only as w -> 0).
-An unbounded ``b_c_max`` is printed as ``null`` (JSON has no infinity).
+An unbounded value (``b_c_max``, ``m_c = inf``, the ``eta_min`` of a unilateral
+interface) is printed as ``null``: JSON has no infinity.
 An infeasible design exits 0 with ``{"feasible": false, "reason": ...}``.
 Bad input exits 2 with one line on stderr naming the parameter and its
 valid range, and nothing on stdout.
@@ -19,6 +20,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import re
 import sys
 
 from . import _validate as v
@@ -31,28 +33,36 @@ class UsageError(Exception):
 
 
 class _Parser(argparse.ArgumentParser):
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        # Let values such as -1e-3, -inf or -nan through to the range check
+        # (argparse's own pattern takes '-1e-3' for an option).
+        self._negative_number_matcher = re.compile(
+            r"^-(\d+\.?\d*([eE][-+]?\d+)?|\.\d+([eE][-+]?\d+)?|inf|infinity|nan)$", re.IGNORECASE)
+
     def error(self, message):  # one line, no usage block
         raise UsageError(message)
 
 
-# parameter name on the command line -> (validator, unit, range text)
+# parameter name on the command line -> (validator, unit)
 _PARAMS = {
     "m": (v.positive, "kg"), "b": (v.nonnegative, "N s/m"), "T": (v.positive, "s"),
     "b_c": (v.nonnegative, "N s/m"), "k_c": (v.nonnegative, "N/m"),
     "k_p": (v.nonnegative, "N s/m"), "k_i": (v.nonnegative, "N/m"),
     "m_c": (v.positive_or_inf, "kg"),
 }
+_RANGE = {v.positive: "(0, inf)", v.nonnegative: "[0, inf)", v.positive_or_inf: "(0, inf]"}
 _FLAG = {"m": "--m", "b": "--b", "T": "--T", "b_c": "--b-c", "k_c": "--k-c",
          "k_p": "--k-p", "k_i": "--k-i", "m_c": "--m-c"}
 
 
 def _value(ns, name, required=True):
     raw = getattr(ns, name)
+    check, unit = _PARAMS[name]
     if raw is None:
         if required:
-            raise UsageError(f"missing option {_FLAG[name]}")
+            raise UsageError(f"missing option {_FLAG[name]}, a value in {_RANGE[check]} {unit}")
         return None
-    check, unit = _PARAMS[name]
     try:
         return check(_FLAG[name], raw, unit)
     except ValueError as e:
@@ -64,7 +74,7 @@ def _hz(w):
 
 
 def _num(x):
-    return None if (isinstance(x, float) and math.isinf(x)) else float(x)
+    return None if math.isinf(x) else float(x)
 
 
 def _build_parser():
@@ -126,7 +136,8 @@ def run(argv):
         if b_c == 0:
             raise UsageError("--b-c must be in (0, inf) N s/m for the admittance coupling, got 0.0")
         r = design.check_admittance(m, b, T, K_p, K_i, m_c, b_c)
-    out = {"unconditionally_stable": r.unconditionally_stable, "eta_min": r.eta_min, "worst_frequency_hz": _hz(r.worst_w)}
+    out = {"unconditionally_stable": r.unconditionally_stable, "eta_min": _num(r.eta_min),
+           "worst_frequency_hz": _hz(r.worst_w)}
     if r.reason:
         out["reason"] = r.reason
     return out

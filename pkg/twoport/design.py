@@ -140,7 +140,7 @@ def _refine(f, grid, values, mode):
     if 0 < i < len(grid) - 1:
         res = minimize_scalar(lambda x: sgn * f(x), bounds=(grid[i - 1], grid[i + 1]),
                               method="bounded", options={"xatol": 1e-13 * max(1.0, abs(x0))})
-        if sgn * res.fun < sgn * f0:
+        if res.fun < sgn * f0:  # res.fun is the minimum of sgn * f
             return float(res.x), float(sgn * res.fun)
     return float(x0), float(f0)
 
@@ -252,6 +252,9 @@ def max_stiffness_coupling(m: float, b: float, T: float) -> ImpedanceDesign:
 # ----------------------------------------------------------- admittance design
 
 def _admittance_checks(m, b, T, K_p, K_i):
+    if b == 0:
+        return ("b = 0: Re(Z_dA) = cos^2(wT/2)(K_p - K_i T) vanishes at the Nyquist frequency, where "
+                "Re(1/Z_dA) -> 0 faster than |T(z)| - Re T(z) and the bound (21) is unbounded")
     poles = inner_loop_poles(m, b, T, K_p, K_i)
     r = float(np.max(np.abs(poles)))
     if r >= 1.0:
@@ -316,7 +319,7 @@ def design_admittance(m: float, b: float, T: float, K_p: float, K_i: float, m_c:
     if K_i > 0 and b > 0:
         return AdmittanceDesign(False, m_c, reason=(
             f"a finite coupling mass cannot satisfy (21) near DC: Re(Z_cA) -> 0 as w -> 0 while the bound tends to "
-            f"b^2/(4(b + K_p - K_i T)) = {R0:.6g} N s/m > 0; use m_c = inf (a pure damper), K_i = 0 or b = 0"))
+            f"b^2/(4(b + K_p - K_i T)) = {R0:.6g} N s/m > 0; use m_c = inf (a pure damper) or K_i = 0"))
     tau = T / (2.0 * m_c)
 
     def a_roots(lw):
@@ -405,8 +408,12 @@ def _check(build, T, n):
     lw, r_min = _refine(lambda x: float(_ratio(build(np.array([math.exp(x)])).p)[0]), np.log(w), ratio, "min")
     c1 = bool(np.all(p[0, 0].real >= 0))
     ok = c1 and r_min >= 1.0 - 1e-9
-    # Tight only as w -> 0 when the lowest grid point is (to 1e-6) as tight as the minimum.
-    dc = ratio[0] - r_min <= 1e-6 * abs(r_min)
+    # Tight only as w -> 0 when the lowest grid point is (to 1e-6) as tight as the minimum;
+    # a unilateral interface (p12 p21 = 0, ratio = +inf everywhere) has no worst frequency.
+    if math.isinf(r_min):
+        dc = r_min > 0
+    else:
+        dc = ratio[0] - r_min <= 1e-6 * abs(r_min)
     worst = 0.0 if dc else math.exp(lw)
     eta = llewellyn_eta(p)
     return CheckResult(ok, float(np.min(eta)), float(r_min), worst, "" if c1 else "Re(p11) < 0 at some frequency")
@@ -416,6 +423,9 @@ def check_impedance(m, b, T, k_c, b_c, n: int = _N_GRID) -> CheckResult:
     """Llewellyn's criteria (1) for the impedance interface (9) on a dense log grid from ``1e-7 pi/T``, refined at the worst point."""
     T = v.positive("T", T, "s")
     res = _check(lambda w: impedance_interface_hybrid(w, m, b, T, k_c, b_c), T, n)
+    if b == 0:
+        return CheckResult(False, res.eta_min, res.ratio_min, res.worst_w,
+                           "b = 0: Re(Z_dI) = 0, so the second condition of (1) fails wherever ZOH has phase lag")
     if b_c - 0.5 * k_c * T <= 0:
         return CheckResult(False, res.eta_min, res.ratio_min, res.worst_w,
                            "Re(Z_cI) = b_c - k_c T/2 <= 0: the coupling's pole z = 1 - k_c T/b_c is not inside the unit circle")
