@@ -15,7 +15,7 @@ import numpy as np
 
 from . import _validate as v
 from .device import Z_dI
-from .discrete import ZOH, z_minus_1, z_of_w
+from .discrete import ZOH, integrator, unit_circle
 from .immittance import TwoPort, as_matrix
 from .llewellyn import abs_minus_re
 
@@ -43,7 +43,7 @@ def K_PI(z, K_p: float, K_i: float, T: float):
     """PI velocity controller of (13), discretised as ``K_p + K_i T/(z - 1)`` (our choice; see module docstring)."""
     K_p, K_i = _gains(K_p, K_i)
     T = v.positive("T", T, "s")
-    return K_p + K_i * T / z_minus_1(z)
+    return K_p + K_i * integrator(z, T)
 
 
 def Z_dA(z, m, b, T, K_p, K_i):
@@ -63,7 +63,7 @@ def admittance_display_alt_hybrid(w, m, b, T, K_p, K_i) -> TwoPort:
     ``[v_h, F_meas] = [[1/Z_dA, -T(z)], [1, 0]] [F_h, -v_com]``.
     """
     T = v.positive("T", T, "s")
-    z = z_of_w(w, T)
+    z = unit_circle(w, T)
     return TwoPort(as_matrix(1.0 / Z_dA(z, m, b, T, K_p, K_i), -T_track(z, m, b, T, K_p, K_i), 1.0, 0.0), "g", w)
 
 
@@ -80,10 +80,9 @@ def Y_cA(z, m_c: float, b_c: float, T: float):
     """
     m_c, b_c = _coupling_mass_damper(m_c, b_c)
     T = v.positive("T", T, "s")
-    z = np.asarray(z, dtype=complex)
     if math.isinf(m_c):
-        return np.full_like(z, 1.0 / b_c)
-    return 1.0 / b_c + T / (m_c * z_minus_1(z))
+        return np.full(np.shape(np.asarray(z)), 1.0 / b_c, dtype=complex)
+    return 1.0 / b_c + integrator(z, T) / m_c
 
 
 def Z_cA(z, m_c: float, b_c: float, T: float):
@@ -97,7 +96,7 @@ def admittance_interface_alt_hybrid(w, m, b, T, K_p, K_i, m_c, b_c) -> TwoPort:
     ``[v_h, F_e] = [[1/Z_dA, -T(z)], [1, Z_cA]] [F_h, -v_e]``.
     """
     T = v.positive("T", T, "s")
-    z = z_of_w(w, T)
+    z = unit_circle(w, T)
     return TwoPort(
         as_matrix(1.0 / Z_dA(z, m, b, T, K_p, K_i), -T_track(z, m, b, T, K_p, K_i), 1.0, Z_cA(z, m_c, b_c, T)),
         "g", w,
@@ -114,7 +113,7 @@ def conditions_19_20(w, m, b, T, K_p, K_i, m_c, b_c):
         ``lhs_20 = cos(angle T) + 2 Re(Z_cA) Re(1/Z_dA) / |T|`` (>= 1, eq. 20).
     """
     T = v.positive("T", T, "s")
-    z = z_of_w(w, T)
+    z = unit_circle(w, T)
     zc = Z_cA(z, m_c, b_c, T)
     yd = 1.0 / Z_dA(z, m, b, T, K_p, K_i)
     t = T_track(z, m, b, T, K_p, K_i)
@@ -132,7 +131,7 @@ def bound_21(w, m, b, T, K_p, K_i):
     ``Re(1/Z_dA) <= 0``.
     """
     T = v.positive("T", T, "s")
-    z = z_of_w(w, T)
+    z = unit_circle(w, T)
     num = abs_minus_re(T_track(z, m, b, T, K_p, K_i))
     den = 2.0 * (1.0 / Z_dA(z, m, b, T, K_p, K_i)).real
     with np.errstate(divide="ignore"):

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _validate as v
-from .discrete import ZOH, tustin, z_of_w
+from .discrete import ZOH, tustin, unit_circle
 from .immittance import TwoPort, as_matrix
 
 __all__ = [
@@ -50,7 +50,10 @@ def Z_dI(z, m: float, b: float, T: float):
     is exactly the physical damping ``b`` at every frequency.
     """
     m, b, T = _mbT(m, b, T)
-    return m * tustin(z, T) + b
+    s = tustin(z, T)  # a new array: scaled in place
+    s *= m
+    s += b
+    return s
 
 
 def impedance_display_hybrid(w, m: float, b: float, T: float) -> TwoPort:
@@ -59,7 +62,7 @@ def impedance_display_hybrid(w, m: float, b: float, T: float) -> TwoPort:
     ``[F_h, -v_d] = [[Z_dI, ZOH], [-1, 0]] [v_h, F_d]`` on the grid ``w`` (rad/s).
     """
     m, b, T = _mbT(m, b, T)
-    z = z_of_w(w, T)
+    z = unit_circle(w, T)
     return TwoPort(as_matrix(Z_dI(z, m, b, T), ZOH(z), -1.0, 0.0), "h", w)
 
 

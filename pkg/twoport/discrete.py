@@ -10,6 +10,8 @@ forms in :mod:`twoport.design`), never by evaluating at a pole.
 """
 from __future__ import annotations
 
+from functools import cached_property
+
 import numpy as np
 
 from . import _validate as v
@@ -17,10 +19,13 @@ from . import _validate as v
 __all__ = [
     "w_grid",
     "z_of_w",
+    "UnitCircle",
+    "unit_circle",
     "z_minus_1",
     "z_plus_1",
     "tustin",
     "rectangular",
+    "integrator",
     "ZOH",
     "zoh_exact",
 ]
@@ -61,6 +66,82 @@ def z_of_w(w, T: float) -> np.ndarray:
     return np.exp(1j * w * T)
 
 
+class UnitCircle:
+    """Points ``z = exp(j w T)`` of the open band, with ``z - 1``, ``z + 1``, the Tustin ``s`` and ``ZOH`` exact.
+
+    Every z-domain function of the library accepts a :class:`UnitCircle` in
+    place of an array of ``z``: the primitives (:func:`z_minus_1`,
+    :func:`z_plus_1`, :func:`integrator`, :func:`tustin`, :func:`ZOH`) then
+    return closed forms in ``t = tan(w T/2)``, the one transcendental
+    function evaluated per frequency: ``z = (1 + j t)/(1 - j t)``,
+    ``z - 1 = 2 j t/(1 - j t)``, ``z + 1 = 2/(1 - j t)``,
+    ``T/(z - 1) = -T/2 - j T/(2 t)``, ``s = j (2/T) t`` and
+    ``ZOH = (1 - j t)/(1 + t^2)``.  They are exact to rounding (no
+    cancellation near DC or Nyquist) and computed once, when first needed.
+    ``np.asarray`` gives ``z``.
+    """
+
+    def __init__(self, w, T):
+        self.T = v.positive("T", T, "s")
+        self.w = v.frequencies(w, self.T)
+        self.tan_half = np.tan(0.5 * self.w * self.T)
+
+    @staticmethod
+    def _complex(re, im):
+        out = np.empty(np.shape(im), dtype=complex)
+        out.real = re
+        out.imag = im
+        return out
+
+    @cached_property
+    def _one_minus_jt(self):
+        return self._complex(1.0, -self.tan_half)
+
+    @cached_property
+    def z(self):
+        return self._complex(1.0, self.tan_half) / self._one_minus_jt
+
+    @cached_property
+    def zm1(self):
+        return self._complex(0.0, 2.0 * self.tan_half) / self._one_minus_jt
+
+    @cached_property
+    def zp1(self):
+        return 2.0 / self._one_minus_jt
+
+    @cached_property
+    def inv_zm1(self):
+        """``1/(z - 1) = -1/2 - j/(2 t)``."""
+        return self._complex(-0.5, -0.5 / self.tan_half)
+
+    @cached_property
+    def tustin_s_T(self):
+        """``s T/2 = j t``."""
+        return self._complex(0.0, self.tan_half)
+
+    @cached_property
+    def zoh(self):
+        t = self.tan_half
+        d = 1.0 / (1.0 + t * t)
+        return self._complex(d, -t * d)
+
+    def __array__(self, dtype=None, copy=None):
+        return self.z if dtype is None else self.z.astype(dtype)
+
+    def __len__(self):
+        return len(self.w)
+
+
+def unit_circle(w, T: float) -> UnitCircle:
+    """The :class:`UnitCircle` of angular frequencies ``w`` (rad/s) in the open band (0, pi/T)."""
+    return UnitCircle(w, T)
+
+
+def _same_T(circle, T):
+    if abs(circle.T - T) > 1e-12 * T:
+        raise ValueError(f"T = {T} differs from the sample period {circle.T} of the unit-circle grid")
+
+
 def _on_circle(z):
     return np.abs(np.abs(z) - 1.0) < 1e-12
 
@@ -73,6 +154,8 @@ def z_minus_1(z):
     computed as ``2 j sin(theta/2) exp(j theta/2)``.  Off the circle it is
     the plain difference.
     """
+    if isinstance(z, UnitCircle):
+        return z.zm1
     z = np.asarray(z, dtype=complex)
     th = np.angle(z)
     exact = 2j * np.sin(0.5 * th) * np.exp(0.5j * th)
@@ -81,6 +164,8 @@ def z_minus_1(z):
 
 def z_plus_1(z):
     """``z + 1``, to full relative precision on the unit circle (near Nyquist: ``2 cos(theta/2) exp(j theta/2)``)."""
+    if isinstance(z, UnitCircle):
+        return z.zp1
     z = np.asarray(z, dtype=complex)
     th = np.angle(z)
     exact = 2.0 * np.cos(0.5 * th) * np.exp(0.5j * th)
@@ -94,6 +179,9 @@ def tustin(z, T: float):
     half-plane onto the unit disc and so preserves passivity.
     """
     T = v.positive("T", T, "s")
+    if isinstance(z, UnitCircle):
+        _same_T(z, T)
+        return (2.0 / T) * z.tustin_s_T
     z = np.asarray(z, dtype=complex)
     if np.any(z == -1):
         raise ValueError("z = -1 (the Nyquist frequency) is a pole of the Tustin substitution")
@@ -111,7 +199,24 @@ def rectangular(z, T: float):
     accumulator ``x[k+1] = x[k] + T u[k]``.
     """
     T = v.positive("T", T, "s")
+    if isinstance(z, UnitCircle):
+        _same_T(z, T)
     return z_minus_1(z) / T
+
+
+def integrator(z, T: float):
+    """The rectangular-rule integrator ``1/s -> T/(z - 1)`` of (8), (13) and (17).
+
+    On the unit circle ``T/(z - 1) = -T/2 - j (T/2) cot(w T/2)``.
+    """
+    T = v.positive("T", T, "s")
+    if isinstance(z, UnitCircle):
+        _same_T(z, T)
+        return T * z.inv_zm1
+    zm1 = z_minus_1(z)
+    if np.any(zm1 == 0):
+        raise ValueError("z = 1 (w = 0) is a pole of the integrator T/(z - 1)")
+    return T / zm1
 
 
 def ZOH(z):
@@ -120,6 +225,8 @@ def ZOH(z):
     Unity gain at DC and 90 degrees of phase lag at the Nyquist frequency;
     on the unit circle ``ZOH = cos(w T/2) exp(-j w T/2)``.
     """
+    if isinstance(z, UnitCircle):
+        return z.zoh
     z = np.asarray(z, dtype=complex)
     if np.any(z == 0):
         raise ValueError("z = 0 is a pole of ZOH(z)")

@@ -48,8 +48,10 @@ FORMS = ("z", "y", "h", "g")
 
 def as_matrix(p11, p12, p21, p22) -> np.ndarray:
     """Stack four parameters (scalars or arrays) into a ``(2, 2, ...)`` array."""
-    p11, p12, p21, p22 = np.broadcast_arrays(*(np.asarray(p, dtype=complex) for p in (p11, p12, p21, p22)))
-    return np.array([[p11, p12], [p21, p22]])
+    shape = np.broadcast_shapes(*(np.shape(p) for p in (p11, p12, p21, p22)))
+    out = np.empty((2, 2) + shape, dtype=complex)
+    out[0, 0], out[0, 1], out[1, 0], out[1, 1] = p11, p12, p21, p22
+    return out
 
 
 def _check(p) -> np.ndarray:

@@ -16,7 +16,7 @@ import numpy as np
 
 from . import _validate as v
 from .device import Z_dI
-from .discrete import ZOH, z_minus_1, z_of_w
+from .discrete import ZOH, integrator, unit_circle
 from .immittance import TwoPort, as_matrix
 from .llewellyn import abs_minus_re
 
@@ -40,13 +40,16 @@ def Z_cI(z, k_c: float, b_c: float, T: float):
     T = v.positive("T", T, "s")
     if k_c == 0 and b_c == 0:
         raise ValueError("k_c and b_c cannot both be 0: the coupling would be a free end (Z_cI = 0)")
-    return b_c + k_c * T / z_minus_1(z)
+    zc = integrator(z, T)  # a new array: scaled in place
+    zc *= k_c
+    zc += b_c
+    return zc
 
 
 def coupling_conductance(w, k_c: float, b_c: float, T: float):
     """``Re(1/Z_cI)`` on the grid ``w``: the left-hand side of (12)."""
     T = v.positive("T", T, "s")
-    return (1.0 / Z_cI(z_of_w(w, T), k_c, b_c, T)).real
+    return (1.0 / Z_cI(unit_circle(w, T), k_c, b_c, T)).real
 
 
 def impedance_interface_hybrid(w, m, b, T, k_c, b_c, sign: str = "corrected") -> TwoPort:
@@ -59,9 +62,10 @@ def impedance_interface_hybrid(w, m, b, T, k_c, b_c, sign: str = "corrected") ->
     if sign not in ("corrected", "printed"):
         raise ValueError(f"sign must be 'corrected' or 'printed', got {sign!r}")
     T = v.positive("T", T, "s")
-    z = z_of_w(w, T)
+    z = unit_circle(w, T)
     h21 = -1.0 if sign == "corrected" else 1.0
-    return TwoPort(as_matrix(Z_dI(z, m, b, T), ZOH(z), h21, 1.0 / Z_cI(z, k_c, b_c, T)), "h", w)
+    y_c = np.reciprocal(Z_cI(z, k_c, b_c, T))
+    return TwoPort(as_matrix(Z_dI(z, m, b, T), ZOH(z), h21, y_c), "h", w)
 
 
 def conditions_10_11(w, m, b, T, k_c, b_c):
@@ -74,7 +78,7 @@ def conditions_10_11(w, m, b, T, k_c, b_c):
         ``lhs_11 = cos(angle ZOH) + 2 Re(Z_dI) Re(1/Z_cI) / |ZOH|`` (must be >= 1, eq. 11).
     """
     T = v.positive("T", T, "s")
-    z = z_of_w(w, T)
+    z = unit_circle(w, T)
     zd = Z_dI(z, m, b, T)
     yc = 1.0 / Z_cI(z, k_c, b_c, T)
     h = ZOH(z)
@@ -93,7 +97,7 @@ def bound_12(w, m, b, T):
     stability is then impossible.
     """
     T = v.positive("T", T, "s")
-    z = z_of_w(w, T)
+    z = unit_circle(w, T)
     num = abs_minus_re(ZOH(z))
     den = 2.0 * Z_dI(z, m, b, T).real
     with np.errstate(divide="ignore"):
