@@ -58,7 +58,9 @@ def _check(p) -> np.ndarray:
     p = np.asarray(p, dtype=complex)
     if p.ndim < 2 or p.shape[:2] != (2, 2):
         raise ValueError(f"two-port parameters must have shape (2, 2, ...), got {p.shape}")
-    if not np.all(np.isfinite(p)):
+    # One pass: a NaN or inf anywhere makes the sum non-finite (finite entries
+    # could overflow only near 1e308, where the exact test below decides).
+    if not np.isfinite(p.sum()) and not np.all(np.isfinite(p)):
         raise ValueError("two-port parameters must be finite (no NaN or inf)")
     return p
 
