@@ -17,28 +17,7 @@ from numpy.testing import assert_allclose
 
 import twoport as tp
 
-SETTINGS = settings(derandomize=True, max_examples=200, deadline=None, database=None)
-FORMS = ("z", "y", "h", "g")
-_IO = {  # indices into x = [e1, f1, e2, f2]: (outputs, inputs) of each form
-    "z": ((0, 2), (1, 3)),
-    "y": ((1, 3), (0, 2)),
-    "h": ((0, 3), (1, 2)),
-    "g": ((1, 2), (0, 3)),
-}
-
-_UNIT = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False)
-
-
-def _matrix(a):
-    return 10.0 ** (0.6 * a[0]) * np.exp(1j * np.pi * a[1])
-
-
-def _well_conditioned(p):
-    det = p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]
-    return abs(det) >= 0.1 * (abs(p[0, 0] * p[1, 1]) + abs(p[0, 1] * p[1, 0]))
-
-
-TWO_PORTS = hnp.arrays(np.float64, (2, 2, 2), elements=_UNIT).map(_matrix).filter(_well_conditioned)
+from _oracles import FORMS, IO as _IO, SETTINGS, TWO_PORTS, UNIT as _UNIT
 
 M, B, T, KP, KI = 0.1, 1.0, 1e-3, 20.0, 500.0
 W = np.geomspace(1e-4 * np.pi / T, (1 - 1e-6) * np.pi / T, 300)

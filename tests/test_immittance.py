@@ -24,34 +24,12 @@ from skrf import network as rfn
 
 import twoport as tp
 
-SETTINGS = settings(derandomize=True, max_examples=200, deadline=None, database=None)
+from _oracles import ENTRY, FORMS, IO as _IO, SETTINGS, TWO_PORTS, UNIT as _UNIT, solve_port1
 
-FORMS = ("z", "y", "h", "g")
 PAIRS = [(a, b) for a in FORMS for b in FORMS if a != b]
 
 
 # ----------------------------------------------------------------- strategies
-
-_UNIT = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False)
-
-#: A complex number with modulus in [10^-0.6, 10^0.6] (about 0.25 to 4) and arbitrary phase.
-ENTRY = st.tuples(_UNIT, _UNIT).map(lambda t: complex(10.0 ** (0.6 * t[0]) * np.exp(1j * np.pi * t[1])))
-
-
-def _well_conditioned(p):
-    """The determinant clearly away from 0 (entries are already bounded away from 0), so every conversion and the chain matrix exist."""
-    det = p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]
-    scale = abs(p[0, 0] * p[1, 1]) + abs(p[0, 1] * p[1, 0])
-    return abs(det) >= 0.1 * scale
-
-
-def _matrix(a):
-    return 10.0 ** (0.6 * a[0]) * np.exp(1j * np.pi * a[1])
-
-
-#: Random complex 2x2 two-ports, well conditioned.
-TWO_PORTS = hnp.arrays(np.float64, (2, 2, 2), elements=_UNIT).map(_matrix).filter(_well_conditioned)
-
 
 def two_ports():
     return TWO_PORTS
@@ -298,33 +276,6 @@ def test_cascade_of_16_with_coupling_gives_18(m_c, b_c):
 
 # ------------------------------------------------------------ input impedance
 
-_IO = {  # indices into x = [e1, f1, e2, f2]: (outputs, inputs) of each form
-    "z": ((0, 2), (1, 3)),
-    "y": ((1, 3), (0, 2)),
-    "h": ((0, 3), (1, 2)),
-    "g": ((1, 2), (0, 3)),
-}
-
-
-def brute_input_impedance(p, form, Z_L):
-    """Solve the 4x4 system (two port equations, the load, a unit drive f1 = 1) for e1/f1."""
-    out, inp = _IO[form]
-    A = np.zeros((4, 4), dtype=complex)
-    r = np.zeros(4, dtype=complex)
-    for i in range(2):
-        A[i, out[i]] = 1.0
-        for j in range(2):
-            A[i, inp[j]] -= p[i, j]
-    if np.isinf(Z_L):
-        A[2, 3] = 1.0  # rigid: f2 = 0
-    else:
-        A[2, 2], A[2, 3] = 1.0, Z_L  # F2 = Z_L v2 with (e2, f2) = (F2, -v2)
-    A[3, 1] = 1.0
-    r[3] = 1.0
-    x = np.linalg.solve(A, r)
-    return x[0] / x[1]
-
-
 @pytest.mark.parametrize("form", FORMS)
 @SETTINGS
 @given(p=two_ports(), zl=st.one_of(ENTRY, st.sampled_from([0.0, np.inf])))
@@ -332,7 +283,7 @@ def test_input_impedance_against_linear_solve(form, p, zl):
     zl = complex(zl)
     den = p[1, 1] + (zl if form in ("z", "g") else (0.0 if np.isinf(zl) else (np.inf if zl == 0 else 1 / zl)))
     assume(np.isinf(den) or abs(den) > 0.05)
-    ref = brute_input_impedance(p, form, zl)
+    ref = solve_port1(p, form, zl)
     assume(np.isfinite(ref) and abs(ref) < 1e6)
     got = tp.input_impedance(p, form, Z_L=zl)
     assert_allclose(got, ref, rtol=1e-9, atol=1e-10)

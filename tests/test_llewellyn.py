@@ -18,23 +18,7 @@ from skrf import network as rfn
 
 import twoport as tp
 
-SETTINGS = settings(derandomize=True, max_examples=200, deadline=None, database=None)
-FORMS = ("z", "y", "h", "g")
-
-_UNIT = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False)
-
-
-def _matrix(a):
-    return 10.0 ** (0.6 * a[0]) * np.exp(1j * np.pi * a[1])
-
-
-def _well_conditioned(p):
-    det = p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]
-    return abs(det) >= 0.1 * (abs(p[0, 0] * p[1, 1]) + abs(p[0, 1] * p[1, 0]))
-
-
-#: Random complex 2x2 two-ports with entries of modulus 0.25..4 and a well-conditioned determinant.
-TWO_PORTS = hnp.arrays(np.float64, (2, 2, 2), elements=_UNIT).map(_matrix).filter(_well_conditioned)
+from _oracles import FORMS, SETTINGS, TWO_PORTS
 
 
 def _rollett_k_skrf(z, z0=50.0):

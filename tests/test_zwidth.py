@@ -8,6 +8,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 import twoport as tp
+from _oracles import solve_port1
 
 M, B, T, KP, KI = 0.1, 1.0, 1e-3, 20.0, 500.0
 W = np.geomspace(1e-4 * np.pi / T, (1 - 1e-6) * np.pi / T, 300)
@@ -35,28 +36,6 @@ def _Z_dA(z):
 
 def _Z_cA(z, m_c, b_c):
     return 1.0 / (1.0 / b_c + (0.0 if np.isinf(m_c) else T / (m_c * (z - 1))))
-
-
-_IO = {"z": ((0, 2), (1, 3)), "y": ((1, 3), (0, 2)), "h": ((0, 3), (1, 2)), "g": ((1, 2), (0, 3))}
-
-
-def _solve_port1(p, form, Z_L):
-    """Driving-point impedance at port 1 with the load F_2 = Z_L v_2, i.e. e2 = -Z_L f2 (or f2 = 0 when rigid)."""
-    out, inp = _IO[form]
-    A = np.zeros((4, 4), dtype=complex)
-    r = np.zeros(4, dtype=complex)
-    for i in range(2):
-        A[i, out[i]] = 1.0
-        for j in range(2):
-            A[i, inp[j]] -= p[i, j]
-    if np.isinf(Z_L):
-        A[2, 3] = 1.0
-    else:
-        A[2, 2], A[2, 3] = 1.0, Z_L
-    A[3, 0] = 1.0  # drive with a unit force (robust when Z_in is large)
-    r[3] = 1.0
-    x = np.linalg.solve(A, r)
-    return x[0] / x[1]
 
 
 @pytest.mark.parametrize("k_c,b_c", [(5000.0, 8.0), (0.0, 2.0), (2000.0, 6.0)])
@@ -91,7 +70,7 @@ def test_finite_passive_environment_impedance_interface(Z_env):
     tpo = tp.impedance_interface_hybrid(W, M, B, T, k_c, b_c)
     zl = Z_env(_z(W))
     got = tpo.input_impedance(Z_L=zl)
-    ref = np.array([_solve_port1(tpo.p[:, :, k], "h", zl[k]) for k in range(W.size)])
+    ref = np.array([solve_port1(tpo.p[:, :, k], "h", zl[k], drive="effort") for k in range(W.size)])
     assert_allclose(got, ref, rtol=1e-9)
     # closed form: the coupling in series with the load (same force, velocities add), behind the display
     z = _z(W)
@@ -106,7 +85,7 @@ def test_finite_passive_environment_admittance_interface(Z_env):
     tpo = tp.admittance_interface_alt_hybrid(W, M, B, T, KP, KI, m_c, b_c)
     zl = Z_env(_z(W))
     got = tpo.input_impedance(Z_L=zl)
-    ref = np.array([_solve_port1(tpo.p[:, :, k], "g", zl[k]) for k in range(W.size)])
+    ref = np.array([solve_port1(tpo.p[:, :, k], "g", zl[k], drive="effort") for k in range(W.size)])
     assert_allclose(got, ref, rtol=1e-9)
 
 
@@ -117,7 +96,7 @@ def test_z_width_of_arbitrary_two_port_is_free_and_rigid_solve():
     w = np.linspace(1.0, 2.0, n)
     for form in ("z", "y", "h", "g"):
         zw = tp.z_width(tp.TwoPort(p, form, w))
-        free = np.array([_solve_port1(p[:, :, k], form, 0.0) for k in range(n)])
-        rigid = np.array([_solve_port1(p[:, :, k], form, np.inf) for k in range(n)])
+        free = np.array([solve_port1(p[:, :, k], form, 0.0, drive="effort") for k in range(n)])
+        rigid = np.array([solve_port1(p[:, :, k], form, np.inf, drive="effort") for k in range(n)])
         assert_allclose(zw.Z_free, free, rtol=1e-9, err_msg=form)
         assert_allclose(zw.Z_rigid, rigid, rtol=1e-9, err_msg=form)
