@@ -100,3 +100,41 @@ def test_z_width_of_arbitrary_two_port_is_free_and_rigid_solve():
         rigid = np.array([solve_port1(p[:, :, k], form, np.inf, drive="effort") for k in range(n)])
         assert_allclose(zw.Z_free, free, rtol=1e-9, err_msg=form)
         assert_allclose(zw.Z_rigid, rigid, rtol=1e-9, err_msg=form)
+
+
+# ------------------------------------------------------------------ sweeps
+
+def test_impedance_zwidth_sweep_matches_individual_designs():
+    values = [0.5, 1.0, 2.0]
+    sw = tp.impedance_zwidth_sweep(M, B, T, "b", values, n=200)
+    assert sw.param == "b" and list(sw.values) == values
+    for b_, d, zw in zip(values, sw.designs, sw.zwidths):
+        # the stiffest coupling scales as 2 KAPPA_STAR b/T (closed form of the design chapter)
+        assert_allclose(d.k_c_max, 2 * tp.KAPPA_STAR * b_ / T, rtol=1e-12)
+        w = tp.w_grid(T, 200)
+        assert_allclose(zw.w, w)
+        # rtol 1e-8: the direct z formulas here lose ~1e-9 next to Nyquist, where z + 1 -> 0
+        assert_allclose(zw.Z_rigid, _Z_dI(_z(w)) + (b_ - B) + _ZOH(_z(w)) * _Z_cI(_z(w), d.k_c_max, d.b_c), rtol=1e-8)
+
+
+def test_impedance_zwidth_sweep_over_T_uses_each_band():
+    sw = tp.impedance_zwidth_sweep(M, B, T, "T", [0.5e-3, 2e-3], n=100)
+    for T_, zw in zip(sw.values, sw.zwidths):
+        assert zw.w.max() < np.pi / T_ and zw.w.min() > 0
+
+
+def test_admittance_zwidth_sweep_floor_is_the_nyquist_limit():
+    sw = tp.admittance_zwidth_sweep(M, B, T, KP, KI, "K_p", [5.0, 20.0, 80.0], n=200)
+    for kp, d, zw in zip(sw.values, sw.designs, sw.zwidths):
+        assert_allclose(d.b_c_min, 2 * M * (kp - KI * T / 2) / (B * T), rtol=1e-9)
+        w = tp.w_grid(T, 200)
+        zda = _Z_dI(_z(w)) + (kp + KI * T / (_z(w) - 1)) * _ZOH(_z(w))
+        assert_allclose(zw.Z_rigid, zda, rtol=1e-8)
+
+
+def test_sweeps_report_infeasible_points_and_bad_names():
+    sw = tp.admittance_zwidth_sweep(M, B, T, KP, KI, "b", [0.0, 1.0], n=50)
+    assert sw.zwidths[0] is None and not sw.designs[0].feasible
+    assert sw.zwidths[1] is not None
+    with pytest.raises(ValueError, match="vary must be one of"):
+        tp.impedance_zwidth_sweep(M, B, T, "k_c", [1.0])

@@ -21,11 +21,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
+import math
+
 from .admittance import admittance_interface_alt_hybrid
+from .design import design_admittance, max_stiffness_coupling
+from .discrete import w_grid
 from .immittance import TwoPort
 from .impedance import impedance_interface_hybrid
 
-__all__ = ["ZWidth", "z_width", "impedance_zwidth", "admittance_zwidth", "zwidth_db"]
+__all__ = [
+    "ZWidth", "z_width", "impedance_zwidth", "admittance_zwidth", "zwidth_db",
+    "ZWidthSweep", "impedance_zwidth_sweep", "admittance_zwidth_sweep",
+]
 
 
 @dataclass(frozen=True)
@@ -60,3 +67,74 @@ def admittance_zwidth(w, m, b, T, K_p, K_i, m_c, b_c) -> ZWidth:
 def zwidth_db(zw: ZWidth):
     """``20 log10 |Z_rigid/Z_free|`` per frequency (dB)."""
     return 20.0 * np.log10(zw.ratio)
+
+
+@dataclass(frozen=True)
+class ZWidthSweep:
+    """Designed couplings and their Z-widths as one parameter varies.
+
+    Attributes
+    ----------
+    param : str
+        The varied parameter (a name of the display's parameters).
+    values : ndarray
+        Its values.
+    designs : list
+        The coupling designed at each value (:class:`~twoport.design.ImpedanceDesign`
+        or :class:`~twoport.design.AdmittanceDesign`).
+    zwidths : list
+        The :class:`ZWidth` at each value (on ``w_grid(T, n)`` of that value's
+        ``T``), or ``None`` where the design is infeasible.
+    """
+
+    param: str
+    values: np.ndarray
+    designs: list
+    zwidths: list
+
+
+def _sweep(base, vary, values, design, zwidth, n, w_min_hz):
+    if vary not in base:
+        raise ValueError(f"vary must be one of {sorted(base)}, got {vary!r}")
+    values = np.atleast_1d(np.asarray(values, dtype=float))
+    designs, zws = [], []
+    for x in values:
+        p = {**base, vary: float(x)}
+        d = design(p)
+        designs.append(d)
+        if not d.feasible:
+            zws.append(None)
+            continue
+        w_min = None if w_min_hz is None else 2.0 * math.pi * w_min_hz
+        zws.append(zwidth(w_grid(p["T"], n, w_min=w_min), p, d))
+    return ZWidthSweep(vary, values, designs, zws)
+
+
+def impedance_zwidth_sweep(m, b, T, vary, values, n=1000, w_min_hz=None) -> ZWidthSweep:
+    """Z-width of the impedance display with its stiffest coupling, as ``vary`` ('m', 'b' or 'T') takes ``values``.
+
+    The trade-off of the paper's observations after (10)-(11): device damping
+    ``b`` buys stiffness (``k_c,max = 2 KAPPA_STAR b/T``), a slower sample
+    rate costs it.
+    """
+    return _sweep(
+        {"m": m, "b": b, "T": T}, vary, values,
+        lambda p: max_stiffness_coupling(p["m"], p["b"], p["T"]),
+        lambda w, p, d: impedance_zwidth(w, p["m"], p["b"], p["T"], d.k_c_max, d.b_c),
+        n, w_min_hz,
+    )
+
+
+def admittance_zwidth_sweep(m, b, T, K_p, K_i, vary, values, n=1000, w_min_hz=None) -> ZWidthSweep:
+    """Z-width of the admittance display with its least-damping pure damper, as ``vary`` takes ``values``.
+
+    ``vary`` is one of 'm', 'b', 'T', 'K_p', 'K_i': the inner-loop gain
+    trade-off of the paper's observations after (19)-(20) (the free-motion
+    floor ``b_c,min`` against the rigid edge ``Z_dA``).
+    """
+    return _sweep(
+        {"m": m, "b": b, "T": T, "K_p": K_p, "K_i": K_i}, vary, values,
+        lambda p: design_admittance(p["m"], p["b"], p["T"], p["K_p"], p["K_i"], math.inf),
+        lambda w, p, d: admittance_zwidth(w, p["m"], p["b"], p["T"], p["K_p"], p["K_i"], math.inf, d.b_c_min),
+        n, w_min_hz,
+    )
