@@ -16,15 +16,14 @@ Oracles
 """
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, given
 from hypothesis import strategies as st
-from hypothesis.extra import numpy as hnp
 from numpy.testing import assert_allclose
 from skrf import network as rfn
 
 import twoport as tp
 
-from _oracles import ENTRY, FORMS, IO as _IO, SETTINGS, TWO_PORTS, UNIT as _UNIT, solve_port1
+from _oracles import ENTRY, FORMS, IO as _IO, SETTINGS, TWO_PORTS, solve_port1
 
 PAIRS = [(a, b) for a in FORMS for b in FORMS if a != b]
 

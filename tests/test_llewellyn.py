@@ -10,9 +10,7 @@ import numpy as np
 import pytest
 import skrf
 import sympy as sp
-from hypothesis import given, settings
-from hypothesis import strategies as st
-from hypothesis.extra import numpy as hnp
+from hypothesis import given
 from numpy.testing import assert_allclose
 from skrf import network as rfn
 

@@ -7,7 +7,6 @@ numpy.
 from __future__ import annotations
 
 import math
-from numbers import Real
 
 import numpy as np
 

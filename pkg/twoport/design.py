@@ -37,7 +37,7 @@ damper) remains.  See the book's errata chapter.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 from scipy.optimize import minimize_scalar
@@ -45,7 +45,7 @@ from scipy.optimize import minimize_scalar
 from . import _validate as v
 from .admittance import (admittance_interface_alt_hybrid, bound_21, bound_21_dc_limit,
                          bound_21_nyquist_limit, inner_loop_poles)
-from .discrete import w_grid, z_of_w
+from .discrete import w_grid
 from .impedance import impedance_interface_hybrid
 from .llewellyn import abs_plus_re, llewellyn_eta, llewellyn_terms
 

@@ -24,7 +24,6 @@ mass in series with damper), both discretised by the same rectangular rule.
 """
 from __future__ import annotations
 
-import numpy as np
 
 from . import _validate as v
 from .immittance import TwoPort, _check
