@@ -130,10 +130,11 @@ def main() -> int:
     ratio_fr = t_fr / t_lib
     ratio_call = t_call / t_lib
     ok_time = 1e3 * t_lib < TARGET_MS
-    ok_ratio = min(ratio_fr, ratio_call) >= TARGET_RATIO
     print(f"speed-up over python-control: {ratio_fr:.1f}x (frequency_response), {ratio_call:.1f}x (tf(z))")
-    print(f"target twoport < {TARGET_MS:g} ms: {'met' if ok_time else 'MISSED'}; "
-          f"target speed-up >= {TARGET_RATIO:g}x: {'met' if ok_ratio else 'MISSED'}")
+    verdict = lambda ok: "met" if ok else "MISSED"
+    print(f"target twoport < {TARGET_MS:g} ms: {verdict(ok_time)}; target speed-up >= {TARGET_RATIO:g}x: "
+          f"{verdict(ratio_fr >= TARGET_RATIO)} against frequency_response, "
+          f"{verdict(ratio_call >= TARGET_RATIO)} against calling the transfer functions at z")
     print("rel. error: of the normalised margin of (1) against 50-digit mpmath, at the 3 lowest, 2 low and 2 mid/high grid points")
     return 0
 

@@ -77,8 +77,9 @@ class UnitCircle:
     ``z - 1 = 2 j t/(1 - j t)``, ``z + 1 = 2/(1 - j t)``,
     ``T/(z - 1) = -T/2 - j T/(2 t)``, ``s = j (2/T) t`` and
     ``ZOH = (1 - j t)/(1 + t^2)``.  They are exact to rounding (no
-    cancellation near DC or Nyquist) and computed once, when first needed.
-    ``np.asarray`` gives ``z``.
+    cancellation near DC or Nyquist); ``z``, ``z - 1``, ``z + 1`` and ``ZOH``
+    are computed once, when first needed, ``s`` and the integrator (which
+    callers scale in place) at each call.  ``np.asarray`` gives ``z``.
     """
 
     def __init__(self, w, T):
@@ -108,16 +109,6 @@ class UnitCircle:
     @cached_property
     def zp1(self):
         return 2.0 / self._one_minus_jt
-
-    @cached_property
-    def inv_zm1(self):
-        """``1/(z - 1) = -1/2 - j/(2 t)``."""
-        return self._complex(-0.5, -0.5 / self.tan_half)
-
-    @cached_property
-    def tustin_s_T(self):
-        """``s T/2 = j t``."""
-        return self._complex(0.0, self.tan_half)
 
     @cached_property
     def zoh(self):
@@ -181,7 +172,7 @@ def tustin(z, T: float):
     T = v.positive("T", T, "s")
     if isinstance(z, UnitCircle):
         _same_T(z, T)
-        return (2.0 / T) * z.tustin_s_T
+        return z._complex(0.0, (2.0 / T) * z.tan_half)
     z = np.asarray(z, dtype=complex)
     if np.any(z == -1):
         raise ValueError("z = -1 (the Nyquist frequency) is a pole of the Tustin substitution")
@@ -212,7 +203,7 @@ def integrator(z, T: float):
     T = v.positive("T", T, "s")
     if isinstance(z, UnitCircle):
         _same_T(z, T)
-        return T * z.inv_zm1
+        return z._complex(-0.5 * T, (-0.5 * T) / z.tan_half)
     zm1 = z_minus_1(z)
     if np.any(zm1 == 0):
         raise ValueError("z = 1 (w = 0) is a pole of the integrator T/(z - 1)")
