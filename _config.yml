@@ -46,6 +46,8 @@ sphinx:
     nb_execution_raise_on_error: true
     suppress_warnings: []
     html_show_copyright: false
+    html_static_path: ["book/_static"]
+    html_css_files: ["custom.css"]
 
 repository:
   url: ""

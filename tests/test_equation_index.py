@@ -12,7 +12,8 @@ ERRATA = (ROOT / "book" / "errata.md").read_text(encoding="utf-8")
 
 
 def _tests_named(text):
-    return sorted(set(re.findall(r"(tests/test_\w+\.py)::(\w+)", text)))
+    found = re.findall(r"`(?:tests/)?(test_\w+\.py)::(\w+)`", text)
+    return sorted({("tests/" + path, name) for path, name in found})
 
 
 def _library_names(text):
