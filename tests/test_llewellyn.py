@@ -245,3 +245,19 @@ def test_abs_plus_minus_re_everywhere_vs_mpmath():
     # exact values on the real axis
     assert tp.abs_plus_re(-2.0) == 0.0 and tp.abs_plus_re(3.0) == 6.0
     assert tp.abs_minus_re(3.0) == 0.0 and tp.abs_minus_re(-2.0) == 4.0
+
+
+@SETTINGS
+@given(p=TWO_PORTS)
+def test_ratio_against_independent_formula(p):
+    """llewellyn_ratio = 2 Re p11 Re p22 / (|p12 p21| + Re p12 p21), evaluated here directly with mpmath."""
+    prod = mp.mpc(complex(p[0, 1])) * mp.mpc(complex(p[1, 0]))
+    rhs = abs(prod) + mp.re(prod)
+    lhs = 2 * mp.re(mp.mpc(complex(p[0, 0]))) * mp.re(mp.mpc(complex(p[1, 1])))
+    got = float(tp.llewellyn_ratio(p[:, :, None])[0])
+    if rhs == 0:
+        assert np.isinf(got)
+    else:
+        assert got == pytest.approx(float(lhs / rhs), rel=1e-9, abs=1e-12)
+    _, _, c2 = tp.llewellyn_terms(p)
+    assert (got >= 1) == (c2 >= 0) or abs(got - 1) < 1e-9

@@ -47,7 +47,7 @@ from .admittance import (admittance_interface_alt_hybrid, bound_21, bound_21_dc_
                          bound_21_nyquist_limit, inner_loop_poles)
 from .discrete import w_grid
 from .impedance import impedance_interface_hybrid
-from .llewellyn import abs_plus_re, llewellyn_eta, llewellyn_terms
+from .llewellyn import llewellyn_eta, llewellyn_ratio
 
 __all__ = [
     "U_STAR",
@@ -391,21 +391,12 @@ def min_impedance_admittance_coupling(m, b, T, K_p, K_i, m_c_grid=None) -> Admit
 
 # ------------------------------------------------------------------- checks
 
-def _ratio(p):
-    """``2 Re p11 Re p22 / (|p12 p21| + Re p12 p21)`` per frequency (>= 1 iff the 2nd condition of (1) holds)."""
-    re11, re22, _ = llewellyn_terms(p)
-    rhs = abs_plus_re(p[0, 1] * p[1, 0])
-    lhs = 2.0 * re11 * re22
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(rhs > 0, lhs / np.where(rhs > 0, rhs, 1.0), np.where(lhs >= 0, np.inf, -np.inf))
-
-
 def _check(build, T, n):
     """Llewellyn's test on a log grid from ``1e-7 pi/T``, the worst point refined by Brent's method."""
     w = w_grid(T, n, w_min=1e-7 * math.pi / T)
     p = build(w).p
-    ratio = _ratio(p)
-    lw, r_min = _refine(lambda x: float(_ratio(build(np.array([math.exp(x)])).p)[0]), np.log(w), ratio, "min")
+    ratio = llewellyn_ratio(p)
+    lw, r_min = _refine(lambda x: float(llewellyn_ratio(build(np.array([math.exp(x)])).p)[0]), np.log(w), ratio, "min")
     c1 = bool(np.all(p[0, 0].real >= 0))
     ok = c1 and r_min >= 1.0 - 1e-9
     # Tight only as w -> 0 when the lowest grid point is (to 1e-6) as tight as the minimum;

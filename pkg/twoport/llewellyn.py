@@ -34,6 +34,7 @@ __all__ = [
     "llewellyn_terms",
     "llewellyn_eta",
     "llewellyn_margin",
+    "llewellyn_ratio",
     "LlewellynResult",
     "llewellyn_test",
     "is_unconditionally_stable",
@@ -59,6 +60,28 @@ def abs_minus_re(x):
     return abs_plus_re(-np.asarray(x, dtype=complex))
 
 
+def _sides(p):
+    """``(lhs, rhs, p12 p21)`` of the second condition of (1), each computed once.
+
+    ``lhs = 2 Re p11 Re p22``, ``rhs = |p12 p21| + Re(p12 p21)`` (without cancellation).
+    """
+    prod = p[0, 1] * p[1, 0]
+    return 2.0 * p[0, 0].real * p[1, 1].real, abs_plus_re(prod), prod
+
+
+def _eta(lhs, prod):
+    num = lhs - prod.real
+    den = np.abs(prod)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(den > 0, num / np.where(den > 0, den, 1.0), np.sign(num) * np.inf)
+
+
+def _margin(lhs, rhs):
+    scale = np.abs(lhs) + rhs
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(scale > 0, (lhs - rhs) / np.where(scale > 0, scale, 1.0), 0.0)
+
+
 def llewellyn_terms(p):
     """The three quantities of eq. (1) per frequency.
 
@@ -71,10 +94,8 @@ def llewellyn_terms(p):
         of (1) holds where it is ``>= 0``.
     """
     p = _check(p)
-    prod = p[0, 1] * p[1, 0]
-    re11 = p[0, 0].real
-    re22 = p[1, 1].real
-    return re11, re22, 2.0 * re11 * re22 - abs_plus_re(prod)
+    lhs, rhs, _ = _sides(p)
+    return p[0, 0].real, p[1, 1].real, lhs - rhs
 
 
 def llewellyn_eta(p):
@@ -85,11 +106,7 @@ def llewellyn_eta(p):
     """
     p = _check(p)
     prod = p[0, 1] * p[1, 0]
-    num = 2.0 * p[0, 0].real * p[1, 1].real - prod.real
-    den = np.abs(prod)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        eta = np.where(den > 0, num / np.where(den > 0, den, 1.0), np.sign(num) * np.inf)
-    return eta
+    return _eta(2.0 * p[0, 0].real * p[1, 1].real, prod)
 
 
 def llewellyn_margin(p):
@@ -99,13 +116,21 @@ def llewellyn_margin(p):
     where the second condition of (1) holds.  Unlike ``eta - 1`` it stays
     bounded when ``p12 p21 -> 0``.
     """
-    p = _check(p)
-    prod = p[0, 1] * p[1, 0]
-    lhs = 2.0 * p[0, 0].real * p[1, 1].real
-    rhs = abs_plus_re(prod)
-    scale = np.abs(lhs) + rhs
+    lhs, rhs, _ = _sides(_check(p))
+    return _margin(lhs, rhs)
+
+
+def llewellyn_ratio(p):
+    """``2 Re p11 Re p22 / (|p12 p21| + Re(p12 p21))`` per frequency.
+
+    ``>= 1`` exactly where the second condition of (1) holds; unlike ``eta``
+    it has a finite, informative limit as ``w -> 0`` for the interfaces (9)
+    and (18) (where ``eta -> 1`` for every coupling).  ``+inf`` (or ``-inf``)
+    where the right-hand side vanishes.
+    """
+    lhs, rhs, _ = _sides(_check(p))
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(scale > 0, (lhs - rhs) / np.where(scale > 0, scale, 1.0), 0.0)
+        return np.where(rhs > 0, lhs / np.where(rhs > 0, rhs, 1.0), np.where(lhs >= 0, np.inf, -np.inf))
 
 
 @dataclass(frozen=True)
@@ -140,15 +165,16 @@ def llewellyn_test(p, w, tol: float = 1e-12) -> LlewellynResult:
     """
     p = _check(p)
     w = np.asarray(w, dtype=float)
-    re11, re22, _ = llewellyn_terms(p)
+    re11, re22 = p[0, 0].real, p[1, 1].real
     # Re p22 >= 0 is checked explicitly: (1) implies it only where Re p11 > 0
     # (with Re p11 = 0 the second inequality reduces to 0 >= |x| + Re x and
     # says nothing about p22).
     c1 = bool(np.all(re11 >= -tol * np.maximum(np.abs(p[0, 0]), 1e-300))
               and np.all(re22 >= -tol * np.maximum(np.abs(p[1, 1]), 1e-300)))
-    margin = llewellyn_margin(p)
+    lhs, rhs, prod = _sides(p)
+    margin = _margin(lhs, rhs)
     c2 = bool(np.all(margin >= -tol))
-    eta = llewellyn_eta(p)
+    eta = _eta(lhs, prod)
     i = int(np.argmin(margin))
     return LlewellynResult(c1 and c2, float(np.min(eta)), float(w[i]), c1, c2)
 
