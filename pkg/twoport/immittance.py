@@ -216,22 +216,23 @@ def input_impedance(p, form: str, Z_L=None, Y_L=None):
     if (Z_L is None) == (Y_L is None):
         raise ValueError("give exactly one of Z_L or Y_L")
     p = _check(p)
+    # The form's natural load: Z_L for Z and G (it adds to p22 as an impedance), Y_L for Y and H.
+    wants_Z = form in ("z", "g")
+    given = np.asarray(Z_L if Z_L is not None else Y_L, dtype=complex)
+    load = given if wants_Z == (Z_L is not None) else _inverse(given)
+    den = p[1, 1] + load
     with np.errstate(divide="ignore", invalid="ignore"):
-        if Z_L is not None:
-            Z_L = np.asarray(Z_L, dtype=complex)
-            Y_L = np.where(np.isinf(Z_L), 0.0, 1.0 / np.where(Z_L == 0, 1.0, Z_L))
-            Y_L = np.where(Z_L == 0, np.inf, Y_L)
-        else:
-            Y_L = np.asarray(Y_L, dtype=complex)
-            Z_L = np.where(np.isinf(Y_L), 0.0, 1.0 / np.where(Y_L == 0, 1.0, Y_L))
-            Z_L = np.where(Y_L == 0, np.inf, Z_L)
-        load = Z_L if form in ("z", "g") else Y_L
-        den = p[1, 1] + load
         frac = np.where(np.isinf(load), 0.0, p[0, 1] * p[1, 0] / np.where(den == 0, 1.0, den))
-        out = np.where(den == 0, np.inf, p[0, 0] - frac)
-        if form in ("y", "g"):
-            out = np.where(out == 0, np.inf, 1.0 / np.where(out == 0, 1.0, out))
-    return out
+    out = np.where(den == 0, np.inf, p[0, 0] - frac)
+    return _inverse(out) if form in ("y", "g") else out
+
+
+def _inverse(x):
+    """``1/x`` for immittances, with ``1/0 = inf`` and ``1/inf = 0`` (a free end and a rigid one)."""
+    x = np.asarray(x, dtype=complex)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = 1.0 / np.where((x == 0) | np.isinf(x), 1.0, x)
+    return np.where(x == 0, np.inf, np.where(np.isinf(x), 0.0, inv))
 
 
 def perfect_transparency():
