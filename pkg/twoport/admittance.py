@@ -46,15 +46,21 @@ def K_PI(z, K_p: float, K_i: float, T: float):
     return K_p + K_i * integrator(z, T)
 
 
+def _display(z, m, b, T, K_p, K_i):
+    """``(Z_dA, T(z))`` of (15) and (14), sharing one evaluation of ``Z_dI``, ``K_PI`` and ``ZOH``."""
+    kz = ZOH(z) * K_PI(z, K_p, K_i, T)
+    zda = Z_dI(z, m, b, T) + kz
+    return zda, kz / zda
+
+
 def Z_dA(z, m, b, T, K_p, K_i):
     """Driving-point impedance of the admittance display, eq. (15): ``Z_dI + K_PI ZOH``."""
-    return Z_dI(z, m, b, T) + K_PI(z, K_p, K_i, T) * ZOH(z)
+    return _display(z, m, b, T, K_p, K_i)[0]
 
 
 def T_track(z, m, b, T, K_p, K_i):
     """Complementary sensitivity (velocity tracking) function, eq. (14): ``ZOH K_PI / (Z_dI + ZOH K_PI)``."""
-    kz = ZOH(z) * K_PI(z, K_p, K_i, T)
-    return kz / (Z_dI(z, m, b, T) + kz)
+    return _display(z, m, b, T, K_p, K_i)[1]
 
 
 def admittance_display_alt_hybrid(w, m, b, T, K_p, K_i) -> TwoPort:
@@ -64,7 +70,8 @@ def admittance_display_alt_hybrid(w, m, b, T, K_p, K_i) -> TwoPort:
     """
     T = v.positive("T", T, "s")
     z = unit_circle(w, T)
-    return TwoPort(as_matrix(1.0 / Z_dA(z, m, b, T, K_p, K_i), -T_track(z, m, b, T, K_p, K_i), 1.0, 0.0), "g", w)
+    zda, t = _display(z, m, b, T, K_p, K_i)
+    return TwoPort(as_matrix(1.0 / zda, -t, 1.0, 0.0), "g", w)
 
 
 def _coupling_mass_damper(m_c, b_c):
@@ -97,10 +104,8 @@ def admittance_interface_alt_hybrid(w, m, b, T, K_p, K_i, m_c, b_c) -> TwoPort:
     """
     T = v.positive("T", T, "s")
     z = unit_circle(w, T)
-    return TwoPort(
-        as_matrix(1.0 / Z_dA(z, m, b, T, K_p, K_i), -T_track(z, m, b, T, K_p, K_i), 1.0, Z_cA(z, m_c, b_c, T)),
-        "g", w,
-    )
+    zda, t = _display(z, m, b, T, K_p, K_i)
+    return TwoPort(as_matrix(1.0 / zda, -t, 1.0, Z_cA(z, m_c, b_c, T)), "g", w)
 
 
 def conditions_19_20(w, m, b, T, K_p, K_i, m_c, b_c):
@@ -115,8 +120,8 @@ def conditions_19_20(w, m, b, T, K_p, K_i, m_c, b_c):
     T = v.positive("T", T, "s")
     z = unit_circle(w, T)
     zc = Z_cA(z, m_c, b_c, T)
-    yd = 1.0 / Z_dA(z, m, b, T, K_p, K_i)
-    t = T_track(z, m, b, T, K_p, K_i)
+    zda, t = _display(z, m, b, T, K_p, K_i)
+    yd = 1.0 / zda
     return {
         "re_Z_cA": zc.real,
         "re_Y_dA": yd.real,
@@ -132,8 +137,9 @@ def bound_21(w, m, b, T, K_p, K_i):
     """
     T = v.positive("T", T, "s")
     z = unit_circle(w, T)
-    num = abs_minus_re(T_track(z, m, b, T, K_p, K_i))
-    den = 2.0 * (1.0 / Z_dA(z, m, b, T, K_p, K_i)).real
+    zda, t = _display(z, m, b, T, K_p, K_i)
+    num = abs_minus_re(t)
+    den = 2.0 * (1.0 / zda).real
     with np.errstate(divide="ignore"):
         return np.where(den > 0, num / np.where(den > 0, den, 1.0), np.inf)
 
