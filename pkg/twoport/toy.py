@@ -50,6 +50,15 @@ The virtual environment (``environment``)
 Nothing is random and the substep count is fixed, so two runs are identical.
 The module imports pymunk at call time (``pip install twoport[toy]``); it
 never imports matplotlib.  :func:`run_interactive` needs pygame.
+
+The 2-D toy
+    This module is the 1-D analysis toy (exact contact poles, thresholds by
+    bisection).  The playable 2-D toy -- a box, a block and a slanted wall,
+    both displays (the impedance display's coupling (8) and the admittance
+    display (13) with the coupling (17)), an actuator force limit and an
+    energy meter -- is :mod:`twoport.toy_sim` (headless, ``run(scenario) ->
+    Trace``; its names are re-exported here) and :mod:`twoport.toy_window`
+    (the pygame window).  ``python -m twoport.toy`` opens the window.
 """
 from __future__ import annotations
 
@@ -60,6 +69,8 @@ import numpy as np
 
 from . import _validate as v
 from .defaults import IMPEDANCE as _DEVICE
+from .toy_sim import (PROXY_RADIUS, PUSH_FACE_X, TOY_GRIPS, V_MAX, WALLS, Engine, LibraryVerdict, Scenario, Trace,
+                      contact_stiffness, library_verdict, push_scenario, run)
 
 __all__ = [
     "ToyConfig",
@@ -75,6 +86,20 @@ __all__ = [
     "contact_growth_rate",
     "instability_threshold",
     "run_interactive",
+    # the 2-D toy (twoport.toy_sim)
+    "PROXY_RADIUS",
+    "PUSH_FACE_X",
+    "TOY_GRIPS",
+    "V_MAX",
+    "WALLS",
+    "Engine",
+    "LibraryVerdict",
+    "Scenario",
+    "Trace",
+    "contact_stiffness",
+    "library_verdict",
+    "push_scenario",
+    "run",
 ]
 
 _ENVIRONMENTS = ("rigid", "penalty", "none")
@@ -608,59 +633,29 @@ def instability_threshold(cfg: ToyConfig, k_lo: float, k_hi: float, rel_tol: flo
 
 # ------------------------------------------------------------- interactive
 
-def run_interactive(cfg: ToyConfig | None = None, pixels_per_metre: float = 20000.0, fps: int = 60):  # pragma: no cover
-    """Push the toy with the mouse (needs pygame): the hand's rest point follows the mouse's x.
+def run_interactive(cfg: ToyConfig | None = None, **window_kw):  # pragma: no cover - interactive
+    """Push the 2-D toy with the mouse (needs pygame): :func:`twoport.toy_window.run_window`.
 
-    Close the window or press Esc to quit.  Not used by the book or the tests.
+    ``cfg`` (a 1-D :class:`ToyConfig`) supplies the device, the coupling and
+    the grip (``m``, ``b``, ``T``, ``k_c``, ``b_c``, ``m_h``, ``b_h``,
+    ``k_h``) and the environment type ('none' plays as 'rigid').  Keyword
+    arguments go to :func:`~twoport.toy_window.run_window`.
     """
-    try:
-        import pygame
-        import pymunk.pygame_util
-    except ImportError as exc:
-        raise RuntimeError("run_interactive needs pygame (pip install pygame); the rest of twoport.toy runs without it") from exc
-    import pymunk
+    from .toy_window import run_window
 
-    if cfg is None:
-        from .design import max_stiffness_coupling
+    scenario = None
+    if cfg is not None:
+        if not isinstance(cfg, ToyConfig):
+            raise ValueError(f"cfg must be a ToyConfig, got {type(cfg).__name__}")
+        scenario = Scenario(m=cfg.m, b=cfg.b, T=cfg.T, k_c=cfg.k_c, b_c=cfg.b_c, m_h=cfg.m_h, b_h=cfg.b_h, k_h=cfg.k_h,
+                            environment="penalty" if cfg.environment == "penalty" else "rigid", k_w=cfg.k_w,
+                            b_w=cfg.b_w, hand=((0.0, -0.02, 0.0),), duration=0.5)
+    return run_window(scenario, **window_kw)
 
-        d = max_stiffness_coupling(0.1, 1.0, 1e-3)
-        cfg = ToyConfig(k_c=d.k_c_max, b_c=d.b_c, hand_speed=0.0)
-    sc = build_space(cfg)
-    pygame.init()
-    screen = pygame.display.set_mode((900, 300))
-    pygame.display.set_caption("twoport toy: push into the wall (Esc quits)")
-    clock = pygame.time.Clock()
-    opts = pymunk.pygame_util.DrawOptions(screen)
-    opts.transform = pymunk.Transform.translation(450, 150) @ pymunk.Transform.scaling(pixels_per_metre) @ \
-        pymunk.Transform.translation(-cfg.wall_x, 0.0)
-    N, T = cfg.substeps, cfg.T
-    h = T / N
-    xp, xhat, touched = cfg.proxy_start, cfg.x0, False
-    r = cfg.hand_start
-    running = True
-    while running:
-        for event in pygame.event.get():
-            if event.type == pygame.QUIT or (event.type == pygame.KEYDOWN and event.key == pygame.K_ESCAPE):
-                running = False
-        mx = pygame.mouse.get_pos()[0]
-        target = cfg.wall_x + (mx - 450) / pixels_per_metre
-        for _ in range(int(round(1.0 / (fps * T)))):
-            vd = sc.device.velocity.x
-            F, ve, c = _environment(cfg, vd, xhat - xp, xp, touched)
-            touched = touched or c
-            r_next = r + max(-0.2 * T, min(0.2 * T, target - r))  # rest point speed limited to 0.2 m/s
-            for i in range(N):
-                ri = r + (r_next - r) * i / N
-                sc.anchor.position = (ri - cfg.grip_length, 0.0)
-                sc.anchor.velocity = ((r_next - r) / T, 0.0)
-                sc.device.force = (cfg.hand_force - F - cfg.b * sc.device.velocity.x, 0.0)
-                sc.space.step(h)
-            r = r_next
-            xp += T * ve
-            xhat += T * vd
-            sc.proxy.position = (xp, sc.proxy.position.y)
-        screen.fill((255, 255, 255))
-        sc.space.debug_draw(opts)
-        pygame.display.flip()
-        clock.tick(fps)
-    pygame.quit()
+
+if __name__ == "__main__":  # python -m twoport.toy
+    import sys
+
+    from .toy_window import main
+
+    sys.exit(main())

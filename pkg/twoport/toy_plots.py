@@ -1,0 +1,152 @@
+"""Plots and animations of the 2-D toy's traces (matplotlib), for the book.
+
+:func:`push_animation` writes a side-by-side animation of scripted pushes
+(an animated GIF: it embeds in a static page, no kernel and no network);
+:func:`plot_traces` draws penetration, actuator force and the energy meter
+against time.  Metres are drawn as millimetres; the geometry is
+:data:`twoport.toy_sim.WALLS`.
+"""
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from .toy_sim import PROXY_RADIUS, PUSH_FACE_X, WALLS, Trace
+
+__all__ = ["draw_scene", "push_animation", "plot_traces"]
+
+MM = 1e3
+_WALL, _DEVICE, _PROXY, _HAND, _COUPLING = "0.45", "C0", "C1", "C2", "C3"
+
+
+def _check_traces(traces, labels):
+    traces = list(traces)
+    if not traces or not all(isinstance(t, Trace) for t in traces):
+        raise ValueError("traces must be a non-empty sequence of toy_sim.Trace")
+    labels = [str(x) for x in labels] if labels is not None else [t.verdict for t in traces]
+    if len(labels) != len(traces):
+        raise ValueError(f"labels must have one entry per trace ({len(traces)}), got {len(labels)}")
+    return traces, labels
+
+
+def draw_scene(ax, trace: Trace, k: int, xlim=(-12.0, 4.0), ylim=(-5.0, 5.0)):
+    """Draw sample ``k`` of ``trace`` on ``ax``: walls, proxy (ring), device (dot), hand (cross), in mm from the block's face.
+
+    Returns the artists that change from frame to frame (for animation).
+    """
+    from matplotlib.patches import Circle, Polygon
+
+    x0 = PUSH_FACE_X
+    for verts in WALLS.values():
+        ax.add_patch(Polygon([((x - x0) * MM, y * MM) for x, y in verts], closed=True, color=_WALL, zorder=1))
+    ax.set_xlim(*xlim)
+    ax.set_ylim(*ylim)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x from the block's face (mm)")
+    (coupling,) = ax.plot([], [], color=_COUPLING, lw=1.5, zorder=3)
+    (grip,) = ax.plot([], [], color=_HAND, lw=1.0, zorder=3)
+    proxy = Circle((0, 0), PROXY_RADIUS * MM, fill=False, lw=2.0, color=_PROXY, zorder=4)
+    ax.add_patch(proxy)
+    (device,) = ax.plot([], [], "o", color=_DEVICE, ms=7, zorder=5)
+    (hand,) = ax.plot([], [], "+", color=_HAND, ms=14, mew=2, zorder=5)
+    arts = {"coupling": coupling, "grip": grip, "proxy": proxy, "device": device, "hand": hand}
+    _update_scene(arts, trace, k)
+    return arts
+
+
+def _update_scene(arts, tr, k):
+    x0 = PUSH_FACE_X
+    xd, yd = (tr.x_device[k, 0] - x0) * MM, tr.x_device[k, 1] * MM
+    xp, yp = (tr.x_proxy[k, 0] - x0) * MM, tr.x_proxy[k, 1] * MM
+    xh, yh = (tr.x_hand[k, 0] - x0) * MM, tr.x_hand[k, 1] * MM
+    arts["coupling"].set_data([xd, xp], [yd, yp])
+    arts["grip"].set_data([xh, xd], [yh, yd])
+    arts["proxy"].center = (xp, yp)
+    arts["device"].set_data([xd], [yd])
+    arts["hand"].set_data([xh], [yh])
+
+
+def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, frame_dt: float = 0.01,
+                   fps: int = 20, dpi: int = 60):
+    """Write an animated GIF of ``traces`` side by side: the scene above, the penetration below with a moving cursor.
+
+    Frames every ``frame_dt`` s of simulated time from ``t0`` to ``t1``,
+    played at ``fps`` frames per second.  Returns the path.
+    """
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    traces, labels = _check_traces(traces, labels)
+    T = traces[0].scenario.T
+    ks = np.arange(int(round(t0 / T)), int(round(t1 / T)) + 1, max(1, int(round(frame_dt / T))))
+    if ks[-1] >= min(len(t.t) for t in traces):
+        raise ValueError(f"t1 must be within every trace (the shortest ends at {min(t.t[-1] for t in traces):.6g} s)")
+    n = len(traces)
+    fig, axes = plt.subplots(2, n, figsize=(4.2 * n, 4.6), gridspec_kw={"height_ratios": [1.5, 1.0]}, squeeze=False)
+    scenes, cursors, titles = [], [], []
+    for j, (tr, lab) in enumerate(zip(traces, labels)):
+        scenes.append(draw_scene(axes[0, j], tr, ks[0]))
+        titles.append(axes[0, j].set_title(lab, fontsize=9))
+        ax = axes[1, j]
+        sel = slice(ks[0], ks[-1] + 1)
+        ax.plot(tr.t[sel], tr.penetration[sel] * MM, color=_DEVICE, lw=0.8)
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set_xlim(tr.t[ks[0]], tr.t[ks[-1]])
+        ax.set_ylim(-2.0, 1.0)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("penetration (mm)")
+        ax.grid(alpha=0.3)
+        cursors.append(ax.axvline(tr.t[ks[0]], color="k", lw=1.0))
+    fig.tight_layout()
+
+    def update(i):
+        k = ks[i]
+        out = []
+        for tr, sc, cur in zip(traces, scenes, cursors):
+            _update_scene(sc, tr, k)
+            cur.set_xdata([tr.t[k], tr.t[k]])
+            out += list(sc.values()) + [cur]
+        return out
+
+    anim = FuncAnimation(fig, update, frames=len(ks), blit=False)
+    anim.save(os.fspath(path), writer=PillowWriter(fps=fps), dpi=dpi)
+    plt.close(fig)
+    return path
+
+
+def plot_traces(traces, labels=None, t0: float = 0.0, t1: float | None = None):
+    """Penetration (mm), actuator force ``F_d`` along x (N) and the energy meter (mJ) of ``traces`` against time.
+
+    One column per trace; returns the figure.
+    """
+    import matplotlib.pyplot as plt
+
+    traces, labels = _check_traces(traces, labels)
+    n = len(traces)
+    fig, axes = plt.subplots(3, n, figsize=(4.2 * n, 6.5), sharex="col", squeeze=False)
+    for j, (tr, lab) in enumerate(zip(traces, labels)):
+        te = tr.t[-1] if t1 is None else t1
+        sel = (tr.t >= t0) & (tr.t <= te)
+        a = axes[:, j]
+        a[0].plot(tr.t[sel], tr.penetration[sel] * MM, color=_DEVICE, lw=0.8, label="device")
+        a[0].plot(tr.t[sel], (tr.x_proxy[sel, 0] - (PUSH_FACE_X - PROXY_RADIUS)) * MM, "--", color=_PROXY, lw=0.8,
+                  label="proxy")
+        a[0].axhline(0.0, color="k", lw=0.8)
+        a[0].set_ylim(-2.0, 1.0)
+        a[0].set_title(lab, fontsize=9)
+        a[1].plot(tr.t[sel], tr.F_device[sel, 0], color=_COUPLING, lw=0.8)
+        F_max = tr.scenario.F_max
+        for y in (-F_max, F_max):
+            a[1].axhline(y, color="0.5", lw=0.8, ls=":")
+        a[2].plot(tr.t[sel], tr.energy[sel] * 1e3, color="C4", lw=1.0)
+        a[2].axhline(0.0, color="k", lw=0.8)
+        a[2].set_xlabel("t (s)")
+        for ax in a:
+            ax.grid(alpha=0.3)
+    axes[0, 0].set_ylabel("penetration (mm)")
+    axes[0, 0].legend(fontsize=8, loc="lower right")
+    axes[1, 0].set_ylabel("$F_d$ along x (N)")
+    axes[2, 0].set_ylabel("energy meter (mJ)")
+    fig.tight_layout()
+    return fig
