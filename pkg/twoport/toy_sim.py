@@ -24,7 +24,9 @@ per sample period, so the device behaves like the continuous one)
       (a real device saturates: an unstable setting buzzes, bounded,
       instead of running off to NaN).  It enters pymunk as the uniform
       acceleration ``space.gravity = -F_d/M`` (the device is the only dynamic
-      body; pymunk does not reset it between substeps).
+      body; pymunk does not reset it between substeps).  The substeps call
+      pymunk's ``cpSpaceStep`` directly (the space has no callbacks or
+      add/remove queues for :meth:`pymunk.Space.step` to service).
 
 The controller (every ``T``; it samples ``x_d[k]``, ``v_d[k]`` and, for the
 admittance display, the operator force ``F_h[k]`` just before the sample)
@@ -423,6 +425,14 @@ class Engine:
         self.hand = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         self.hand.position = (x0, y0)
         self.space.add(self.device, self.hand)
+        self.space.step(0.0)  # pymunk's checks of newly added bodies (a zero step does not move anything)
+        try:  # pymunk's own cpSpaceStep: Space.step's Python bookkeeping (add/remove queues, post-step
+            # callbacks, none of which this space uses) costs twice the step itself; fall back if it moves
+            from pymunk._chipmunk import lib as _lib
+
+            self._cstep, self._cspace = _lib.cpSpaceStep, self.space._space
+        except (ImportError, AttributeError):  # pragma: no cover - another pymunk
+            self._cstep = self._cspace = None
         self.grip = None
         self.t = 0.0
         self.k = 0
@@ -497,12 +507,19 @@ class Engine:
         if L < self._clear:
             self._clear -= L
             return gx, gy, False
-        nearest = self.walls.point_query_nearest((px, py), PROXY_RADIUS + _CLEAR_MAX, self.filter)
-        self._clear = (nearest.distance - PROXY_RADIUS - 2 * _EPS) if nearest is not None else _CLEAR_MAX
-        if L < self._clear:
-            self._clear -= L
-            return gx, gy, False
-        self._clear = 0.0
+        if self._clear != 0.0:  # 0: in contact last period, go straight to the sweep
+            nearest = self.walls.point_query_nearest((px, py), PROXY_RADIUS + _CLEAR_MAX, self.filter)
+            self._clear = (nearest.distance - PROXY_RADIUS - 2 * _EPS) if nearest is not None else _CLEAR_MAX
+            if L < self._clear:
+                self._clear -= L
+                return gx, gy, False
+        self._clear = -1.0  # unknown after a sweep without contact
+        px, py, hit = self._sweep(px, py, gx, gy)
+        if hit:
+            self._clear = 0.0
+        return px, py, hit
+
+    def _sweep(self, px, py, gx, gy):
         query = self.walls.segment_query_first
         hit_any = False
         for _ in range(3):
@@ -585,6 +602,7 @@ class Engine:
         k_h, b_h = s.k_h, s.b_h
         dev, hand, space = self.device, self.hand, self.space
         step = space.step
+        cstep, cspace = self._cstep, self._cspace
         xp, yp = self.xp, self.yp
         sx, sy, wx, wy, Ix, Iy = self.sx, self.sy, self.wx, self.wy, self.Ix, self.Iy
         Fx, Fy = self.F
@@ -593,6 +611,7 @@ class Engine:
         contact, sat = self.contact, self.saturated
         append = record.append if record is not None else None
         rigid_move, penalty = self._rigid, self._penalty
+        clear = self._clear
         hypot = math.hypot
         n = len(hx) - 1
         p = dev.position
@@ -621,21 +640,35 @@ class Engine:
                 vfx, vfy = wx + Fmx / b_c, wy + Fmy / b_c
             sat = False
             if rigid:
-                gx, gy = xp + T * vfx, yp + T * vfy
-                d = hypot(gx - xp, gy - yp)
+                d = T * hypot(vfx, vfy)
                 if d > vmax_T:
-                    gx, gy = xp + (gx - xp) * vmax_T / d, yp + (gy - yp) * vmax_T / d
+                    gx, gy = xp + T * vfx * vmax_T / d, yp + T * vfy * vmax_T / d
+                    d = vmax_T
                     sat = True
-                nxp, nyp, contact = rigid_move(xp, yp, gx, gy)
+                else:
+                    gx, gy = xp + T * vfx, yp + T * vfy
+                if d < clear:  # far from every wall: a free move, no query
+                    clear -= d
+                    nxp, nyp, contact = gx, gy, False
+                else:
+                    self._clear = clear
+                    nxp, nyp, contact = rigid_move(xp, yp, gx, gy)
+                    clear = self._clear
                 vex, vey = (nxp - xp) / T, (nyp - yp) / T
             else:
-                vex, vey, contact = penalty(xp, yp, vfx, vfy)
+                if clear > 0.0:
+                    vex, vey, contact = vfx, vfy, False
+                else:
+                    self._clear = clear
+                    vex, vey, contact = penalty(xp, yp, vfx, vfy)
+                    clear = self._clear
                 d = hypot(vex, vey) * T
                 if d > vmax_T:
                     vex, vey = vex * vmax_T / d, vey * vmax_T / d
+                    d = vmax_T
                     sat = True
                 nxp, nyp = xp + T * vex, yp + T * vey
-                self._clear -= d
+                clear -= d
             # the coupling and the actuator command
             ex, ey = vx - vex, vy - vey
             if imp:
@@ -667,12 +700,17 @@ class Engine:
                 hvx, hvy = nvx, nvy
                 hand.position = (rx, ry)
                 hand.velocity = (hvx, hvy)
-            for _ in range(N):
-                step(h)
+            if cstep is not None:
+                for _ in range(N):
+                    cstep(cspace, h)
+            else:  # pragma: no cover
+                for _ in range(N):
+                    step(h)
             p = dev.position
             E += Fx * (p.x - xd) + Fy * (p.y - yd)
             xd, yd = p.x, p.y
             xp, yp = nxp, nyp
+        self._clear = clear
         self.xp, self.yp = xp, yp
         self.sx, self.sy, self.wx, self.wy, self.Ix, self.Iy = sx, sy, wx, wy, Ix, Iy
         self.F = (Fx, Fy)
