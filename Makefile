@@ -1,11 +1,16 @@
 # twoport-haptics: the two commands a newcomer needs are `make book` and `make test`.
-# Both create .venv from requirements.txt when it is missing or older than requirements.txt.
+# Both create .venv from requirements.txt when it is missing or older than
+# requirements.txt / pyproject.toml.
 PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+# figures/ is regenerated only when the library changes: rewriting the PNGs would
+# make Sphinx re-read every page that shows one (a no-change rebuild must be fast).
+FIGSTAMP := _build/.figures-made
+LIBRARY  := $(wildcard pkg/twoport/*.py)
 
-.PHONY: book test figures benchmarks clean venv
+.PHONY: book book-clean check-book test figures benchmarks clean venv
 
 venv: $(STAMP)
 
@@ -15,15 +20,35 @@ $(STAMP): requirements.txt pyproject.toml
 	$(BIN)/python -m pip install --quiet -r requirements.txt
 	touch $(STAMP)
 
+# Regenerate every figure of the library into figures/ (always).
 figures: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m twoport figures --out figures
+	mkdir -p _build && touch $(FIGSTAMP)
 
-book: $(STAMP) figures
-	rm -rf _build
+$(FIGSTAMP): $(STAMP) $(LIBRARY)
+	MPLBACKEND=Agg $(BIN)/python -m twoport figures --out figures
+	mkdir -p _build && touch $(FIGSTAMP)
+
+# Build the book (HTML in _build/html), warnings as errors.  Incremental: Sphinx
+# re-reads only changed pages and jupyter-cache re-executes only changed notebooks;
+# `make book-clean` (what CI does, on a fresh clone) builds from nothing.
+book: $(STAMP) $(FIGSTAMP)
 	$(BIN)/jupyter-book build . -W -n --keep-going
 
+book-clean: $(STAMP)
+	rm -rf _build
+	$(MAKE) book
+
+# The built book in headless Chromium, offline (tests/test_browser.py) and the
+# checks of the built HTML (tests/test_built_book.py).  Needs /usr/bin/chromium
+# (Debian's chromium package: .ci/run installs it).
+check-book: book
+	TWOPORT_REQUIRE_BOOK=1 $(BIN)/python -m pytest -p no:xdist tests/test_browser.py tests/test_built_book.py
+
+# Everything but the built-book checks: library, CLI, figures, notebooks (nbval),
+# on every core (pytest-xdist; each file stays on one worker, so a notebook keeps its kernel).
 test: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/python -m pytest
+	MPLBACKEND=Agg $(BIN)/python -m pytest -m "not built_book" -n auto --dist loadfile
 
 benchmarks: $(STAMP)
 	$(BIN)/python benchmarks/bench_llewellyn.py

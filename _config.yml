@@ -35,6 +35,9 @@ parse:
 sphinx:
   extra_extensions:
     - sphinx_exercise
+    # MathJax 3 served from the book itself (copied to _build/html/_static/mathjax),
+    # so that pages typeset their equations with no network.
+    - sphinx-mathjax-offline
   config:
     numfig: true
     math_numfig: true
@@ -49,8 +52,11 @@ sphinx:
     html_static_path: ["book/_static"]
     html_css_files: ["custom.css"]
 
+# Where the book lives online: the launch buttons (Binder, Colab) and the
+# notebooks' guarded install cell point here.  The one place to change it.
 repository:
-  url: ""
+  url: https://github.com/twoport-haptics/twoport-haptics
+  path_to_book: ""
   branch: main
 
 html:
@@ -60,5 +66,6 @@ html:
 
 launch_buttons:
   notebook_interface: classic
-  binderhub_url: ""
-  colab_url: ""
+  binderhub_url: https://mybinder.org
+  colab_url: https://colab.research.google.com
+  thebe: false

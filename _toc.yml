@@ -18,3 +18,4 @@ parts:
       - file: book/errata
       - file: book/equation_index
       - file: book/bibliography
+      - file: book/reproducing

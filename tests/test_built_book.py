@@ -1,7 +1,9 @@
-"""Checks of the built book (_build/html): run after `make book` (.ci/run does).
+"""Checks of the built book (_build/html): run by `make check-book` after the build.
 
-Skipped, with the reason, when the book has not been built.
+Skipped, with the reason, when the book has not been built, unless
+``TWOPORT_REQUIRE_BOOK=1`` (set by `make check-book`): then a missing build fails.
 """
+import os
 import re
 from pathlib import Path
 
@@ -10,10 +12,14 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 HTML = ROOT / "_build" / "html"
 CHAPTERS = ["intro", "twoports", "device", "impedance", "admittance", "duality", "zwidth",
-            "sampled_data", "toy", "errata", "equation_index", "bibliography"]
+            "sampled_data", "toy", "errata", "equation_index", "bibliography", "reproducing"]
+NOTEBOOKS = sorted(p.stem for p in (ROOT / "book").glob("*.ipynb"))
 
-pytestmark = pytest.mark.skipif(not (HTML / "book" / "intro.html").exists(),
-                                reason="book not built: run `make book` first")
+_BUILT = (HTML / "book" / "intro.html").exists()
+if not _BUILT and os.environ.get("TWOPORT_REQUIRE_BOOK") == "1":
+    raise RuntimeError("TWOPORT_REQUIRE_BOOK=1 but the book is not built in _build/html")
+pytestmark = [pytest.mark.built_book,
+              pytest.mark.skipif(not _BUILT, reason="book not built: run `make book` first")]
 
 
 def _pages():
@@ -56,3 +62,26 @@ def test_figures_are_png_not_svg():
     images = list((HTML / "_images").glob("*"))
     assert images, "no images in the build"
     assert not [p for p in images if p.suffix == ".svg"], "SVG images found"
+
+
+def test_reproducing_page_has_the_execution_table():
+    """One row per notebook, each executed without error, with a run time."""
+    text = _pages()["reproducing"]
+    rows = re.findall(r'<tr class="row-(?:odd|even)"><td><p><a [^>]*><span class="doc">book/(\w+)</span></a></p></td>\s*'
+                      r'<td><p>[^<]*</p></td>\s*<td><p>(\w+)</p></td>\s*<td><p>([0-9.]+)</p></td>\s*<td><p>([^<]*)</p></td>',
+                      text)
+    assert sorted(r[0] for r in rows) == NOTEBOOKS
+    assert all(r[1] in ("cache", "force", "auto") and float(r[2]) > 0 and r[3] == "\u2705" for r in rows), rows
+    assert re.search(r"all \d+ pins of requirements.txt match the installed versions", text)
+
+
+def test_launch_buttons_point_at_the_repository_notebooks():
+    import yaml
+
+    repo = yaml.safe_load((ROOT / "_config.yml").read_text())["repository"]["url"]
+    slug = repo.removeprefix("https://github.com/")
+    pages = _pages()
+    for name in NOTEBOOKS:
+        text = pages[name]
+        assert f'href="https://mybinder.org/v2/gh/{slug}/main?urlpath=tree/book/{name}.ipynb"' in text, name
+        assert f'href="https://colab.research.google.com/github/{slug}/blob/main/book/{name}.ipynb"' in text, name

@@ -69,6 +69,26 @@ def test_write_all_returns_exactly_the_ten_files(generated):
         assert b"Software" not in data, f"{p} carries a Software metadata chunk"
 
 
+def test_write_all_leaves_identical_files_untouched(tmp_path):
+    """Same bytes: no write (mtime kept, so Sphinx does not re-read pages); other bytes: rewritten."""
+    import os
+
+    first = figures.write_all(tmp_path)
+    old = 1_000_000_000  # 2001: any rewrite would move the mtime to now
+    for p in first:
+        os.utime(p, (old, old))
+    stale = first[3]
+    stale.write_bytes(b"not a figure")
+    os.utime(stale, (old, old))
+    second = figures.write_all(tmp_path)
+    assert second == first
+    for p in second:
+        if p == stale:
+            assert p.stat().st_mtime > old and p.read_bytes()[:4] == b"\x89PNG"
+        else:
+            assert p.stat().st_mtime == old, p
+
+
 @pytest.mark.parametrize("name", EXPECTED_NAMES)
 def test_regression_against_committed_png(generated, name):
     out, _ = generated

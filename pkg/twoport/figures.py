@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import io
 import math
 from pathlib import Path
 
@@ -844,7 +845,15 @@ def write_all(out_dir) -> list[Path]:
     Returns
     -------
     list of pathlib.Path
-        The ten files written, in the order of :data:`FILENAMES`.
+        The ten files, in the order of :data:`FILENAMES`.
+
+    Notes
+    -----
+    A file whose bytes would not change is left untouched, modification time
+    included: Sphinx re-reads every page whose images are newer than its last
+    read, so rewriting identical figures would turn a no-change rebuild of
+    the book into a partial one.  (The output is deterministic: same library,
+    same bytes.)
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -852,8 +861,12 @@ def write_all(out_dir) -> list[Path]:
     for name, build in _all_figures():
         with style():
             fig = build()
-            path = out / name
-            fig.savefig(path, format="png", dpi=DPI, metadata={"Software": None})
+            buffer = io.BytesIO()
+            fig.savefig(buffer, format="png", dpi=DPI, metadata={"Software": None})
         fig.clf()
+        path = out / name
+        data = buffer.getvalue()
+        if not path.is_file() or path.read_bytes() != data:
+            path.write_bytes(data)
         paths.append(path)
     return paths
