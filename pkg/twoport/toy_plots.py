@@ -68,11 +68,12 @@ def _update_scene(arts, tr, k):
 
 
 def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, frame_dt: float = 0.01,
-                   fps: int = 20, dpi: int = 60):
+                   fps: int = 20, dpi: int = 60, xlim=(-7.5, 1.0), ylim=(-2.5, 2.5)):
     """Write an animated GIF of ``traces`` side by side: the scene above, the penetration below with a moving cursor.
 
     Frames every ``frame_dt`` s of simulated time from ``t0`` to ``t1``,
-    played at ``fps`` frames per second.  Returns the path.
+    played at ``fps`` frames per second; the scene shows ``xlim``, ``ylim``
+    (mm from the block's face).  Returns the path.
     """
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation, PillowWriter
@@ -86,7 +87,7 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
     fig, axes = plt.subplots(2, n, figsize=(4.2 * n, 4.6), gridspec_kw={"height_ratios": [1.5, 1.0]}, squeeze=False)
     scenes, cursors, titles = [], [], []
     for j, (tr, lab) in enumerate(zip(traces, labels)):
-        scenes.append(draw_scene(axes[0, j], tr, ks[0]))
+        scenes.append(draw_scene(axes[0, j], tr, ks[0], xlim, ylim))
         titles.append(axes[0, j].set_title(lab, fontsize=9))
         ax = axes[1, j]
         sel = slice(ks[0], ks[-1] + 1)

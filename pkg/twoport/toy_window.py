@@ -45,7 +45,7 @@ SIZE = (960, 640)
 SCALE = 4000.0
 #: Background colour (RGB).
 BACKGROUND = (250, 250, 250)
-_WALL = (95, 95, 110)
+_WALL = (165, 165, 175)
 _DEVICE = (30, 100, 220)
 _PROXY = (240, 140, 20)
 _HAND = (20, 150, 60)
@@ -215,7 +215,8 @@ def _draw(screen, font, toy, pygame, fps_now):
                f"this grip and walls: {'stable' if lv.exact else 'UNSTABLE'} (|z| = {max(lv.contact_radius, lv.free_radius):.5f})")
     E = st["energy"]
     meter = (f"energy into the controller {E * 1e3:+8.3f} mJ | |F_d| = {math.hypot(*st['F_device']):5.2f} N"
-             f"{' SATURATED' if st['saturated'] else ''} | t = {st['t']:6.2f} s | {fps_now:4.0f} fps")
+             f"{' SATURATED' if st['saturated'] else ''} | t = {st['t']:6.2f} s"
+             + (f" | {fps_now:4.0f} fps" if fps_now is not None else ""))
     for i, line in enumerate((coupling + " | " + walls, grip, lib, meter)):
         screen.blit(font.render(line, True, _TEXT), (10, 4 + 18 * i))
     screen.blit(font.render(_HELP, True, _TEXT), (10, SIZE[1] - 22))
@@ -289,7 +290,8 @@ def run_window(scenario: Scenario | None = None, max_frames: int | None = None, 
         pygame.display.set_caption("twoport toy: push the device against the walls (Esc quits)")
         font = pygame.font.Font(None, 20)
         clock = pygame.time.Clock()
-        frames, t_start, fps_now = 0, time.perf_counter(), float(fps)
+        frames, t_start = 0, time.perf_counter()
+        fps_now = float(fps) if realtime else None
         running = True
         while running and (max_frames is None or frames < max_frames):
             for ev in scheduled.get(frames, ()):
@@ -309,8 +311,7 @@ def run_window(scenario: Scenario | None = None, max_frames: int | None = None, 
                 clock.tick(fps)
                 fps_now = clock.get_fps() or float(fps)
             else:
-                elapsed = time.perf_counter() - t_start
-                fps_now = frames / elapsed if elapsed > 0 else float(fps)
+                fps_now = None  # not paced: the drawing is the same whatever the machine
         seconds = time.perf_counter() - t_start
         if screenshot is not None:
             pygame.image.save(screen, os.fspath(screenshot))
