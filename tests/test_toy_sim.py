@@ -271,10 +271,17 @@ def test_rigid_wall_never_pulls():
 
 # --------------------------------------------------------------------------------------------- robustness
 
-@pytest.mark.parametrize("environment", ["rigid", "penalty"])
-def test_unstable_runs_are_bounded_and_finite(environment):
-    """A run-away coupling (Re Z_cI < 0) never raises and never produces NaN: the actuator saturates."""
-    s = ts.push_scenario("impedance", "light", environment, k_c=6 * K, b_c=BC, hold=0.5)
+@pytest.mark.parametrize("display, coupling, environment", [
+    ("impedance", dict(k_c=6 * K, b_c=BC), "rigid"),
+    ("impedance", dict(k_c=6 * K, b_c=BC), "penalty"),
+    ("admittance", dict(b_c=100.0, m_c=0.02), "rigid"),  # the coupling mass's pole 1 - b_c T/m_c = -4
+])
+def test_unstable_runs_are_bounded_and_finite(display, coupling, environment):
+    """A run-away coupling (Re Z_cI < 0, or the mass-damper's own pole outside the unit circle) never raises and
+    never produces NaN: the actuator saturates."""
+    s = ts.push_scenario(display, "light", environment, hold=0.5, **coupling)
+    if display == "admittance":
+        assert abs(1 - s.b_c * s.T / s.m_c) > 1
     tr = ts.run(s)
     for name in ("x_device", "v_device", "x_proxy", "F_device", "F_hand", "energy"):
         assert np.all(np.isfinite(getattr(tr, name))), name
