@@ -297,6 +297,16 @@ def test_deterministic():
     assert (a.verdict, a.growth) == (b.verdict, b.growth)
 
 
+def test_grips_are_the_simulation_chapters_plus_a_stiff_undamped_one():
+    assert list(ts.TOY_GRIPS) == ["none", "light", "firm", "stiff", "stiff, undamped"]
+    for name, g in sim.GRIPS.items():
+        assert ts.TOY_GRIPS[name] == (g.m_h, g.b_h, g.k_h)
+    # the undamped one is the worst grip simulate.worst_termination finds at the stiffest coupling (E13)
+    w = sim.worst_termination(sim.ImpedanceInterface(M_, B_, T_, K, BC))
+    assert ts.TOY_GRIPS["stiff, undamped"] == pytest.approx((w.human.m_h, w.human.b_h, w.human.k_h), abs=1e-6)
+    assert w.env.kind == "wall" and w.env.K_e == pytest.approx(KW_WORST, rel=1e-3) and w.env.B_e < 1e-6
+
+
 def test_scenario_is_plain_data_and_defaults_come_from_the_library():
     s = ts.Scenario()
     assert (s.k_c, s.b_c) == (STIFF.k_c_max, STIFF.b_c)

@@ -28,6 +28,15 @@ per sample period, so the device behaves like the continuous one)
       pymunk's ``cpSpaceStep`` directly (the space has no callbacks or
       add/remove queues for :meth:`pymunk.Space.step` to service).
 
+    pymunk's step is semi-implicit Euler: positions first, then the grip's
+    spring impulse, then the velocity damping, then the held force.  Two
+    consequences of order ``h`` (both pinned in the tests): at rest the held
+    force balances the grip's pull ``k_h d`` times ``exp(-b h/M)``, and the
+    loop's poles are those of the exact analysis to a few per cent in the
+    rate.  The controller's integrals (``s``, ``I``) are rectangular sums of
+    sampled velocities, so they differ from true displacements by
+    ``O(T^2)`` while a force ramps (see :func:`twoport.toy.expected_contact_stiffness`).
+
 The controller (every ``T``; it samples ``x_d[k]``, ``v_d[k]`` and, for the
 admittance display, the operator force ``F_h[k]`` just before the sample)
     * impedance display, the spring-damper coupling (8),
@@ -96,6 +105,7 @@ import numpy as np
 from . import _validate as v
 from .defaults import ADMITTANCE as _ADM
 from .defaults import IMPEDANCE as _DEV
+from .simulate import GRIPS as _SIM_GRIPS
 
 __all__ = [
     "PROXY_RADIUS",
@@ -133,13 +143,8 @@ PUSH_FACE_X = 0.03
 #: Grips from a light touch to a stiff grip, ``(m_h kg, b_h N s/m, k_h N/m)``.  The first four are
 #: :data:`twoport.simulate.GRIPS`; 'stiff, undamped' is the worst grip of
 #: :func:`twoport.simulate.worst_termination` at the bound's stiffest coupling (finding E13).
-TOY_GRIPS = {
-    "none": (0.0, 0.0, 0.0),
-    "light": (0.05, 1.0, 100.0),
-    "firm": (0.3, 10.0, 2000.0),
-    "stiff": (1.0, 50.0, 1e5),
-    "stiff, undamped": (0.0, 0.0, 1e5),
-}
+TOY_GRIPS = {name: (g.m_h, g.b_h, g.k_h) for name, g in _SIM_GRIPS.items()}
+TOY_GRIPS["stiff, undamped"] = (0.0, 0.0, _SIM_GRIPS["stiff"].k_h)
 
 _DISPLAYS = ("impedance", "admittance")
 _ENVIRONMENTS = ("rigid", "penalty")
