@@ -283,10 +283,14 @@ def run_window(scenario: Scenario | None = None, max_frames: int | None = None, 
             raise ValueError(f"events must be (frame, pygame.event.Event) pairs, got {item!r}") from None
         scheduled.setdefault(int(frame), []).append(ev)
     toy = _Toy(scenario)
-    pygame.display.init()
-    pygame.font.init()
     try:
-        screen = pygame.display.set_mode(SIZE)
+        try:
+            pygame.display.init()
+            pygame.font.init()
+            screen = pygame.display.set_mode(SIZE)
+        except pygame.error as exc:  # pragma: no cover - depends on the machine
+            raise RuntimeError(f"no window can be opened here ({exc}); for a window-less run set "
+                               "SDL_VIDEODRIVER=dummy") from exc
         pygame.display.set_caption("twoport toy: push the device against the walls (Esc quits)")
         font = pygame.font.Font(None, 20)
         clock = pygame.time.Clock()
