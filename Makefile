@@ -10,7 +10,7 @@ STAMP  := $(VENV)/.installed
 FIGSTAMP := _build/.figures-made
 LIBRARY  := $(wildcard pkg/twoport/*.py)
 
-.PHONY: book book-clean check-book test figures benchmarks clean venv
+.PHONY: book book-clean check-book test figures benchmarks benchmarks-book clean venv
 
 venv: $(STAMP)
 
@@ -53,6 +53,12 @@ test: $(STAMP)
 benchmarks: $(STAMP)
 	$(BIN)/python benchmarks/bench_llewellyn.py
 	$(BIN)/python benchmarks/bench_design.py
+	$(BIN)/python benchmarks/bench_toy.py
+
+# Times make book-clean, a no-change make book, the browser checks and make test
+# (several minutes; removes and rebuilds _build).
+benchmarks-book: $(STAMP)
+	$(BIN)/python benchmarks/bench_book.py
 
 clean:
 	rm -rf _build

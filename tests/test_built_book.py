@@ -85,3 +85,34 @@ def test_launch_buttons_point_at_the_repository_notebooks():
         text = pages[name]
         assert f'href="https://mybinder.org/v2/gh/{slug}/main?urlpath=tree/book/{name}.ipynb"' in text, name
         assert f'href="https://colab.research.google.com/github/{slug}/blob/main/book/{name}.ipynb"' in text, name
+
+
+_ASSET = re.compile(r'<(script|link|img|iframe|source|embed|object|video|audio)\b[^>]*?\b(src|href|data|srcset)="([^"]*)"',
+                    re.IGNORECASE)
+_EXTERNAL = re.compile(r"^(?:[a-z][a-z0-9+.-]*:)?//", re.IGNORECASE)
+
+
+def test_no_page_loads_an_asset_from_outside_the_book():
+    """Every <script>/<link>/<img>/... of every page points inside _build/html (static check).
+
+    The browser test watches the requests a page makes; this reads the tags,
+    including ones a browser would only follow later.  ``<a>`` links (the
+    launch buttons, the references) are not assets and may point outside.
+    """
+    bad = []
+    for page in HTML.rglob("*.html"):
+        for tag, attr, url in _ASSET.findall(page.read_text(encoding="utf-8")):
+            if _EXTERNAL.match(url) or url.lower().startswith(("http:", "https:")):
+                bad.append(f"{page.relative_to(HTML)}: <{tag} {attr}={url}>")
+    for css in (HTML / "_static").rglob("*.css"):
+        for url in re.findall(r"url\(\s*['\"]?((?:https?:)?//[^'\")]+)", css.read_text(encoding="utf-8", errors="replace")):
+            bad.append(f"{css.relative_to(HTML)}: url({url})")
+    assert not bad, "\n".join(bad)
+
+
+def test_mathjax_is_served_by_the_book():
+    for name, text in _pages().items():
+        if 'class="math' in text:
+            assert re.search(r'<script[^>]*src="(\.\./)?_static/mathjax/tex-chtml\.js(\?v=\w+)?"', text), name
+    assert (HTML / "_static" / "mathjax" / "tex-chtml.js").is_file()
+    assert any((HTML / "_static" / "mathjax" / "output" / "chtml" / "fonts").rglob("*.woff*"))

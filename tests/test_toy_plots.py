@@ -27,6 +27,21 @@ def test_push_animation_writes_a_gif_with_one_frame_per_step(tmp_path, traces):
     assert im.format == "GIF" and im.n_frames == 5  # 0.40, 0.425, ..., 0.50 s
 
 
+def test_push_animation_is_deterministic_and_keeps_an_identical_file(tmp_path, traces):
+    """Same traces, same bytes; an identical file keeps its mtime, a different one is replaced."""
+    import os
+
+    kw = dict(labels=["a", "b"], t0=0.4, t1=0.45, frame_dt=0.025, fps=10, dpi=30)
+    path = toy_plots.push_animation(traces, tmp_path / "a.gif", **kw)
+    data = path.read_bytes()
+    os.utime(path, (1_000_000_000, 1_000_000_000))
+    toy_plots.push_animation(traces, path, **kw)
+    assert path.read_bytes() == data and path.stat().st_mtime == 1_000_000_000
+    toy_plots.push_animation(traces, path, **dict(kw, dpi=31))
+    assert path.read_bytes() != data and path.stat().st_mtime > 1_000_000_000
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.gif"]  # no temporary file left behind
+
+
 def test_draw_scene_places_the_bodies(traces):
     import matplotlib.pyplot as plt
 

@@ -9,6 +9,8 @@ against time.  Metres are drawn as millimetres; the geometry is
 from __future__ import annotations
 
 import os
+import tempfile
+from pathlib import Path
 
 import numpy as np
 
@@ -73,7 +75,9 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
 
     Frames every ``frame_dt`` s of simulated time from ``t0`` to ``t1``,
     played at ``fps`` frames per second; the scene shows ``xlim``, ``ylim``
-    (mm from the block's face).  Returns the path.
+    (mm from the block's face).  Returns the path.  An existing file with
+    the same bytes is left untouched (modification time included), so that
+    re-running the chapter does not make Sphinx re-read its page.
     """
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation, PillowWriter
@@ -111,8 +115,19 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
         return out
 
     anim = FuncAnimation(fig, update, frames=len(ks), blit=False)
-    anim.save(os.fspath(path), writer=PillowWriter(fps=fps), dpi=dpi)
-    plt.close(fig)
+    target = Path(path)
+    fd, tmp = tempfile.mkstemp(suffix=target.suffix or ".gif", dir=target.parent)
+    os.close(fd)
+    try:
+        anim.save(tmp, writer=PillowWriter(fps=fps), dpi=dpi)
+        if target.is_file() and target.read_bytes() == Path(tmp).read_bytes():
+            os.remove(tmp)
+        else:
+            os.replace(tmp, target)
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.remove(tmp)
     return path
 
 

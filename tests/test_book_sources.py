@@ -1,0 +1,108 @@
+"""The book's sources are ready for readers who are not in this repository.
+
+* No control characters in any page or notebook source: a ``"\\beta"`` written
+  without a raw string becomes a backspace + ``eta`` and MathJax reports a TeX
+  error (the browser test found three such equations).
+* Every notebook starts (first code cell) with the guarded install cell: it
+  does nothing where ``twoport`` imports, and otherwise ``%pip install``\\ s the
+  library with the book's extras from the repository configured in
+  ``_config.yml``, the same address the Binder and Colab launch buttons use.
+  The cell is tagged ``hide-output`` and stored without output.
+* ``_config.yml`` enables the launch buttons, keeps thebe off, and serves
+  MathJax from the book (``sphinx-mathjax-offline``).
+"""
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import nbformat
+import pytest
+import yaml
+
+ROOT = Path(__file__).resolve().parents[1]
+BOOK = ROOT / "book"
+NOTEBOOKS = sorted(BOOK.glob("*.ipynb"))
+CONFIG = yaml.safe_load((ROOT / "_config.yml").read_text(encoding="utf-8"))
+REPO = CONFIG["repository"]["url"]
+CONTROL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]")
+
+
+def _install_cell(path):
+    nb = nbformat.read(path, as_version=4)
+    code = [c for c in nb.cells if c.cell_type == "code"]
+    return code[0]
+
+
+SOURCES = sorted(BOOK.glob("*.md")) + NOTEBOOKS + [ROOT / "_config.yml", ROOT / "_toc.yml", ROOT / "README.md"]
+
+
+@pytest.mark.parametrize("path", SOURCES, ids=lambda p: p.name)
+def test_no_control_characters(path):
+    if path.suffix == ".ipynb":
+        nb = nbformat.read(path, as_version=4)
+        texts = [(f"cell {i}", c.source) for i, c in enumerate(nb.cells)]
+    else:
+        texts = [("file", path.read_text(encoding="utf-8"))]
+    bad = [(where, repr(m.group()), text[max(0, m.start() - 30):m.end() + 10])
+           for where, text in texts for m in CONTROL.finditer(text)]
+    assert not bad, bad
+
+
+def test_config_launch_buttons_and_offline_mathjax():
+    assert re.fullmatch(r"https://github\.com/[\w.-]+/[\w.-]+", REPO), REPO
+    assert CONFIG["repository"]["branch"] == "main"
+    buttons = CONFIG["launch_buttons"]
+    assert buttons["binderhub_url"] == "https://mybinder.org"
+    assert buttons["colab_url"] == "https://colab.research.google.com"
+    assert buttons["thebe"] is False
+    assert "sphinx-mathjax-offline" in CONFIG["sphinx"]["extra_extensions"]
+    # Binder builds from requirements.txt (which installs the library) with this Python.
+    assert (ROOT / "runtime.txt").read_text().strip() == "python-3.11"
+    assert "-e ." in (ROOT / "requirements.txt").read_text().split("\n")
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_first_code_cell_is_the_guarded_install(path):
+    cell = _install_cell(path)
+    assert "hide-output" in cell.metadata.get("tags", [])
+    assert cell.outputs == []
+    lines = cell.source.splitlines()
+    code = [line for line in lines if not line.lstrip().startswith("#")]
+    assert code[:2] == ["try:", "    import twoport"]
+    assert code[2] == "except ImportError:"
+    assert f'REPO = "{REPO}"' in cell.source
+    assert '%pip install --quiet "twoport[figures,control,toy] @ git+{REPO}"' in cell.source
+
+
+def test_install_cell_runs_pip_only_when_twoport_is_missing():
+    """Run the cell in a real IPython shell, with ``%pip`` replaced by a recorder."""
+    source = _install_cell(NOTEBOOKS[0]).source
+    script = textwrap.dedent(f"""
+        import json, sys
+        from IPython.core.interactiveshell import InteractiveShell
+        shell = InteractiveShell.instance()
+        calls = []
+        shell.register_magic_function(lambda line: calls.append(line), "line", "pip")
+        cell = {source!r}
+        first = shell.run_cell(cell)
+        sys.modules["twoport"] = None          # now `import twoport` fails
+        second = shell.run_cell(cell)
+        print(json.dumps({{"calls": calls, "ok": [first.success, second.success]}}))
+    """)
+    out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
+    result = json.loads(out.stdout.strip().splitlines()[-1])
+    assert result["ok"] == [True, True]
+    assert result["calls"] == [f'install --quiet "twoport[figures,control,toy] @ git+{REPO}"']
+
+
+def test_extras_named_by_the_install_cell_exist():
+    import tomllib
+
+    meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
+    assert {"figures", "control", "toy"} <= set(meta["optional-dependencies"])
+    assert meta["name"] == "twoport"
