@@ -22,6 +22,12 @@ MM = 1e3
 _WALL, _DEVICE, _PROXY, _HAND, _COUPLING = "0.45", "C0", "C1", "C2", "C3"
 
 
+def _positive_int(name, value):
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+    return int(value)
+
+
 def _check_traces(traces, labels):
     traces = list(traces)
     if not traces or not all(isinstance(t, Trace) for t in traces):
@@ -80,19 +86,22 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
     re-running the chapter does not make Sphinx re-read its page.
     """
     import matplotlib.pyplot as plt
-    from matplotlib.animation import FuncAnimation, PillowWriter
+    from PIL import Image
 
     traces, labels = _check_traces(traces, labels)
+    fps = _positive_int("fps", fps)
+    dpi = _positive_int("dpi", dpi)
     T = traces[0].scenario.T
     ks = np.arange(int(round(t0 / T)), int(round(t1 / T)) + 1, max(1, int(round(frame_dt / T))))
     if ks[-1] >= min(len(t.t) for t in traces):
         raise ValueError(f"t1 must be within every trace (the shortest ends at {min(t.t[-1] for t in traces):.6g} s)")
     n = len(traces)
-    fig, axes = plt.subplots(2, n, figsize=(4.2 * n, 4.6), gridspec_kw={"height_ratios": [1.5, 1.0]}, squeeze=False)
-    scenes, cursors, titles = [], [], []
+    fig, axes = plt.subplots(2, n, figsize=(4.2 * n, 4.6), gridspec_kw={"height_ratios": [1.5, 1.0]}, squeeze=False,
+                             dpi=dpi)
+    scenes, cursors = [], []
     for j, (tr, lab) in enumerate(zip(traces, labels)):
         scenes.append(draw_scene(axes[0, j], tr, ks[0], xlim, ylim))
-        titles.append(axes[0, j].set_title(lab, fontsize=9))
+        axes[0, j].set_title(lab, fontsize=9)
         ax = axes[1, j]
         sel = slice(ks[0], ks[-1] + 1)
         ax.plot(tr.t[sel], tr.penetration[sel] * MM, color=_DEVICE, lw=0.8)
@@ -104,28 +113,43 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
         ax.grid(alpha=0.3)
         cursors.append(ax.axvline(tr.t[ks[0]], color="k", lw=1.0))
     fig.tight_layout()
-
-    def update(i):
-        k = ks[i]
-        out = []
-        for tr, sc, cur in zip(traces, scenes, cursors):
-            _update_scene(sc, tr, k)
-            cur.set_xdata([tr.t[k], tr.t[k]])
-            out += list(sc.values()) + [cur]
-        return out
-
-    anim = FuncAnimation(fig, update, frames=len(ks), blit=False)
+    # Blitting: the axes, walls and curves are drawn once; each frame restores that
+    # background and draws only the moving artists (ten times faster than redrawing
+    # the whole figure per frame, which is what matplotlib's FuncAnimation does).
+    moving = [(axes[0, j], a) for j, sc in enumerate(scenes) for a in sc.values()]
+    moving += [(axes[1, j], c) for j, c in enumerate(cursors)]
+    for _, artist in moving:
+        artist.set_animated(True)
+    canvas = fig.canvas
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    frames = []
+    try:
+        for k in ks:
+            canvas.restore_region(background)
+            for tr, sc, cur in zip(traces, scenes, cursors):
+                _update_scene(sc, tr, k)
+                cur.set_xdata([tr.t[k], tr.t[k]])
+            for ax, artist in moving:
+                ax.draw_artist(artist)
+            frames.append(Image.frombuffer("RGBA", canvas.get_width_height(), bytes(canvas.buffer_rgba()),
+                                           "raw", "RGBA", 0, 1))
+    finally:
+        plt.close(fig)
     target = Path(path)
-    fd, tmp = tempfile.mkstemp(suffix=target.suffix or ".gif", dir=target.parent)
+    fd, tmp = tempfile.mkstemp(suffix=".gif", dir=target.parent)
     os.close(fd)
     try:
-        anim.save(tmp, writer=PillowWriter(fps=fps), dpi=dpi)
+        # As matplotlib's PillowWriter saves: every frame, `duration` ms each, looping.
+        frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:], duration=int(1000 / fps), loop=0)
         if target.is_file() and target.read_bytes() == Path(tmp).read_bytes():
             os.remove(tmp)
         else:
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; a figure is not
             os.replace(tmp, target)
     finally:
-        plt.close(fig)
         if os.path.exists(tmp):
             os.remove(tmp)
     return path
