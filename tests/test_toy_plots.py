@@ -73,6 +73,10 @@ def test_validation(traces, tmp_path):
         toy_plots.plot_traces(traces, labels=["only one"])
     with pytest.raises(ValueError, match="t1"):
         toy_plots.push_animation(traces, tmp_path / "x.gif", t1=100.0)
+    for name, bad in [("fps", 0), ("fps", 2.5), ("dpi", -1), ("dpi", True)]:
+        with pytest.raises(ValueError, match=rf"{name} must be an integer >= 1"):
+            toy_plots.push_animation(traces, tmp_path / "x.gif", **{name: bad})
+    assert not list(tmp_path.iterdir())  # nothing written on bad input
 
 
 def test_chapter_animation_is_committed_and_small():

@@ -14,18 +14,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .toy_sim import PROXY_RADIUS, PUSH_FACE_X, WALLS, Trace
+from .toy_sim import PROXY_RADIUS, PUSH_FACE_X, WALLS, Trace, _integer
 
 __all__ = ["draw_scene", "push_animation", "plot_traces"]
 
 MM = 1e3
 _WALL, _DEVICE, _PROXY, _HAND, _COUPLING = "0.45", "C0", "C1", "C2", "C3"
-
-
-def _positive_int(name, value):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
-    return int(value)
 
 
 def _check_traces(traces, labels):
@@ -89,8 +83,8 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
     from PIL import Image
 
     traces, labels = _check_traces(traces, labels)
-    fps = _positive_int("fps", fps)
-    dpi = _positive_int("dpi", dpi)
+    fps = _integer("fps", fps, 1)
+    dpi = _integer("dpi", dpi, 1)
     T = traces[0].scenario.T
     ks = np.arange(int(round(t0 / T)), int(round(t1 / T)) + 1, max(1, int(round(frame_dt / T))))
     if ks[-1] >= min(len(t.t) for t in traces):
