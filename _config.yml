@@ -46,6 +46,8 @@ sphinx:
     bibtex_reference_style: author_year
     bibtex_default_style: plain
     nb_execution_show_tb: true
+    # One output block per cell and stream: a loop that prints row by row is one table.
+    nb_merge_streams: true
     nb_execution_raise_on_error: true
     suppress_warnings: []
     html_show_copyright: false

@@ -116,3 +116,16 @@ def test_mathjax_is_served_by_the_book():
             assert re.search(r'<script[^>]*src="(\.\./)?_static/mathjax/tex-chtml\.js(\?v=\w+)?"', text), name
     assert (HTML / "_static" / "mathjax" / "tex-chtml.js").is_file()
     assert any((HTML / "_static" / "mathjax" / "output" / "chtml" / "fonts").rglob("*.woff*"))
+
+
+def test_each_cell_prints_one_block_per_stream():
+    """A cell that prints row by row shows one output block, not one per flush (nb_merge_streams)."""
+    from bs4 import BeautifulSoup
+
+    bad = []
+    for name, text in _pages().items():
+        for i, out in enumerate(BeautifulSoup(text, "html.parser").select("div.cell_output")):
+            streams = out.select("div.output.stream")
+            if len(streams) > 1:
+                bad.append(f"{name}: output {i} has {len(streams)} stream blocks")
+    assert not bad, "\n".join(bad)
