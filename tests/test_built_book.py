@@ -129,3 +129,16 @@ def test_each_cell_prints_one_block_per_stream():
             if len(streams) > 1:
                 bad.append(f"{name}: output {i} has {len(streams)} stream blocks")
     assert not bad, "\n".join(bad)
+
+
+def test_every_page_with_its_images_is_under_2_MB():
+    """What a reader downloads for one page (the HTML and the images it shows; the theme's shared assets and
+    MathJax are cached across pages) stays under 2 MB: the toy's animation included."""
+    sizes = {}
+    for page in (HTML / "book").glob("*.html"):
+        text = page.read_text(encoding="utf-8")
+        images = {src for src in re.findall(r'<img[^>]*\bsrc="([^"]+)"', text) if not src.startswith("data:")}
+        sizes[page.stem] = page.stat().st_size + sum((page.parent / src).resolve().stat().st_size for src in images)
+    assert "toy" in sizes
+    too_big = {name: f"{size / 1e6:.2f} MB" for name, size in sizes.items() if size >= 2e6}
+    assert not too_big, too_big
