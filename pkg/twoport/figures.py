@@ -47,6 +47,7 @@ __all__ = [
     "DPI",
     "FILENAMES",
     "style",
+    "write_if_changed",
     "fig1_haptic_simulation",
     "fig2_benchmark_device",
     "fig3_impedance_interface",
@@ -816,6 +817,21 @@ def zoh_comparison_plot(T: float, n: int = 600) -> Figure:
 
 # ================================================================ write_all
 
+def write_if_changed(path, data: bytes) -> bool:
+    """Write ``data`` to ``path`` unless the file already holds exactly these bytes.
+
+    An unchanged file keeps its modification time: Sphinx re-reads every page
+    whose images are newer than its last read, so rewriting identical
+    figures would turn a no-change rebuild of the book into a partial one.
+    Returns whether the file was written.
+    """
+    path = Path(path)
+    if path.is_file() and path.read_bytes() == data:
+        return False
+    path.write_bytes(data)
+    return True
+
+
 def _all_figures():
     """(file name, figure builder) for every figure, with the parameters of :mod:`twoport.defaults`."""
     imp = defaults.IMPEDANCE
@@ -849,11 +865,9 @@ def write_all(out_dir) -> list[Path]:
 
     Notes
     -----
-    A file whose bytes would not change is left untouched, modification time
-    included: Sphinx re-reads every page whose images are newer than its last
-    read, so rewriting identical figures would turn a no-change rebuild of
-    the book into a partial one.  (The output is deterministic: same library,
-    same bytes.)
+    A file whose bytes would not change is left untouched
+    (:func:`write_if_changed`).  The output is deterministic: same library,
+    same bytes.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -865,8 +879,6 @@ def write_all(out_dir) -> list[Path]:
             fig.savefig(buffer, format="png", dpi=DPI, metadata={"Software": None})
         fig.clf()
         path = out / name
-        data = buffer.getvalue()
-        if not path.is_file() or path.read_bytes() != data:
-            path.write_bytes(data)
+        write_if_changed(path, buffer.getvalue())
         paths.append(path)
     return paths

@@ -8,9 +8,7 @@ against time.  Metres are drawn as millimetres; the geometry is
 """
 from __future__ import annotations
 
-import os
-import tempfile
-from pathlib import Path
+import io
 
 import numpy as np
 
@@ -82,6 +80,8 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
     import matplotlib.pyplot as plt
     from PIL import Image
 
+    from .figures import write_if_changed
+
     traces, labels = _check_traces(traces, labels)
     fps = _integer("fps", fps, 1)
     dpi = _integer("dpi", dpi, 1)
@@ -130,22 +130,10 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
                                            "raw", "RGBA", 0, 1))
     finally:
         plt.close(fig)
-    target = Path(path)
-    fd, tmp = tempfile.mkstemp(suffix=".gif", dir=target.parent)
-    os.close(fd)
-    try:
-        # As matplotlib's PillowWriter saves: every frame, `duration` ms each, looping.
-        frames[0].save(tmp, format="GIF", save_all=True, append_images=frames[1:], duration=int(1000 / fps), loop=0)
-        if target.is_file() and target.read_bytes() == Path(tmp).read_bytes():
-            os.remove(tmp)
-        else:
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes it private; a figure is not
-            os.replace(tmp, target)
-    finally:
-        if os.path.exists(tmp):
-            os.remove(tmp)
+    buffer = io.BytesIO()
+    # As matplotlib's PillowWriter saves: every frame, `duration` ms each, looping.
+    frames[0].save(buffer, format="GIF", save_all=True, append_images=frames[1:], duration=int(1000 / fps), loop=0)
+    write_if_changed(path, buffer.getvalue())
     return path
 
 
