@@ -405,6 +405,24 @@ def contact_stiffness(s: Scenario) -> float:
 
 # --------------------------------------------------------------------------- engine
 
+def _grip_force(k_h, b_h, dx, dy, dvx, dvy):
+    """The grip's force (N) on the device, as pymunk's :class:`~pymunk.DampedSpring` of rest length 0 applies it.
+
+    ``(dx, dy)``: hand minus device position (m); ``(dvx, dvy)``: hand minus
+    device velocity (m/s).  The spring ``k_h (dx, dy)``, plus the damper
+    ``b_h`` on the relative velocity along the line hand-device.
+    """
+    gx, gy = k_h * dx, k_h * dy
+    if b_h > 0.0:
+        L = math.hypot(dx, dy)
+        if L > 0.0:
+            nx, ny = dx / L, dy / L
+            vr = dvx * nx + dvy * ny
+            gx += b_h * vr * nx
+            gy += b_h * vr * ny
+    return gx, gy
+
+
 class Engine:
     """The toy's physics and controller, advanced period by period (used by :func:`run` and the window).
 
@@ -484,34 +502,24 @@ class Engine:
             self.grip = pm.DampedSpring(self.hand, self.device, (0.0, 0.0), (0.0, 0.0), 0.0, s.k_h, s.b_h)
             self.space.add(self.grip)
 
-    def _grip_force(self, xd, yd, vx, vy, rx, ry, rvx, rvy):
-        s = self.scenario
-        dx, dy = rx - xd, ry - yd
-        gx, gy = s.k_h * dx, s.k_h * dy
-        L = math.hypot(dx, dy)
-        if L > 0.0 and s.b_h > 0.0:
-            nx, ny = dx / L, dy / L
-            vr = (rvx - vx) * nx + (rvy - vy) * ny
-            gx += s.b_h * vr * nx
-            gy += s.b_h * vr * ny
-        return gx, gy
-
     def state(self):
         """Current sample: dict of device/proxy/hand positions (m), device velocity, held force, energy."""
         p, vv = self.device.position, self.device.velocity
         return {"t": self.t, "x_device": (p.x, p.y), "v_device": (vv.x, vv.y), "x_proxy": (self.xp, self.yp),
                 "x_hand": (self.rx, self.ry), "F_device": self.F, "energy": self.energy,
                 "contact": self.contact, "saturated": self.saturated,
-                "F_hand": self._grip_force(p.x, p.y, vv.x, vv.y, self.rx, self.ry, *self._hand_v)}
+                "F_hand": _grip_force(self.scenario.k_h, self.scenario.b_h, self.rx - p.x, self.ry - p.y,
+                                      self._hand_v[0] - vv.x, self._hand_v[1] - vv.y)}
 
     # -- the proxy's environment ------------------------------------------------
     def _rigid(self, px, py, gx, gy):
-        """God-object move from (px, py) toward (gx, gy): new position and whether a wall stopped it."""
+        """God-object move from (px, py) toward (gx, gy): new position and whether a wall stopped it.
+
+        :meth:`advance` calls it only for a move not shorter than the known
+        clearance ``self._clear`` (shorter moves it makes itself, with no query).
+        """
         dx, dy = gx - px, gy - py
         L = math.sqrt(dx * dx + dy * dy)
-        if L < self._clear:
-            self._clear -= L
-            return gx, gy, False
         if self._clear != 0.0:  # 0: in contact last period, go straight to the sweep
             nearest = self.walls.point_query_nearest((px, py), PROXY_RADIUS + _CLEAR_MAX, self.filter)
             self._clear = (nearest.distance - PROXY_RADIUS - 2 * _EPS) if nearest is not None else _CLEAR_MAX
@@ -554,10 +562,12 @@ class Engine:
         return px, py, True
 
     def _penalty(self, px, py, vfx, vfy):
-        """Proxy velocity against penalty walls at (px, py): ``(v_e, contact)``."""
+        """Proxy velocity against penalty walls at (px, py): ``(v_e, contact)``.
+
+        :meth:`advance` calls it only when no positive clearance is known
+        (with one, the proxy moves freely and it makes the move itself).
+        """
         s = self.scenario
-        if self._clear > 0.0:
-            return vfx, vfy, False
         infos = self.walls.point_query((px, py), PROXY_RADIUS, self.filter)
         if not infos:
             nearest = self.walls.point_query_nearest((px, py), PROXY_RADIUS + _CLEAR_MAX, self.filter)
@@ -618,6 +628,7 @@ class Engine:
         rigid_move, penalty = self._rigid, self._penalty
         clear = self._clear
         hypot = math.hypot
+        grip_force = _grip_force
         n = len(hx) - 1
         p = dev.position
         xd, yd = p.x, p.y
@@ -625,16 +636,7 @@ class Engine:
             vv = dev.velocity
             vx, vy = vv.x, vv.y
             rx, ry = hx[k], hy[k]
-            # the grip's force on the device at the sample (pymunk's DampedSpring: spring + damper along the line)
-            dx, dy = rx - xd, ry - yd
-            ghx, ghy = k_h * dx, k_h * dy
-            if b_h > 0.0:
-                L = hypot(dx, dy)
-                if L > 0.0:
-                    nx, ny = dx / L, dy / L
-                    vr = (hvx - vx) * nx + (hvy - vy) * ny
-                    ghx += b_h * vr * nx
-                    ghy += b_h * vr * ny
+            ghx, ghy = grip_force(k_h, b_h, rx - xd, ry - yd, hvx - vx, hvy - vy)
             # velocity the proxy would take with no environment
             if imp:
                 vfx, vfy = vx + k_c * sx / b_c, vy + k_c * sy / b_c
