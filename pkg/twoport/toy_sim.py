@@ -111,6 +111,7 @@ __all__ = [
     "PROXY_RADIUS",
     "V_MAX",
     "WALLS",
+    "ROOM",
     "PUSH_FACE_X",
     "TOY_GRIPS",
     "Scenario",
@@ -137,6 +138,9 @@ WALLS = {
     "block": ((0.03, -0.025), (0.07, -0.025), (0.07, 0.025), (0.03, 0.025)),
     "slant": ((-0.085, 0.006), (-0.079, 0.0), (-0.034, 0.045), (-0.040, 0.051)),
 }
+#: The inside of the box (m): ``(x_min, x_max, y_min, y_max)``, the inner faces of its four walls.
+ROOM = (max(x for x, _ in WALLS["box_left"]), min(x for x, _ in WALLS["box_right"]),
+        max(y for _, y in WALLS["box_bottom"]), min(y for _, y in WALLS["box_top"]))
 #: The block's left face (m): the scripted pushes go along y = 0 in +x into it.
 PUSH_FACE_X = 0.03
 
@@ -161,7 +165,8 @@ def _integer(name, value, lo):
 
 
 def _inside_room(x, y, margin):
-    return -0.10 + margin < x < 0.10 - margin and -0.06 + margin < y < 0.06 - margin
+    x0, x1, y0, y1 = ROOM
+    return x0 + margin < x < x1 - margin and y0 + margin < y < y1 - margin
 
 
 @dataclass(frozen=True)

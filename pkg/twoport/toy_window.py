@@ -35,7 +35,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from .toy_sim import PROXY_RADIUS, TOY_GRIPS, WALLS, Engine, Scenario, library_verdict
+from .toy_sim import PROXY_RADIUS, ROOM, TOY_GRIPS, WALLS, Engine, Scenario, library_verdict
 
 __all__ = ["SIZE", "SCALE", "BACKGROUND", "to_pixels", "to_metres", "run_window", "main"]
 
@@ -69,7 +69,8 @@ def to_metres(px: float, py: float) -> tuple[float, float]:
 
 def _clamp_to_room(x, y):
     m = PROXY_RADIUS + 0.001
-    return min(max(x, -0.10 + m), 0.10 - m), min(max(y, -0.06 + m), 0.06 - m)
+    x0, x1, y0, y1 = ROOM
+    return min(max(x, x0 + m), x1 - m), min(max(y, y0 + m), y1 - m)
 
 
 class _Toy:
