@@ -22,8 +22,8 @@ $(STAMP): requirements.txt pyproject.toml
 
 # Regenerate every figure of the library into figures/ (always).
 figures: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/python -m twoport figures --out figures
-	mkdir -p _build && touch $(FIGSTAMP)
+	rm -f $(FIGSTAMP)
+	$(MAKE) $(FIGSTAMP)
 
 $(FIGSTAMP): $(STAMP) $(LIBRARY)
 	MPLBACKEND=Agg $(BIN)/python -m twoport figures --out figures
