@@ -3,6 +3,7 @@
 Skipped, with the reason, when the book has not been built, unless
 ``TWOPORT_REQUIRE_BOOK=1`` (set by `make check-book`): then a missing build fails.
 """
+import functools
 import os
 import re
 from pathlib import Path
@@ -22,7 +23,9 @@ pytestmark = [pytest.mark.built_book,
               pytest.mark.skipif(not _BUILT, reason="book not built: run `make book` first")]
 
 
+@functools.lru_cache(maxsize=1)
 def _pages():
+    """``{page: html}`` of the built chapters, read once for the whole module (the tests only read it)."""
     return {p.stem: p.read_text(encoding="utf-8") for p in (HTML / "book").glob("*.html")}
 
 
