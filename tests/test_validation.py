@@ -292,3 +292,20 @@ def test_singular_conversions_raise():
         tp.z2g(np.array([[0.0, 1.0], [1.0, 1.0]], dtype=complex))
     with pytest.raises(ValueError, match=r"h21"):
         tp.to_abcd(np.array([[1.0, 1.0], [0.0, 1.0]], dtype=complex), "h")
+
+
+@pytest.mark.parametrize("bad", [1.0, 2.5, True, np.bool_(True), "3", None, 1, -4])
+def test_integer_check_names_the_parameter_and_the_range(bad):
+    """The shared integer check (twoport._validate.integer): integers only, bools refused, with the lower bound."""
+    from twoport import _validate
+
+    with pytest.raises(ValueError, match=r"^substeps must be an integer >= 2, got "):
+        _validate.integer("substeps", bad, 2)
+
+
+@pytest.mark.parametrize("good", [2, 7, np.int64(3), np.int32(2)])
+def test_integer_check_returns_a_python_int(good):
+    from twoport import _validate
+
+    out = _validate.integer("n", good, 2)
+    assert out == good and type(out) is int

@@ -59,6 +59,13 @@ def positive_or_inf(name: str, value, unit: str = "") -> float:
     return _check(name, value, "(0, inf]", unit, lambda x: x > 0.0)
 
 
+def integer(name: str, value, lo: int) -> int:
+    """Return ``value`` as int; it must be an integer (not a bool) ``>= lo``."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < lo:
+        raise ValueError(f"{name} must be an integer >= {lo}, got {value!r}")
+    return int(value)
+
+
 def frequencies(w, T: float) -> np.ndarray:
     """Validate an angular-frequency grid for a sampled system of period ``T``.
 

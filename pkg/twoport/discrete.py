@@ -46,8 +46,7 @@ def w_grid(T: float, n: int = 2000, spacing: str = "log", w_min: float | None = 
         of ``(0, pi/T)``, so both ends are avoided by half a cell.
     """
     T = v.positive("T", T, "s")
-    if not isinstance(n, (int, np.integer)) or n < 2:
-        raise ValueError(f"n must be an integer >= 2, got {n!r}")
+    n = v.integer("n", n, 2)
     wn = np.pi / T
     if spacing == "log":
         lo = 1e-5 * wn if w_min is None else v.positive("w_min", w_min, "rad/s")

@@ -934,8 +934,7 @@ def simulate_loop(iface, human: Human, env: Environment, duration: float, x0: fl
     x0 = v.finite_real("x0", x0)
     v0 = v.finite_real("v0", v0)
     F_prev0 = v.finite_real("F_prev0", F_prev0)
-    if isinstance(substeps, (bool, np.bool_)) or not isinstance(substeps, (int, np.integer)) or substeps < 1:
-        raise ValueError(f"substeps must be an integer >= 1, got {substeps!r}")
+    substeps = v.integer("substeps", substeps, 1)
     T = iface.T
     nsteps = int(round(duration / T))
     if nsteps < 1:
@@ -1091,9 +1090,7 @@ class TerminationFamily:
             raise ValueError(f"environments must be a non-empty subset of {_ENV_KINDS}, got {self.environments!r}")
         object.__setattr__(self, "environments", envs)
         for name in ("n_mass", "n_spring", "n_damper"):
-            n = getattr(self, name)
-            if isinstance(n, (bool, np.bool_)) or not isinstance(n, (int, np.integer)) or n < 2:
-                raise ValueError(f"{name} must be an integer >= 2, got {n!r}")
+            v.integer(name, getattr(self, name), 2)
 
     def human(self, u):
         """Operator for the unit-cube coordinates ``u = (u_m, u_b, u_k)``."""

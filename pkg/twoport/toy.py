@@ -105,12 +105,6 @@ __all__ = [
 _ENVIRONMENTS = ("rigid", "penalty", "none")
 
 
-def _integer(name, value, lo):
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < lo:
-        raise ValueError(f"{name} must be an integer >= {lo}, got {value!r}")
-    return int(value)
-
-
 @dataclass(frozen=True)
 class ToyConfig:
     """Parameters of one toy run (SI units).
@@ -185,7 +179,7 @@ class ToyConfig:
         s("hand_speed", v.finite_real("hand_speed", self.hand_speed))
         s("hand_travel", v.nonnegative("hand_travel", self.hand_travel, "m"))
         s("hand_force", v.finite_real("hand_force", self.hand_force))
-        s("substeps", _integer("substeps", self.substeps, 1))
+        s("substeps", v.integer("substeps", self.substeps, 1))
         s("duration", v.positive("duration", self.duration, "s"))
         n = self.duration / self.T
         if abs(n - round(n)) > 1e-6 * max(1.0, n) or round(n) < 1:
@@ -286,7 +280,7 @@ class ToyResult:
         (rounding noise of a motion that has died out) are not used.
         Negative: the motion dies out; positive: it grows.
         """
-        n_windows = _integer("n_windows", n_windows, 4)
+        n_windows = v.integer("n_windows", n_windows, 4)
         n = len(self.t)
         w = max(2, n // n_windows)
         nw = n // w

@@ -12,7 +12,8 @@ import io
 
 import numpy as np
 
-from .toy_sim import PROXY_RADIUS, PUSH_FACE_X, WALLS, Trace, _integer
+from . import _validate as v
+from .toy_sim import PROXY_RADIUS, PUSH_FACE_X, WALLS, Trace
 
 __all__ = ["draw_scene", "push_animation", "plot_traces"]
 
@@ -83,8 +84,8 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
     from .figures import write_if_changed
 
     traces, labels = _check_traces(traces, labels)
-    fps = _integer("fps", fps, 1)
-    dpi = _integer("dpi", dpi, 1)
+    fps = v.integer("fps", fps, 1)
+    dpi = v.integer("dpi", dpi, 1)
     T = traces[0].scenario.T
     ks = np.arange(int(round(t0 / T)), int(round(t1 / T)) + 1, max(1, int(round(frame_dt / T))))
     if ks[-1] >= min(len(t.t) for t in traces):

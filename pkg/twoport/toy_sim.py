@@ -158,12 +158,6 @@ _QUERY_LEN = 1e-3    # shortest swept-disc query (m)
 _SETTLE_SPEED = 1e-5  # m/s: below this RMS speed the device is at rest (verdict)
 
 
-def _integer(name, value, lo):
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)) or value < lo:
-        raise ValueError(f"{name} must be an integer >= {lo}, got {value!r}")
-    return int(value)
-
-
 def _inside_room(x, y, margin):
     x0, x1, y0, y1 = ROOM
     return x0 + margin < x < x1 - margin and y0 + margin < y < y1 - margin
@@ -274,7 +268,7 @@ class Scenario:
             raise ValueError(f"environment must be one of {_ENVIRONMENTS}, got {self.environment!r}")
         s("k_w", v.positive("k_w", self.k_w, "N/m"))
         s("b_w", v.nonnegative("b_w", self.b_w, "N s/m"))
-        s("substeps", _integer("substeps", self.substeps, 1))
+        s("substeps", v.integer("substeps", self.substeps, 1))
         s("F_max", v.positive("F_max", self.F_max, "N"))
         s("duration", v.positive("duration", self.duration, "s"))
         n = self.duration / self.T
