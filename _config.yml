@@ -33,6 +33,9 @@ parse:
     - substitution
 
 sphinx:
+  # Changed notebooks are executed in parallel before Sphinx reads them (book/_ext).
+  local_extensions:
+    parallel_execution: book/_ext
   extra_extensions:
     - sphinx_exercise
     # MathJax 3 served from the book itself (copied to _build/html/_static/mathjax),
