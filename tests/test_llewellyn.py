@@ -250,10 +250,15 @@ def test_abs_plus_minus_re_everywhere_vs_mpmath():
 @SETTINGS
 @given(p=TWO_PORTS)
 def test_ratio_against_independent_formula(p):
-    """llewellyn_ratio = 2 Re p11 Re p22 / (|p12 p21| + Re p12 p21), evaluated here directly with mpmath."""
-    prod = mp.mpc(complex(p[0, 1])) * mp.mpc(complex(p[1, 0]))
-    rhs = abs(prod) + mp.re(prod)
-    lhs = 2 * mp.re(mp.mpc(complex(p[0, 0]))) * mp.re(mp.mpc(complex(p[1, 1])))
+    """llewellyn_ratio = 2 Re p11 Re p22 / (|p12 p21| + Re p12 p21), evaluated here directly with mpmath.
+
+    At 80 digits whatever precision another test module left set: |x| + Re x cancels
+    about 32 digits for x = -1 + 1.2e-16 j (40 digits left 8 and failed at rel=1e-9).
+    """
+    with mp.workdps(80):
+        prod = mp.mpc(complex(p[0, 1])) * mp.mpc(complex(p[1, 0]))
+        rhs = abs(prod) + mp.re(prod)
+        lhs = 2 * mp.re(mp.mpc(complex(p[0, 0]))) * mp.re(mp.mpc(complex(p[1, 1])))
     got = float(tp.llewellyn_ratio(p[:, :, None])[0])
     if rhs == 0:
         assert np.isinf(got)

@@ -24,9 +24,9 @@ SD = dict(k_c=5000.0, b_c=8.0)  # spring-damper (8)
 MD = dict(m_c=0.5, b_c=3.0)  # mass-damper (17)
 
 #: name -> (function, valid keyword arguments, {parameter: kind})
-POS, NONNEG, POS_INF, FINITE = "(0, inf)", "[0, inf)", "(0, inf]", "finite"
+POS, NONNEG, POS_INF, FINITE, WBAND = "(0, inf)", "[0, inf)", "(0, inf]", "finite", "(0, pi/T)"
 FUNCS = {
-    "w_grid": (tp.w_grid, dict(T=T, n=10, w_min=1.0), {"T": POS, "w_min": POS}),
+    "w_grid": (tp.w_grid, dict(T=T, n=10, w_min=1.0), {"T": POS, "w_min": WBAND}),
     "z_of_w": (tp.z_of_w, dict(w=W, T=T), {"T": POS}),
     "tustin": (tp.tustin, dict(z=Z, T=T), {"T": POS}),
     "rectangular": (tp.rectangular, dict(z=Z, T=T), {"T": POS}),
@@ -84,7 +84,8 @@ FUNCS = {
                                        {"b": NONNEG, "T": POS, "B": FINITE}),
 }
 
-_BAD = {POS: [-1.0, 0.0, np.inf], NONNEG: [-1.0, np.inf], POS_INF: [-1.0, 0.0], FINITE: [np.inf, -np.inf]}
+_BAD = {POS: [-1.0, 0.0, np.inf, 1e-21, 1e21], NONNEG: [-1.0, np.inf, 1e-21, 1e21],
+        POS_INF: [-1.0, 0.0, 1e-21, 1e21], FINITE: [np.inf, -np.inf, 1e21], WBAND: [-1.0, 0.0, np.inf]}
 
 def _name_re(name):
     """The parameter's name as a whole word (so 'b' does not match 'b_c' and 'K' not 'K_p')."""
@@ -227,7 +228,7 @@ def test_w_grid_arguments():
     for n in (1, 0, -3, 2.5, "10"):
         with pytest.raises(ValueError, match=r"n must be an integer >= 2"):
             tp.w_grid(T, n)
-    with pytest.raises(ValueError, match=r"spacing must be 'log' or 'linear'"):
+    with pytest.raises(ValueError, match=r"spacing must be one of \('log', 'linear'\)"):
         tp.w_grid(T, 10, spacing="geometric")
     with pytest.raises(ValueError, match=r"w_min must be in \(0, pi/T\)"):
         tp.w_grid(T, 10, w_min=np.pi / T)
@@ -251,8 +252,11 @@ def test_bound_21_dc_limit_preconditions():
 
 
 def test_non_numeric_parameter():
-    for bad in (None, True, 1j, "heavy"):
-        with pytest.raises(ValueError, match=r"(?<![A-Za-z0-9_])m must be a real number"):
+    """Not a number (numeric strings included): a TypeError that is also a ValueError, naming m."""
+    for bad in (None, True, 1j, "heavy", "0.1", b"0.1", [0.1], np.array([0.1])):
+        with pytest.raises(TypeError, match=r"(?<![A-Za-z0-9_])m must be a real number"):
+            tp.Z_dI(Z, bad, 1.0, T)
+        with pytest.raises(ValueError):
             tp.Z_dI(Z, bad, 1.0, T)
 
 

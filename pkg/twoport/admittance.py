@@ -15,7 +15,7 @@ import numpy as np
 
 from . import _validate as v
 from .device import Z_dI
-from .discrete import ZOH, integrator, unit_circle
+from .discrete import ZOH, UnitCircle, integrator, unit_circle
 from .immittance import TwoPort, as_matrix
 from .llewellyn import abs_minus_re
 
@@ -50,7 +50,11 @@ def _display(z, m, b, T, K_p, K_i):
     """``(Z_dA, T(z))`` of (15) and (14), sharing one evaluation of ``Z_dI``, ``K_PI`` and ``ZOH``."""
     kz = ZOH(z) * K_PI(z, K_p, K_i, T)
     zda = Z_dI(z, m, b, T) + kz
-    return zda, kz / zda
+    if np.any(zda == 0):
+        raise ValueError("Z_dA = Z_dI + K_PI ZOH = 0 at some z: a pole of 1/Z_dA and of T(z)")
+    with np.errstate(over="ignore", invalid="ignore"):
+        t = kz / zda
+    return zda, v.finite_result("T(z)", t, "m, b, T, K_p, K_i")
 
 
 def Z_dA(z, m, b, T, K_p, K_i):
@@ -88,13 +92,18 @@ def Y_cA(z, m_c: float, b_c: float, T: float):
     m_c, b_c = _coupling_mass_damper(m_c, b_c)
     T = v.positive("T", T, "s")
     if math.isinf(m_c):
-        return np.full(np.shape(np.asarray(z)), 1.0 / b_c, dtype=complex)
+        shape = np.shape(z.w) if isinstance(z, UnitCircle) else np.shape(v.complex_array("z", z))
+        return np.full(shape, 1.0 / b_c, dtype=complex)
     return 1.0 / b_c + integrator(z, T) / m_c
 
 
 def Z_cA(z, m_c: float, b_c: float, T: float):
     """Coupling impedance ``Z_cA = 1/Y_cA`` (after (17))."""
-    return 1.0 / Y_cA(z, m_c, b_c, T)
+    y = Y_cA(z, m_c, b_c, T)
+    if np.any(y == 0):
+        raise ValueError("z = 1 - b_c T/m_c is a pole of Z_cA (Y_cA = 0)")
+    with np.errstate(over="ignore", invalid="ignore"):
+        return v.finite_result("Z_cA", 1.0 / y, "m_c, b_c, T and z")
 
 
 def admittance_interface_alt_hybrid(w, m, b, T, K_p, K_i, m_c, b_c) -> TwoPort:
@@ -199,6 +208,8 @@ def inner_loop_poles(m, b, T, K_p, K_i):
     b = v.nonnegative("b", b, "N s/m")
     T = v.positive("T", T, "s")
     K_p, K_i = _gains(K_p, K_i)
+    # In the domain (every parameter 0 or in [1e-20, 1e20]) the coefficients are finite and
+    # the leading one, 2 b + 4 m/T + K_p, is positive: the companion matrix has finite entries.
     P = np.polynomial.Polynomial
     zz = P([0.0, 1.0])
     if K_i == 0:
@@ -206,4 +217,9 @@ def inner_loop_poles(m, b, T, K_p, K_i):
         N = 2 * zz * (b * (zz + 1) + (2 * m / T) * (zz - 1)) + (zz + 1) ** 2 * K_p
     else:
         N = 2 * zz * (zz - 1) * (b * (zz + 1) + (2 * m / T) * (zz - 1)) + (zz + 1) ** 2 * (K_p * (zz - 1) + K_i * T)
-    return np.sort_complex(N.roots())
+    try:
+        roots = N.roots()
+    except np.linalg.LinAlgError as e:  # pragma: no cover - eigenvalues that did not converge
+        raise ValueError(f"the poles of the PI velocity loop could not be computed for m, b, T, K_p, "
+                         f"K_i = {m}, {b}, {T}, {K_p}, {K_i} ({e})") from None
+    return np.sort_complex(v.finite_result("the inner-loop poles", roots, "m, b, T, K_p, K_i"))

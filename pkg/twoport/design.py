@@ -171,12 +171,11 @@ def impedance_margin_u(u, b, k_c, b_c, T):
     k_c = v.nonnegative("k_c", k_c, "N/m")
     b_c = v.nonnegative("b_c", b_c, "N s/m")
     T = v.positive("T", T, "s")
-    uu = np.asarray(u, dtype=float)
-    if not np.all((uu >= 0) & (uu <= 1)):
+    u = v.real_array("u", u)
+    if not np.all((u >= 0) & (u <= 1)):
         raise ValueError("u = cos(w T/2) must lie in [0, 1]")
     K = 0.5 * k_c * T
     a = b_c - K
-    u = np.asarray(u, dtype=float)
     return 2.0 * b * a - a * a * u * (1.0 - u) - K * K * u**3 / (1.0 + u)
 
 
@@ -191,14 +190,14 @@ def design_impedance(m: float, b: float, T: float, b_c: float) -> ImpedanceDesig
 
     Parameters
     ----------
-    m : float
-        Device mass (kg), > 0.  (It does not enter (12); validated for consistency.)
-    b : float
-        Device damping (N s/m), >= 0.  ``b = 0`` is infeasible (Re Z_dI = 0).
-    T : float
-        Sample period (s), > 0.
-    b_c : float
-        Coupling damping (N s/m), >= 0.
+    m : float, 1e-20 <= m <= 1e20
+        Device mass (kg).  (It does not enter (12); validated for consistency.)
+    b : float, b = 0 or 1e-20 <= b <= 1e20
+        Device damping (N s/m).  ``b = 0`` is infeasible (Re Z_dI = 0).
+    T : float, 1e-20 <= T <= 1e20
+        Sample period (s).
+    b_c : float, b_c = 0 or 1e-20 <= b_c <= 1e20
+        Coupling damping (N s/m).
 
     Returns
     -------
@@ -227,7 +226,8 @@ def design_impedance(m: float, b: float, T: float, b_c: float) -> ImpedanceDesig
     K_lo = max(K_lo, 0.0)
     if K_lo > K_hi * (1 + 1e-12):
         return ImpedanceDesign(False, b_c, reason=f"b_c = {b_c:.6g} N s/m is too large for b = {b:.6g} N s/m: the admissible k_c interval is empty")
-    return ImpedanceDesign(True, b_c, 2.0 * K_lo / T, 2.0 * K_hi / T, _w_from_u(u_hi, T))
+    k_c = v.finite_result("the k_c interval", np.array([2.0 * K_lo / T, 2.0 * K_hi / T]), "b, T, b_c")
+    return ImpedanceDesign(True, b_c, float(k_c[0]), float(k_c[1]), _w_from_u(u_hi, T))
 
 
 def max_stiffness_coupling(m: float, b: float, T: float) -> ImpedanceDesign:
@@ -275,12 +275,12 @@ def design_admittance(m: float, b: float, T: float, K_p: float, K_i: float, m_c:
 
     Parameters
     ----------
-    m, b, T : float
-        Device mass (kg, > 0), damping (N s/m, >= 0), sample period (s, > 0).
-    K_p, K_i : float
-        PI velocity-loop gains (N s/m and N/m, >= 0).
-    m_c : float
-        Coupling mass (kg), in (0, inf]; ``inf`` is a pure damper.
+    m, b, T : float, m and T in [1e-20, 1e20], b = 0 or in [1e-20, 1e20]
+        Device mass (kg), damping (N s/m), sample period (s).
+    K_p, K_i : float, each 0 or in [1e-20, 1e20]
+        PI velocity-loop gains (N s/m and N/m).
+    m_c : float, m_c = inf or 1e-20 <= m_c <= 1e20
+        Coupling mass (kg); ``inf`` is a pure damper.
 
     Returns
     -------
@@ -315,6 +315,7 @@ def design_admittance(m: float, b: float, T: float, K_p: float, K_i: float, m_c:
                 Rmax, worst = R_nyq, math.pi / T
         if Rmax <= 0:
             return AdmittanceDesign(False, m_c, reason="the bound (21) is zero: any b_c > 0 works, there is no smallest one")
+        v.finite_result("b_c_min", Rmax, "m, b, T, K_p, K_i")
         return AdmittanceDesign(True, m_c, Rmax, math.inf, worst)
     if K_i > 0 and b > 0:
         return AdmittanceDesign(False, m_c, reason=(
@@ -344,6 +345,7 @@ def design_admittance(m: float, b: float, T: float, K_p: float, K_i: float, m_c:
         return AdmittanceDesign(False, m_c, reason=f"m_c = {m_c:.6g} kg: the admissible b_c interval is empty")
     b_c_min = 1.0 / (tau + a_hi)
     b_c_max = 1.0 / (tau + a_lo)
+    v.finite_result("the b_c interval", np.array([b_c_min, b_c_max]), "m, b, T, K_p, K_i, m_c")
     worst = 0.0 if lw_hi <= logw[0] else math.exp(lw_hi)
     return AdmittanceDesign(True, m_c, b_c_min, b_c_max, worst)
 
@@ -357,12 +359,21 @@ def min_impedance_admittance_coupling(m, b, T, K_p, K_i, m_c_grid=None) -> Admit
     ``m_c_grid`` (default: 60 values from ``1e-3 T`` to ``1e4 m`` kg) and
     ``m_c = inf``, then a bisection to the smallest feasible mass (where
     ``b_c_min``, which grows with ``m_c``, is least).  With ``b > 0`` and
-    ``K_i > 0`` only ``m_c = inf`` is feasible.
+    ``K_i > 0`` only ``m_c = inf`` is feasible.  ``m_c_grid`` : array of
+    float, each in [1e-20, 1e20] kg (the domain of ``m_c``; ``inf`` is always tried).
     """
     m = v.positive("m", m, "kg")
+    b = v.nonnegative("b", b, "N s/m")
     T = v.positive("T", T, "s")
+    K_p, K_i = v.nonnegative("K_p", K_p, "N s/m"), v.nonnegative("K_i", K_i, "N/m")
     if m_c_grid is None:
-        m_c_grid = np.geomspace(max(T * 1e-3, 1e-9), 1e4 * m, 60)
+        m_c_grid = np.geomspace(max(T * 1e-3, 1e-9), min(1e4 * m, v.MAG_MAX), 60)
+    else:
+        m_c_grid = v.real_array("m_c_grid", m_c_grid).reshape(-1)
+        if not np.all((m_c_grid >= v.MAG_MIN) & (m_c_grid <= v.MAG_MAX)):
+            raise ValueError(f"m_c_grid must contain coupling masses in (0, inf) kg "
+                             f"(domain: [{v.MAG_MIN:g}, {v.MAG_MAX:g}]), got values in "
+                             f"[{m_c_grid.min():g}, {m_c_grid.max():g}]")
     best = design_admittance(m, b, T, K_p, K_i, math.inf)
     m_c_grid = np.sort(np.asarray(m_c_grid, dtype=float))
     designs = [design_admittance(m, b, T, K_p, K_i, float(m_c)) for m_c in m_c_grid]
@@ -411,8 +422,14 @@ def _check(build, T, n):
 
 
 def check_impedance(m, b, T, k_c, b_c, n: int = _N_GRID) -> CheckResult:
-    """Llewellyn's criteria (1) for the impedance interface (9) on a dense log grid from ``1e-7 pi/T``, refined at the worst point."""
-    T = v.positive("T", T, "s")
+    """Llewellyn's criteria (1) for the impedance interface (9) on a dense log grid from ``1e-7 pi/T``, refined at the worst point.
+
+    ``m, T`` : float in [1e-20, 1e20]; ``b, k_c, b_c`` : float, 0 or in [1e-20, 1e20]
+    (not both ``k_c`` and ``b_c`` zero); ``n`` : int, 2 <= n <= 10**7.
+    """
+    m, b, T = v.positive("m", m, "kg"), v.nonnegative("b", b, "N s/m"), v.positive("T", T, "s")
+    k_c, b_c = v.nonnegative("k_c", k_c, "N/m"), v.nonnegative("b_c", b_c, "N s/m")
+    n = v.integer("n", n, 2, v.N_MAX)
     res = _check(lambda w: impedance_interface_hybrid(w, m, b, T, k_c, b_c), T, n)
     if b == 0:
         return CheckResult(False, res.eta_min, res.ratio_min, res.worst_w,
@@ -424,8 +441,15 @@ def check_impedance(m, b, T, k_c, b_c, n: int = _N_GRID) -> CheckResult:
 
 
 def check_admittance(m, b, T, K_p, K_i, m_c, b_c, n: int = _N_GRID) -> CheckResult:
-    """Llewellyn's criteria (1) for the admittance interface (18), plus the stability of the inner loop."""
-    T = v.positive("T", T, "s")
+    """Llewellyn's criteria (1) for the admittance interface (18), plus the stability of the inner loop.
+
+    ``m, T, b_c`` : float in [1e-20, 1e20]; ``b, K_p, K_i`` : float, 0 or in [1e-20, 1e20];
+    ``m_c`` : float, inf or in [1e-20, 1e20]; ``n`` : int, 2 <= n <= 10**7.
+    """
+    m, b, T = v.positive("m", m, "kg"), v.nonnegative("b", b, "N s/m"), v.positive("T", T, "s")
+    K_p, K_i = v.nonnegative("K_p", K_p, "N s/m"), v.nonnegative("K_i", K_i, "N/m")
+    m_c, b_c = v.positive_or_inf("m_c", m_c, "kg"), v.positive("b_c", b_c, "N s/m")
+    n = v.integer("n", n, 2, v.N_MAX)
     res = _check(lambda w: admittance_interface_alt_hybrid(w, m, b, T, K_p, K_i, m_c, b_c), T, n)
     why = _admittance_checks(m, b, T, K_p, K_i)
     if why:

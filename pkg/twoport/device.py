@@ -27,11 +27,22 @@ def _mbT(m, b, T):
     return v.positive("m", m, "kg"), v.nonnegative("b", b, "N s/m"), v.positive("T", T, "s")
 
 
+def _reciprocal(den, pole):
+    if np.any(den == 0):
+        raise ValueError(f"{pole} is a pole of the device admittance")
+    with np.errstate(over="ignore", invalid="ignore"):
+        return v.finite_result("the device admittance", 1.0 / den, "m, b and the frequency points")
+
+
 def Y_d_continuous(s, m: float, b: float):
-    """Continuous device admittance ``1/(m s + b)`` (Laplace transform of (3))."""
+    """Continuous device admittance ``1/(m s + b)`` (Laplace transform of (3)).
+
+    ``s`` : complex array, finite, ``|s| <= 1e20``; ``m`` : float, 1e-20 <= m <= 1e20 (kg);
+    ``b`` : float, 0 or 1e-20 <= b <= 1e20 (N s/m).
+    """
     m = v.positive("m", m, "kg")
     b = v.nonnegative("b", b, "N s/m")
-    return 1.0 / (m * np.asarray(s, dtype=complex) + b)
+    return _reciprocal(m * v.complex_array("s", s) + b, "s = -b/m")
 
 
 def Y_dI(z, m: float, b: float, T: float):
@@ -40,7 +51,7 @@ def Y_dI(z, m: float, b: float, T: float):
     Equals ``T (z + 1) / ((2 m + b T) z - (2 m - b T))``.
     """
     m, b, T = _mbT(m, b, T)
-    return 1.0 / (m * tustin(z, T) + b)
+    return _reciprocal(m * tustin(z, T) + b, "z with Tustin s = -b/m")
 
 
 def Z_dI(z, m: float, b: float, T: float):

@@ -36,26 +36,25 @@ def w_grid(T: float, n: int = 2000, spacing: str = "log", w_min: float | None = 
 
     Parameters
     ----------
-    T : float
-        Sample period (s), > 0.
-    n : int
-        Number of points, >= 2.
+    T : float, 1e-20 <= T <= 1e20
+        Sample period (s).
+    n : int, 2 <= n <= 10**7
+        Number of points.
     spacing : {'log', 'linear'}
         'log': geometric from ``w_min`` (default ``1e-5 pi/T``) to
         ``(1 - 1e-9) pi/T``.  'linear': the midpoints of ``n`` equal cells
         of ``(0, pi/T)``, so both ends are avoided by half a cell.
+    w_min : float, 1e-15 pi/T <= w_min < pi/T, optional
+        Lowest frequency of the 'log' grid (rad/s).
     """
     T = v.positive("T", T, "s")
-    n = v.integer("n", n, 2)
+    n = v.integer("n", n, 2, v.N_MAX)
+    spacing = v.choice("spacing", spacing, ("log", "linear"))
     wn = np.pi / T
     if spacing == "log":
-        lo = 1e-5 * wn if w_min is None else v.positive("w_min", w_min, "rad/s")
-        if lo >= wn:
-            raise ValueError(f"w_min must be in (0, pi/T) = (0, {wn:.6g}) rad/s, got {lo}")
-        return np.geomspace(lo, (1.0 - 1e-9) * wn, int(n))
-    if spacing == "linear":
-        return (np.arange(int(n)) + 0.5) * (wn / int(n))
-    raise ValueError(f"spacing must be 'log' or 'linear', got {spacing!r}")
+        lo = 1e-5 * wn if w_min is None else v.frequency("w_min", w_min, T)
+        return np.geomspace(lo, max(lo, (1.0 - 1e-9) * wn), int(n))
+    return (np.arange(int(n)) + 0.5) * (wn / int(n))
 
 
 def z_of_w(w, T: float) -> np.ndarray:
@@ -136,6 +135,11 @@ def _on_circle(z):
     return np.abs(np.abs(z) - 1.0) < 1e-12
 
 
+def _points(z):
+    """``z`` as a complex array: finite, ``|z| <= 1e20``, not empty (or a :class:`UnitCircle`)."""
+    return z if isinstance(z, UnitCircle) else v.complex_array("z", z)
+
+
 def z_minus_1(z):
     """``z - 1``, to full relative precision on the unit circle.
 
@@ -146,7 +150,7 @@ def z_minus_1(z):
     """
     if isinstance(z, UnitCircle):
         return z.zm1
-    z = np.asarray(z, dtype=complex)
+    z = _points(z)
     th = np.angle(z)
     exact = 2j * np.sin(0.5 * th) * np.exp(0.5j * th)
     return np.where(_on_circle(z), exact, z - 1.0)
@@ -156,7 +160,7 @@ def z_plus_1(z):
     """``z + 1``, to full relative precision on the unit circle (near Nyquist: ``2 cos(theta/2) exp(j theta/2)``)."""
     if isinstance(z, UnitCircle):
         return z.zp1
-    z = np.asarray(z, dtype=complex)
+    z = _points(z)
     th = np.angle(z)
     exact = 2.0 * np.cos(0.5 * th) * np.exp(0.5j * th)
     return np.where(_on_circle(z), exact, z + 1.0)
@@ -172,14 +176,15 @@ def tustin(z, T: float):
     if isinstance(z, UnitCircle):
         _same_T(z, T)
         return z._complex(0.0, (2.0 / T) * z.tan_half)
-    z = np.asarray(z, dtype=complex)
+    z = _points(z)
     if np.any(z == -1):
         raise ValueError("z = -1 (the Nyquist frequency) is a pole of the Tustin substitution")
     th = np.angle(z)
     # On the circle s is exactly imaginary: j (2/T) tan(theta/2), with no rounding in its real part.
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         general = z_minus_1(z) / z_plus_1(z)
-    return (2.0 / T) * np.where(_on_circle(z), 1j * np.tan(0.5 * th), general)
+        s = (2.0 / T) * np.where(_on_circle(z), 1j * np.tan(0.5 * th), general)
+    return v.finite_result("the Tustin s", s, "z (too close to -1) and T")
 
 
 def rectangular(z, T: float):
@@ -206,7 +211,9 @@ def integrator(z, T: float):
     zm1 = z_minus_1(z)
     if np.any(zm1 == 0):
         raise ValueError("z = 1 (w = 0) is a pole of the integrator T/(z - 1)")
-    return T / zm1
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = T / zm1
+    return v.finite_result("the integrator T/(z - 1)", out, "z (too close to 1) and T")
 
 
 def ZOH(z):
@@ -217,10 +224,12 @@ def ZOH(z):
     """
     if isinstance(z, UnitCircle):
         return z.zoh
-    z = np.asarray(z, dtype=complex)
+    z = _points(z)
     if np.any(z == 0):
         raise ValueError("z = 0 is a pole of ZOH(z)")
-    return z_plus_1(z) / (2.0 * z)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = z_plus_1(z) / (2.0 * z)
+    return v.finite_result("ZOH(z)", out, "z (too close to 0)")
 
 
 def zoh_exact(w, T: float):
@@ -232,7 +241,7 @@ def zoh_exact(w, T: float):
     operator, so ``w`` is not limited to the Nyquist band).
     """
     T = v.positive("T", T, "s")
-    w = np.asarray(w, dtype=float)
-    if not np.all(np.isfinite(w)) or np.any(w < 0):
-        raise ValueError("w must contain finite angular frequencies >= 0 rad/s")
+    w = v.real_array("w", w)
+    if np.any(w < 0) or np.any(w * T > v.MAG_MAX):
+        raise ValueError(f"w must contain finite angular frequencies >= 0 rad/s with w T <= {v.MAG_MAX:g}")
     return np.sinc(w * T / (2 * np.pi)) * np.exp(-0.5j * w * T)

@@ -50,6 +50,8 @@ def dual_matrix(p):
 
 def dual(tp: TwoPort) -> TwoPort:
     """The dual two-port (efforts <-> flows): Z <-> Y, H <-> G."""
+    if not isinstance(tp, TwoPort):
+        raise TypeError(f"tp must be a TwoPort, got {type(tp).__name__}")
     return TwoPort(dual_matrix(tp.p), DUAL_FORM[tp.form], tp.w)
 
 

@@ -23,12 +23,16 @@ All twelve conversions are built from three exact primitives: full
 inversion (Z<->Y, H<->G), partial inversion of port 2 (Z<->H, Y<->G) and
 partial inversion of port 1 (Z<->G, Y<->H).  A conversion that does not
 exist (division by a zero parameter) raises :class:`ValueError`.
+Entries must be finite with magnitude at most ``twoport._validate.P_MAX``
+(1e75), so that products of two entries and their squares stay finite.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+
+from . import _validate as v
 
 __all__ = [
     "FORMS",
@@ -47,28 +51,30 @@ FORMS = ("z", "y", "h", "g")
 
 
 def as_matrix(p11, p12, p21, p22) -> np.ndarray:
-    """Stack four parameters (scalars or arrays) into a ``(2, 2, ...)`` array."""
+    """Stack four parameters (scalars or arrays, ``|p| <= 1e75``) into a ``(2, 2, ...)`` array."""
+    p11, p12, p21, p22 = (v.complex_array(n, x, v.P_MAX) for n, x in
+                          (("p11", p11), ("p12", p12), ("p21", p21), ("p22", p22)))
     shape = np.broadcast_shapes(*(np.shape(p) for p in (p11, p12, p21, p22)))
     out = np.empty((2, 2) + shape, dtype=complex)
     out[0, 0], out[0, 1], out[1, 0], out[1, 1] = p11, p12, p21, p22
     return out
 
 
-def _check(p) -> np.ndarray:
-    p = np.asarray(p, dtype=complex)
+def _check(p, name="p") -> np.ndarray:
+    """``p`` as a complex ``(2, 2, ...)`` array of finite entries with ``|p| <= P_MAX``."""
+    p = v.complex_array(f"two-port parameters {name}", p, v.P_MAX)
     if p.ndim < 2 or p.shape[:2] != (2, 2):
-        raise ValueError(f"two-port parameters must have shape (2, 2, ...), got {p.shape}")
-    # One pass: a NaN or inf anywhere makes the sum non-finite (finite entries
-    # could overflow only near 1e308, where the exact test below decides).
-    if not np.isfinite(p.sum()) and not np.all(np.isfinite(p)):
-        raise ValueError("two-port parameters must be finite (no NaN or inf)")
+        raise ValueError(f"two-port parameters {name} must have shape (2, 2, ...), got {p.shape}")
     return p
 
 
 def _divide(num, den, what):
     if np.any(den == 0):
         raise ValueError(f"conversion does not exist: {what} = 0 at some frequency")
-    return num / den
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = num / den
+    # A tiny (subnormal) determinant can overflow the quotient: say so instead of returning inf.
+    return v.finite_result(f"the conversion (division by {what})", out, "two-port parameters")
 
 
 def _invert(p):
@@ -166,9 +172,8 @@ _CONVERT = {
 
 def convert(p, src: str, dst: str):
     """Convert parameters ``p`` from form ``src`` to form ``dst`` (each one of 'z', 'y', 'h', 'g')."""
-    for name, f in (("src", src), ("dst", dst)):
-        if f not in FORMS:
-            raise ValueError(f"{name} must be one of {FORMS}, got {f!r}")
+    v.choice("src", src, FORMS)
+    v.choice("dst", dst, FORMS)
     if src == dst:
         return _check(p).copy()
     return _CONVERT[(src, dst)](p)
@@ -180,14 +185,15 @@ def to_abcd(p, form: str):
     The chain form is the one in which cascades multiply.  Computed from the
     hybrid form: ``ABCD = -[[det H, h11], [h22, 1]] / h21``.
     """
-    h = convert(p, form, "h")
+    h = convert(p, v.choice("form", form, FORMS), "h")
     det = h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0]
     return -_divide(np.array([[det, h[0, 0]], [h[1, 1], np.ones_like(det)]]), h[1, 0], "h21")
 
 
 def from_abcd(t, form: str):
     """Inverse of :func:`to_abcd`: ``H = [[B, det T], [-1, C]] / D``, then to ``form``."""
-    t = _check(t)
+    v.choice("form", form, FORMS)
+    t = _check(t, "t")
     det = t[0, 0] * t[1, 1] - t[0, 1] * t[1, 0]
     h = _divide(np.array([[t[0, 1], det], [-np.ones_like(det), t[1, 0]]]), t[1, 1], "D")
     return convert(h, "h", form)
@@ -195,9 +201,13 @@ def from_abcd(t, form: str):
 
 def cascade(a, form_a: str, b, form_b: str, form: str = "h"):
     """Cascade two two-ports (port 2 of ``a`` drives port 1 of ``b``); result in ``form``."""
-    ta = to_abcd(a, form_a)
-    tb = to_abcd(b, form_b)
-    return from_abcd(np.einsum("ij...,jk...->ik...", ta, tb), form)
+    ta = to_abcd(a, v.choice("form_a", form_a, FORMS))
+    tb = to_abcd(b, v.choice("form_b", form_b, FORMS))
+    v.choice("form", form, FORMS)
+    with np.errstate(over="ignore", invalid="ignore"):
+        t = np.einsum("ij...,jk...->ik...", ta, tb)
+    v.finite_result("the chain matrix of the cascade", t, "two-ports a and b")
+    return from_abcd(t, form)
 
 
 def input_impedance(p, form: str, Z_L=None, Y_L=None):
@@ -211,26 +221,42 @@ def input_impedance(p, form: str, Z_L=None, Y_L=None):
     ``1/Z_in = y11 - y12 y21/(y22 + Y_L)``, ``1/Z_in = g11 - g12 g21/(g22 + Z_L)``.
     Returns ``np.inf`` where the result is unbounded.
     """
-    if form not in FORMS:
-        raise ValueError(f"form must be one of {FORMS}, got {form!r}")
+    v.choice("form", form, FORMS)
     if (Z_L is None) == (Y_L is None):
         raise ValueError("give exactly one of Z_L or Y_L")
     p = _check(p)
     # The form's natural load: Z_L for Z and G (it adds to p22 as an impedance), Y_L for Y and H.
     wants_Z = form in ("z", "g")
-    given = np.asarray(Z_L if Z_L is not None else Y_L, dtype=complex)
+    given = _load("Z_L" if Z_L is not None else "Y_L", Z_L if Z_L is not None else Y_L)
     load = given if wants_Z == (Z_L is not None) else _inverse(given)
     den = p[1, 1] + load
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         frac = np.where(np.isinf(load), 0.0, p[0, 1] * p[1, 0] / np.where(den == 0, 1.0, den))
-    out = np.where(den == 0, np.inf, p[0, 0] - frac)
+        out = np.where(den == 0, np.inf, p[0, 0] - frac)
+    if np.any(np.isnan(out)):  # a subnormal denominator: no honest finite answer
+        raise ValueError("the input impedance overflows: p22 + load is too close to 0 "
+                         "for the two-port parameters p")
     return _inverse(out) if form in ("y", "g") else out
+
+
+def _load(name, x):
+    """A one-port load: finite with ``|x| <= P_MAX``, or a real ``inf`` (rigid / free end)."""
+    a = np.asarray(x) if isinstance(x, (int, float, complex, np.number)) else x
+    a = v._array(name, a, "iufc", "a number or an array of numbers (np.inf allowed)")
+    a = a.astype(complex)
+    if a.size == 0:
+        raise ValueError(f"{name} must contain at least one value, got an empty array")
+    inf = np.isinf(a.real) & (a.real > 0) & (a.imag == 0)
+    if not np.all(inf | (np.abs(a) <= v.P_MAX)):
+        raise ValueError(f"{name} must be finite with magnitude <= {v.P_MAX:g}, or np.inf "
+                         "(no NaN, no -inf or complex infinity)")
+    return a
 
 
 def _inverse(x):
     """``1/x`` for immittances, with ``1/0 = inf`` and ``1/inf = 0`` (a free end and a rigid one)."""
     x = np.asarray(x, dtype=complex)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         inv = 1.0 / np.where((x == 0) | np.isinf(x), 1.0, x)
     return np.where(x == 0, np.inf, np.where(np.isinf(x), 0.0, inv))
 
@@ -263,10 +289,16 @@ class TwoPort:
     w: np.ndarray
 
     def __post_init__(self):
-        if self.form not in FORMS:
-            raise ValueError(f"form must be one of {FORMS}, got {self.form!r}")
-        object.__setattr__(self, "p", _check(self.p))
-        object.__setattr__(self, "w", np.asarray(self.w, dtype=float))
+        v.choice("form", self.form, FORMS)
+        p = _check(self.p)
+        w = v.real_array("w", self.w)
+        if w.shape != p.shape[2:]:
+            if w.size != p[0, 0].size:
+                raise ValueError(f"w must have one frequency per entry of p.shape[2:] = {p.shape[2:]}, "
+                                 f"got shape {w.shape}")
+            w = w.reshape(p.shape[2:])
+        object.__setattr__(self, "p", p)
+        object.__setattr__(self, "w", w)
 
     def to(self, form: str) -> "TwoPort":
         """The same network in another immittance form."""

@@ -59,8 +59,7 @@ def impedance_interface_hybrid(w, m, b, T, k_c, b_c, sign: str = "corrected") ->
     ``h21 = -1`` (``sign='corrected'``, the default, derived by cascading (7)
     with the coupling) or ``h21 = +1`` (``sign='printed'``, as printed).
     """
-    if sign not in ("corrected", "printed"):
-        raise ValueError(f"sign must be 'corrected' or 'printed', got {sign!r}")
+    v.choice("sign", sign, ("corrected", "printed"))
     T = v.positive("T", T, "s")
     z = unit_circle(w, T)
     h21 = -1.0 if sign == "corrected" else 1.0

@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import _validate as v
 from .immittance import _check
 
 __all__ = [
@@ -46,9 +47,13 @@ def abs_plus_re(x):
 
     Uses ``Im(x)^2 / (|x| - Re x)`` where ``Re x < 0``, which avoids the
     cancellation of the direct sum (the interfaces (9) and (18) have
-    ``p12 p21 -> -1`` as ``w -> 0``).
+    ``p12 p21 -> -1`` as ``w -> 0``).  ``x`` : complex array, ``|x| <= 1e150``
+    (``Im(x)^2`` must not overflow).
     """
-    x = np.asarray(x, dtype=complex)
+    return _abs_plus_re(v.complex_array("x", x, 1e150))
+
+
+def _abs_plus_re(x):
     a, r = np.abs(x), x.real
     with np.errstate(divide="ignore", invalid="ignore"):
         stable = x.imag**2 / (a - r)
@@ -57,7 +62,7 @@ def abs_plus_re(x):
 
 def abs_minus_re(x):
     """``|x| - Re x = |x| (1 - cos(angle x))``, accurate also when ``x`` is near the positive real axis."""
-    return abs_plus_re(-np.asarray(x, dtype=complex))
+    return _abs_plus_re(-v.complex_array("x", x, 1e150))
 
 
 def _sides(p):
@@ -66,14 +71,15 @@ def _sides(p):
     ``lhs = 2 Re p11 Re p22``, ``rhs = |p12 p21| + Re(p12 p21)`` (without cancellation).
     """
     prod = p[0, 1] * p[1, 0]
-    return 2.0 * p[0, 0].real * p[1, 1].real, abs_plus_re(prod), prod
+    return 2.0 * p[0, 0].real * p[1, 1].real, _abs_plus_re(prod), prod
 
 
 def _eta(lhs, prod):
     num = lhs - prod.real
     den = np.abs(prod)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(den > 0, num / np.where(den > 0, den, 1.0), np.sign(num) * np.inf)
+        # p12 p21 = 0 (unilateral): +inf, also for num = 0 (0/0: (1) holds with equality), -inf if num < 0.
+        return np.where(den > 0, num / np.where(den > 0, den, 1.0), np.where(num >= 0, np.inf, -np.inf))
 
 
 def _margin(lhs, rhs):
@@ -162,9 +168,21 @@ def llewellyn_test(p, w, tol: float = 1e-12) -> LlewellynResult:
 
     ``tol`` is a relative tolerance on the normalised margin, so that a
     coupling designed exactly onto the bound (equality in (1)) passes.
+
+    Parameters
+    ----------
+    p : array, shape (2, 2, ...)
+        Immittance parameters, finite, ``|p| <= 1e75``.
+    w : array of float
+        Finite frequencies, one per entry of ``p.shape[2:]`` (only reported, as ``worst_w``).
+    tol : float, 0 <= tol < 1
     """
     p = _check(p)
-    w = np.asarray(w, dtype=float)
+    tol = v.tolerance("tol", tol)
+    w = v.real_array("w", w).reshape(-1)
+    if w.size != p[0, 0].size:
+        raise ValueError(f"w must have one frequency per entry of p.shape[2:] = {p.shape[2:]}, "
+                         f"got {w.size} values")
     re11, re22 = p[0, 0].real, p[1, 1].real
     # Re p22 >= 0 is checked explicitly: (1) implies it only where Re p11 > 0
     # (with Re p11 = 0 the second inequality reduces to 0 >= |x| + Re x and
@@ -175,7 +193,7 @@ def llewellyn_test(p, w, tol: float = 1e-12) -> LlewellynResult:
     margin = _margin(lhs, rhs)
     c2 = bool(np.all(margin >= -tol))
     eta = _eta(lhs, prod)
-    i = int(np.argmin(margin))
+    i = int(np.argmin(np.reshape(margin, -1)))
     return LlewellynResult(c1 and c2, float(np.min(eta)), float(w[i]), c1, c2)
 
 

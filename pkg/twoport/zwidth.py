@@ -17,12 +17,12 @@ the impedance display can have a *smaller* magnitude than the free one.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-import math
-
+from . import _validate as v
 from .admittance import admittance_interface_alt_hybrid
 from .design import design_admittance, max_stiffness_coupling
 from .discrete import w_grid
@@ -51,6 +51,8 @@ class ZWidth:
 
 def z_width(tp: TwoPort) -> ZWidth:
     """Free and rigid driving-point impedances of any interface two-port."""
+    if not isinstance(tp, TwoPort):
+        raise TypeError(f"tp must be a TwoPort, got {type(tp).__name__}")
     return ZWidth(tp.w, tp.input_impedance(Z_L=0.0), tp.input_impedance(Z_L=np.inf))
 
 
@@ -66,6 +68,8 @@ def admittance_zwidth(w, m, b, T, K_p, K_i, m_c, b_c) -> ZWidth:
 
 def zwidth_db(zw: ZWidth):
     """``20 log10 |Z_rigid/Z_free|`` per frequency (dB)."""
+    if not isinstance(zw, ZWidth):
+        raise TypeError(f"zw must be a ZWidth, got {type(zw).__name__}")
     return 20.0 * np.log10(zw.ratio)
 
 
@@ -94,9 +98,14 @@ class ZWidthSweep:
 
 
 def _sweep(base, vary, values, design, zwidth, n, w_min_hz):
-    if vary not in base:
-        raise ValueError(f"vary must be one of {sorted(base)}, got {vary!r}")
-    values = np.atleast_1d(np.asarray(values, dtype=float))
+    v.choice("vary", vary, tuple(sorted(base)))
+    values = v.real_array("values", values).reshape(-1)
+    n = v.integer("n", n, 2, v.N_MAX)
+    # w_min_hz up front, against every sample period of the sweep (named as given, in Hz).
+    for T in (values if vary == "T" else [base["T"]]):
+        T = v.positive("T", T, "s")
+        if w_min_hz is not None:
+            v.frequency("w_min_hz", w_min_hz, T, hz=True)
     designs, zws = [], []
     for x in values:
         p = {**base, vary: float(x)}
@@ -105,7 +114,8 @@ def _sweep(base, vary, values, design, zwidth, n, w_min_hz):
         if not d.feasible:
             zws.append(None)
             continue
-        w_min = None if w_min_hz is None else 2.0 * math.pi * w_min_hz
+        w_min = None if w_min_hz is None else 2.0 * math.pi * v.frequency("w_min_hz", w_min_hz,
+                                                                           p["T"], hz=True)
         zws.append(zwidth(w_grid(p["T"], n, w_min=w_min), p, d))
     return ZWidthSweep(vary, values, designs, zws)
 
