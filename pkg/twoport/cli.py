@@ -13,13 +13,23 @@ An unbounded value (``b_c_max``, ``m_c = inf``, the ``eta_min`` of a unilateral
 interface) is printed as ``null``: JSON has no infinity.
 An infeasible design exits 0 with ``{"feasible": false, "reason": ...}``.
 Bad input exits 2 with one line on stderr naming the parameter and its
-valid range, and nothing on stdout.
+valid range, and nothing on stdout; so does a flag given twice.
+
+A number on the command line is an ASCII decimal literal: an optional sign,
+digits with an optional decimal point, an optional exponent (``0.1``, ``+1``,
+``-2.5``, ``1e3``, ``5E-3``), or ``inf``/``infinity`` (any case, optionally
+signed).  Underscores (``1_0``), non-ASCII digits, hexadecimal and ``nan``
+are not numbers.  Each value must then lie in the library's domain
+(:mod:`twoport._validate`: magnitudes 0 or in [1e-20, 1e20], SI units).
+A closed stdout (``| head -c0``) ends the program quietly with exit code 1
+(Python's advice on SIGPIPE).
 """
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import os
 import re
 import sys
 
@@ -32,8 +42,25 @@ class UsageError(Exception):
     """Bad command-line input; the message is the one line printed on stderr."""
 
 
+#: What a number is on the command line (see the module docstring).
+NUMBER = re.compile(r"[+-]?(?:(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|inf|infinity)",
+                    re.IGNORECASE | re.ASCII)
+
+
+class _Once(argparse.Action):
+    """Store an option's value; a second occurrence is an error (not a silent override)."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        seen = namespace.__dict__.setdefault("_seen", set())
+        if self.dest in seen:
+            parser.error(f"{option_string} given more than once")
+        seen.add(self.dest)
+        setattr(namespace, self.dest, values)
+
+
 class _Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)  # '--m-' must not silently mean '--m-c'
         super().__init__(*args, **kwargs)
         # Let values such as -1e-3, -inf or -nan through to the range check
         # (argparse's own pattern takes '-1e-3' for an option).
@@ -63,8 +90,11 @@ def _value(ns, name, required=True):
         if required:
             raise UsageError(f"missing option {_FLAG[name]}, a value in {_RANGE[check]} {unit}")
         return None
+    if not NUMBER.fullmatch(raw):
+        raise UsageError(f"{_FLAG[name]} must be a number in {_RANGE[check]} {unit} "
+                         f"(an ASCII decimal literal such as 0.1, 1e-3 or inf), got {raw!r}")
     try:
-        return check(_FLAG[name], raw, unit)
+        return check(_FLAG[name], float(raw), unit)
     except ValueError as e:
         raise UsageError(str(e)) from None
 
@@ -78,12 +108,17 @@ def _num(x):
 
 
 def _build_parser():
-    p = _Parser(prog="python -m twoport", description="Two-port design of unconditionally stable haptic interfaces (Adams & Hannaford 1998).")
+    p = _Parser(prog="python -m twoport",
+                description="Two-port design of unconditionally stable haptic interfaces "
+                            "(Adams & Hannaford 1998).",
+                epilog="A number is an ASCII decimal literal (0.1, +1, 1e-3) or inf; not nan, "
+                       "1_0 or non-ASCII digits. Values: SI units, 0 or magnitudes in "
+                       "[1e-20, 1e20]. A flag may be given once.")
     sub = p.add_subparsers(dest="command")
 
     def opts(sp, names):
         for n in names:
-            sp.add_argument(_FLAG[n], dest=n, default=None, metavar=n.upper())
+            sp.add_argument(_FLAG[n], dest=n, default=None, metavar=n.upper(), action=_Once)
 
     d = sub.add_parser("design", help="design a virtual coupling")
     dsub = d.add_subparsers(dest="display")
@@ -94,7 +129,7 @@ def _build_parser():
     opts(csub.add_parser("impedance"), ["m", "b", "T", "k_c", "b_c"])
     opts(csub.add_parser("admittance"), ["m", "b", "T", "k_p", "k_i", "m_c", "b_c"])
     f = sub.add_parser("figures", help="regenerate every figure as PNG")
-    f.add_argument("--out", default="figures")
+    f.add_argument("--out", default=None, action=_Once, help="output directory (default: figures)")
     return p
 
 
@@ -106,9 +141,7 @@ def run(argv):
     if ns.command is None:
         raise UsageError("missing command: one of design, check, figures")
     if ns.command == "figures":
-        from .figures import write_all
-
-        return {"written": [str(p) for p in write_all(ns.out)]}
+        return {"written": _figures("figures" if ns.out is None else ns.out)}
     if getattr(ns, "display", None) is None:
         raise UsageError(f"missing display type after '{ns.command}': impedance or admittance")
     m, b, T = (_value(ns, k) for k in ("m", "b", "T"))
@@ -143,13 +176,55 @@ def run(argv):
     return out
 
 
+def _figures(out):
+    """Write every figure into the directory ``out`` (created if missing); UsageError if it cannot be."""
+    from pathlib import Path
+
+    if not out.strip():
+        raise UsageError("--out must be a directory path, got an empty string")
+    path = Path(out)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise UsageError(f"--out {out!r} cannot be used as a directory: {e.strerror}") from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise UsageError(f"--out {out!r} is not a writable directory")
+    from .figures import write_all
+
+    try:
+        return [str(p) for p in write_all(path)]
+    except OSError as e:
+        raise UsageError(f"--out {out!r}: writing a figure failed: {e.strerror}") from None
+
+
 def main(argv=None) -> int:
-    """Entry point; returns the process exit code."""
+    """Entry point; returns the process exit code (0 done, 2 bad input, 1 closed stdout or a bug)."""
     argv = sys.argv[1:] if argv is None else argv
     try:
         result = run(argv)
+        text = json.dumps(result, allow_nan=False)
     except UsageError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
-    print(json.dumps(result, allow_nan=False))
+    except SystemExit as e:  # --help (argparse printed it and exits 0)
+        return e.code if isinstance(e.code, int) else 0
+    except ValueError as e:  # the library's domain check, for a value the CLI let through
+        print(f"error: {str(e).splitlines()[0]}", file=sys.stderr)
+        return 2
+    except Exception as e:  # a bug: still one line, never a traceback
+        print(f"error: internal error (please report): {type(e).__name__}: {e}".splitlines()[0],
+              file=sys.stderr)
+        return 1
+    try:
+        print(text)
+        sys.stdout.flush()
+    except BrokenPipeError:
+        # https://docs.python.org/3/library/signal.html#note-on-sigpipe: point stdout at devnull
+        # so that the interpreter's final flush does not fail again, and exit 1.
+        try:
+            devnull = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(devnull, sys.stdout.fileno())
+        except (OSError, ValueError, AttributeError):  # in-process, with a stream that has no fd
+            pass
+        return 1
     return 0
