@@ -23,11 +23,12 @@ Magnitudes: ``MAG_MIN = 1e-20 <= |x| <= MAG_MAX = 1e20`` (or exactly 0 where 0 i
     or divide up to about a dozen parameter magnitudes (e.g. ``R^2 c^2`` in
     the admittance design: ``R ~ m K_p/(b T)``, ``c ~ T/(m_c tan(w T/2))``,
     squared), so ``12 x 20 = 240 < 308`` decades keep every intermediate
-    inside the normal doubles with room for ``cot(w T/2) <= 1e15``.  The
-    breaking points were measured (tests/test_properties.py): at 1e±30
-    ``design_admittance`` already loses the bound (21) to overflow in
-    ``|T(z)| - Re T(z)``; at 1e±150 ``b T`` and ``m/(b T)`` overflow or
-    underflow outright; ``T = 1e-310`` is subnormal.
+    a normal double with room for ``cot(w T/2) <= 1e15`` (an overflow is
+    loud, an underflow to a subnormal silently loses digits).  Measured (a log-uniform scan of the
+    design and check functions with the band widened to 1e-k .. 1e+k): no NaN and
+    no internal error up to k = 100; at k = 120 ``4 m/T`` overflows in
+    :func:`twoport.admittance.inner_loop_poles`; at k = 200 every function
+    fails.  ``T = 1e-310`` is subnormal; ``b = 1e308`` overflows ``b^2``.
 Frequencies ``w`` (rad/s)
     A non-empty real array in the open band ``(0, pi/T)`` with
     ``w >= W_REL_MIN pi/T = 1e-15 pi/T``: below that ``cot(w T/2)``

@@ -137,8 +137,16 @@ def _refine(f, grid, values, mode):
     sgn = 1.0 if mode == "min" else -1.0
     i = int(np.argmin(sgn * values))
     x0, f0 = grid[i], values[i]
-    if 0 < i < len(grid) - 1:
-        res = minimize_scalar(lambda x: sgn * f(x), bounds=(grid[i - 1], grid[i + 1]),
+    if 0 < i < len(grid) - 1 and math.isfinite(f0):
+        # Brent's parabolic steps need finite values: a non-finite one (an infinite ratio
+        # where p12 p21 = 0, a complex root) is replaced by a finite value worse than f0.
+        worse = abs(f0) * 2.0 + 1.0
+
+        def g(x):
+            y = sgn * f(x)
+            return y if math.isfinite(y) else worse
+
+        res = minimize_scalar(g, bounds=(grid[i - 1], grid[i + 1]),
                               method="bounded", options={"xatol": 1e-13 * max(1.0, abs(x0))})
         if res.fun < sgn * f0:  # res.fun is the minimum of sgn * f
             return float(res.x), float(sgn * res.fun)

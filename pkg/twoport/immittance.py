@@ -70,11 +70,11 @@ def _check(p, name="p") -> np.ndarray:
 
 def _divide(num, den, what):
     if np.any(den == 0):
-        raise ValueError(f"conversion does not exist: {what} = 0 at some frequency")
+        raise ValueError(f"conversion of the two-port parameters p does not exist: {what} = 0 at some frequency")
     with np.errstate(over="ignore", invalid="ignore"):
         out = num / den
     # A tiny (subnormal) determinant can overflow the quotient: say so instead of returning inf.
-    return v.finite_result(f"the conversion (division by {what})", out, "two-port parameters")
+    return v.finite_result(f"the conversion (division by {what})", out, "two-port parameters p")
 
 
 def _invert(p):

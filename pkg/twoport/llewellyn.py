@@ -55,7 +55,7 @@ def abs_plus_re(x):
 
 def _abs_plus_re(x):
     a, r = np.abs(x), x.real
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         stable = x.imag**2 / (a - r)
     return np.where(r < 0, stable, a + r)
 
@@ -77,14 +77,14 @@ def _sides(p):
 def _eta(lhs, prod):
     num = lhs - prod.real
     den = np.abs(prod)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         # p12 p21 = 0 (unilateral): +inf, also for num = 0 (0/0: (1) holds with equality), -inf if num < 0.
         return np.where(den > 0, num / np.where(den > 0, den, 1.0), np.where(num >= 0, np.inf, -np.inf))
 
 
 def _margin(lhs, rhs):
     scale = np.abs(lhs) + rhs
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         return np.where(scale > 0, (lhs - rhs) / np.where(scale > 0, scale, 1.0), 0.0)
 
 
@@ -135,7 +135,7 @@ def llewellyn_ratio(p):
     where the right-hand side vanishes.
     """
     lhs, rhs, _ = _sides(_check(p))
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         return np.where(rhs > 0, lhs / np.where(rhs > 0, rhs, 1.0), np.where(lhs >= 0, np.inf, -np.inf))
 
 
