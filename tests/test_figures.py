@@ -2,7 +2,8 @@
 and the plotted data against independent closed forms.
 
 The committed files in figures/ are the reference: regenerating them must
-give the same images (``compare_images`` RMS <= 1 on a 0-255 scale).  After
+give the same images, exactly (the same bytes, or else the same decoded pixels:
+a 4x4 patch fails, as a test below shows).  After
 an intended change of a figure, regenerate with ``make figures`` and commit.
 """
 from __future__ import annotations
@@ -17,7 +18,6 @@ import pytest
 matplotlib.use("Agg")
 
 from matplotlib.figure import Figure  # noqa: E402
-from matplotlib.testing.compare import compare_images  # noqa: E402
 
 import twoport as tp  # noqa: E402
 from twoport import figures  # noqa: E402
@@ -89,14 +89,51 @@ def test_write_all_leaves_identical_files_untouched(tmp_path):
             assert p.stat().st_mtime == old, p
 
 
+def _image_difference(expected: Path, actual: Path):
+    """None when the two PNGs are the same image (same bytes, or same decoded RGBA pixels), else why not.
+
+    Exact: the figures are byte-reproducible, so any tolerance would only let
+    a visible change through (an RMS tolerance of 1.0 passed a 4x4 red patch).
+    Pixels are compared when the bytes differ, so that another zlib's
+    compression of the same image still passes.
+    """
+    if expected.read_bytes() == actual.read_bytes():
+        return None
+    from PIL import Image
+
+    a = np.asarray(Image.open(expected).convert("RGBA"))
+    b = np.asarray(Image.open(actual).convert("RGBA"))
+    if a.shape != b.shape:
+        return f"{actual.name}: size {b.shape[1]}x{b.shape[0]}, expected {a.shape[1]}x{a.shape[0]}"
+    n = int(np.count_nonzero(np.any(a != b, axis=-1)))
+    return None if n == 0 else f"{actual.name}: {n} pixels differ from {expected}"
+
+
 @pytest.mark.parametrize("name", EXPECTED_NAMES)
 def test_regression_against_committed_png(generated, name):
     out, _ = generated
     expected = COMMITTED / name
     if not expected.exists():
         pytest.fail(f"{expected} is missing: run `make figures` and commit the result")
-    diff = compare_images(str(expected), str(out / name), tol=1.0)
+    diff = _image_difference(expected, out / name)
     assert diff is None, diff
+
+
+def test_regression_catches_a_4x4_patch(tmp_path):
+    """The comparison fails for a 4x4 red patch in a copy of bound12.png (issue 12), passes for a re-encoding."""
+    from PIL import Image
+
+    img = Image.open(COMMITTED / "bound12.png").convert("RGBA")
+    img.save(tmp_path / "recoded.png", compress_level=1)  # same pixels, other bytes
+    assert (tmp_path / "recoded.png").read_bytes() != (COMMITTED / "bound12.png").read_bytes()
+    assert _image_difference(COMMITTED / "bound12.png", tmp_path / "recoded.png") is None
+    x, y = img.width // 2, img.height // 2
+    for i in range(4):
+        for j in range(4):
+            img.putpixel((x + i, y + j), (255, 0, 0, 255))
+    img.save(tmp_path / "patched.png")
+    diff = _image_difference(COMMITTED / "bound12.png", tmp_path / "patched.png")
+    assert diff is not None and diff.startswith("patched.png: ") and " pixels differ" in diff
 
 
 def test_regenerating_gives_identical_bytes(generated, tmp_path):
