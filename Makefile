@@ -14,7 +14,13 @@ LIBRARY  := $(wildcard pkg/twoport/*.py)
 
 venv: $(STAMP)
 
+# From scratch whenever requirements.txt or pyproject.toml change: pip install only
+# adds, so a removed pin would stay installed; a new venv equals requirements.txt.
+# Stops first, with one line, on a Python older than requires-python (3.11).
 $(STAMP): requirements.txt pyproject.toml
+	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11))' 2>/dev/null || { \
+	  echo "error: $(PYTHON) is Python $$($(PYTHON) -c 'import platform; print(platform.python_version())' 2>/dev/null || echo '(not found)'); twoport-haptics needs Python >= 3.11 (set PYTHON=python3.11)" >&2; exit 1; }
+	rm -rf $(VENV)
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -r requirements.txt
