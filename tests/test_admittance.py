@@ -5,6 +5,7 @@ numerator polynomial of Z_dA), a linear solve of the port equations (3),
 (7), (13) for (16), mpmath at 60-100 digits for the limits of the bound
 (21) at DC and at Nyquist, and python-control (closed PI loop poles).
 """
+
 import control
 import mpmath as mp
 import numpy as np
@@ -17,7 +18,12 @@ import twoport as tp
 M, B, T, KP, KI = 0.1, 1.0, 1e-3, 20.0, 500.0
 DEFAULT = (M, B, T, KP, KI)
 #: (m, b, T, K_p, K_i): defaults; another device; K_p < K_i T/2 (Nyquist limit 0); no integrator
-PARAMS = [DEFAULT, (2.0, 0.3, 1e-2, 5.0, 40.0), (0.1, 1.0, 1e-3, 0.1, 500.0), (0.1, 1.0, 1e-3, 20.0, 0.0)]
+PARAMS = [
+    DEFAULT,
+    (2.0, 0.3, 1e-2, 5.0, 40.0),
+    (0.1, 1.0, 1e-3, 0.1, 500.0),
+    (0.1, 1.0, 1e-3, 20.0, 0.0),
+]
 
 
 def _grid(T, n=400, lo=1e-5, top=1e-9):
@@ -35,6 +41,7 @@ def _closed_forms(w, m, b, T, K_p, K_i):
 
 # -------------------------------------------------------------- sympy: (1) -> (20) -> (21)
 
+
 def test_sympy_eq_1_on_eq_18_gives_eq_20_and_21():
     Gd, Rc, tau = sp.symbols("G_d R_c tau", positive=True)  # Re(1/Z_dA), Re Z_cA, |T(z)|
     psi = sp.symbols("psi", real=True)  # angle of T(z)
@@ -51,7 +58,12 @@ def test_sympy_K_PI_and_Re_Z_dA_on_circle():
     th, Ts, Kp, Ki, m, b = sp.symbols("theta T K_p K_i m b", positive=True)
     z = sp.exp(sp.I * th)
     kpi = Kp + Ki * Ts / (z - 1)
-    assert sp.simplify((kpi - (Kp - Ki * Ts / 2 - sp.I * (Ki * Ts / 2) * sp.cot(th / 2))).rewrite(sp.exp)) == 0
+    assert (
+        sp.simplify(
+            (kpi - (Kp - Ki * Ts / 2 - sp.I * (Ki * Ts / 2) * sp.cot(th / 2))).rewrite(sp.exp)
+        )
+        == 0
+    )
     zda = m * (2 / Ts) * (z - 1) / (z + 1) + b + kpi * (z + 1) / (2 * z)
     re_zda = sp.re(sp.expand_complex(zda.rewrite(sp.cos)))
     target = b + sp.cos(th / 2) ** 2 * (Kp - Ki * Ts)
@@ -59,6 +71,7 @@ def test_sympy_K_PI_and_Re_Z_dA_on_circle():
 
 
 # -------------------------------------------------------------- (13)-(15)
+
 
 @pytest.mark.parametrize("m,b,Ts,K_p,K_i", PARAMS)
 def test_K_PI_Z_dA_T_track_closed_forms(m, b, Ts, K_p, K_i):
@@ -70,15 +83,20 @@ def test_K_PI_Z_dA_T_track_closed_forms(m, b, Ts, K_p, K_i):
     zda = tp.Z_dA(z, m, b, Ts, K_p, K_i)
     assert_allclose(zda, zda_ref, rtol=1e-11)
     # Re Z_dA = b + cos^2(wT/2)(K_p - K_i T)
-    assert_allclose(zda.real, b + np.cos(w * Ts / 2) ** 2 * (K_p - K_i * Ts), rtol=1e-9,
-                    atol=1e-12 * np.abs(zda).max())
+    assert_allclose(
+        zda.real,
+        b + np.cos(w * Ts / 2) ** 2 * (K_p - K_i * Ts),
+        rtol=1e-9,
+        atol=1e-12 * np.abs(zda).max(),
+    )
     t = tp.T_track(z, m, b, Ts, K_p, K_i)
     assert_allclose(t, zoh * kpi / zda_ref, rtol=1e-10)  # (14)
     assert_allclose(t, 1 - zd / zda_ref, rtol=1e-9, atol=1e-13)
 
 
 def test_T_track_limits():
-    """Unity DC tracking with an integrator; T(z) -> real negative (180 deg) near Nyquist when K_p > K_i T/2."""
+    """Unity DC tracking with an integrator; T(z) -> real negative (180 deg) near Nyquist when
+    K_p > K_i T/2."""
     z = tp.z_of_w(np.array([1e-6 * np.pi / T]), T)
     assert abs(tp.T_track(z, *DEFAULT)[0] - 1) < 1e-4
     z = tp.z_of_w(np.array([(1 - 1e-6) * np.pi / T]), T)
@@ -87,7 +105,8 @@ def test_T_track_limits():
 
 
 def test_display_16_from_port_equations():
-    """Solve F_h = Z_dI v_h + ZOH F_d, F_d = K_PI (v_h - v_com), F_meas = F_h for (v_h, F_meas) given (F_h, -v_com)."""
+    """Solve F_h = Z_dI v_h + ZOH F_d, F_d = K_PI (v_h - v_com), F_meas = F_h for (v_h, F_meas)
+    given (F_h, -v_com)."""
     w = np.geomspace(1.0, 0.99 * np.pi / T, 30)
     g16 = tp.admittance_display_alt_hybrid(w, *DEFAULT)
     assert g16.form == "g"
@@ -106,10 +125,16 @@ def test_display_16_from_port_equations():
             G[:, col] = [v_h, F_meas]
         assert_allclose(g16.p[:, :, k], G, rtol=1e-10, atol=1e-14)
         # and the printed entries of (16)
-        assert_allclose(G, [[1 / (zd + kpi * zoh), -zoh * kpi / (zd + kpi * zoh)], [1, 0]], rtol=1e-10, atol=1e-14)
+        assert_allclose(
+            G,
+            [[1 / (zd + kpi * zoh), -zoh * kpi / (zd + kpi * zoh)], [1, 0]],
+            rtol=1e-10,
+            atol=1e-14,
+        )
 
 
 # -------------------------------------------------------------- coupling (17)
+
 
 @pytest.mark.parametrize("m_c,b_c,Ts", [(0.5, 3.0, 1e-3), (1e-3, 0.2, 1e-2), (np.inf, 7.0, 1e-3)])
 def test_Y_cA_on_circle(m_c, b_c, Ts):
@@ -130,7 +155,8 @@ def test_Y_cA_pure_damper():
 
 
 def test_Re_Z_cA_vanishes_at_dc_for_finite_mass():
-    """Finding 5: Re Z_cA -> 0 as w -> 0 for finite m_c (Re Z_cA = a/(a^2 + tau^2 cot^2) ~ a x^2/tau^2)."""
+    """Finding 5: Re Z_cA -> 0 as w -> 0 for finite m_c (Re Z_cA = a/(a^2 + tau^2 cot^2) ~ a
+    x^2/tau^2)."""
     m_c, b_c = 0.5, 3.0
     w = np.array([1e-6, 1e-4, 1e-2]) * np.pi / T
     zc = tp.Z_cA(tp.z_of_w(w, T), m_c, b_c, T)
@@ -142,6 +168,7 @@ def test_Re_Z_cA_vanishes_at_dc_for_finite_mass():
 
 # -------------------------------------------------------------- (19), (20), (21)
 
+
 def test_conditions_19_20_closed_forms():
     m_c, b_c = np.inf, 4000.0
     w = _grid(T, top=1e-6)
@@ -151,7 +178,9 @@ def test_conditions_19_20_closed_forms():
     t = zoh * kpi / zda
     assert_allclose(d["re_Z_cA"], b_c, rtol=1e-14)
     assert_allclose(d["re_Y_dA"], (1 / zda).real, rtol=1e-9)
-    assert_allclose(d["lhs_20"], np.cos(np.angle(t)) + 2 * b_c * (1 / zda).real / np.abs(t), rtol=1e-8)
+    assert_allclose(
+        d["lhs_20"], np.cos(np.angle(t)) + 2 * b_c * (1 / zda).real / np.abs(t), rtol=1e-8
+    )
 
 
 COUPLINGS = [(np.inf, 4000.0), (np.inf, 3000.0), (np.inf, 1.0), (0.05, 4000.0)]
@@ -173,7 +202,8 @@ def test_conditions_20_and_21_agree_and_match_llewellyn(m_c, b_c):
 
 
 def test_verdicts_of_21_for_pure_dampers():
-    """With the defaults sup(21) is the Nyquist limit 3950 N s/m: b_c = 4000 passes, 3000 fails (finding 5)."""
+    """With the defaults sup(21) is the Nyquist limit 3950 N s/m: b_c = 4000 passes, 3000 fails
+    (finding 5)."""
     w = _grid(T, n=3000, lo=1e-4)
     b21 = tp.bound_21(w, *DEFAULT)
     assert np.all(4000.0 >= b21)
@@ -182,6 +212,7 @@ def test_verdicts_of_21_for_pure_dampers():
 
 
 # -------------------------------------------------------------- bound (21) vs mpmath
+
 
 def _bound21_mp(theta, m, b, T, K_p, K_i):
     """(21) as printed, evaluated from the definitions (14), (15), (5), (4) in mpmath."""
@@ -217,7 +248,8 @@ def test_bound_21_dc_limit_vs_mpmath(params):
 
 
 def test_bound_21_dc_limit_zero_without_integrator():
-    """K_i = 0: T(1) = K_p/(b + K_p) is real and Re(1/Z_dA(1)) = 1/(b + K_p) > 0, so (21) -> 0 at DC."""
+    """K_i = 0: T(1) = K_p/(b + K_p) is real and Re(1/Z_dA(1)) = 1/(b + K_p) > 0, so (21) -> 0 at
+    DC."""
     mp.mp.dps = 80
     params = (0.1, 1.0, 1e-3, 20.0, 0.0)
     assert float(_bound21_mp(mp.mpf("1e-25"), *params)) < 1e-30
@@ -239,6 +271,7 @@ def test_bound_21_nyquist_limit_vs_mpmath(params):
 
 
 # -------------------------------------------------------------- inner loop poles
+
 
 def _numerator_roots_sympy(m, b, T, K_p, K_i):
     z = sp.symbols("z")

@@ -10,6 +10,7 @@ twoport``; the runs are started together, so the file stays fast); the many
 value checks use ``twoport.cli.main([...])`` in-process.  Values are compared
 with direct calls of the library.
 """
+
 import importlib.util
 import json
 import math
@@ -33,25 +34,66 @@ GOOD = {
     "design_impedance_bc": ["design", "impedance", *DEV, "--b-c", "9.5"],
     "design_impedance": ["design", "impedance", *DEV],
     "design_admittance": ["design", "admittance", *ADM, "--m-c", "inf"],
-    "design_admittance_mass": ["design", "admittance", *DEV, "--k-p", "20", "--k-i", "0", "--m-c", "10"],
+    "design_admittance_mass": [
+        "design",
+        "admittance",
+        *DEV,
+        "--k-p",
+        "20",
+        "--k-i",
+        "0",
+        "--m-c",
+        "10",
+    ],
     "check_impedance": ["check", "impedance", *DEV, "--k-c", "8000", "--b-c", "10"],
     "check_admittance": ["check", "admittance", *ADM, "--m-c", "inf", "--b-c", "4000"],
     "infeasible_impedance": ["design", "impedance", *DEV, "--b-c", "20"],
     "infeasible_admittance": ["design", "admittance", *ADM, "--m-c", "1"],
-    "unilateral": ["check", "admittance", *DEV, "--k-p", "0", "--k-i", "0", "--m-c", "inf", "--b-c", "100"],
+    "unilateral": [
+        "check",
+        "admittance",
+        *DEV,
+        "--k-p",
+        "0",
+        "--k-i",
+        "0",
+        "--m-c",
+        "inf",
+        "--b-c",
+        "100",
+    ],
 }
 
-SUBPROCESS_GOOD = ("design_impedance_bc", "design_impedance", "design_admittance", "check_impedance",
-                   "check_admittance", "infeasible_impedance", "unilateral")
+SUBPROCESS_GOOD = (
+    "design_impedance_bc",
+    "design_impedance",
+    "design_admittance",
+    "check_impedance",
+    "check_admittance",
+    "infeasible_impedance",
+    "unilateral",
+)
 
 # (argv, the flag that must be named, whether a range must be stated)
 BAD = {
     "negative_m": (["design", "impedance", "--m", "-1", "--b", "1", "--T", "1e-3"], "--m", True),
     "zero_m": (["design", "impedance", "--m", "0", "--b", "1", "--T", "1e-3"], "--m", True),
     "zero_T": (["design", "impedance", "--m", "0.1", "--b", "1", "--T", "0"], "--T", True),
-    "negative_T": (["check", "impedance", "--m", "0.1", "--b", "1", "--T=-1e-3", "--k-c", "1", "--b-c", "1"], "--T", True),
-    "negative_T_exponent": (["design", "impedance", "--m", "0.1", "--b", "1", "--T", "-1e-3"], "--T", True),
-    "negative_b": (["design", "impedance", "--m", "0.1", "--b", "-0.5", "--T", "1e-3"], "--b", True),
+    "negative_T": (
+        ["check", "impedance", "--m", "0.1", "--b", "1", "--T=-1e-3", "--k-c", "1", "--b-c", "1"],
+        "--T",
+        True,
+    ),
+    "negative_T_exponent": (
+        ["design", "impedance", "--m", "0.1", "--b", "1", "--T", "-1e-3"],
+        "--T",
+        True,
+    ),
+    "negative_b": (
+        ["design", "impedance", "--m", "0.1", "--b", "-0.5", "--T", "1e-3"],
+        "--b",
+        True,
+    ),
     "nan_m": (["design", "impedance", "--m", "nan", "--b", "1", "--T", "1e-3"], "--m", True),
     "non_number_T": (["design", "impedance", "--m", "0.1", "--b", "1", "--T", "fast"], "--T", True),
     "missing_T": (["design", "impedance", "--m", "0.1", "--b", "1"], "--T", True),
@@ -68,7 +110,13 @@ def _bad_mark(k):
 
 def _run(argv):
     env = dict(os.environ, MPLBACKEND="Agg")
-    p = subprocess.run([sys.executable, "-m", "twoport", *argv], capture_output=True, text=True, timeout=120, env=env)
+    p = subprocess.run(
+        [sys.executable, "-m", "twoport", *argv],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env=env,
+    )
     return p.returncode, p.stdout, p.stderr
 
 
@@ -84,6 +132,7 @@ def runs():
 def _strict_json(text):
     def bad_constant(c):
         raise AssertionError(f"non-standard JSON constant {c}")
+
     lines = text.strip().splitlines()
     assert len(lines) == 1, text
     return json.loads(lines[0], parse_constant=bad_constant)
@@ -100,6 +149,7 @@ def _inprocess(argv):
     """cli.main in-process, capturing stdout/stderr (for the runs that are not subprocesses)."""
     import contextlib
     import io
+
     o, e = io.StringIO(), io.StringIO()
     with contextlib.redirect_stdout(o), contextlib.redirect_stderr(e):
         rc = cli.main(argv)
@@ -111,6 +161,7 @@ def _hz(w):
 
 
 # ------------------------------------------------------------------ good runs
+
 
 def test_design_impedance_with_b_c(runs):
     r = _ok(runs, "design_impedance_bc")
@@ -143,7 +194,9 @@ def test_design_admittance_pure_damper(runs):
     assert r["m_c"] is None  # inf: a pure damper
     d = tp.design_admittance(0.1, 1.0, 1e-3, 20.0, 500.0, math.inf)
     assert r["b_c_min"] == pytest.approx(d.b_c_min, rel=1e-12)
-    assert r["b_c_min"] == pytest.approx(2 * 0.1 * (20 - 500 * 1e-3 / 2) / (1.0 * 1e-3), rel=1e-12)  # 3950
+    assert r["b_c_min"] == pytest.approx(
+        2 * 0.1 * (20 - 500 * 1e-3 / 2) / (1.0 * 1e-3), rel=1e-12
+    )  # 3950
     assert r["worst_frequency_hz"] == pytest.approx(_hz(d.worst_w), rel=1e-12)
     assert r["worst_frequency_hz"] == pytest.approx(500.0, rel=1e-9)  # Nyquist
 
@@ -194,6 +247,7 @@ def test_unilateral_check_prints_json(runs):
 
 # ------------------------------------------------------------------ bad input
 
+
 def _one_error_line(rc, out, err):
     assert rc == 2, (rc, out, err)
     assert out == ""
@@ -224,7 +278,8 @@ def test_bad_input_inprocess(capsys, key):
 
 @pytest.mark.parametrize("key", ["missing_T", "negative_T_exponent"])
 def test_bad_input_exit_code_and_single_line(capsys, key):
-    """The part of the contract these inputs do honour: exit 2, one line naming the flag, empty stdout."""
+    """The part of the contract these inputs do honour: exit 2, one line naming the flag, empty
+    stdout."""
     rc = cli.main(BAD[key][0])
     out, err = capsys.readouterr()
     assert BAD[key][1] in _one_error_line(rc, out, err)
@@ -240,6 +295,7 @@ def test_missing_display_and_missing_value(capsys):
 
 # ------------------------------------------------------------------ in-process
 
+
 def _main(capsys, argv):
     rc = cli.main(argv)
     out, err = capsys.readouterr()
@@ -249,7 +305,18 @@ def _main(capsys, argv):
 @pytest.mark.parametrize("b_c", [0.5, 8.0, 10.0, 11.0])
 @pytest.mark.parametrize("m,b,T", [(0.1, 1.0, 1e-3), (2.0, 3.7, 2.5e-4)])
 def test_inprocess_design_impedance_values(capsys, m, b, T, b_c):
-    argv = ["design", "impedance", "--m", repr(m), "--b", repr(b), "--T", repr(T), "--b-c", repr(b_c * b)]
+    argv = [
+        "design",
+        "impedance",
+        "--m",
+        repr(m),
+        "--b",
+        repr(b),
+        "--T",
+        repr(T),
+        "--b-c",
+        repr(b_c * b),
+    ]
     rc, out, err = _main(capsys, argv)
     assert rc == 0 and err == ""
     r = _strict_json(out)
@@ -261,7 +328,9 @@ def test_inprocess_design_impedance_values(capsys, m, b, T, b_c):
 
 @pytest.mark.parametrize("m_c", ["inf", "3", "100"])
 def test_inprocess_design_admittance_values(capsys, m_c):
-    rc, out, err = _main(capsys, ["design", "admittance", *DEV, "--k-p", "20", "--k-i", "0", "--m-c", m_c])
+    rc, out, err = _main(
+        capsys, ["design", "admittance", *DEV, "--k-p", "20", "--k-i", "0", "--m-c", m_c]
+    )
     assert rc == 0
     r = _strict_json(out)
     d = tp.design_admittance(0.1, 1.0, 1e-3, 20.0, 0.0, float(m_c))
@@ -272,7 +341,9 @@ def test_inprocess_design_admittance_values(capsys, m_c):
 
 @pytest.mark.parametrize("k_c,b_c", [(8000.0, 10.0), (12000.0, 10.5), (0.0, 12.0), (100.0, 0.0)])
 def test_inprocess_check_impedance_values(capsys, k_c, b_c):
-    rc, out, err = _main(capsys, ["check", "impedance", *DEV, "--k-c", repr(k_c), "--b-c", repr(b_c)])
+    rc, out, err = _main(
+        capsys, ["check", "impedance", *DEV, "--k-c", repr(k_c), "--b-c", repr(b_c)]
+    )
     assert rc == 0
     r = _strict_json(out)
     c = tp.check_impedance(0.1, 1.0, 1e-3, k_c, b_c)
@@ -295,19 +366,22 @@ def test_inprocess_check_admittance_values(capsys, b_c, stable):
     assert r["eta_min"] == c.eta_min
 
 
-@pytest.mark.parametrize("argv,flag", [
-    (["design", "impedance", "--m", "0.1", "--b", "1", "--T", "inf"], "--T"),
-    (["design", "impedance", "--m", "inf", "--b", "1", "--T", "1e-3"], "--m"),
-    (["design", "impedance", *DEV, "--b-c", "-1"], "--b-c"),
-    (["design", "admittance", *ADM, "--m-c", "0"], "--m-c"),
-    (["design", "admittance", *DEV, "--k-p", "-1", "--k-i", "0", "--m-c", "inf"], "--k-p"),
-    (["design", "admittance", *DEV, "--k-p", "1", "--k-i", "-3", "--m-c", "inf"], "--k-i"),
-    (["check", "impedance", *DEV, "--k-c", "-5", "--b-c", "1"], "--k-c"),
-    (["check", "admittance", *ADM, "--m-c", "inf", "--b-c", "-2"], "--b-c"),
-    (["check", "admittance", *ADM, "--m-c", "inf", "--b-c", "0"], "--b-c"),
-    (["check", "impedance", *DEV, "--k-c", "0", "--b-c", "0"], "--k-c"),
-    (["design", "impedance", "--m=-1", "--b", "1", "--T", "1e-3"], "--m"),
-])
+@pytest.mark.parametrize(
+    "argv,flag",
+    [
+        (["design", "impedance", "--m", "0.1", "--b", "1", "--T", "inf"], "--T"),
+        (["design", "impedance", "--m", "inf", "--b", "1", "--T", "1e-3"], "--m"),
+        (["design", "impedance", *DEV, "--b-c", "-1"], "--b-c"),
+        (["design", "admittance", *ADM, "--m-c", "0"], "--m-c"),
+        (["design", "admittance", *DEV, "--k-p", "-1", "--k-i", "0", "--m-c", "inf"], "--k-p"),
+        (["design", "admittance", *DEV, "--k-p", "1", "--k-i", "-3", "--m-c", "inf"], "--k-i"),
+        (["check", "impedance", *DEV, "--k-c", "-5", "--b-c", "1"], "--k-c"),
+        (["check", "admittance", *ADM, "--m-c", "inf", "--b-c", "-2"], "--b-c"),
+        (["check", "admittance", *ADM, "--m-c", "inf", "--b-c", "0"], "--b-c"),
+        (["check", "impedance", *DEV, "--k-c", "0", "--b-c", "0"], "--k-c"),
+        (["design", "impedance", "--m=-1", "--b", "1", "--T", "1e-3"], "--m"),
+    ],
+)
 def test_inprocess_bad_values(capsys, argv, flag):
     rc, out, err = _main(capsys, argv)
     assert rc == 2 and out == ""
@@ -316,7 +390,12 @@ def test_inprocess_bad_values(capsys, argv, flag):
 
 
 def test_inprocess_matches_subprocess(capsys, runs):
-    for key in ("design_impedance_bc", "design_admittance", "check_impedance", "infeasible_impedance"):
+    for key in (
+        "design_impedance_bc",
+        "design_admittance",
+        "check_impedance",
+        "infeasible_impedance",
+    ):
         assert key in runs
         rc, out, err = _main(capsys, GOOD[key])
         assert (rc, out, err) == runs[key]
@@ -325,7 +404,9 @@ def test_inprocess_matches_subprocess(capsys, runs):
         assert (rc, out, err) == runs[key]
 
 
-@pytest.mark.skipif(importlib.util.find_spec("twoport.figures") is None, reason="twoport.figures not written yet")
+@pytest.mark.skipif(
+    importlib.util.find_spec("twoport.figures") is None, reason="twoport.figures not written yet"
+)
 def test_figures_subcommand(tmp_path):
     rc, out, err = _run(["figures", "--out", str(tmp_path)])
     assert rc == 0, err

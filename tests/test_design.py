@@ -9,6 +9,7 @@ plain bisection.
 
 Notation: ``x = w T/2``, ``u = cos x``, ``K = k_c T/2``, ``a = b_c - K``.
 """
+
 import math
 import re
 
@@ -26,6 +27,7 @@ ADM = tp.defaults.ADMITTANCE
 # --------------------------------------------------------------------------
 # sympy: the stiffest coupling, derived here from the max-min problem
 # --------------------------------------------------------------------------
+
 
 def _derive_stiffest():
     """kappa^2 = max_alpha min_u g(alpha, u), g = (2 alpha - alpha^2 u(1-u))(1+u)/u^3.
@@ -59,7 +61,8 @@ KAP_S = math.sqrt(float(_KAP2_S))
 
 
 def test_sympy_stationarity_polynomial_is_2u2_plus_u_minus_2():
-    # the stationarity numerator must contain the factor 2 u^2 + u - 2 (and nothing else vanishing in (0,1))
+    # the stationarity numerator must contain the factor 2 u^2 + u - 2 (and nothing else vanishing
+    # in (0,1))
     q, r = sp.div(sp.Poly(_STAT, _U), sp.Poly(2 * _U**2 + _U - 2, _U))
     assert r.is_zero
     assert sp.simplify(_U_S - (sp.sqrt(17) - 1) / 4) == 0
@@ -72,7 +75,9 @@ def test_sympy_closed_form_matches_library_constants():
     # kappa*^2 = alpha*(1 + u*)/u*^3 (the brief's form) and alpha* = 1/(u*(1-u*))
     assert sp.simplify(_KAP2_S - _AL_S * (1 + _U_S) / _U_S**3) == 0
     assert sp.simplify(_AL_S - 1 / (_U_S * (1 - _U_S))) == 0
-    assert KAP_S == pytest.approx(4.6752806673, rel=1e-9)  # ~4.68x Colgate-Schenkel's 2b/T, k_c ~ 9.35 b/T
+    assert KAP_S == pytest.approx(
+        4.6752806673, rel=1e-9
+    )  # ~4.68x Colgate-Schenkel's 2b/T, k_c ~ 9.35 b/T
 
 
 def _g(al, u):
@@ -87,7 +92,9 @@ def test_bruteforce_maxmin_agrees_with_closed_form():
     best = None
     for _ in range(7):
         al = np.linspace(a_lo, a_hi, 201)[:, None]
-        u = np.unique(np.concatenate([u_glob, np.linspace(max(u_c - du, 1e-4), min(u_c + du, 1.0), 4001)]))[None, :]
+        u = np.unique(
+            np.concatenate([u_glob, np.linspace(max(u_c - du, 1e-4), min(u_c + du, 1.0), 4001)])
+        )[None, :]
         vals = _g(al, u)
         jmin = np.argmin(vals, axis=1)
         inner = vals[np.arange(al.shape[0]), jmin]
@@ -105,6 +112,7 @@ def test_bruteforce_maxmin_agrees_with_closed_form():
 # --------------------------------------------------------------------------
 # own unit-circle formulas and brute force on the ORIGINAL inequality (12)
 # --------------------------------------------------------------------------
+
 
 def _circle(x):
     """z - 1, z + 1, z on the unit circle z = exp(2 j x), to full precision."""
@@ -132,8 +140,11 @@ def ratio_12(x, m, b, T, k_c, b_c):
 
 
 def x_grid(n_lin=20001, n_log=2000, x_lo=1e-7):
-    """Dense grid of x = w T/2 in (0, pi/2): uniform, plus a log-spaced part down to x_lo near DC."""
-    return np.unique(np.concatenate([np.geomspace(x_lo, 1e-2, n_log), np.linspace(0, np.pi / 2, n_lin)[1:-1]]))
+    """Dense grid of x = w T/2 in (0, pi/2): uniform, plus a log-spaced part down to x_lo near
+    DC."""
+    return np.unique(
+        np.concatenate([np.geomspace(x_lo, 1e-2, n_log), np.linspace(0, np.pi / 2, n_lin)[1:-1]])
+    )
 
 
 X_STD = x_grid()
@@ -149,7 +160,10 @@ def bruteforce_k_interval(b_c, m=M0, b=B0, T=T0, X=X_STD):
     rho(k) = min_w ratio is quasi-concave in k (each ratio's super-level sets
     are intervals), and k >= 2 b_c/T gives Re(1/Z_cI) <= 0, so bisection works.
     """
-    rho = lambda k: rho_12(k, b_c, m, b, T, X)
+
+    def rho(k):
+        return rho_12(k, b_c, m, b, T, X)
+
     k_top = 2.0 * b_c / T
     ks = np.linspace(0.0, k_top, 41)[:-1]
     r = np.array([rho(k) for k in ks])
@@ -157,8 +171,12 @@ def bruteforce_k_interval(b_c, m=M0, b=B0, T=T0, X=X_STD):
     if r[i] >= 1.0:
         k_f = float(ks[i])
     else:
-        res = minimize_scalar(lambda k: -rho(k), bounds=(ks[max(i - 1, 0)], ks[min(i + 1, len(ks) - 1)]),
-                              method="bounded", options={"xatol": 1e-10 * k_top})
+        res = minimize_scalar(
+            lambda k: -rho(k),
+            bounds=(ks[max(i - 1, 0)], ks[min(i + 1, len(ks) - 1)]),
+            method="bounded",
+            options={"xatol": 1e-10 * k_top},
+        )
         if -res.fun < 1.0:
             return None
         k_f = float(res.x)
@@ -180,12 +198,14 @@ def bruteforce_k_interval(b_c, m=M0, b=B0, T=T0, X=X_STD):
 
 
 def dc_root(b, T, b_c):
-    """Largest k_c with k_c^2 T^2 <= 16 b (b_c - k_c T/2): y = k_c T solves y^2 + 8 b y - 16 b b_c = 0."""
+    """Largest k_c with k_c^2 T^2 <= 16 b (b_c - k_c T/2): y = k_c T solves y^2 + 8 b y - 16 b
+    b_c = 0."""
     return 4.0 * (math.sqrt(b * b + b * b_c) - b) / T
 
 
 def test_own_ratio_matches_margin_identity():
-    """(12) <=> 2ab - a^2 u(1-u) - K^2 u^3/(1+u) >= 0: the margin equals (Re(1/Z_cI) - bound) 2b(a^2 + K^2 cot^2 x)."""
+    """(12) <=> 2ab - a^2 u(1-u) - K^2 u^3/(1+u) >= 0: the margin equals (Re(1/Z_cI) - bound)
+    2b(a^2 + K^2 cot^2 x)."""
     rng = np.random.default_rng(11)
     for _ in range(50):
         b = 10 ** rng.uniform(-1, 1)
@@ -206,7 +226,10 @@ def test_own_ratio_matches_margin_identity():
 
 # ---------------------------------------------------------------- stiffest
 
-@pytest.mark.parametrize("m,b,T", [(0.1, 1.0, 1e-3), (2.0, 3.7, 2.5e-4), (1e-3, 0.05, 1e-2), (50.0, 20.0, 1e-4)])
+
+@pytest.mark.parametrize(
+    "m,b,T", [(0.1, 1.0, 1e-3), (2.0, 3.7, 2.5e-4), (1e-3, 0.05, 1e-2), (50.0, 20.0, 1e-4)]
+)
 def test_max_stiffness_coupling_closed_form(m, b, T):
     d = tp.max_stiffness_coupling(m, b, T)
     assert d.feasible
@@ -229,7 +252,8 @@ def test_max_stiffness_independent_of_mass():
         assert d.b_c == pytest.approx(ref.b_c, rel=1e-12)
         assert d.k_c_min == pytest.approx(ref.k_c_min, rel=1e-9)
         assert d.worst_w == pytest.approx(ref.worst_w, rel=1e-12)
-    # and the brute force on (12) (which does contain m through Z_dI) gives the same interval for any m
+    # and the brute force on (12) (which does contain m through Z_dI) gives the same interval for
+    # any m
     for m in (1e-3, 10.0):
         lo, hi = bruteforce_k_interval(ref.b_c, m=m, b=1.5, T=1e-3)
         assert hi == pytest.approx(ref.k_c_max, rel=1e-6)
@@ -282,7 +306,10 @@ def test_design_impedance_matches_bruteforce(b_c):
         assert d.k_c_min == pytest.approx(lo, rel=1e-6)
 
 
-@pytest.mark.parametrize("m,b,T,b_c", [(2.0, 3.7, 2.5e-4, 3.7 * 5.0), (2.0, 3.7, 2.5e-4, 3.7 * 10.3), (1e-3, 0.05, 1e-2, 0.05 * 9.2)])
+@pytest.mark.parametrize(
+    "m,b,T,b_c",
+    [(2.0, 3.7, 2.5e-4, 3.7 * 5.0), (2.0, 3.7, 2.5e-4, 3.7 * 10.3), (1e-3, 0.05, 1e-2, 0.05 * 9.2)],
+)
 def test_design_impedance_matches_bruteforce_other_devices(m, b, T, b_c):
     d = tp.design_impedance(m, b, T, b_c)
     lo, hi = bruteforce_k_interval(b_c, m=m, b=b, T=T)
@@ -292,7 +319,8 @@ def test_design_impedance_matches_bruteforce_other_devices(m, b, T, b_c):
 
 @pytest.mark.parametrize("b_c", [1.0, 8.0, 9.0, 10.0, 10.52, 11.0])
 def test_design_impedance_endpoints_are_tight(b_c):
-    """Just inside the interval (12) holds everywhere; just outside it fails somewhere (own formula, dense grid)."""
+    """Just inside the interval (12) holds everywhere; just outside it fails somewhere (own
+    formula, dense grid)."""
     d = tp.design_impedance(M0, B0, T0, b_c)
     eps = 1e-6 * d.k_c_max
     assert rho_12(d.k_c_max - eps, b_c) >= 1.0
@@ -311,7 +339,9 @@ def test_design_impedance_endpoints_are_tight(b_c):
 @pytest.mark.parametrize("b_c", [9.0, 11.0])
 def test_design_impedance_k_c_min_accuracy_claim(b_c):
     d = tp.design_impedance(M0, B0, T0, b_c)
-    lo, _ = bruteforce_k_interval(b_c)  # this grid reproduces a 40-digit mpmath solution of (*) to 1e-10
+    lo, _ = bruteforce_k_interval(
+        b_c
+    )  # this grid reproduces a 40-digit mpmath solution of (*) to 1e-10
     assert d.k_c_min == pytest.approx(lo, rel=1e-8)
 
 
@@ -345,7 +375,8 @@ def test_k_c_min_zero_iff_b_c_at_most_8b():
 
 
 def test_low_frequency_limit_sympy():
-    """lim_{x->0} Re(1/Z_cI)/bound = 4 a b/K^2, so (12) at DC is k_c^2 T^2 <= 16 b (b_c - k_c T/2)."""
+    """lim_{x->0} Re(1/Z_cI)/bound = 4 a b/K^2, so (12) at DC is k_c^2 T^2 <= 16 b (b_c - k_c
+    T/2)."""
     x, a, K, b, T, k, bc = sp.symbols("x a K b T k b_c", positive=True)
     ratio = (a / (a**2 + K**2 * sp.cot(x) ** 2)) / ((1 - sp.cos(x)) * sp.cos(x) / (2 * b))
     assert sp.simplify(sp.limit(ratio, x, 0) - 4 * a * b / K**2) == 0
@@ -361,7 +392,8 @@ def test_small_b_c_k_c_max_is_dc_root(b_c):
     d = tp.design_impedance(M0, B0, T0, b_c)
     assert d.k_c_max == pytest.approx(dc_root(B0, T0, b_c), rel=1e-9)
     assert d.worst_w == 0.0  # tight only as w -> 0
-    # the brute-force ratio at k_c_max is smallest (= 1) at the lowest grid frequency, larger in the band
+    # the brute-force ratio at k_c_max is smallest (= 1) at the lowest grid frequency, larger in the
+    # band
     r = ratio_12(X_STD, M0, B0, T0, d.k_c_max, b_c)
     assert r[0] == pytest.approx(1.0, abs=1e-9) and r[0] <= r.min() + 1e-12
     assert np.all(r[X_STD > 1e-2] > 1.0 + 1e-9)
@@ -382,7 +414,8 @@ def test_design_impedance_infeasible_cases():
         assert not d.feasible
         assert isinstance(d.reason, str) and len(d.reason) > 10
         assert math.isnan(d.k_c_max) and math.isnan(d.k_c_min)
-        # independently: no k_c satisfies (12) (b = 0: the bound is infinite; b_c = 0: Re(1/Z_cI) < 0)
+        # independently: no k_c satisfies (12) (b = 0: the bound is infinite; b_c = 0: Re(1/Z_cI) <
+        # 0)
         for k in (0.0, 10.0, 1e3, 1e5):
             if k == 0.0 and b_c == 0.0:
                 continue
@@ -448,6 +481,7 @@ def test_design_impedance_grid_refinement():
 # admittance display, own formulas for (21)
 # --------------------------------------------------------------------------
 
+
 def adm_parts(x, m, b, T, K_p, K_i):
     zm1, zp1, z = _circle(x)
     Z_dI = m * (2.0 / T) * zm1 / zp1 + b
@@ -478,8 +512,15 @@ def dc_limit_21(b, T, K_p, K_i):
     return b * b / (4 * (b + K_p - K_i * T))
 
 
-XA = np.unique(np.concatenate([np.geomspace(1e-7, 1e-2, 2000), np.linspace(0, np.pi / 2, 40001)[1:-1],
-                               np.pi / 2 - np.geomspace(1e-9, 1e-3, 2000)]))
+XA = np.unique(
+    np.concatenate(
+        [
+            np.geomspace(1e-7, 1e-2, 2000),
+            np.linspace(0, np.pi / 2, 40001)[1:-1],
+            np.pi / 2 - np.geomspace(1e-9, 1e-3, 2000),
+        ]
+    )
+)
 
 
 @pytest.mark.parametrize("K_p,K_i", [(20.0, 500.0), (1.0, 500.0), (5.0, 2000.0), (20.0, 0.0)])
@@ -488,13 +529,21 @@ def test_pure_damper_b_c_min_is_sup_of_bound(K_p, K_i):
     d = tp.design_admittance(m, b, T, K_p, K_i, math.inf)
     R = bound21(XA, m, b, T, K_p, K_i)
     assert np.all(np.isfinite(R))
-    sup = max(R.max(), nyquist_limit_21(m, b, T, K_p, K_i), dc_limit_21(b, T, K_p, K_i) if K_i > 0 else 0.0)
+    sup = max(
+        R.max(),
+        nyquist_limit_21(m, b, T, K_p, K_i),
+        dc_limit_21(b, T, K_p, K_i) if K_i > 0 else 0.0,
+    )
     assert d.feasible and d.b_c_max == math.inf and d.m_c == math.inf
     assert d.b_c_min == pytest.approx(sup, rel=1e-6)
     # my own bound approaches the two limits
-    assert bound21(np.array([np.pi / 2 - 1e-7]), m, b, T, K_p, K_i)[0] == pytest.approx(nyquist_limit_21(m, b, T, K_p, K_i), rel=1e-6)
+    assert bound21(np.array([np.pi / 2 - 1e-7]), m, b, T, K_p, K_i)[0] == pytest.approx(
+        nyquist_limit_21(m, b, T, K_p, K_i), rel=1e-6
+    )
     if K_i > 0:
-        assert bound21(np.array([1e-6]), m, b, T, K_p, K_i)[0] == pytest.approx(dc_limit_21(b, T, K_p, K_i), rel=1e-6)
+        assert bound21(np.array([1e-6]), m, b, T, K_p, K_i)[0] == pytest.approx(
+            dc_limit_21(b, T, K_p, K_i), rel=1e-6
+        )
     # for these gains the supremum is the Nyquist limit (the Tustin artefact)
     assert d.worst_w == pytest.approx(math.pi / T, rel=1e-9)
 
@@ -502,14 +551,17 @@ def test_pure_damper_b_c_min_is_sup_of_bound(K_p, K_i):
 def test_pure_damper_defaults_nyquist_limit():
     m, b, T, K_p, K_i = (ADM[k] for k in ("m", "b", "T", "K_p", "K_i"))
     d = tp.design_admittance(m, b, T, K_p, K_i, math.inf)
-    assert d.b_c_min == pytest.approx(2 * 0.1 * (20.0 - 500.0 * 1e-3 / 2) / (1.0 * 1e-3), rel=1e-12)  # 3950 N s/m
+    assert d.b_c_min == pytest.approx(
+        2 * 0.1 * (20.0 - 500.0 * 1e-3 / 2) / (1.0 * 1e-3), rel=1e-12
+    )  # 3950 N s/m
     assert d.b_c_min == pytest.approx(tp.bound_21_nyquist_limit(m, b, T, K_p, K_i), rel=1e-12)
     assert np.all(bound21(XA, m, b, T, K_p, K_i) <= d.b_c_min * (1 + 1e-12))
 
 
 @pytest.mark.parametrize("K_p,K_i", [(0.2, 500.0), (1.0, 1500.0), (0.5, 1000.0)])
 def test_pure_damper_interior_maximum(K_p, K_i):
-    """Gains for which (21) peaks inside the band: b_c_min = max of the bound (own formula, dense grid)."""
+    """Gains for which (21) peaks inside the band: b_c_min = max of the bound (own formula, dense
+    grid)."""
     m, b, T = ADM["m"], ADM["b"], ADM["T"]
     d = tp.design_admittance(m, b, T, K_p, K_i, math.inf)
     R = bound21(XA, m, b, T, K_p, K_i)
@@ -545,8 +597,12 @@ def bruteforce_b_c_interval(m, b, T, K_p, m_c, X=XA):
     """b_c interval from (21) with K_i = 0 and a finite coupling mass; None when empty."""
     R = bound21(X, m, b, T, K_p, 0.0)
     R_nyq = nyquist_limit_21(m, b, T, K_p, 0.0)
-    rho = lambda bc: min(float(np.min(re_Z_cA(X, m_c, bc, T) / R)),
-                         (1.0 / (1.0 / bc - T / (2 * m_c))) / R_nyq)  # the Nyquist limit of Re Z_cA/R
+
+    def rho(bc):  # the smallest Re Z_cA/R, its Nyquist limit included
+        return min(
+            float(np.min(re_Z_cA(X, m_c, bc, T) / R)), (1.0 / (1.0 / bc - T / (2 * m_c))) / R_nyq
+        )
+
     top = 2 * m_c / T  # 1/b_c - T/(2 m_c) > 0 is needed
     bcs = np.geomspace(1e-3 * R_nyq, top, 81)[:-1]
     r = np.array([rho(v) for v in bcs])
@@ -581,8 +637,13 @@ def test_design_admittance_finite_mass_no_integrator(K_p, m_c):
     R_nyq = nyquist_limit_21(m, b, T, K_p, 0.0)
     assert d.b_c_min == pytest.approx(1.0 / (1.0 / R_nyq + T / (2 * m_c)), rel=1e-9)
     # inside/outside agree with check_admittance
-    for bc, ok in [(d.b_c_min * (1 + 1e-4), True), (math.sqrt(d.b_c_min * d.b_c_max), True), (d.b_c_max * (1 - 1e-4), True),
-                   (d.b_c_min * (1 - 1e-3), False), (d.b_c_max * (1 + 1e-3), False)]:
+    for bc, ok in [
+        (d.b_c_min * (1 + 1e-4), True),
+        (math.sqrt(d.b_c_min * d.b_c_max), True),
+        (d.b_c_max * (1 - 1e-4), True),
+        (d.b_c_min * (1 - 1e-3), False),
+        (d.b_c_max * (1 + 1e-3), False),
+    ]:
         assert tp.check_admittance(m, b, T, K_p, 0.0, m_c, bc).unconditionally_stable is ok, bc
 
 
@@ -594,7 +655,8 @@ def test_design_admittance_finite_mass_too_light():
 
 
 def _own_inner_loop_radius(m, b, T, K_p, K_i):
-    """Zeros of Z_dA: 2 z (z - 1) N_d(z) + (z + 1)^2 (K_p (z - 1) + K_i T), N_d = (2m/T)(z-1) + b(z+1)."""
+    """Zeros of Z_dA: 2 z (z - 1) N_d(z) + (z + 1)^2 (K_p (z - 1) + K_i T), N_d = (2m/T)(z-1) +
+    b(z+1)."""
     P = np.polynomial.Polynomial
     z = P([0.0, 1.0])
     Nd = (2 * m / T) * (z - 1) + b * (z + 1)
@@ -643,6 +705,7 @@ def test_zero_device_damping_reason_is_true():
 # --------------------------------------------------------------------------
 # checks agree with the designs
 # --------------------------------------------------------------------------
+
 
 @pytest.mark.parametrize("b_c", [1.0, 4.0, 9.0, 10.0, 10.52, 11.0])
 def test_check_impedance_agrees_with_design(b_c):

@@ -5,6 +5,7 @@ Oracles: closed forms on the unit circle (``Z_dI = b + j (2m/T) tan(wT/2)``,
 the continuous-time limit T -> 0 with the known Tustin warping error, and a
 linear solve of the port equations for the hybrid matrix (7).
 """
+
 import mpmath as mp
 import numpy as np
 import pytest
@@ -23,7 +24,8 @@ def _grid(T, n=500, top=1e-9):
 def test_re_Z_dI_equals_b_on_the_circle(m, b, T):
     w = _grid(T)
     Z = tp.Z_dI(tp.z_of_w(w, T), m, b, T)
-    # Tustin's s is exactly imaginary on the circle, and the library evaluates it so: no rounding in Re
+    # Tustin's s is exactly imaginary on the circle, and the library evaluates it so: no rounding in
+    # Re
     assert np.all(Z.real == b)
 
 
@@ -44,14 +46,16 @@ def test_Z_dI_extremes_vs_mpmath():
     for th, Zi in zip(theta, Z):
         z = mp.expj(mp.mpf(float(th)))
         ref = complex(m * (2 / mp.mpf(T)) * (z - 1) / (z + 1) + b)
-        # the float z = exp(j theta) fixes theta only to ~ulp(pi) near Nyquist: allow that conditioning
+        # the float z = exp(j theta) fixes theta only to ~ulp(pi) near Nyquist: allow that
+        # conditioning
         tol = 1e-14 + 4 * np.spacing(np.pi) / (np.pi - th)
         assert abs(Zi - ref) <= tol * abs(ref)
         assert abs(Zi.real - b) <= 1e-14 * abs(ref)
 
 
 def test_Y_dI_converges_to_continuous_as_T_to_0():
-    """|Y_dI - 1/(jwm + b)| ~ m w^3 T^2/12 |Y|^2: Tustin's frequency warping 2/T tan(wT/2) - w = w^3 T^2/12 + ..."""
+    """|Y_dI - 1/(jwm + b)| ~ m w^3 T^2/12 |Y|^2: Tustin's frequency warping 2/T tan(wT/2) - w =
+    w^3 T^2/12 + ..."""
     m, b, w = 0.1, 1.0, 10.0
     yc = tp.Y_d_continuous(1j * w, m, b)
     assert_allclose(yc, 1.0 / (1j * w * m + b), rtol=1e-15)
@@ -70,7 +74,9 @@ def test_Y_dI_passive_and_dc_gain():
     w = _grid(T)
     y = tp.Y_dI(tp.z_of_w(w, T), m, b, T)
     assert np.all(y.real > 0)  # Tustin preserves passivity of 1/(ms + b)
-    assert abs(y[0] - 1 / b) <= 1.001 * w[0] * m / b**2  # DC gain 1/b, departing as |1/(b + j w m) - 1/b|
+    assert (
+        abs(y[0] - 1 / b) <= 1.001 * w[0] * m / b**2
+    )  # DC gain 1/b, departing as |1/(b + j w m) - 1/b|
     # Re Y_dI = b/|Z_dI|^2 with |Z_dI|^2 = b^2 + (2m/T)^2 tan^2(wT/2)
     assert_allclose(y.real, b / (b**2 + (2 * m / T) ** 2 * np.tan(w * T / 2) ** 2), rtol=1e-12)
 
@@ -97,7 +103,8 @@ def test_hybrid_matrix_7_entries(m, b, T):
 
 
 def test_hybrid_matrix_7_from_port_equations():
-    """Solve F_h = Z_dI v_h + ZOH F_d, v_d = v_h for the outputs (F_h, -v_d) given the inputs (v_h, F_d)."""
+    """Solve F_h = Z_dI v_h + ZOH F_d, v_d = v_h for the outputs (F_h, -v_d) given the inputs
+    (v_h, F_d)."""
     m, b, T = 0.1, 1.0, 1e-3
     w = np.geomspace(1.0, 0.99 * np.pi / T, 25)
     hp = tp.impedance_display_hybrid(w, m, b, T)
@@ -126,11 +133,14 @@ def test_hybrid_matrix_7_from_port_equations():
 
 
 def test_impedance_display_alone_is_not_unconditionally_stable_checkably():
-    """(7) has h22 = 0, so 2 Re h11 Re h22 = 0 < |h12 h21| + Re(h12 h21) = |ZOH| - Re ZOH > 0: the bare display fails (1)."""
+    """(7) has h22 = 0, so 2 Re h11 Re h22 = 0 < |h12 h21| + Re(h12 h21) = |ZOH| - Re ZOH > 0:
+    the bare display fails (1)."""
     m, b, T = 0.1, 1.0, 1e-3
     w = np.geomspace(1.0, 0.99 * np.pi / T, 50)
     hp = tp.impedance_display_hybrid(w, m, b, T)
     _, _, c2 = tp.llewellyn_terms(hp.p)
     x = w * T / 2
-    assert_allclose(c2, -np.cos(x) * 2 * np.sin(x / 2) ** 2, rtol=1e-12)  # -(cos x - cos^2 x), cancellation-free
+    assert_allclose(
+        c2, -np.cos(x) * 2 * np.sin(x / 2) ** 2, rtol=1e-12
+    )  # -(cos x - cos^2 x), cancellation-free
     assert not tp.is_unconditionally_stable(hp.p, w)

@@ -5,6 +5,7 @@ precise ``z - 1`` and ``z + 1``), python-control (``sample_system`` with the
 Tustin / forward-Euler / ZOH methods, and ``frequency_response`` of
 ``device_tf``).
 """
+
 import math
 
 import control
@@ -25,6 +26,7 @@ def _grid(T, n=400, top=1e-6):
 
 
 # ------------------------------------------------------------------ Tustin
+
 
 def test_sympy_tustin_maps_unit_circle_to_imaginary_axis():
     th, Ts = sp.symbols("theta T", positive=True)
@@ -77,7 +79,8 @@ def test_tustin_of_eq_3_matches_python_control_sample_system():
 
 
 def test_rectangular_rule_is_forward_euler_and_zoh_integrator():
-    """``1/s -> T/(z - 1)``: python-control's forward-Euler and exact ZOH discretisations of 1/s agree."""
+    """``1/s -> T/(z - 1)``: python-control's forward-Euler and exact ZOH discretisations of 1/s
+    agree."""
     w = _grid(T, top=1e-3)
     z = np.exp(1j * w * T)
     integ = control.tf([1.0], [1.0, 0.0])
@@ -88,6 +91,7 @@ def test_rectangular_rule_is_forward_euler_and_zoh_integrator():
 
 
 # --------------------------------------------------------------------- ZOH (5)
+
 
 def test_sympy_zoh_on_circle():
     th = sp.symbols("theta", positive=True)
@@ -160,6 +164,7 @@ def test_zoh_exact_and_eq_5_share_linear_phase():
 
 # ------------------------------------------------------------------- grids
 
+
 @pytest.mark.parametrize("spacing", ["log", "linear"])
 @pytest.mark.parametrize("Ts", [1e-3, 0.7, 1.0 / 3.0, 1e-6])
 @pytest.mark.parametrize("n", [2, 3, 2000])
@@ -214,7 +219,8 @@ def test_z_minus_1_tiny_angles_vs_mpmath():
 
 
 def test_z_plus_1_vs_mpmath():
-    # at tiny angles (trivially precise) and approaching Nyquist, where the real part 2cos^2(theta/2)
+    # at tiny angles (trivially precise) and approaching Nyquist, where the real part
+    # 2cos^2(theta/2)
     # is lost by the plain sum.  Near pi the float z itself only fixes theta to ~ulp(pi), so the
     # achievable relative accuracy is ~ulp(pi)/(pi - theta); the bound below is that plus 2e-15.
     th = np.concatenate([np.geomspace(1e-12, 1e-1, 30), np.pi - np.geomspace(1e-1, 1e-7, 30)])
@@ -233,6 +239,7 @@ def test_z_pm_1_off_circle_is_plain_difference():
 
 
 # ----------------------------------------------------------- python-control
+
 
 def test_device_tf_matches_numpy_to_1e12():
     tfs = tp.device_tf(M, B, T)

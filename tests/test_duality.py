@@ -8,6 +8,7 @@ dual of (7) is (16) and the dual of (9) is (18) under the substitutions
 ``Z_dI -> 1/Z_dA``, ``ZOH -> T(z)``, ``1/Z_cI -> Z_cA``, with the coupling
 parameters of ``dual_coupling_parameters``.
 """
+
 import numpy as np
 import pytest
 from hypothesis import given
@@ -70,7 +71,8 @@ def test_eta_and_verdict_invariant_under_dual(p, form):
 @SETTINGS
 @given(p=TWO_PORTS)
 def test_dual_commutes_with_conversion(p):
-    """dual(convert(P, z, h)) == convert(dual(P), y, g): duality is a property of the network, not of the form."""
+    """dual(convert(P, z, h)) == convert(dual(P), y, g): duality is a property of the network,
+    not of the form."""
     for src, dst in (("z", "h"), ("z", "g"), ("h", "g"), ("y", "h")):
         lhs = tp.dual_matrix(tp.convert(p, src, dst))
         rhs = tp.convert(tp.dual_matrix(p), tp.DUAL_FORM[src], tp.DUAL_FORM[dst])
@@ -119,7 +121,8 @@ def test_dual_of_9_is_18_under_substitution(k_c, b_c):
     m_c, b_c2 = tp.dual_coupling_parameters(k_c, b_c)
     z = np.exp(1j * W * T)
     zca = 1 / (1 / b_c2 + T / (m_c * (z - 1)))  # (17), computed here
-    # template of (9) (corrected, -1): [[Z_dI, ZOH], [-1, 1/Z_cI]], with Z_dI -> 1/Z_dA, ZOH -> T, 1/Z_cI -> Z_cA
+    # template of (9) (corrected, -1): [[Z_dI, ZOH], [-1, 1/Z_cI]], with Z_dI -> 1/Z_dA, ZOH -> T,
+    # 1/Z_cI -> Z_cA
     h9_substituted = tp.TwoPort(tp.as_matrix(1 / zda, t, -1.0, zca), "h", W)
     g18 = tp.admittance_interface_alt_hybrid(W, M, B, T, KP, KI, m_c, b_c2)
     d = tp.dual(h9_substituted)

@@ -14,6 +14,7 @@ Oracles
 * A brute-force 4x4 linear solve of the port equations for driving-point
   impedances and cascades.
 """
+
 import numpy as np
 import pytest
 from hypothesis import assume, given
@@ -30,11 +31,13 @@ PAIRS = [(a, b) for a in FORMS for b in FORMS if a != b]
 
 # ----------------------------------------------------------------- strategies
 
+
 def two_ports():
     return TWO_PORTS
 
 
 # ------------------------------------------------------------ skrf as oracle
+
 
 def _inv(p):
     return np.linalg.inv(p)
@@ -56,10 +59,12 @@ def _named(src, dst):
 
 # ------------------------------------------------------------- conversions
 
+
 @SETTINGS
 @given(p=two_ports())
 def test_conversion_round_trip(p):
-    """All twelve conversions, each followed by its inverse, and the named functions equal convert()."""
+    """All twelve conversions, each followed by its inverse, and the named functions equal
+    convert()."""
     for src, dst in PAIRS:
         q = tp.convert(p, src, dst)
         assert_allclose(tp.convert(q, dst, src), p, rtol=1e-11, atol=1e-12, err_msg=f"{src}->{dst}")
@@ -71,14 +76,20 @@ def test_conversion_round_trip(p):
 def test_conversion_matches_scikit_rf(p):
     """All twelve conversions against scikit-rf's (same sign convention, see module docstring)."""
     for src, dst in PAIRS:
-        assert_allclose(tp.convert(p, src, dst), sk_convert(p, src, dst), rtol=1e-10, atol=1e-11,
-                        err_msg=f"{src}->{dst}")
+        assert_allclose(
+            tp.convert(p, src, dst),
+            sk_convert(p, src, dst),
+            rtol=1e-10,
+            atol=1e-11,
+            err_msg=f"{src}->{dst}",
+        )
 
 
 @SETTINGS
 @given(p=two_ports())
 def test_conversion_via_scattering_parameters(p):
-    """Z -> S (scikit-rf, 50 ohm power waves) -> Y, H, G agrees with the library's direct conversions."""
+    """Z -> S (scikit-rf, 50 ohm power waves) -> Y, H, G agrees with the library's direct
+    conversions."""
     s = rfn.z2s(p[None], 50.0)
     assert_allclose(tp.z2y(p), rfn.s2y(s, 50.0)[0], rtol=1e-9, atol=1e-10)
     assert_allclose(tp.z2h(p), rfn.s2h(s, 50.0)[0], rtol=1e-9, atol=1e-10)
@@ -104,7 +115,8 @@ def test_conversion_cycles(p, order):
 @SETTINGS
 @given(p=two_ports())
 def test_conversions_against_port_equations(p):
-    """Definition check independent of any formula: the four matrices describe the same (e, f) pairs.
+    """Definition check independent of any formula: the four matrices describe the same (e, f)
+    pairs.
 
     Pick port flows (f1, f2), get (e1, e2) from Z, then verify Y, H, G map
     their inputs to their outputs for the same four numbers.
@@ -150,18 +162,28 @@ def test_as_matrix_layout_and_broadcast():
 
 # ----------------------------------------------------------- chain matrices
 
+
 @SETTINGS
 @given(p=two_ports())
 def test_to_abcd_matches_scikit_rf(p):
     for form in FORMS:
         z = sk_convert(p, form, "z")
-        assert_allclose(tp.to_abcd(p, form), rfn.z2a(z[None])[0], rtol=1e-10, atol=1e-11, err_msg=form)
-        assert_allclose(tp.from_abcd(tp.to_abcd(p, form), form), p, rtol=1e-10, atol=1e-11, err_msg=form)
+        assert_allclose(
+            tp.to_abcd(p, form), rfn.z2a(z[None])[0], rtol=1e-10, atol=1e-11, err_msg=form
+        )
+        assert_allclose(
+            tp.from_abcd(tp.to_abcd(p, form), form), p, rtol=1e-10, atol=1e-11, err_msg=form
+        )
 
 
 @SETTINGS
-@given(a=two_ports(), b=two_ports(), fa=st.sampled_from(FORMS), fb=st.sampled_from(FORMS),
-       fout=st.sampled_from(FORMS))
+@given(
+    a=two_ports(),
+    b=two_ports(),
+    fa=st.sampled_from(FORMS),
+    fb=st.sampled_from(FORMS),
+    fout=st.sampled_from(FORMS),
+)
 def test_cascade_is_abcd_product(a, b, fa, fb, fout):
     za = sk_convert(a, fa, "z")[None]
     zb = sk_convert(b, fb, "z")[None]
@@ -187,11 +209,15 @@ def _brute_cascade_z(za, zb):
         A = np.zeros((5, 5), dtype=complex)
         r = np.zeros(5, dtype=complex)
         # e1a = za11 f1 + za12 (-x); e2a = za21 f1 + za22 (-x)
-        A[0, [0, 4]] = [1.0, za[0, 1]]; r[0] = za[0, 0] * f1
-        A[1, [1, 4]] = [1.0, za[1, 1]]; r[1] = za[1, 0] * f1
+        A[0, [0, 4]] = [1.0, za[0, 1]]
+        r[0] = za[0, 0] * f1
+        A[1, [1, 4]] = [1.0, za[1, 1]]
+        r[1] = za[1, 0] * f1
         # e1b = zb11 x + zb12 f2; e2b = zb21 x + zb22 f2
-        A[2, [2, 4]] = [1.0, -zb[0, 0]]; r[2] = zb[0, 1] * f2
-        A[3, [3, 4]] = [1.0, -zb[1, 0]]; r[3] = zb[1, 1] * f2
+        A[2, [2, 4]] = [1.0, -zb[0, 0]]
+        r[2] = zb[0, 1] * f2
+        A[3, [3, 4]] = [1.0, -zb[1, 0]]
+        r[3] = zb[1, 1] * f2
         # e2a = e1b
         A[4, [1, 2]] = [1.0, -1.0]
         x = np.linalg.solve(A, r)
@@ -275,12 +301,15 @@ def test_cascade_of_16_with_coupling_gives_18(m_c, b_c):
 
 # ------------------------------------------------------------ input impedance
 
+
 @pytest.mark.parametrize("form", FORMS)
 @SETTINGS
 @given(p=two_ports(), zl=st.one_of(ENTRY, st.sampled_from([0.0, np.inf])))
 def test_input_impedance_against_linear_solve(form, p, zl):
     zl = complex(zl)
-    den = p[1, 1] + (zl if form in ("z", "g") else (0.0 if np.isinf(zl) else (np.inf if zl == 0 else 1 / zl)))
+    den = p[1, 1] + (
+        zl if form in ("z", "g") else (0.0 if np.isinf(zl) else (np.inf if zl == 0 else 1 / zl))
+    )
     assume(np.isinf(den) or abs(den) > 0.05)
     ref = solve_port1(p, form, zl)
     assume(np.isfinite(ref) and abs(ref) < 1e6)
@@ -295,7 +324,8 @@ def test_input_impedance_against_linear_solve(form, p, zl):
 
 
 def test_input_impedance_passive_network_passive_load():
-    """A passive reciprocal RLC T-network with a passive load has Re Z_in >= 0 (sign convention of the load)."""
+    """A passive reciprocal RLC T-network with a passive load has Re Z_in >= 0 (sign convention
+    of the load)."""
     w = np.geomspace(0.1, 1e3, 200)
     s = 1j * w
     R1, R2, R3, L, C = 2.0, 0.5, 1.0, 0.01, 0.02
@@ -343,7 +373,8 @@ def test_twoport_to_round_trip_and_metadata():
 
 
 def test_input_impedance_unbounded_where_load_cancels_p22():
-    """p22 + load = 0: the 4x4 system forces f1 = 0 for any e1 (the port is an open circuit), Z_in = +inf."""
+    """p22 + load = 0: the 4x4 system forces f1 = 0 for any e1 (the port is an open circuit),
+    Z_in = +inf."""
     h = np.array([[1.0, 1.0], [1.0, -2.0]], dtype=complex)
     # brute force: with f1 = 1 the system is singular
     out, inp = _IO["h"]

@@ -4,6 +4,7 @@ Oracles: sympy (Llewellyn's (1) applied to (9) gives (11) and (12) only with
 the lower-left entry -1; the closed forms on the unit circle), numpy closed
 forms, mpmath evaluations of the definitions.
 """
+
 import mpmath as mp
 import numpy as np
 import pytest
@@ -20,6 +21,7 @@ def _grid(T, n=600, lo=1e-5, top=1e-9):
 
 
 # -------------------------------------------------------------- sympy: (1) -> (11) -> (12)
+
 
 def _llewellyn_second_condition(h11_re, h22_re, h12, h21):
     """lhs - rhs of the second inequality of (1), symbolically."""
@@ -47,7 +49,9 @@ def test_sympy_printed_plus_one_gives_minus_cos():
     # with +1: -cos(angle ZOH) + 2 R G/|ZOH| >= 1, not (11)
     assert sp.simplify(c2_printed / rho - (-sp.cos(phi) + 2 * R * G / rho - 1)) == 0
     lhs_11 = sp.cos(phi) + 2 * R * G / rho
-    assert sp.simplify(c2_printed / rho - (lhs_11 - 1) + 2 * sp.cos(phi)) == 0  # differs by 2 cos(phi) != 0
+    assert (
+        sp.simplify(c2_printed / rho - (lhs_11 - 1) + 2 * sp.cos(phi)) == 0
+    )  # differs by 2 cos(phi) != 0
 
 
 def test_sympy_bound_12_closed_form_on_circle():
@@ -58,7 +62,8 @@ def test_sympy_bound_12_closed_form_on_circle():
     abs2 = sp.simplify(sp.re(zoh) ** 2 + sp.im(zoh) ** 2)
     assert sp.simplify(re_zoh - sp.cos(th / 2) ** 2) == 0
     assert sp.simplify(abs2 - sp.cos(th / 2) ** 2) == 0
-    # for theta in (0, pi): |ZOH| = cos(theta/2) > 0, so |ZOH| - Re ZOH = cos(theta/2)(1 - cos(theta/2))
+    # for theta in (0, pi): |ZOH| = cos(theta/2) > 0, so |ZOH| - Re ZOH = cos(theta/2)(1 -
+    # cos(theta/2))
     u = sp.cos(th / 2)
     bound = (u - re_zoh) / (2 * b)
     assert sp.simplify(bound - (1 - u) * u / (2 * b)) == 0
@@ -74,7 +79,10 @@ def test_sympy_Z_cI_on_circle():
 
 # ---------------------------------------------------------------- numeric (8)
 
-@pytest.mark.parametrize("k_c,b_c,Ts", [(5000.0, 8.0, 1e-3), (10.0, 0.1, 1e-2), (0.0, 2.0, 1e-3), (3e4, 0.0, 1e-4)])
+
+@pytest.mark.parametrize(
+    "k_c,b_c,Ts", [(5000.0, 8.0, 1e-3), (10.0, 0.1, 1e-2), (0.0, 2.0, 1e-3), (3e4, 0.0, 1e-4)]
+)
 def test_Z_cI_and_conductance_on_circle(k_c, b_c, Ts):
     w = _grid(Ts)
     x = w * Ts / 2
@@ -92,6 +100,7 @@ def test_Z_cI_off_circle_rational():
 
 
 # ---------------------------------------------------------------- bound (12)
+
 
 @pytest.mark.parametrize("m", [1e-3, 0.1, 10.0])
 @pytest.mark.parametrize("b,Ts", [(1.0, 1e-3), (0.05, 1e-2), (40.0, 1e-4)])
@@ -131,12 +140,14 @@ def test_bound_12_closed_form_zero_damping_is_infinite():
 
 
 def test_bound_12_zero_damping_is_infinite():
-    """Docstring of bound_12: '+inf where Re Z_dI = 0 (b = 0)'; on the circle Re Z_dI = b exactly (Tustin)."""
+    """Docstring of bound_12: '+inf where Re Z_dI = 0 (b = 0)'; on the circle Re Z_dI = b exactly
+    (Tustin)."""
     w = _grid(T, n=20)
     assert np.all(np.isposinf(tp.bound_12(w, M, 0.0, T)))
 
 
 # ---------------------------------------------------------------- (10), (11)
+
 
 def test_conditions_10_11_closed_forms():
     k_c, b_c = 2000.0, 6.0
@@ -187,7 +198,8 @@ def test_llewellyn_on_9_is_11(k_c, b_c):
 
 
 def test_low_frequency_limit_of_12():
-    """As w -> 0, Re(1/Z_cI) / bound -> 4 b a / K^2 (a = b_c - k_c T/2, K = k_c T/2), so (12) needs K^2 <= 4 a b.
+    """As w -> 0, Re(1/Z_cI) / bound -> 4 b a / K^2 (a = b_c - k_c T/2, K = k_c T/2), so (12) needs
+    K^2 <= 4 a b.
 
     (Expansion done here: bound ~ x^2/(4b), Re(1/Z_cI) ~ a x^2/K^2 with x = wT/2.)
     """
@@ -205,6 +217,7 @@ def test_low_frequency_limit_of_12():
 
 
 # ---------------------------------------------------------------- printed sign
+
 
 def test_printed_sign_differs():
     k_c, b_c = 0.0, 2.0

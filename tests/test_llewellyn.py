@@ -5,6 +5,7 @@ condition of (1)), scikit-rf's Rollett stability factor ``K`` computed from
 S-parameters (``skrf.Network.stability``), hand-made networks whose
 stability is known from circuit theory, and mpmath at 50 digits.
 """
+
 import mpmath as mp
 import numpy as np
 import pytest
@@ -27,8 +28,10 @@ def _rollett_k_skrf(z, z0=50.0):
 
 # ------------------------------------------------------------------ symbolic
 
+
 def test_sympy_eta_ge_1_equivalent_to_second_condition():
-    """(eta - 1)|p12 p21| == lhs - rhs of the second condition of (1), so with p12 p21 != 0 they have the same sign."""
+    """(eta - 1)|p12 p21| == lhs - rhs of the second condition of (1), so with p12 p21 != 0 they
+    have the same sign."""
     r11, r22, x, y = sp.symbols("r11 r22 x y", real=True)
     P = x + sp.I * y  # p12 p21
     absP = sp.sqrt(x**2 + y**2)
@@ -56,6 +59,7 @@ def test_sympy_conditions_imply_re_p22_nonnegative():
 
 # ------------------------------------------------------------ numeric identities
 
+
 @SETTINGS
 @given(p=TWO_PORTS)
 def test_terms_eta_margin_against_independent_formulas(p):
@@ -79,7 +83,8 @@ def test_terms_eta_margin_against_independent_formulas(p):
 @SETTINGS
 @given(p=TWO_PORTS)
 def test_eta_equals_rollett_k_from_scikit_rf(p):
-    """Llewellyn's eta (Z form) is Rollett's K = (1 - |S11|^2 - |S22|^2 + |det S|^2)/(2|S12 S21|)."""
+    """Llewellyn's eta (Z form) is Rollett's K = (1 - |S11|^2 - |S22|^2 + |det S|^2)/(2|S12
+    S21|)."""
     k = _rollett_k_skrf(p)
     assert_allclose(tp.llewellyn_eta(p), k, rtol=1e-9, atol=1e-9)
     # K does not depend on the (real) reference impedance: a sanity check of the oracle itself
@@ -95,7 +100,11 @@ def test_eta_invariant_across_the_four_forms(p):
         q = tp.convert(p, "z", form)
         assert_allclose(tp.llewellyn_eta(q), k, rtol=1e-8, atol=1e-8, err_msg=form)
         # the verdict of (1) is the same too (away from the boundary)
-        if abs(k - 1) > 1e-6 and min(abs(p[0, 0].real), abs(p[1, 1].real), abs(q[0, 0].real), abs(q[1, 1].real)) > 1e-9:
+        if (
+            abs(k - 1) > 1e-6
+            and min(abs(p[0, 0].real), abs(p[1, 1].real), abs(q[0, 0].real), abs(q[1, 1].real))
+            > 1e-9
+        ):
             assert _verdict(p) == _verdict(q), form
 
 
@@ -137,7 +146,8 @@ def test_passive_reciprocal_rc_network_is_unconditionally_stable():
 
 
 def test_lossless_reciprocal_network_is_marginal():
-    """A lossless reciprocal network (L-C T) has eta = 1 exactly: it passes only with the tolerance."""
+    """A lossless reciprocal network (L-C T) has eta = 1 exactly: it passes only with the
+    tolerance."""
     s = 1j * W
     zs = 1.0 / (s * 0.02)
     z = tp.as_matrix(s * 0.1 + zs, zs, zs, s * 0.3 + zs)
@@ -160,7 +170,8 @@ def test_negative_resistance_is_not_unconditionally_stable():
 
 
 def test_active_coupling_fails_only_the_second_condition():
-    """Re p11, Re p22 > 0 but a strong forward transfer (an amplifier): (1)'s second condition fails."""
+    """Re p11, Re p22 > 0 but a strong forward transfer (an amplifier): (1)'s second condition
+    fails."""
     z = tp.as_matrix(np.ones_like(W), 1.0, 10.0, 1.0)
     res = tp.llewellyn_test(z, W)
     assert res.condition1 and not res.condition2 and not res.unconditionally_stable
@@ -169,8 +180,10 @@ def test_active_coupling_fails_only_the_second_condition():
 
 
 def test_negative_p22_with_lossless_p11_is_not_stable():
-    """Re p11 = 0, Re p22 < 0, p12 p21 = 0: (1)'s second inequality holds (0 >= 0), yet port 2 is a negative
-    resistance (decoupled from port 1), so a passive resistor on port 2 makes the system unstable."""
+    """Re p11 = 0, Re p22 < 0, p12 p21 = 0: (1)'s second inequality holds (0 >= 0), yet port 2 is a
+    negative
+    resistance (decoupled from port 1), so a passive resistor on port 2 makes the system
+    unstable."""
     z = tp.as_matrix(1j * W, 0.0, 0.0, -np.ones_like(W))
     res = tp.llewellyn_test(z, W)
     assert res.condition2
@@ -184,14 +197,18 @@ def test_unilateral_network_has_infinite_eta_and_is_stable():
 
 
 def test_llewellyn_test_worst_frequency_and_eta_min():
-    """worst_w is where the normalised margin is smallest; eta_min is the minimum of eta (independent formulas)."""
+    """worst_w is where the normalised margin is smallest; eta_min is the minimum of eta
+    (independent formulas)."""
     w = np.linspace(1.0, 10.0, 91)
     # Re p11 Re p22 dips at w = 4.2 while p12 p21 = +1
     r = 0.8 + (w - 4.2) ** 2
     p = tp.as_matrix(r, 1.0, 1.0, np.ones_like(w))
     res = tp.llewellyn_test(p, w)
     margin_ref = (2 * r - 2.0) / (2 * r + 2.0)
-    assert res.worst_w == pytest.approx(w[np.argmin(margin_ref)], abs=0) and abs(res.worst_w - 4.2) < 1e-12
+    assert (
+        res.worst_w == pytest.approx(w[np.argmin(margin_ref)], abs=0)
+        and abs(res.worst_w - 4.2) < 1e-12
+    )
     eta_ref = (2 * r - 1.0) / 1.0
     assert res.eta_min == pytest.approx(eta_ref.min(), rel=1e-14)
     assert res.eta_min == pytest.approx(0.6, rel=1e-12)
@@ -250,7 +267,8 @@ def test_abs_plus_minus_re_everywhere_vs_mpmath():
 @SETTINGS
 @given(p=TWO_PORTS)
 def test_ratio_against_independent_formula(p):
-    """llewellyn_ratio = 2 Re p11 Re p22 / (|p12 p21| + Re p12 p21), evaluated here directly with mpmath.
+    """llewellyn_ratio = 2 Re p11 Re p22 / (|p12 p21| + Re p12 p21), evaluated here directly with
+    mpmath.
 
     At 80 digits whatever precision another test module left set: |x| + Re x cancels
     about 32 digits for x = -1 + 1.2e-16 j (40 digits left 8 and failed at rel=1e-9).

@@ -14,6 +14,7 @@ A fixed profile (derandomize, bounded examples): the module runs in about
 its edges too (``MAG_MIN``, ``MAG_MAX``), where the arithmetic must still be
 exact to rounding.
 """
+
 import contextlib
 import io
 import json
@@ -28,12 +29,38 @@ from hypothesis import strategies as st
 import twoport as tp
 from twoport import _validate, cli
 
-PROFILE = settings(derandomize=True, max_examples=250, deadline=None, database=None,
-                   suppress_health_check=[HealthCheck.too_slow])
+PROFILE = settings(
+    derandomize=True,
+    max_examples=250,
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
 
-EDGES = [0.0, -0.0, 1.0, -1.0, 5e-324, 1e-310, 1e-300, 1e-21, _validate.MAG_MIN, 1e-3, 0.1,
-         20.0, 500.0, 1e6, _validate.MAG_MAX, 1e21, 1e150, 1e306, 1e308,
-         math.inf, -math.inf, math.nan]
+EDGES = [
+    0.0,
+    -0.0,
+    1.0,
+    -1.0,
+    5e-324,
+    1e-310,
+    1e-300,
+    1e-21,
+    _validate.MAG_MIN,
+    1e-3,
+    0.1,
+    20.0,
+    500.0,
+    1e6,
+    _validate.MAG_MAX,
+    1e21,
+    1e150,
+    1e306,
+    1e308,
+    math.inf,
+    -math.inf,
+    math.nan,
+]
 
 #: A parameter value: edge magnitudes, any float, and a few non-numbers.
 ANY = st.one_of(
@@ -42,23 +69,60 @@ ANY = st.one_of(
     st.sampled_from([None, "5000", "x", True, 1j, [1.0]]),
 )
 #: A value inside the domain band, log-uniform, with its edges.
-IN = st.one_of(st.sampled_from([_validate.MAG_MIN, _validate.MAG_MAX, 1e-3, 0.1, 1.0, 20.0]),
-               st.floats(-20.0, 20.0).map(lambda e: 10.0 ** e))
+IN = st.one_of(
+    st.sampled_from([_validate.MAG_MIN, _validate.MAG_MAX, 1e-3, 0.1, 1.0, 20.0]),
+    st.floats(-20.0, 20.0).map(lambda e: 10.0**e),
+)
 #: A value inside the band or 0.
 IN0 = st.one_of(IN, st.just(0.0))
 #: Mostly good values, sometimes anything: so that most calls get past the first check.
 MOSTLY = st.one_of(IN, IN, IN, ANY)
 MOSTLY0 = st.one_of(IN0, IN0, IN0, ANY)
 
-INTERNAL = (ArithmeticError, IndexError, AttributeError, KeyError, np.linalg.LinAlgError,
-            np.exceptions.AxisError, RuntimeWarning)
-NAMES = ("m", "b", "T", "k_c", "b_c", "K_p", "K_i", "m_c", "K", "B", "w", "w_min", "w_min_hz", "n",
-         "tol", "z", "s", "p", "x", "tp", "zw", "u", "m_c_grid", "values", "vary", "Z_L", "Y_L")
+INTERNAL = (
+    ArithmeticError,
+    IndexError,
+    AttributeError,
+    KeyError,
+    np.linalg.LinAlgError,
+    np.exceptions.AxisError,
+    RuntimeWarning,
+)
+NAMES = (
+    "m",
+    "b",
+    "T",
+    "k_c",
+    "b_c",
+    "K_p",
+    "K_i",
+    "m_c",
+    "K",
+    "B",
+    "w",
+    "w_min",
+    "w_min_hz",
+    "n",
+    "tol",
+    "z",
+    "s",
+    "p",
+    "x",
+    "tp",
+    "zw",
+    "u",
+    "m_c_grid",
+    "values",
+    "vary",
+    "Z_L",
+    "Y_L",
+)
 _NAMED = re.compile(r"(?<![A-Za-z0-9_])(" + "|".join(map(re.escape, NAMES)) + r")(?![A-Za-z0-9_])")
 
 
 def _finite(x):
-    """Every number inside a result (dataclasses, tuples, dicts, arrays) is finite, or +-inf where allowed."""
+    """Every number inside a result (dataclasses, tuples, dicts, arrays) is finite, or +-inf
+    where allowed."""
     if isinstance(x, (bool, str)) or x is None:
         return True
     if isinstance(x, dict):
@@ -92,6 +156,7 @@ def _contract(call, *args):
 
 # ----------------------------------------------------------------- core API
 
+
 @PROFILE
 @given(m=MOSTLY, b=MOSTLY0, T=MOSTLY, b_c=MOSTLY0)
 def test_design_impedance(m, b, T, b_c):
@@ -109,8 +174,14 @@ def test_max_stiffness_coupling(m, b, T):
 
 
 @PROFILE
-@given(m=MOSTLY, b=MOSTLY0, T=MOSTLY, K_p=MOSTLY0, K_i=MOSTLY0,
-       m_c=st.one_of(st.just(math.inf), MOSTLY))
+@given(
+    m=MOSTLY,
+    b=MOSTLY0,
+    T=MOSTLY,
+    K_p=MOSTLY0,
+    K_i=MOSTLY0,
+    m_c=st.one_of(st.just(math.inf), MOSTLY),
+)
 def test_design_admittance(m, b, T, K_p, K_i, m_c):
     d = _contract(tp.design_admittance, m, b, T, K_p, K_i, m_c)
     if d is not None and d.feasible:
@@ -126,8 +197,15 @@ def test_check_impedance(m, b, T, k_c, b_c):
 
 
 @PROFILE
-@given(m=MOSTLY, b=MOSTLY0, T=MOSTLY, K_p=MOSTLY0, K_i=MOSTLY0,
-       m_c=st.one_of(st.just(math.inf), MOSTLY), b_c=MOSTLY)
+@given(
+    m=MOSTLY,
+    b=MOSTLY0,
+    T=MOSTLY,
+    K_p=MOSTLY0,
+    K_i=MOSTLY0,
+    m_c=st.one_of(st.just(math.inf), MOSTLY),
+    b_c=MOSTLY,
+)
 def test_check_admittance(m, b, T, K_p, K_i, m_c, b_c):
     _contract(tp.check_admittance, m, b, T, K_p, K_i, m_c, b_c, 64)
 
@@ -141,8 +219,17 @@ def test_display_limits_and_poles(m, b, T, K_p, K_i):
 
 
 @PROFILE
-@given(m=MOSTLY, b=MOSTLY0, T=MOSTLY, k_c=MOSTLY0, b_c=MOSTLY0, K_p=MOSTLY0, K_i=MOSTLY0,
-       m_c=st.one_of(st.just(math.inf), MOSTLY), f=st.floats(1e-15, 1 - 1e-15))
+@given(
+    m=MOSTLY,
+    b=MOSTLY0,
+    T=MOSTLY,
+    k_c=MOSTLY0,
+    b_c=MOSTLY0,
+    K_p=MOSTLY0,
+    K_i=MOSTLY0,
+    m_c=st.one_of(st.just(math.inf), MOSTLY),
+    f=st.floats(1e-15, 1 - 1e-15),
+)
 def test_frequency_responses_at_any_point_of_the_band(m, b, T, k_c, b_c, K_p, K_i, m_c, f):
     """Each response at w = f pi/T, f anywhere in the band (the edges of the band included)."""
     try:
@@ -163,10 +250,13 @@ def test_frequency_responses_at_any_point_of_the_band(m, b, T, k_c, b_c, K_p, K_
 
 
 @PROFILE
-@given(p=st.lists(st.one_of(st.sampled_from(EDGES), st.floats(allow_subnormal=True)),
-                  min_size=8, max_size=8),
-       w=st.one_of(st.just([1.0]), st.lists(st.sampled_from(EDGES), max_size=2)),
-       tol=st.one_of(st.just(1e-12), st.sampled_from(EDGES)))
+@given(
+    p=st.lists(
+        st.one_of(st.sampled_from(EDGES), st.floats(allow_subnormal=True)), min_size=8, max_size=8
+    ),
+    w=st.one_of(st.just([1.0]), st.lists(st.sampled_from(EDGES), max_size=2)),
+    tol=st.one_of(st.just(1e-12), st.sampled_from(EDGES)),
+)
 def test_llewellyn_on_any_matrix(p, w, tol):
     m = np.empty(4, dtype=complex)  # (1j * inf would be nan + inf j: set the parts)
     m.real, m.imag = p[0::2], p[1::2]
@@ -181,15 +271,27 @@ def test_llewellyn_on_any_matrix(p, w, tol):
 @PROFILE
 @given(x=ANY, T=MOSTLY)
 def test_substitutions(x, T):
-    z = x if isinstance(x, (str, list)) or x is None else np.array([complex(x) if not
-                                                                    isinstance(x, complex) else x])
-    for call, args in [(tp.tustin, (z, T)), (tp.rectangular, (z, T)), (tp.integrator, (z, T)),
-                       (tp.ZOH, (z,)), (tp.Z_dI, (z, 0.1, 1.0, T)), (tp.Y_dI, (z, 0.1, 1.0, T)),
-                       (tp.Z_cA, (z, 0.5, 3.0, T)), (tp.w_grid, (T, 8)), (tp.zoh_exact, (z, T))]:
+    z = (
+        x
+        if isinstance(x, (str, list)) or x is None
+        else np.array([complex(x) if not isinstance(x, complex) else x])
+    )
+    for call, args in [
+        (tp.tustin, (z, T)),
+        (tp.rectangular, (z, T)),
+        (tp.integrator, (z, T)),
+        (tp.ZOH, (z,)),
+        (tp.Z_dI, (z, 0.1, 1.0, T)),
+        (tp.Y_dI, (z, 0.1, 1.0, T)),
+        (tp.Z_cA, (z, 0.5, 3.0, T)),
+        (tp.w_grid, (T, 8)),
+        (tp.zoh_exact, (z, T)),
+    ]:
         _contract(call, *args)
 
 
 # --------------------------------------------------------------------- CLI
+
 
 def _cli(argv):
     o, e = io.StringIO(), io.StringIO()
@@ -202,8 +304,29 @@ def _cli(argv):
 TEXT = st.one_of(
     st.sampled_from(EDGES).map(repr),
     st.floats().map(repr),
-    st.sampled_from(["0.1", "1", "1e-3", "+1", "inf", "-inf", "nan", "1_0", "\u0663", "0x10", "",
-                     "1e999", "-0", "5e-324", "1e-310", ".5", "5.", "--m", " 1"]),
+    st.sampled_from(
+        [
+            "0.1",
+            "1",
+            "1e-3",
+            "+1",
+            "inf",
+            "-inf",
+            "nan",
+            "1_0",
+            "\u0663",
+            "0x10",
+            "",
+            "1e999",
+            "-0",
+            "5e-324",
+            "1e-310",
+            ".5",
+            "5.",
+            "--m",
+            " 1",
+        ]
+    ),
 )
 
 
@@ -212,8 +335,10 @@ def _check_cli(argv):
     assert rc in (0, 2), (argv, rc, err)
     if rc == 0:
         assert err == "", (argv, err)
+
         def bad_constant(c):
             raise AssertionError(f"{argv}: non-standard JSON constant {c}")
+
         assert len(out.splitlines()) == 1, (argv, out)
         json.loads(out, parse_constant=bad_constant)
     else:
@@ -246,6 +371,8 @@ def test_cli_check_impedance(m, b, T, k_c, b_c, repeat):
     _check_cli(argv)
 
 
-@pytest.mark.parametrize("argv", [[], ["design"], ["check", "impedance"], ["--m"], ["figures", "--out"]])
+@pytest.mark.parametrize(
+    "argv", [[], ["design"], ["check", "impedance"], ["--m"], ["figures", "--out"]]
+)
 def test_cli_incomplete_commands(argv):
     _check_cli(argv)

@@ -3,6 +3,7 @@
 Library: a ValueError or TypeError naming the parameter (and its range).
 CLI: exit 2, one stderr line naming the flag, nothing on stdout.
 """
+
 import contextlib
 import io
 import math
@@ -37,16 +38,69 @@ def _bad(argv, flag):
 
 # ------------------------------------------------------------------ CLI
 
-@pytest.mark.parametrize("argv, flag", [
-    (["design", "impedance", "--m", "0.1", "--b", "1", "--T", "1e-310"], "--T"),
-    (["design", "admittance", "--m", "1e306", "--b", "1", "--T", "1e-3", "--k-p", "20",
-      "--k-i", "500", "--m-c", "inf"], "--m"),
-    (["design", "admittance", "--m", "0.1", "--b", "5e-324", "--T", "1e-3", "--k-p", "20",
-      "--k-i", "500", "--m-c", "inf"], "--b"),
-    (["check", "admittance", *ADM, "--m-c", "1e-310", "--b-c", "4000"], "--m-c"),
-    (["check", "impedance", "--m", "0.1", "--b", "1e308", "--T", "1e-3", "--k-c", "8000",
-      "--b-c", "10"], "--b"),
-])
+
+@pytest.mark.parametrize(
+    "argv, flag",
+    [
+        (["design", "impedance", "--m", "0.1", "--b", "1", "--T", "1e-310"], "--T"),
+        (
+            [
+                "design",
+                "admittance",
+                "--m",
+                "1e306",
+                "--b",
+                "1",
+                "--T",
+                "1e-3",
+                "--k-p",
+                "20",
+                "--k-i",
+                "500",
+                "--m-c",
+                "inf",
+            ],
+            "--m",
+        ),
+        (
+            [
+                "design",
+                "admittance",
+                "--m",
+                "0.1",
+                "--b",
+                "5e-324",
+                "--T",
+                "1e-3",
+                "--k-p",
+                "20",
+                "--k-i",
+                "500",
+                "--m-c",
+                "inf",
+            ],
+            "--b",
+        ),
+        (["check", "admittance", *ADM, "--m-c", "1e-310", "--b-c", "4000"], "--m-c"),
+        (
+            [
+                "check",
+                "impedance",
+                "--m",
+                "0.1",
+                "--b",
+                "1e308",
+                "--T",
+                "1e-3",
+                "--k-c",
+                "8000",
+                "--b-c",
+                "10",
+            ],
+            "--b",
+        ),
+    ],
+)
 def test_cli_extreme_magnitudes_exit_2(argv, flag):
     err = _bad(argv, flag)
     assert "domain" in err and "[1e-20, 1e+20]" in err
@@ -63,8 +117,9 @@ def test_cli_rejects_what_is_not_a_number(text):
     assert "ASCII decimal literal" in err
 
 
-@pytest.mark.parametrize("text, value", [("+1", 1.0), ("1e3", 1e3), ("1E-1", 0.1), (".5", 0.5),
-                                         ("5.", 5.0)])
+@pytest.mark.parametrize(
+    "text, value", [("+1", 1.0), ("1e3", 1e3), ("1E-1", 0.1), (".5", 0.5), ("5.", 5.0)]
+)
 def test_cli_accepts_decimal_literals(text, value):
     a = _cli(["design", "impedance", "--m", "0.1", "--b", text, "--T", "1e-3"])
     b = _cli(["design", "impedance", "--m", "0.1", "--b", repr(value), "--T", "1e-3"])
@@ -83,11 +138,27 @@ def test_cli_figures_out_unusable(tmp_path):
 
 
 def test_cli_closed_stdout_exits_quietly():
-    """``python -m twoport ... | head -c0``: no BrokenPipeError traceback (Python's SIGPIPE advice)."""
+    """``python -m twoport ... | head -c0``: no BrokenPipeError traceback (Python's SIGPIPE
+    advice)."""
     env = dict(os.environ, MPLBACKEND="Agg")
-    p = subprocess.Popen([sys.executable, "-m", "twoport", "design", "impedance", "--m", "0.1",
-                          "--b", "1", "--T", "1e-3"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                         env=env)
+    p = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "twoport",
+            "design",
+            "impedance",
+            "--m",
+            "0.1",
+            "--b",
+            "1",
+            "--T",
+            "1e-3",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env=env,
+    )
     p.stdout.close()  # the reader is gone before the program writes
     err = p.stderr.read().decode()
     rc = p.wait(timeout=120)
@@ -101,6 +172,7 @@ def test_cli_help_documents_numbers():
 
 
 # -------------------------------------------------------------- library
+
 
 def test_tustin_none_is_a_type_error():
     with pytest.raises(TypeError, match=r"^z must be an array of finite numbers, got None"):

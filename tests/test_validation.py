@@ -6,6 +6,7 @@ Valid ranges (SI): m, T in (0, inf); b, k_c, K_p, K_i, K in [0, inf); b_c in
 m_c in (0, inf] (inf = pure damper); b in (0, inf) for the Nyquist limit of
 (21); B finite; w in the open interval (0, pi/T).
 """
+
 import re
 
 import numpy as np
@@ -34,58 +35,152 @@ FUNCS = {
     "Y_d_continuous": (tp.Y_d_continuous, dict(s=S, m=0.1, b=1.0), {"m": POS, "b": NONNEG}),
     "Y_dI": (tp.Y_dI, dict(z=Z, **DEV), {"m": POS, "b": NONNEG, "T": POS}),
     "Z_dI": (tp.Z_dI, dict(z=Z, **DEV), {"m": POS, "b": NONNEG, "T": POS}),
-    "impedance_display_hybrid": (tp.impedance_display_hybrid, dict(w=W, **DEV), {"m": POS, "b": NONNEG, "T": POS}),
+    "impedance_display_hybrid": (
+        tp.impedance_display_hybrid,
+        dict(w=W, **DEV),
+        {"m": POS, "b": NONNEG, "T": POS},
+    ),
     "device_tf": (tp.device_tf, dict(**DEV), {"m": POS, "b": NONNEG, "T": POS}),
     "Z_cI": (tp.Z_cI, dict(z=Z, T=T, **SD), {"k_c": NONNEG, "b_c": NONNEG, "T": POS}),
-    "coupling_conductance": (tp.coupling_conductance, dict(w=W, T=T, **SD), {"k_c": NONNEG, "b_c": NONNEG, "T": POS}),
-    "impedance_interface_hybrid": (tp.impedance_interface_hybrid, dict(w=W, **DEV, **SD),
-                                   {"m": POS, "b": NONNEG, "T": POS, "k_c": NONNEG, "b_c": NONNEG}),
-    "conditions_10_11": (tp.conditions_10_11, dict(w=W, **DEV, **SD),
-                         {"m": POS, "b": NONNEG, "T": POS, "k_c": NONNEG, "b_c": NONNEG}),
+    "coupling_conductance": (
+        tp.coupling_conductance,
+        dict(w=W, T=T, **SD),
+        {"k_c": NONNEG, "b_c": NONNEG, "T": POS},
+    ),
+    "impedance_interface_hybrid": (
+        tp.impedance_interface_hybrid,
+        dict(w=W, **DEV, **SD),
+        {"m": POS, "b": NONNEG, "T": POS, "k_c": NONNEG, "b_c": NONNEG},
+    ),
+    "conditions_10_11": (
+        tp.conditions_10_11,
+        dict(w=W, **DEV, **SD),
+        {"m": POS, "b": NONNEG, "T": POS, "k_c": NONNEG, "b_c": NONNEG},
+    ),
     "bound_12": (tp.bound_12, dict(w=W, **DEV), {"m": POS, "b": NONNEG, "T": POS}),
-    "bound_12_closed_form": (tp.bound_12_closed_form, dict(w=W, b=1.0, T=T), {"b": NONNEG, "T": POS}),
+    "bound_12_closed_form": (
+        tp.bound_12_closed_form,
+        dict(w=W, b=1.0, T=T),
+        {"b": NONNEG, "T": POS},
+    ),
     "K_PI": (tp.K_PI, dict(z=Z, T=T, **PI), {"K_p": NONNEG, "K_i": NONNEG, "T": POS}),
-    "T_track": (tp.T_track, dict(z=Z, **DEV, **PI), {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG}),
-    "Z_dA": (tp.Z_dA, dict(z=Z, **DEV, **PI), {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG}),
-    "admittance_display_alt_hybrid": (tp.admittance_display_alt_hybrid, dict(w=W, **DEV, **PI),
-                                      {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG}),
+    "T_track": (
+        tp.T_track,
+        dict(z=Z, **DEV, **PI),
+        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+    ),
+    "Z_dA": (
+        tp.Z_dA,
+        dict(z=Z, **DEV, **PI),
+        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+    ),
+    "admittance_display_alt_hybrid": (
+        tp.admittance_display_alt_hybrid,
+        dict(w=W, **DEV, **PI),
+        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+    ),
     "Y_cA": (tp.Y_cA, dict(z=Z, T=T, **MD), {"m_c": POS_INF, "b_c": POS, "T": POS}),
     "Z_cA": (tp.Z_cA, dict(z=Z, T=T, **MD), {"m_c": POS_INF, "b_c": POS, "T": POS}),
-    "admittance_interface_alt_hybrid": (tp.admittance_interface_alt_hybrid, dict(w=W, **DEV, **PI, **MD),
-                                        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG,
-                                         "m_c": POS_INF, "b_c": POS}),
-    "conditions_19_20": (tp.conditions_19_20, dict(w=W, **DEV, **PI, **MD),
-                         {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF, "b_c": POS}),
-    "bound_21": (tp.bound_21, dict(w=W, **DEV, **PI), {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG}),
-    "bound_21_dc_limit": (tp.bound_21_dc_limit, dict(b=1.0, T=T, **PI), {"b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG}),
-    "bound_21_nyquist_limit": (tp.bound_21_nyquist_limit, dict(**DEV, **PI),
-                               {"m": POS, "b": POS, "T": POS, "K_p": NONNEG, "K_i": NONNEG}),
-    "inner_loop_poles": (tp.inner_loop_poles, dict(**DEV, **PI), {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG}),
-    "design_impedance": (tp.design_impedance, dict(**DEV, b_c=8.0), {"m": POS, "b": NONNEG, "T": POS, "b_c": NONNEG}),
-    "max_stiffness_coupling": (tp.max_stiffness_coupling, dict(**DEV), {"m": POS, "b": NONNEG, "T": POS}),
-    "design_admittance": (tp.design_admittance, dict(**DEV, **PI, m_c=np.inf),
-                          {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF}),
-    "min_impedance_admittance_coupling": (tp.min_impedance_admittance_coupling, dict(**DEV, **PI, m_c_grid=[0.5]),
-                                          {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG}),
-    "check_impedance": (tp.check_impedance, dict(**DEV, **SD, n=200),
-                        {"m": POS, "b": NONNEG, "T": POS, "k_c": NONNEG, "b_c": NONNEG}),
-    "check_admittance": (tp.check_admittance, dict(**DEV, **PI, m_c=np.inf, b_c=4000.0, n=200),
-                         {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF, "b_c": POS}),
-    "impedance_margin_u": (tp.impedance_margin_u, dict(u=np.array([0.2, 0.5]), b=1.0, T=T, **SD),
-                           {"b": NONNEG, "k_c": NONNEG, "b_c": NONNEG, "T": POS}),
-    "impedance_zwidth": (tp.impedance_zwidth, dict(w=W, **DEV, **SD),
-                         {"m": POS, "b": NONNEG, "T": POS, "k_c": NONNEG, "b_c": NONNEG}),
-    "admittance_zwidth": (tp.admittance_zwidth, dict(w=W, **DEV, **PI, **MD),
-                          {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF, "b_c": POS}),
-    "dual_coupling_parameters": (tp.dual_coupling_parameters, dict(k_c=5000.0, b_c=8.0), {"k_c": POS, "b_c": POS}),
-    "colgate_schenkel_passive": (tp.colgate_schenkel_passive, dict(b=1.0, K=500.0, B=0.1, T=T),
-                                 {"b": NONNEG, "K": NONNEG, "B": FINITE, "T": POS}),
-    "colgate_schenkel_max_stiffness": (tp.colgate_schenkel_max_stiffness, dict(b=1.0, T=T, B=0.1),
-                                       {"b": NONNEG, "T": POS, "B": FINITE}),
+    "admittance_interface_alt_hybrid": (
+        tp.admittance_interface_alt_hybrid,
+        dict(w=W, **DEV, **PI, **MD),
+        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF, "b_c": POS},
+    ),
+    "conditions_19_20": (
+        tp.conditions_19_20,
+        dict(w=W, **DEV, **PI, **MD),
+        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF, "b_c": POS},
+    ),
+    "bound_21": (
+        tp.bound_21,
+        dict(w=W, **DEV, **PI),
+        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+    ),
+    "bound_21_dc_limit": (
+        tp.bound_21_dc_limit,
+        dict(b=1.0, T=T, **PI),
+        {"b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+    ),
+    "bound_21_nyquist_limit": (
+        tp.bound_21_nyquist_limit,
+        dict(**DEV, **PI),
+        {"m": POS, "b": POS, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+    ),
+    "inner_loop_poles": (
+        tp.inner_loop_poles,
+        dict(**DEV, **PI),
+        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+    ),
+    "design_impedance": (
+        tp.design_impedance,
+        dict(**DEV, b_c=8.0),
+        {"m": POS, "b": NONNEG, "T": POS, "b_c": NONNEG},
+    ),
+    "max_stiffness_coupling": (
+        tp.max_stiffness_coupling,
+        dict(**DEV),
+        {"m": POS, "b": NONNEG, "T": POS},
+    ),
+    "design_admittance": (
+        tp.design_admittance,
+        dict(**DEV, **PI, m_c=np.inf),
+        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF},
+    ),
+    "min_impedance_admittance_coupling": (
+        tp.min_impedance_admittance_coupling,
+        dict(**DEV, **PI, m_c_grid=[0.5]),
+        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+    ),
+    "check_impedance": (
+        tp.check_impedance,
+        dict(**DEV, **SD, n=200),
+        {"m": POS, "b": NONNEG, "T": POS, "k_c": NONNEG, "b_c": NONNEG},
+    ),
+    "check_admittance": (
+        tp.check_admittance,
+        dict(**DEV, **PI, m_c=np.inf, b_c=4000.0, n=200),
+        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF, "b_c": POS},
+    ),
+    "impedance_margin_u": (
+        tp.impedance_margin_u,
+        dict(u=np.array([0.2, 0.5]), b=1.0, T=T, **SD),
+        {"b": NONNEG, "k_c": NONNEG, "b_c": NONNEG, "T": POS},
+    ),
+    "impedance_zwidth": (
+        tp.impedance_zwidth,
+        dict(w=W, **DEV, **SD),
+        {"m": POS, "b": NONNEG, "T": POS, "k_c": NONNEG, "b_c": NONNEG},
+    ),
+    "admittance_zwidth": (
+        tp.admittance_zwidth,
+        dict(w=W, **DEV, **PI, **MD),
+        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF, "b_c": POS},
+    ),
+    "dual_coupling_parameters": (
+        tp.dual_coupling_parameters,
+        dict(k_c=5000.0, b_c=8.0),
+        {"k_c": POS, "b_c": POS},
+    ),
+    "colgate_schenkel_passive": (
+        tp.colgate_schenkel_passive,
+        dict(b=1.0, K=500.0, B=0.1, T=T),
+        {"b": NONNEG, "K": NONNEG, "B": FINITE, "T": POS},
+    ),
+    "colgate_schenkel_max_stiffness": (
+        tp.colgate_schenkel_max_stiffness,
+        dict(b=1.0, T=T, B=0.1),
+        {"b": NONNEG, "T": POS, "B": FINITE},
+    ),
 }
 
-_BAD = {POS: [-1.0, 0.0, np.inf, 1e-21, 1e21], NONNEG: [-1.0, np.inf, 1e-21, 1e21],
-        POS_INF: [-1.0, 0.0, 1e-21, 1e21], FINITE: [np.inf, -np.inf, 1e21], WBAND: [-1.0, 0.0, np.inf]}
+_BAD = {
+    POS: [-1.0, 0.0, np.inf, 1e-21, 1e21],
+    NONNEG: [-1.0, np.inf, 1e-21, 1e21],
+    POS_INF: [-1.0, 0.0, 1e-21, 1e21],
+    FINITE: [np.inf, -np.inf, 1e21],
+    WBAND: [-1.0, 0.0, np.inf],
+}
+
 
 def _name_re(name):
     """The parameter's name as a whole word (so 'b' does not match 'b_c' and 'K' not 'K_p')."""
@@ -105,7 +200,9 @@ def _cases():
         for pname, kind in params.items():
             for bad in _BAD[kind]:
                 marks = []
-                out.append(pytest.param(fname, pname, kind, bad, marks=marks, id=f"{fname}-{pname}={bad}"))
+                out.append(
+                    pytest.param(fname, pname, kind, bad, marks=marks, id=f"{fname}-{pname}={bad}")
+                )
     return out
 
 
@@ -118,9 +215,12 @@ def _nan_cases():
     return out
 
 
-@pytest.mark.parametrize("fname", [f for f in FUNCS if f not in ("min_impedance_admittance_coupling",)])
+@pytest.mark.parametrize(
+    "fname", [f for f in FUNCS if f not in ("min_impedance_admittance_coupling",)]
+)
 def test_valid_baseline_arguments_do_not_raise(fname):
-    """The baseline arguments used below are valid, so each ValueError is caused by the one bad parameter."""
+    """The baseline arguments used below are valid, so each ValueError is caused by the one bad
+    parameter."""
     f, kwargs, _ = FUNCS[fname]
     f(**kwargs)
 
@@ -164,12 +264,18 @@ W_FUNCS = {
     "z_of_w": lambda w: tp.z_of_w(w, T),
     "coupling_conductance": lambda w: tp.coupling_conductance(w, 5000.0, 8.0, T),
     "impedance_display_hybrid": lambda w: tp.impedance_display_hybrid(w, 0.1, 1.0, T),
-    "impedance_interface_hybrid": lambda w: tp.impedance_interface_hybrid(w, 0.1, 1.0, T, 5000.0, 8.0),
+    "impedance_interface_hybrid": lambda w: tp.impedance_interface_hybrid(
+        w, 0.1, 1.0, T, 5000.0, 8.0
+    ),
     "conditions_10_11": lambda w: tp.conditions_10_11(w, 0.1, 1.0, T, 5000.0, 8.0),
     "bound_12": lambda w: tp.bound_12(w, 0.1, 1.0, T),
     "bound_12_closed_form": lambda w: tp.bound_12_closed_form(w, 1.0, T),
-    "admittance_display_alt_hybrid": lambda w: tp.admittance_display_alt_hybrid(w, 0.1, 1.0, T, 20.0, 500.0),
-    "admittance_interface_alt_hybrid": lambda w: tp.admittance_interface_alt_hybrid(w, 0.1, 1.0, T, 20.0, 500.0, 0.5, 3.0),
+    "admittance_display_alt_hybrid": lambda w: tp.admittance_display_alt_hybrid(
+        w, 0.1, 1.0, T, 20.0, 500.0
+    ),
+    "admittance_interface_alt_hybrid": lambda w: tp.admittance_interface_alt_hybrid(
+        w, 0.1, 1.0, T, 20.0, 500.0, 0.5, 3.0
+    ),
     "conditions_19_20": lambda w: tp.conditions_19_20(w, 0.1, 1.0, T, 20.0, 500.0, 0.5, 3.0),
     "bound_21": lambda w: tp.bound_21(w, 0.1, 1.0, T, 20.0, 500.0),
     "impedance_zwidth": lambda w: tp.impedance_zwidth(w, 0.1, 1.0, T, 5000.0, 8.0),
@@ -262,6 +368,7 @@ def test_non_numeric_parameter():
 
 # ------------------------------------------------------------- two-port algebra
 
+
 def test_immittance_shape_form_and_finiteness():
     p = np.eye(2, dtype=complex)
     with pytest.raises(ValueError, match=r"shape \(2, 2, \.\.\.\)"):
@@ -300,7 +407,8 @@ def test_singular_conversions_raise():
 
 @pytest.mark.parametrize("bad", [1.0, 2.5, True, np.bool_(True), "3", None, 1, -4])
 def test_integer_check_names_the_parameter_and_the_range(bad):
-    """The shared integer check (twoport._validate.integer): integers only, bools refused, with the lower bound."""
+    """The shared integer check (twoport._validate.integer): integers only, bools refused, with
+    the lower bound."""
     from twoport import _validate
 
     with pytest.raises(ValueError, match=r"^substeps must be an integer >= 2, got "):

@@ -3,6 +3,7 @@
 Oracles: the closed forms derived by hand from (9) and (18) (listed in each
 test), and a direct 4x4 linear solve of the port equations with a load.
 """
+
 import numpy as np
 import pytest
 from numpy.testing import assert_allclose
@@ -48,7 +49,9 @@ def test_impedance_interface_zwidth(k_c, b_c):
     assert_allclose(zw.Z_rigid, _Z_dI(z) + _ZOH(z) * _Z_cI(z, k_c, b_c), rtol=1e-10)
     assert_allclose(zw.w, W, rtol=0)
     assert_allclose(zw.ratio, np.abs(zw.Z_rigid) / np.abs(zw.Z_free), rtol=1e-15)
-    assert_allclose(tp.zwidth_db(zw), 20 * np.log10(np.abs(zw.Z_rigid / zw.Z_free)), rtol=1e-12, atol=1e-12)
+    assert_allclose(
+        tp.zwidth_db(zw), 20 * np.log10(np.abs(zw.Z_rigid / zw.Z_free)), rtol=1e-12, atol=1e-12
+    )
 
 
 @pytest.mark.parametrize("m_c,b_c", [(np.inf, 4000.0), (0.05, 4000.0), (2.0, 50.0)])
@@ -63,16 +66,21 @@ def test_admittance_interface_zwidth(m_c, b_c):
     assert_allclose(1 / zw.Z_free, 1 / zda + t / _Z_cA(z, m_c, b_c), rtol=1e-9)
 
 
-@pytest.mark.parametrize("Z_env", [lambda z: 50.0 + 2000.0 * T / (z - 1), lambda z: 0.5 + 0.0 * z, lambda z: 3e4 + 0.0 * z])
+@pytest.mark.parametrize(
+    "Z_env",
+    [lambda z: 50.0 + 2000.0 * T / (z - 1), lambda z: 0.5 + 0.0 * z, lambda z: 3e4 + 0.0 * z],
+)
 def test_finite_passive_environment_impedance_interface(Z_env):
-    """A spring-damper environment (or a damper): input impedance by a direct linear solve of (9) with the load."""
+    """A spring-damper environment (or a damper): input impedance by a direct linear solve of (9)
+    with the load."""
     k_c, b_c = 5000.0, 8.0
     tpo = tp.impedance_interface_hybrid(W, M, B, T, k_c, b_c)
     zl = Z_env(_z(W))
     got = tpo.input_impedance(Z_L=zl)
     ref = np.array([solve_port1(tpo.p[:, :, k], "h", zl[k], drive="effort") for k in range(W.size)])
     assert_allclose(got, ref, rtol=1e-9)
-    # closed form: the coupling in series with the load (same force, velocities add), behind the display
+    # closed form: the coupling in series with the load (same force, velocities add), behind the
+    # display
     z = _z(W)
     zc = _Z_cI(z, k_c, b_c)
     series = 1 / (1 / zc + 1 / zl)
@@ -104,6 +112,7 @@ def test_z_width_of_arbitrary_two_port_is_free_and_rigid_solve():
 
 # ------------------------------------------------------------------ sweeps
 
+
 def test_impedance_zwidth_sweep_matches_individual_designs():
     values = [0.5, 1.0, 2.0]
     sw = tp.impedance_zwidth_sweep(M, B, T, "b", values, n=200)
@@ -114,7 +123,11 @@ def test_impedance_zwidth_sweep_matches_individual_designs():
         w = tp.w_grid(T, 200)
         assert_allclose(zw.w, w)
         # rtol 1e-8: the direct z formulas here lose ~1e-9 next to Nyquist, where z + 1 -> 0
-        assert_allclose(zw.Z_rigid, _Z_dI(_z(w)) + (b_ - B) + _ZOH(_z(w)) * _Z_cI(_z(w), d.k_c_max, d.b_c), rtol=1e-8)
+        assert_allclose(
+            zw.Z_rigid,
+            _Z_dI(_z(w)) + (b_ - B) + _ZOH(_z(w)) * _Z_cI(_z(w), d.k_c_max, d.b_c),
+            rtol=1e-8,
+        )
 
 
 def test_impedance_zwidth_sweep_over_T_uses_each_band():

@@ -1,4 +1,5 @@
 """``python -m twoport``: see :mod:`twoport.cli`."""
+
 import sys
 
 from .cli import main

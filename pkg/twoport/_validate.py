@@ -41,6 +41,7 @@ Immittance entries
     products of two entries (``p12 p21``, determinants) and their squares in
     :func:`twoport.llewellyn.abs_plus_re` stay finite.
 """
+
 from __future__ import annotations
 
 import math
@@ -49,9 +50,24 @@ import numbers
 import numpy as np
 
 __all__ = [
-    "ParameterTypeError", "MAG_MIN", "MAG_MAX", "W_REL_MIN", "N_MAX", "P_MAX",
-    "positive", "nonnegative", "finite_real", "positive_or_inf", "integer", "tolerance",
-    "choice", "frequency", "real_array", "complex_array", "frequencies", "finite_result",
+    "ParameterTypeError",
+    "MAG_MIN",
+    "MAG_MAX",
+    "W_REL_MIN",
+    "N_MAX",
+    "P_MAX",
+    "positive",
+    "nonnegative",
+    "finite_real",
+    "positive_or_inf",
+    "integer",
+    "tolerance",
+    "choice",
+    "frequency",
+    "real_array",
+    "complex_array",
+    "frequencies",
+    "finite_result",
 ]
 
 #: Smallest nonzero magnitude of a physical parameter (SI units).
@@ -69,7 +85,8 @@ _BAND = f"[{MAG_MIN:g}, {MAG_MAX:g}]"
 
 
 class ParameterTypeError(TypeError, ValueError):
-    """A parameter that is not a number: a TypeError, and a ValueError like every other bad input."""
+    """A parameter that is not a number: a TypeError, and a ValueError like every other bad
+    input."""
 
 
 def _is_real(value) -> bool:
@@ -81,9 +98,13 @@ def _is_real(value) -> bool:
 
 
 def _scalar(name, value, rule):
-    """``value`` as float, or an error naming ``name`` and its ``rule`` (e.g. 'must be in (0, inf) kg')."""
-    as_number = ("must be a finite real number" if rule == "must be finite"
-                 else rule.replace("must be", "must be a real number", 1))
+    """``value`` as float, or an error naming ``name`` and its ``rule`` (e.g. 'must be in (0,
+    inf) kg')."""
+    as_number = (
+        "must be a finite real number"
+        if rule == "must be finite"
+        else rule.replace("must be", "must be a real number", 1)
+    )
     if not _is_real(value):
         raise ParameterTypeError(f"{name} {as_number}, got {value!r}")
     try:
@@ -122,14 +143,26 @@ def positive(name: str, value, unit: str = "") -> float:
 
 def nonnegative(name: str, value, unit: str = "") -> float:
     """Return ``value`` as float; it must be 0 or satisfy ``MAG_MIN <= value <= MAG_MAX``."""
-    return _check(name, value, "[0, inf)", unit, lambda x: x == 0.0 or (x > 0 and _in_band(x)),
-                  f"0 or {_BAND}")
+    return _check(
+        name,
+        value,
+        "[0, inf)",
+        unit,
+        lambda x: x == 0.0 or (x > 0 and _in_band(x)),
+        f"0 or {_BAND}",
+    )
 
 
 def positive_or_inf(name: str, value, unit: str = "") -> float:
     """Return ``value`` as float; it must be ``inf`` or satisfy ``MAG_MIN <= value <= MAG_MAX``."""
-    return _check(name, value, "(0, inf]", unit, lambda x: x == math.inf or (x > 0 and _in_band(x)),
-                  f"{_BAND} or inf")
+    return _check(
+        name,
+        value,
+        "(0, inf]",
+        unit,
+        lambda x: x == math.inf or (x > 0 and _in_band(x)),
+        f"{_BAND} or inf",
+    )
 
 
 def integer(name: str, value, lo: int, hi: int | None = None) -> int:
@@ -187,15 +220,17 @@ def complex_array(name: str, value, max_abs: float = MAG_MAX) -> np.ndarray:
         raise ValueError(f"{name} must contain at least one value, got an empty array")
     # NaN fails the comparison, so one reduction checks finiteness and magnitude.
     if not np.max(np.abs(a)) <= max_abs:
-        raise ValueError(f"{name} must contain finite numbers of magnitude <= {max_abs:g} "
-                         "(no NaN or inf)")
+        raise ValueError(
+            f"{name} must contain finite numbers of magnitude <= {max_abs:g} (no NaN or inf)"
+        )
     return a
 
 
 def frequency(name: str, value, T: float, hz: bool = False) -> float:
-    """One frequency bound (e.g. ``w_min``): in ``[W_REL_MIN pi/T, pi/T)`` rad/s, or the same in Hz."""
+    """One frequency bound (e.g. ``w_min``): in ``[W_REL_MIN pi/T, pi/T)`` rad/s, or the same in
+    Hz."""
     top, unit, top_name = (0.5 / T, "Hz", "1/(2T)") if hz else (math.pi / T, "rad/s", "pi/T")
-    rule = (f"must be in (0, {top_name}) = (0, {top:.6g}) {unit}, at least {W_REL_MIN:g} {top_name}")
+    rule = f"must be in (0, {top_name}) = (0, {top:.6g}) {unit}, at least {W_REL_MIN:g} {top_name}"
     x = _scalar(name, value, rule)
     if not W_REL_MIN * top <= x < top:
         raise ValueError(f"{name} {rule}, got {x}")
@@ -221,19 +256,21 @@ def frequencies(w, T: float) -> np.ndarray:
         raise ValueError("w must contain finite angular frequencies in (0, pi/T) rad/s")
     if np.any(w < W_REL_MIN * wn) or np.any(w >= wn):
         raise ValueError(
-            f"w must lie in the open interval {band}; "
-            f"got values in [{w.min():.6g}, {w.max():.6g}]"
+            f"w must lie in the open interval {band}; got values in [{w.min():.6g}, {w.max():.6g}]"
         )
     return w
 
 
 def finite_result(what: str, x, names: str):
-    """Return ``x`` when finite; else a ValueError: the arithmetic left the doubles for these inputs.
+    """Return ``x`` when finite; else a ValueError: the arithmetic left the doubles for these
+    inputs.
 
     The last line of defence behind the domain checks (which should make
     it unreachable): a public function never returns NaN silently.
     """
     if not np.all(np.isfinite(x)):
-        raise ValueError(f"{what} is not finite for these {names}: the combination lies outside "
-                         f"the domain the float arithmetic covers (see twoport._validate)")
+        raise ValueError(
+            f"{what} is not finite for these {names}: the combination lies outside "
+            f"the domain the float arithmetic covers (see twoport._validate)"
+        )
     return x

@@ -7,6 +7,7 @@ and (17): ``K_PI(z) = K_p + K_i T/(z - 1)`` (a choice recorded in the book's
 errata chapter).  The coupling (Fig. 6) is a mass ``m_c`` (kg) in series with
 a damper ``b_c`` (N s/m), eq. (17); ``m_c = inf`` is a pure damper.
 """
+
 from __future__ import annotations
 
 import math
@@ -40,14 +41,16 @@ def _gains(K_p, K_i):
 
 
 def K_PI(z, K_p: float, K_i: float, T: float):
-    """PI velocity controller of (13), discretised as ``K_p + K_i T/(z - 1)`` (our choice; see module docstring)."""
+    """PI velocity controller of (13), discretised as ``K_p + K_i T/(z - 1)`` (our choice; see
+    module docstring)."""
     K_p, K_i = _gains(K_p, K_i)
     T = v.positive("T", T, "s")
     return K_p + K_i * integrator(z, T)
 
 
 def _display(z, m, b, T, K_p, K_i):
-    """``(Z_dA, T(z))`` of (15) and (14), sharing one evaluation of ``Z_dI``, ``K_PI`` and ``ZOH``."""
+    """``(Z_dA, T(z))`` of (15) and (14), sharing one evaluation of ``Z_dI``, ``K_PI`` and
+    ``ZOH``."""
     kz = ZOH(z) * K_PI(z, K_p, K_i, T)
     zda = Z_dI(z, m, b, T) + kz
     if np.any(zda == 0):
@@ -63,7 +66,8 @@ def Z_dA(z, m, b, T, K_p, K_i):
 
 
 def T_track(z, m, b, T, K_p, K_i):
-    """Complementary sensitivity (velocity tracking) function, eq. (14): ``ZOH K_PI / (Z_dI + ZOH K_PI)``."""
+    """Complementary sensitivity (velocity tracking) function, eq. (14): ``ZOH K_PI / (Z_dI + ZOH
+    K_PI)``."""
     return _display(z, m, b, T, K_p, K_i)[1]
 
 
@@ -83,7 +87,8 @@ def _coupling_mass_damper(m_c, b_c):
 
 
 def Y_cA(z, m_c: float, b_c: float, T: float):
-    """Coupling admittance, eq. (17): ``1/b_c + 1/(m_c s)`` with ``s = (z - 1)/T``; ``m_c = inf`` is a pure damper.
+    """Coupling admittance, eq. (17): ``1/b_c + 1/(m_c s)`` with ``s = (z - 1)/T``; ``m_c = inf`` is
+    a pure damper.
 
     On the unit circle ``Y_cA = (1/b_c - T/(2 m_c)) - j (T/(2 m_c)) cot(w T/2)``:
     the discretised coupling is passive only if ``m_c > b_c T/2`` (checked
@@ -159,7 +164,8 @@ def bound_21_dc_limit(b, T, K_p, K_i):
     Derived in the book (admittance chapter) from the expansions
     ``T(z) = 1 - j b w/K_i + O(w^2)`` and
     ``Re(1/Z_dA) = (b + K_p - K_i T) w^2/K_i^2 + O(w^4)``; requires
-    ``b + K_p - K_i T > 0``.  Without integrator (``K_i = 0``) the limit is 0.  It is positive whenever
+    ``b + K_p - K_i T > 0``.  Without integrator (``K_i = 0``) the limit is 0.  It is positive
+    whenever
     ``b > 0``, while ``Re Z_cA -> 0`` for any finite coupling mass: then no
     series mass-damper satisfies (21) near DC.
     """
@@ -201,7 +207,8 @@ def inner_loop_poles(m, b, T, K_p, K_i):
 
     With the common denominator ``2 z (z - 1)(z + 1)``, ``Z_dA = N(z) / (2 z (z^2 - 1))`` and
     ``N(z) = 2 z (z - 1) [b (z + 1) + (2 m/T)(z - 1)] + (z + 1)^2 [K_p (z - 1) + K_i T]``,
-    a cubic (a quadratic when ``K_i = 0``, after cancelling ``z - 1``); its roots are the poles of ``1/Z_dA`` and of ``T(z)``.  The
+    a cubic (a quadratic when ``K_i = 0``, after cancelling ``z - 1``); its roots are the poles of
+    ``1/Z_dA`` and of ``T(z)``.  The
     two-port (16) is stable only if all lie strictly inside the unit circle.
     """
     m = v.positive("m", m, "kg")
@@ -216,10 +223,14 @@ def inner_loop_poles(m, b, T, K_p, K_i):
         # No integrator: the factor (z - 1) cancels between N(z) and the denominator.
         N = 2 * zz * (b * (zz + 1) + (2 * m / T) * (zz - 1)) + (zz + 1) ** 2 * K_p
     else:
-        N = 2 * zz * (zz - 1) * (b * (zz + 1) + (2 * m / T) * (zz - 1)) + (zz + 1) ** 2 * (K_p * (zz - 1) + K_i * T)
+        N = 2 * zz * (zz - 1) * (b * (zz + 1) + (2 * m / T) * (zz - 1)) + (zz + 1) ** 2 * (
+            K_p * (zz - 1) + K_i * T
+        )
     try:
         roots = N.roots()
     except np.linalg.LinAlgError as e:  # pragma: no cover - eigenvalues that did not converge
-        raise ValueError(f"the poles of the PI velocity loop could not be computed for m, b, T, K_p, "
-                         f"K_i = {m}, {b}, {T}, {K_p}, {K_i} ({e})") from None
+        raise ValueError(
+            f"the poles of the PI velocity loop could not be computed for m, b, T, K_p, "
+            f"K_i = {m}, {b}, {T}, {K_p}, {K_i} ({e})"
+        ) from None
     return np.sort_complex(v.finite_result("the inner-loop poles", roots, "m, b, T, K_p, K_i"))

@@ -24,6 +24,7 @@ are not numbers.  Each value must then lie in the library's domain
 A closed stdout (``| head -c0``) ends the program quietly with exit code 1
 (Python's advice on SIGPIPE).
 """
+
 from __future__ import annotations
 
 import argparse
@@ -43,8 +44,10 @@ class UsageError(Exception):
 
 
 #: What a number is on the command line (see the module docstring).
-NUMBER = re.compile(r"[+-]?(?:(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|inf|infinity)",
-                    re.IGNORECASE | re.ASCII)
+NUMBER = re.compile(
+    r"[+-]?(?:(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|inf|infinity)",
+    re.IGNORECASE | re.ASCII,
+)
 
 
 class _Once(argparse.Action):
@@ -65,7 +68,8 @@ class _Parser(argparse.ArgumentParser):
         # Let values such as -1e-3, -inf or -nan through to the range check
         # (argparse's own pattern takes '-1e-3' for an option).
         self._negative_number_matcher = re.compile(
-            r"^-(\d+\.?\d*([eE][-+]?\d+)?|\.\d+([eE][-+]?\d+)?|inf|infinity|nan)$", re.IGNORECASE)
+            r"^-(\d+\.?\d*([eE][-+]?\d+)?|\.\d+([eE][-+]?\d+)?|inf|infinity|nan)$", re.IGNORECASE
+        )
 
     def error(self, message):  # one line, no usage block
         raise UsageError(message)
@@ -73,14 +77,26 @@ class _Parser(argparse.ArgumentParser):
 
 # parameter name on the command line -> (validator, unit)
 _PARAMS = {
-    "m": (v.positive, "kg"), "b": (v.nonnegative, "N s/m"), "T": (v.positive, "s"),
-    "b_c": (v.nonnegative, "N s/m"), "k_c": (v.nonnegative, "N/m"),
-    "k_p": (v.nonnegative, "N s/m"), "k_i": (v.nonnegative, "N/m"),
+    "m": (v.positive, "kg"),
+    "b": (v.nonnegative, "N s/m"),
+    "T": (v.positive, "s"),
+    "b_c": (v.nonnegative, "N s/m"),
+    "k_c": (v.nonnegative, "N/m"),
+    "k_p": (v.nonnegative, "N s/m"),
+    "k_i": (v.nonnegative, "N/m"),
     "m_c": (v.positive_or_inf, "kg"),
 }
 _RANGE = {v.positive: "(0, inf)", v.nonnegative: "[0, inf)", v.positive_or_inf: "(0, inf]"}
-_FLAG = {"m": "--m", "b": "--b", "T": "--T", "b_c": "--b-c", "k_c": "--k-c",
-         "k_p": "--k-p", "k_i": "--k-i", "m_c": "--m-c"}
+_FLAG = {
+    "m": "--m",
+    "b": "--b",
+    "T": "--T",
+    "b_c": "--b-c",
+    "k_c": "--k-c",
+    "k_p": "--k-p",
+    "k_i": "--k-i",
+    "m_c": "--m-c",
+}
 
 
 def _value(ns, name, required=True):
@@ -91,8 +107,10 @@ def _value(ns, name, required=True):
             raise UsageError(f"missing option {_FLAG[name]}, a value in {_RANGE[check]} {unit}")
         return None
     if not NUMBER.fullmatch(raw):
-        raise UsageError(f"{_FLAG[name]} must be a number in {_RANGE[check]} {unit} "
-                         f"(an ASCII decimal literal such as 0.1, 1e-3 or inf), got {raw!r}")
+        raise UsageError(
+            f"{_FLAG[name]} must be a number in {_RANGE[check]} {unit} "
+            f"(an ASCII decimal literal such as 0.1, 1e-3 or inf), got {raw!r}"
+        )
     try:
         return check(_FLAG[name], float(raw), unit)
     except ValueError as e:
@@ -108,12 +126,14 @@ def _num(x):
 
 
 def _build_parser():
-    p = _Parser(prog="python -m twoport",
-                description="Two-port design of unconditionally stable haptic interfaces "
-                            "(Adams & Hannaford 1998).",
-                epilog="A number is an ASCII decimal literal (0.1, +1, 1e-3) or inf; not nan, "
-                       "1_0 or non-ASCII digits. Values: SI units, 0 or magnitudes in "
-                       "[1e-20, 1e20]. A flag may be given once.")
+    p = _Parser(
+        prog="python -m twoport",
+        description="Two-port design of unconditionally stable haptic interfaces "
+        "(Adams & Hannaford 1998).",
+        epilog="A number is an ASCII decimal literal (0.1, +1, 1e-3) or inf; not nan, "
+        "1_0 or non-ASCII digits. Values: SI units, 0 or magnitudes in "
+        "[1e-20, 1e20]. A flag may be given once.",
+    )
     sub = p.add_subparsers(dest="command")
 
     def opts(sp, names):
@@ -122,8 +142,14 @@ def _build_parser():
 
     d = sub.add_parser("design", help="design a virtual coupling")
     dsub = d.add_subparsers(dest="display")
-    opts(dsub.add_parser("impedance", help="spring-damper coupling, bound (12)"), ["m", "b", "T", "b_c"])
-    opts(dsub.add_parser("admittance", help="mass-damper coupling, bound (21)"), ["m", "b", "T", "k_p", "k_i", "m_c"])
+    opts(
+        dsub.add_parser("impedance", help="spring-damper coupling, bound (12)"),
+        ["m", "b", "T", "b_c"],
+    )
+    opts(
+        dsub.add_parser("admittance", help="mass-damper coupling, bound (21)"),
+        ["m", "b", "T", "k_p", "k_i", "m_c"],
+    )
     c = sub.add_parser("check", help="Llewellyn's test (1) for a given coupling")
     csub = c.add_subparsers(dest="display")
     opts(csub.add_parser("impedance"), ["m", "b", "T", "k_c", "b_c"])
@@ -147,37 +173,57 @@ def run(argv):
     m, b, T = (_value(ns, k) for k in ("m", "b", "T"))
     if ns.command == "design" and ns.display == "impedance":
         b_c = _value(ns, "b_c", required=False)
-        r = design.max_stiffness_coupling(m, b, T) if b_c is None else design.design_impedance(m, b, T, b_c)
+        r = (
+            design.max_stiffness_coupling(m, b, T)
+            if b_c is None
+            else design.design_impedance(m, b, T, b_c)
+        )
         if not r.feasible:
             return {"feasible": False, "reason": r.reason}
         if b_c is None:
             return {"k_c_max": r.k_c_max, "b_c": r.b_c, "worst_frequency_hz": _hz(r.worst_w)}
-        return {"k_c_min": r.k_c_min, "k_c_max": r.k_c_max, "b_c": r.b_c, "worst_frequency_hz": _hz(r.worst_w)}
+        return {
+            "k_c_min": r.k_c_min,
+            "k_c_max": r.k_c_max,
+            "b_c": r.b_c,
+            "worst_frequency_hz": _hz(r.worst_w),
+        }
     if ns.command == "design":
         K_p, K_i, m_c = (_value(ns, k) for k in ("k_p", "k_i", "m_c"))
         r = design.design_admittance(m, b, T, K_p, K_i, m_c)
         if not r.feasible:
             return {"feasible": False, "reason": r.reason}
-        return {"b_c_min": r.b_c_min, "b_c_max": _num(r.b_c_max), "m_c": _num(r.m_c), "worst_frequency_hz": _hz(r.worst_w)}
+        return {
+            "b_c_min": r.b_c_min,
+            "b_c_max": _num(r.b_c_max),
+            "m_c": _num(r.m_c),
+            "worst_frequency_hz": _hz(r.worst_w),
+        }
     if ns.display == "impedance":
         k_c, b_c = _value(ns, "k_c"), _value(ns, "b_c")
         if k_c == 0 and b_c == 0:
-            raise UsageError("--k-c and --b-c cannot both be 0 (no coupling); each must be in [0, inf)")
+            raise UsageError(
+                "--k-c and --b-c cannot both be 0 (no coupling); each must be in [0, inf)"
+            )
         r = design.check_impedance(m, b, T, k_c, b_c)
     else:
         K_p, K_i, m_c, b_c = (_value(ns, k) for k in ("k_p", "k_i", "m_c", "b_c"))
         if b_c == 0:
             raise UsageError("--b-c must be in (0, inf) N s/m for the admittance coupling, got 0.0")
         r = design.check_admittance(m, b, T, K_p, K_i, m_c, b_c)
-    out = {"unconditionally_stable": r.unconditionally_stable, "eta_min": _num(r.eta_min),
-           "worst_frequency_hz": _hz(r.worst_w)}
+    out = {
+        "unconditionally_stable": r.unconditionally_stable,
+        "eta_min": _num(r.eta_min),
+        "worst_frequency_hz": _hz(r.worst_w),
+    }
     if r.reason:
         out["reason"] = r.reason
     return out
 
 
 def _figures(out):
-    """Write every figure into the directory ``out`` (created if missing); UsageError if it cannot be."""
+    """Write every figure into the directory ``out`` (created if missing); UsageError if it
+    cannot be."""
     from pathlib import Path
 
     if not out.strip():
@@ -198,7 +244,8 @@ def _figures(out):
 
 
 def main(argv=None) -> int:
-    """Entry point; returns the process exit code (0 done, 2 bad input, 1 closed stdout or a bug)."""
+    """Entry point; returns the process exit code (0 done, 2 bad input, 1 closed stdout or a
+    bug)."""
     argv = sys.argv[1:] if argv is None else argv
     try:
         result = run(argv)
@@ -212,8 +259,10 @@ def main(argv=None) -> int:
         print(f"error: {str(e).splitlines()[0]}", file=sys.stderr)
         return 2
     except Exception as e:  # a bug: still one line, never a traceback
-        print(f"error: internal error (please report): {type(e).__name__}: {e}".splitlines()[0],
-              file=sys.stderr)
+        print(
+            f"error: internal error (please report): {type(e).__name__}: {e}".splitlines()[0],
+            file=sys.stderr,
+        )
         return 1
     try:
         print(text)

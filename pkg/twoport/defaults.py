@@ -15,6 +15,7 @@ toy all use the same numbers, stated once, in SI units.
     satisfy the requirements found in this book: the inner loop is stable
     and ``b + K_p - K_i T > 0``.
 """
+
 from __future__ import annotations
 
 __all__ = ["IMPEDANCE", "ADMITTANCE", "UNITS"]
@@ -27,6 +28,13 @@ ADMITTANCE = {"m": 0.1, "b": 1.0, "T": 1e-3, "K_p": 20.0, "K_i": 500.0}
 
 #: Units of every parameter name used in the library.
 UNITS = {
-    "m": "kg", "b": "N s/m", "T": "s", "k_c": "N/m", "b_c": "N s/m",
-    "m_c": "kg", "K_p": "N s/m", "K_i": "N/m", "w": "rad/s",
+    "m": "kg",
+    "b": "N s/m",
+    "T": "s",
+    "k_c": "N/m",
+    "b_c": "N s/m",
+    "m_c": "kg",
+    "K_p": "N s/m",
+    "K_i": "N/m",
+    "w": "rad/s",
 }

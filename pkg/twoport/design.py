@@ -34,6 +34,7 @@ while ``Re Z_cA -> 0`` for every finite ``m_c``: with ``b > 0`` and ``K_i > 0``
 the series mass-damper of Fig. 6 is infeasible and only ``m_c = inf`` (a pure
 damper) remains.  See the book's errata chapter.
 """
+
 from __future__ import annotations
 
 import math
@@ -43,8 +44,13 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from . import _validate as v
-from .admittance import (admittance_interface_alt_hybrid, bound_21, bound_21_dc_limit,
-                         bound_21_nyquist_limit, inner_loop_poles)
+from .admittance import (
+    admittance_interface_alt_hybrid,
+    bound_21,
+    bound_21_dc_limit,
+    bound_21_nyquist_limit,
+    inner_loop_poles,
+)
 from .discrete import w_grid
 from .impedance import impedance_interface_hybrid
 from .llewellyn import llewellyn_eta, llewellyn_ratio
@@ -128,6 +134,7 @@ class CheckResult:
 
 # --------------------------------------------------------------------- helpers
 
+
 def _refine(f, grid, values, mode):
     """Extremum of ``f`` over the closed interval spanned by ``grid`` (sorted).
 
@@ -146,8 +153,12 @@ def _refine(f, grid, values, mode):
             y = sgn * f(x)
             return y if math.isfinite(y) else worse
 
-        res = minimize_scalar(g, bounds=(grid[i - 1], grid[i + 1]),
-                              method="bounded", options={"xatol": 1e-13 * max(1.0, abs(x0))})
+        res = minimize_scalar(
+            g,
+            bounds=(grid[i - 1], grid[i + 1]),
+            method="bounded",
+            options={"xatol": 1e-13 * max(1.0, abs(x0))},
+        )
         if res.fun < sgn * f0:  # res.fun is the minimum of sgn * f
             return float(res.x), float(sgn * res.fun)
     return float(x0), float(f0)
@@ -193,6 +204,7 @@ def _w_from_u(u, T):
 
 # ------------------------------------------------------------ impedance design
 
+
 def design_impedance(m: float, b: float, T: float, b_c: float) -> ImpedanceDesign:
     """The interval of ``k_c`` for which the spring-damper coupling satisfies (12).
 
@@ -218,9 +230,19 @@ def design_impedance(m: float, b: float, T: float, b_c: float) -> ImpedanceDesig
     T = v.positive("T", T, "s")
     b_c = v.nonnegative("b_c", b_c, "N s/m")
     if b == 0:
-        return ImpedanceDesign(False, b_c, reason="b = 0: Re(Z_dI) = b must be positive for unconditional stability (first observation after (11))")
+        return ImpedanceDesign(
+            False,
+            b_c,
+            reason="b = 0: Re(Z_dI) = b must be positive for unconditional stability "
+            "(first observation after (11))",
+        )
     if b_c == 0:
-        return ImpedanceDesign(False, b_c, reason="b_c = 0: Re(Z_cI) = b_c - k_c T/2 must be positive (condition (10)), so no spring is admissible")
+        return ImpedanceDesign(
+            False,
+            b_c,
+            reason="b_c = 0: Re(Z_cI) = b_c - k_c T/2 must be positive (condition (10)), "
+            "so no spring is admissible",
+        )
     u = np.linspace(0.0, 1.0, _N_GRID)[1:]
 
     def roots(uu):
@@ -228,13 +250,25 @@ def design_impedance(m: float, b: float, T: float, b_c: float) -> ImpedanceDesig
 
     lo, hi = roots(u)
     if np.any(np.isnan(lo)):
-        return ImpedanceDesign(False, b_c, reason=f"b_c = {b_c:.6g} N s/m is too large for b = {b:.6g} N s/m: (12) fails for every k_c near u = {u[np.argmax(np.isnan(lo))]:.4g}")
+        return ImpedanceDesign(
+            False,
+            b_c,
+            reason=f"b_c = {b_c:.6g} N s/m is too large for b = {b:.6g} N s/m: (12) fails for "
+            f"every k_c near u = {u[np.argmax(np.isnan(lo))]:.4g}",
+        )
     u_hi, K_hi = _refine(lambda x: float(roots(x)[1]), u, hi, "min")
     _, K_lo = _refine(lambda x: float(roots(x)[0]), u, lo, "max")
     K_lo = max(K_lo, 0.0)
     if K_lo > K_hi * (1 + 1e-12):
-        return ImpedanceDesign(False, b_c, reason=f"b_c = {b_c:.6g} N s/m is too large for b = {b:.6g} N s/m: the admissible k_c interval is empty")
-    k_c = v.finite_result("the k_c interval", np.array([2.0 * K_lo / T, 2.0 * K_hi / T]), "b, T, b_c")
+        return ImpedanceDesign(
+            False,
+            b_c,
+            reason=f"b_c = {b_c:.6g} N s/m is too large for b = {b:.6g} N s/m: the admissible "
+            "k_c interval is empty",
+        )
+    k_c = v.finite_result(
+        "the k_c interval", np.array([2.0 * K_lo / T, 2.0 * K_hi / T]), "b, T, b_c"
+    )
     return ImpedanceDesign(True, b_c, float(k_c[0]), float(k_c[1]), _w_from_u(u_hi, T))
 
 
@@ -250,7 +284,12 @@ def max_stiffness_coupling(m: float, b: float, T: float) -> ImpedanceDesign:
     b = v.nonnegative("b", b, "N s/m")
     T = v.positive("T", T, "s")
     if b == 0:
-        return ImpedanceDesign(False, 0.0, reason="b = 0: Re(Z_dI) = b must be positive for unconditional stability (first observation after (11))")
+        return ImpedanceDesign(
+            False,
+            0.0,
+            reason="b = 0: Re(Z_dI) = b must be positive for unconditional stability "
+            "(first observation after (11))",
+        )
     b_c = (ALPHA_STAR + KAPPA_STAR) * b
     k_c_max = 2.0 * KAPPA_STAR * b / T
     interval = design_impedance(m, b, T, b_c)
@@ -259,17 +298,25 @@ def max_stiffness_coupling(m: float, b: float, T: float) -> ImpedanceDesign:
 
 # ----------------------------------------------------------- admittance design
 
+
 def _admittance_checks(m, b, T, K_p, K_i):
     if b == 0:
-        return ("b = 0: Re(Z_dA) = cos^2(wT/2)(K_p - K_i T) vanishes at the Nyquist frequency, where "
-                "Re(1/Z_dA) -> 0 faster than |T(z)| - Re T(z) and the bound (21) is unbounded")
+        return (
+            "b = 0: Re(Z_dA) = cos^2(wT/2)(K_p - K_i T) vanishes at the Nyquist frequency, where "
+            "Re(1/Z_dA) -> 0 faster than |T(z)| - Re T(z) and the bound (21) is unbounded"
+        )
     poles = inner_loop_poles(m, b, T, K_p, K_i)
     r = float(np.max(np.abs(poles)))
     if r >= 1.0:
-        return f"the PI velocity loop is unstable (largest pole modulus {r:.6g} >= 1): the display (16) itself is unstable"
+        return (
+            f"the PI velocity loop is unstable (largest pole modulus {r:.6g} >= 1): "
+            "the display (16) itself is unstable"
+        )
     if b + min(K_p - K_i * T, 0.0) <= 0:
-        return (f"Re(Z_dA) = b + cos^2(wT/2)(K_p - K_i T) must be positive (condition (19)); "
-                f"here b + K_p - K_i T = {b + K_p - K_i * T:.6g} N s/m")
+        return (
+            f"Re(Z_dA) = b + cos^2(wT/2)(K_p - K_i T) must be positive (condition (19)); "
+            f"here b + K_p - K_i T = {b + K_p - K_i * T:.6g} N s/m"
+        )
     return ""
 
 
@@ -278,7 +325,9 @@ def _bound_21_grid(m, b, T, K_p, K_i, n=_N_GRID):
     return w, bound_21(w, m, b, T, K_p, K_i)
 
 
-def design_admittance(m: float, b: float, T: float, K_p: float, K_i: float, m_c: float) -> AdmittanceDesign:
+def design_admittance(
+    m: float, b: float, T: float, K_p: float, K_i: float, m_c: float
+) -> AdmittanceDesign:
     """The interval of ``b_c`` for which the mass-damper coupling satisfies (21).
 
     Parameters
@@ -308,9 +357,14 @@ def design_admittance(m: float, b: float, T: float, K_p: float, K_i: float, m_c:
         return AdmittanceDesign(False, m_c, reason=why)
     w, R = _bound_21_grid(m, b, T, K_p, K_i)
     if not np.all(np.isfinite(R)):
-        return AdmittanceDesign(False, m_c, reason="Re(1/Z_dA) vanishes inside the band: the bound (21) is unbounded")
+        return AdmittanceDesign(
+            False, m_c, reason="Re(1/Z_dA) vanishes inside the band: the bound (21) is unbounded"
+        )
     logw = np.log(w)
-    Rf = lambda lw: float(bound_21(np.array([math.exp(lw)]), m, b, T, K_p, K_i)[0])
+
+    def Rf(lw):
+        return float(bound_21(np.array([math.exp(lw)]), m, b, T, K_p, K_i)[0])
+
     R0 = bound_21_dc_limit(b, T, K_p, K_i)
     if math.isinf(m_c):
         lw, Rmax = _refine(Rf, logw, R, "max")
@@ -322,13 +376,23 @@ def design_admittance(m: float, b: float, T: float, K_p: float, K_i: float, m_c:
             if R_nyq >= Rmax * (1.0 - 1e-9):
                 Rmax, worst = R_nyq, math.pi / T
         if Rmax <= 0:
-            return AdmittanceDesign(False, m_c, reason="the bound (21) is zero: any b_c > 0 works, there is no smallest one")
+            return AdmittanceDesign(
+                False,
+                m_c,
+                reason="the bound (21) is zero: any b_c > 0 works, there is no smallest one",
+            )
         v.finite_result("b_c_min", Rmax, "m, b, T, K_p, K_i")
         return AdmittanceDesign(True, m_c, Rmax, math.inf, worst)
     if K_i > 0 and b > 0:
-        return AdmittanceDesign(False, m_c, reason=(
-            f"a finite coupling mass cannot satisfy (21) near DC: Re(Z_cA) -> 0 as w -> 0 while the bound tends to "
-            f"b^2/(4(b + K_p - K_i T)) = {R0:.6g} N s/m > 0; use m_c = inf (a pure damper) or K_i = 0"))
+        return AdmittanceDesign(
+            False,
+            m_c,
+            reason=(
+                "a finite coupling mass cannot satisfy (21) near DC: Re(Z_cA) -> 0 as w -> 0 "
+                f"while the bound tends to b^2/(4(b + K_p - K_i T)) = {R0:.6g} N s/m > 0; "
+                "use m_c = inf (a pure damper) or K_i = 0"
+            ),
+        )
     tau = T / (2.0 * m_c)
 
     def a_roots(lw):
@@ -346,11 +410,17 @@ def design_admittance(m: float, b: float, T: float, K_p: float, K_i: float, m_c:
     lo, hi = a_roots(logw)
     if np.any(np.isnan(lo)):
         f = w[np.argmax(np.isnan(lo))] / (2 * math.pi)
-        return AdmittanceDesign(False, m_c, reason=f"m_c = {m_c:.6g} kg is too small: (21) fails for every b_c near {f:.6g} Hz")
+        return AdmittanceDesign(
+            False,
+            m_c,
+            reason=f"m_c = {m_c:.6g} kg is too small: (21) fails for every b_c near {f:.6g} Hz",
+        )
     lw_hi, a_hi = _refine(lambda x: float(a_roots(x)[1][0]), logw, hi, "min")
     _, a_lo = _refine(lambda x: float(a_roots(x)[0][0]), logw, lo, "max")
     if a_lo > a_hi:
-        return AdmittanceDesign(False, m_c, reason=f"m_c = {m_c:.6g} kg: the admissible b_c interval is empty")
+        return AdmittanceDesign(
+            False, m_c, reason=f"m_c = {m_c:.6g} kg: the admissible b_c interval is empty"
+        )
     b_c_min = 1.0 / (tau + a_hi)
     b_c_max = 1.0 / (tau + a_lo)
     v.finite_result("the b_c interval", np.array([b_c_min, b_c_max]), "m, b, T, K_p, K_i, m_c")
@@ -379,9 +449,11 @@ def min_impedance_admittance_coupling(m, b, T, K_p, K_i, m_c_grid=None) -> Admit
     else:
         m_c_grid = v.real_array("m_c_grid", m_c_grid).reshape(-1)
         if not np.all((m_c_grid >= v.MAG_MIN) & (m_c_grid <= v.MAG_MAX)):
-            raise ValueError(f"m_c_grid must contain coupling masses in (0, inf) kg "
-                             f"(domain: [{v.MAG_MIN:g}, {v.MAG_MAX:g}]), got values in "
-                             f"[{m_c_grid.min():g}, {m_c_grid.max():g}]")
+            raise ValueError(
+                f"m_c_grid must contain coupling masses in (0, inf) kg "
+                f"(domain: [{v.MAG_MIN:g}, {v.MAG_MAX:g}]), got values in "
+                f"[{m_c_grid.min():g}, {m_c_grid.max():g}]"
+            )
     best = design_admittance(m, b, T, K_p, K_i, math.inf)
     m_c_grid = np.sort(np.asarray(m_c_grid, dtype=float))
     designs = [design_admittance(m, b, T, K_p, K_i, float(m_c)) for m_c in m_c_grid]
@@ -410,12 +482,19 @@ def min_impedance_admittance_coupling(m, b, T, K_p, K_i, m_c_grid=None) -> Admit
 
 # ------------------------------------------------------------------- checks
 
+
 def _check(build, T, n):
-    """Llewellyn's test on a log grid from ``1e-7 pi/T``, the worst point refined by Brent's method."""
+    """Llewellyn's test on a log grid from ``1e-7 pi/T``, the worst point refined by Brent's
+    method."""
     w = w_grid(T, n, w_min=1e-7 * math.pi / T)
     p = build(w).p
     ratio = llewellyn_ratio(p)
-    lw, r_min = _refine(lambda x: float(llewellyn_ratio(build(np.array([math.exp(x)])).p)[0]), np.log(w), ratio, "min")
+    lw, r_min = _refine(
+        lambda x: float(llewellyn_ratio(build(np.array([math.exp(x)])).p)[0]),
+        np.log(w),
+        ratio,
+        "min",
+    )
     c1 = bool(np.all(p[0, 0].real >= 0))
     ok = c1 and r_min >= 1.0 - 1e-9
     # Tight only as w -> 0 when the lowest grid point is (to 1e-6) as tight as the minimum;
@@ -426,11 +505,14 @@ def _check(build, T, n):
         dc = ratio[0] - r_min <= 1e-6 * abs(r_min)
     worst = 0.0 if dc else math.exp(lw)
     eta = llewellyn_eta(p)
-    return CheckResult(ok, float(np.min(eta)), float(r_min), worst, "" if c1 else "Re(p11) < 0 at some frequency")
+    return CheckResult(
+        ok, float(np.min(eta)), float(r_min), worst, "" if c1 else "Re(p11) < 0 at some frequency"
+    )
 
 
 def check_impedance(m, b, T, k_c, b_c, n: int = _N_GRID) -> CheckResult:
-    """Llewellyn's criteria (1) for the impedance interface (9) on a dense log grid from ``1e-7 pi/T``, refined at the worst point.
+    """Llewellyn's criteria (1) for the impedance interface (9) on a dense log grid from ``1e-7
+    pi/T``, refined at the worst point.
 
     ``m, T`` : float in [1e-20, 1e20]; ``b, k_c, b_c`` : float, 0 or in [1e-20, 1e20]
     (not both ``k_c`` and ``b_c`` zero); ``n`` : int, 2 <= n <= 10**7.
@@ -440,16 +522,28 @@ def check_impedance(m, b, T, k_c, b_c, n: int = _N_GRID) -> CheckResult:
     n = v.integer("n", n, 2, v.N_MAX)
     res = _check(lambda w: impedance_interface_hybrid(w, m, b, T, k_c, b_c), T, n)
     if b == 0:
-        return CheckResult(False, res.eta_min, res.ratio_min, res.worst_w,
-                           "b = 0: Re(Z_dI) = 0, so the second condition of (1) fails wherever ZOH has phase lag")
+        return CheckResult(
+            False,
+            res.eta_min,
+            res.ratio_min,
+            res.worst_w,
+            "b = 0: Re(Z_dI) = 0, so the second condition of (1) fails wherever ZOH has phase lag",
+        )
     if b_c - 0.5 * k_c * T <= 0:
-        return CheckResult(False, res.eta_min, res.ratio_min, res.worst_w,
-                           "Re(Z_cI) = b_c - k_c T/2 <= 0: the coupling's pole z = 1 - k_c T/b_c is not inside the unit circle")
+        return CheckResult(
+            False,
+            res.eta_min,
+            res.ratio_min,
+            res.worst_w,
+            "Re(Z_cI) = b_c - k_c T/2 <= 0: the coupling's pole z = 1 - k_c T/b_c is not inside "
+            "the unit circle",
+        )
     return res
 
 
 def check_admittance(m, b, T, K_p, K_i, m_c, b_c, n: int = _N_GRID) -> CheckResult:
-    """Llewellyn's criteria (1) for the admittance interface (18), plus the stability of the inner loop.
+    """Llewellyn's criteria (1) for the admittance interface (18), plus the stability of the inner
+    loop.
 
     ``m, T, b_c`` : float in [1e-20, 1e20]; ``b, K_p, K_i`` : float, 0 or in [1e-20, 1e20];
     ``m_c`` : float, inf or in [1e-20, 1e20]; ``n`` : int, 2 <= n <= 10**7.
@@ -463,12 +557,22 @@ def check_admittance(m, b, T, K_p, K_i, m_c, b_c, n: int = _N_GRID) -> CheckResu
     if why:
         return CheckResult(False, res.eta_min, res.ratio_min, res.worst_w, why)
     if not math.isinf(m_c) and 1.0 / b_c - T / (2.0 * m_c) <= 0:
-        return CheckResult(False, res.eta_min, res.ratio_min, res.worst_w,
-                           "Re(Y_cA) = 1/b_c - T/(2 m_c) <= 0: the coupling is not passive")
+        return CheckResult(
+            False,
+            res.eta_min,
+            res.ratio_min,
+            res.worst_w,
+            "Re(Y_cA) = 1/b_c - T/(2 m_c) <= 0: the coupling is not passive",
+        )
     if not math.isinf(m_c) and K_i > 0 and b > 0:
         # Exact limit: the bound (21) tends to b^2/(4(b + K_p - K_i T)) > 0 while Re Z_cA -> 0,
         # so (20) fails on some band (0, w_0), however far below the grid it lies.
-        return CheckResult(False, res.eta_min, min(res.ratio_min, 0.0), 0.0,
-                           "a finite coupling mass violates (21) as w -> 0 (Re Z_cA -> 0, bound -> "
-                           f"{bound_21_dc_limit(b, T, K_p, K_i):.6g} N s/m)")
+        return CheckResult(
+            False,
+            res.eta_min,
+            min(res.ratio_min, 0.0),
+            0.0,
+            "a finite coupling mass violates (21) as w -> 0 (Re Z_cA -> 0, bound -> "
+            f"{bound_21_dc_limit(b, T, K_p, K_i):.6g} N s/m)",
+        )
     return res

@@ -6,6 +6,7 @@ Its admittance is discretised with Tustin's method (4), the actuator command
 passes a zero-order hold approximated by (5), and together they give the
 hybrid matrix (7) of the impedance display.
 """
+
 from __future__ import annotations
 
 import numpy as np

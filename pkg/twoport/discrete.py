@@ -8,6 +8,7 @@ frequency), so every grid here is *open*: it lies strictly inside
 ``(0, pi/T)``.  Behaviour at the two ends is obtained as a limit (closed
 forms in :mod:`twoport.design`), never by evaluating at a pole.
 """
+
 from __future__ import annotations
 
 from functools import cached_property
@@ -65,7 +66,8 @@ def z_of_w(w, T: float) -> np.ndarray:
 
 
 class UnitCircle:
-    """Points ``z = exp(j w T)`` of the open band, with ``z - 1``, ``z + 1``, the Tustin ``s`` and ``ZOH`` exact.
+    """Points ``z = exp(j w T)`` of the open band, with ``z - 1``, ``z + 1``, the Tustin ``s`` and
+    ``ZOH`` exact.
 
     Every z-domain function of the library accepts a :class:`UnitCircle` in
     place of an array of ``z``: the primitives (:func:`z_minus_1`,
@@ -128,7 +130,9 @@ def unit_circle(w, T: float) -> UnitCircle:
 
 def _same_T(circle, T):
     if abs(circle.T - T) > 1e-12 * T:
-        raise ValueError(f"T = {T} differs from the sample period {circle.T} of the unit-circle grid")
+        raise ValueError(
+            f"T = {T} differs from the sample period {circle.T} of the unit-circle grid"
+        )
 
 
 def _on_circle(z):
@@ -157,7 +161,8 @@ def z_minus_1(z):
 
 
 def z_plus_1(z):
-    """``z + 1``, to full relative precision on the unit circle (near Nyquist: ``2 cos(theta/2) exp(j theta/2)``)."""
+    """``z + 1``, to full relative precision on the unit circle (near Nyquist: ``2 cos(theta/2)
+    exp(j theta/2)``)."""
     if isinstance(z, UnitCircle):
         return z.zp1
     z = _points(z)
@@ -188,7 +193,8 @@ def tustin(z, T: float):
 
 
 def rectangular(z, T: float):
-    """Rectangular (backward-difference numerator) substitution ``s = (z - 1)/T``, used in (8) and (17).
+    """Rectangular (backward-difference numerator) substitution ``s = (z - 1)/T``, used in (8) and
+    (17).
 
     An integrator ``1/s`` becomes ``T/(z - 1)``: the forward-Euler
     accumulator ``x[k+1] = x[k] + T u[k]``.
@@ -243,5 +249,7 @@ def zoh_exact(w, T: float):
     T = v.positive("T", T, "s")
     w = v.real_array("w", w)
     if np.any(w < 0) or np.any(w * T > v.MAG_MAX):
-        raise ValueError(f"w must contain finite angular frequencies >= 0 rad/s with w T <= {v.MAG_MAX:g}")
+        raise ValueError(
+            f"w must contain finite angular frequencies >= 0 rad/s with w T <= {v.MAG_MAX:g}"
+        )
     return np.sinc(w * T / (2 * np.pi)) * np.exp(-0.5j * w * T)

@@ -22,6 +22,7 @@ and for the couplings (9) -> (18): ``1/Z_cI`` -> ``Z_cA``, i.e.
 ``b_c -> 1/b_c`` and ``k_c -> 1/m_c`` (spring in parallel with damper ->
 mass in series with damper), both discretised by the same rectangular rule.
 """
+
 from __future__ import annotations
 
 
@@ -41,7 +42,8 @@ DUAL_FORM = {"z": "y", "y": "z", "h": "g", "g": "h"}
 
 
 def dual_matrix(p):
-    """``D P D`` with ``D = diag(1, -1)``: parameters of the dual network (form swapped by :data:`DUAL_FORM`)."""
+    """``D P D`` with ``D = diag(1, -1)``: parameters of the dual network (form swapped by
+    :data:`DUAL_FORM`)."""
     p = _check(p).copy()
     p[0, 1] = -p[0, 1]
     p[1, 0] = -p[1, 0]
@@ -56,7 +58,8 @@ def dual(tp: TwoPort) -> TwoPort:
 
 
 def dual_coupling_parameters(k_c: float, b_c: float):
-    """Mass-damper ``(m_c, b_c')`` dual to the spring-damper ``(k_c, b_c)``: ``m_c = 1/k_c``, ``b_c' = 1/b_c``.
+    """Mass-damper ``(m_c, b_c')`` dual to the spring-damper ``(k_c, b_c)``: ``m_c = 1/k_c``, ``b_c'
+    = 1/b_c``.
 
     With these, ``Z_cA(z) = 1/Z_cI(z)`` at every ``z`` (same rectangular rule).
     """

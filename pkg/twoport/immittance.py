@@ -26,6 +26,7 @@ exist (division by a zero parameter) raises :class:`ValueError`.
 Entries must be finite with magnitude at most ``twoport._validate.P_MAX``
 (1e75), so that products of two entries and their squares stay finite.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -38,11 +39,22 @@ __all__ = [
     "FORMS",
     "TwoPort",
     "as_matrix",
-    "z2y", "y2z", "h2g", "g2h",
-    "z2h", "h2z", "y2g", "g2y",
-    "z2g", "g2z", "y2h", "h2y",
+    "z2y",
+    "y2z",
+    "h2g",
+    "g2h",
+    "z2h",
+    "h2z",
+    "y2g",
+    "g2y",
+    "z2g",
+    "g2z",
+    "y2h",
+    "h2y",
     "convert",
-    "to_abcd", "from_abcd", "cascade",
+    "to_abcd",
+    "from_abcd",
+    "cascade",
     "input_impedance",
     "perfect_transparency",
 ]
@@ -52,8 +64,10 @@ FORMS = ("z", "y", "h", "g")
 
 def as_matrix(p11, p12, p21, p22) -> np.ndarray:
     """Stack four parameters (scalars or arrays, ``|p| <= 1e75``) into a ``(2, 2, ...)`` array."""
-    p11, p12, p21, p22 = (v.complex_array(n, x, v.P_MAX) for n, x in
-                          (("p11", p11), ("p12", p12), ("p21", p21), ("p22", p22)))
+    p11, p12, p21, p22 = (
+        v.complex_array(n, x, v.P_MAX)
+        for n, x in (("p11", p11), ("p12", p12), ("p21", p21), ("p22", p22))
+    )
     shape = np.broadcast_shapes(*(np.shape(p) for p in (p11, p12, p21, p22)))
     out = np.empty((2, 2) + shape, dtype=complex)
     out[0, 0], out[0, 1], out[1, 0], out[1, 1] = p11, p12, p21, p22
@@ -70,7 +84,9 @@ def _check(p, name="p") -> np.ndarray:
 
 def _divide(num, den, what):
     if np.any(den == 0):
-        raise ValueError(f"conversion of the two-port parameters p does not exist: {what} = 0 at some frequency")
+        raise ValueError(
+            f"conversion of the two-port parameters p does not exist: {what} = 0 at some frequency"
+        )
     with np.errstate(over="ignore", invalid="ignore"):
         out = num / den
     # A tiny (subnormal) determinant can overflow the quotient: say so instead of returning inf.
@@ -164,14 +180,24 @@ def h2y(h):
 
 
 _CONVERT = {
-    ("z", "y"): z2y, ("y", "z"): y2z, ("h", "g"): h2g, ("g", "h"): g2h,
-    ("z", "h"): z2h, ("h", "z"): h2z, ("y", "g"): y2g, ("g", "y"): g2y,
-    ("z", "g"): z2g, ("g", "z"): g2z, ("y", "h"): y2h, ("h", "y"): h2y,
+    ("z", "y"): z2y,
+    ("y", "z"): y2z,
+    ("h", "g"): h2g,
+    ("g", "h"): g2h,
+    ("z", "h"): z2h,
+    ("h", "z"): h2z,
+    ("y", "g"): y2g,
+    ("g", "y"): g2y,
+    ("z", "g"): z2g,
+    ("g", "z"): g2z,
+    ("y", "h"): y2h,
+    ("h", "y"): h2y,
 }
 
 
 def convert(p, src: str, dst: str):
-    """Convert parameters ``p`` from form ``src`` to form ``dst`` (each one of 'z', 'y', 'h', 'g')."""
+    """Convert parameters ``p`` from form ``src`` to form ``dst`` (each one of 'z', 'y', 'h',
+    'g')."""
     v.choice("src", src, FORMS)
     v.choice("dst", dst, FORMS)
     if src == dst:
@@ -234,8 +260,10 @@ def input_impedance(p, form: str, Z_L=None, Y_L=None):
         frac = np.where(np.isinf(load), 0.0, p[0, 1] * p[1, 0] / np.where(den == 0, 1.0, den))
         out = np.where(den == 0, np.inf, p[0, 0] - frac)
     if np.any(np.isnan(out)):  # a subnormal denominator: no honest finite answer
-        raise ValueError("the input impedance overflows: p22 + load is too close to 0 "
-                         "for the two-port parameters p")
+        raise ValueError(
+            "the input impedance overflows: p22 + load is too close to 0 "
+            "for the two-port parameters p"
+        )
     return _inverse(out) if form in ("y", "g") else out
 
 
@@ -248,13 +276,16 @@ def _load(name, x):
         raise ValueError(f"{name} must contain at least one value, got an empty array")
     inf = np.isinf(a.real) & (a.real > 0) & (a.imag == 0)
     if not np.all(inf | (np.abs(a) <= v.P_MAX)):
-        raise ValueError(f"{name} must be finite with magnitude <= {v.P_MAX:g}, or np.inf "
-                         "(no NaN, no -inf or complex infinity)")
+        raise ValueError(
+            f"{name} must be finite with magnitude <= {v.P_MAX:g}, or np.inf "
+            "(no NaN, no -inf or complex infinity)"
+        )
     return a
 
 
 def _inverse(x):
-    """``1/x`` for immittances, with ``1/0 = inf`` and ``1/inf = 0`` (a free end and a rigid one)."""
+    """``1/x`` for immittances, with ``1/0 = inf`` and ``1/inf = 0`` (a free end and a rigid
+    one)."""
     x = np.asarray(x, dtype=complex)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         inv = 1.0 / np.where((x == 0) | np.isinf(x), 1.0, x)
@@ -294,8 +325,10 @@ class TwoPort:
         w = v.real_array("w", self.w)
         if w.shape != p.shape[2:]:
             if w.size != p[0, 0].size:
-                raise ValueError(f"w must have one frequency per entry of p.shape[2:] = {p.shape[2:]}, "
-                                 f"got shape {w.shape}")
+                raise ValueError(
+                    f"w must have one frequency per entry of p.shape[2:] = {p.shape[2:]}, "
+                    f"got shape {w.shape}"
+                )
             w = w.reshape(p.shape[2:])
         object.__setattr__(self, "p", p)
         object.__setattr__(self, "w", w)

@@ -10,6 +10,7 @@ same entry as in (7) (the paper itself says only the lower-right entry
 changes), and only ``-1`` turns Llewellyn's (1) into (11).  This module uses
 ``-1``; ``sign='printed'`` reproduces the printed matrix for comparison.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -39,7 +40,9 @@ def Z_cI(z, k_c: float, b_c: float, T: float):
     b_c = v.nonnegative("b_c", b_c, "N s/m")
     T = v.positive("T", T, "s")
     if k_c == 0 and b_c == 0:
-        raise ValueError("k_c and b_c cannot both be 0: the coupling would be a free end (Z_cI = 0)")
+        raise ValueError(
+            "k_c and b_c cannot both be 0: the coupling would be a free end (Z_cI = 0)"
+        )
     zc = integrator(z, T)  # a new array: scaled in place
     zc *= k_c
     zc += b_c

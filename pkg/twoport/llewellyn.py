@@ -20,6 +20,7 @@ half-plane (outside the unit circle for sampled systems): that is a
 property of the model, not of the frequency response, and is checked
 separately where the model is built.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -43,7 +44,8 @@ __all__ = [
 
 
 def abs_plus_re(x):
-    """``|x| + Re x = |x| (1 + cos(angle x))``, accurate also when ``x`` is near the negative real axis.
+    """``|x| + Re x = |x| (1 + cos(angle x))``, accurate also when ``x`` is near the negative real
+    axis.
 
     Uses ``Im(x)^2 / (|x| - Re x)`` where ``Re x < 0``, which avoids the
     cancellation of the direct sum (the interfaces (9) and (18) have
@@ -61,7 +63,8 @@ def _abs_plus_re(x):
 
 
 def abs_minus_re(x):
-    """``|x| - Re x = |x| (1 - cos(angle x))``, accurate also when ``x`` is near the positive real axis."""
+    """``|x| - Re x = |x| (1 - cos(angle x))``, accurate also when ``x`` is near the positive
+    real axis."""
     return _abs_plus_re(-v.complex_array("x", x, 1e150))
 
 
@@ -78,8 +81,11 @@ def _eta(lhs, prod):
     num = lhs - prod.real
     den = np.abs(prod)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        # p12 p21 = 0 (unilateral): +inf, also for num = 0 (0/0: (1) holds with equality), -inf if num < 0.
-        return np.where(den > 0, num / np.where(den > 0, den, 1.0), np.where(num >= 0, np.inf, -np.inf))
+        # p12 p21 = 0 (unilateral): +inf, also for num = 0 (0/0: (1) holds with equality), -inf if
+        # num < 0.
+        return np.where(
+            den > 0, num / np.where(den > 0, den, 1.0), np.where(num >= 0, np.inf, -np.inf)
+        )
 
 
 def _margin(lhs, rhs):
@@ -136,7 +142,9 @@ def llewellyn_ratio(p):
     """
     lhs, rhs, _ = _sides(_check(p))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        return np.where(rhs > 0, lhs / np.where(rhs > 0, rhs, 1.0), np.where(lhs >= 0, np.inf, -np.inf))
+        return np.where(
+            rhs > 0, lhs / np.where(rhs > 0, rhs, 1.0), np.where(lhs >= 0, np.inf, -np.inf)
+        )
 
 
 @dataclass(frozen=True)
@@ -181,14 +189,18 @@ def llewellyn_test(p, w, tol: float = 1e-12) -> LlewellynResult:
     tol = v.tolerance("tol", tol)
     w = v.real_array("w", w).reshape(-1)
     if w.size != p[0, 0].size:
-        raise ValueError(f"w must have one frequency per entry of p.shape[2:] = {p.shape[2:]}, "
-                         f"got {w.size} values")
+        raise ValueError(
+            f"w must have one frequency per entry of p.shape[2:] = {p.shape[2:]}, "
+            f"got {w.size} values"
+        )
     re11, re22 = p[0, 0].real, p[1, 1].real
     # Re p22 >= 0 is checked explicitly: (1) implies it only where Re p11 > 0
     # (with Re p11 = 0 the second inequality reduces to 0 >= |x| + Re x and
     # says nothing about p22).
-    c1 = bool(np.all(re11 >= -tol * np.maximum(np.abs(p[0, 0]), 1e-300))
-              and np.all(re22 >= -tol * np.maximum(np.abs(p[1, 1]), 1e-300)))
+    c1 = bool(
+        np.all(re11 >= -tol * np.maximum(np.abs(p[0, 0]), 1e-300))
+        and np.all(re22 >= -tol * np.maximum(np.abs(p[1, 1]), 1e-300))
+    )
     lhs, rhs, prod = _sides(p)
     margin = _margin(lhs, rhs)
     c2 = bool(np.all(margin >= -tol))

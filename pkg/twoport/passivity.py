@@ -11,6 +11,7 @@ The paper's two-port framework asks a different question (stability with
 *every* passive operator and environment, through a coupling); this module
 lets the book compare the two.
 """
+
 from __future__ import annotations
 
 from . import _validate as v

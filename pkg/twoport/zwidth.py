@@ -15,6 +15,7 @@ present.  The edges are not ordered in magnitude at every frequency: near
 the resonance of the coupling spring with the device mass the rigid edge of
 the impedance display can have a *smaller* magnitude than the free one.
 """
+
 from __future__ import annotations
 
 import math
@@ -30,8 +31,14 @@ from .immittance import TwoPort
 from .impedance import impedance_interface_hybrid
 
 __all__ = [
-    "ZWidth", "z_width", "impedance_zwidth", "admittance_zwidth", "zwidth_db",
-    "ZWidthSweep", "impedance_zwidth_sweep", "admittance_zwidth_sweep",
+    "ZWidth",
+    "z_width",
+    "impedance_zwidth",
+    "admittance_zwidth",
+    "zwidth_db",
+    "ZWidthSweep",
+    "impedance_zwidth_sweep",
+    "admittance_zwidth_sweep",
 ]
 
 
@@ -102,7 +109,7 @@ def _sweep(base, vary, values, design, zwidth, n, w_min_hz):
     values = v.real_array("values", values).reshape(-1)
     n = v.integer("n", n, 2, v.N_MAX)
     # w_min_hz up front, against every sample period of the sweep (named as given, in Hz).
-    for T in (values if vary == "T" else [base["T"]]):
+    for T in values if vary == "T" else [base["T"]]:
         T = v.positive("T", T, "s")
         if w_min_hz is not None:
             v.frequency("w_min_hz", w_min_hz, T, hz=True)
@@ -114,37 +121,50 @@ def _sweep(base, vary, values, design, zwidth, n, w_min_hz):
         if not d.feasible:
             zws.append(None)
             continue
-        w_min = None if w_min_hz is None else 2.0 * math.pi * v.frequency("w_min_hz", w_min_hz,
-                                                                           p["T"], hz=True)
+        w_min = (
+            None
+            if w_min_hz is None
+            else 2.0 * math.pi * v.frequency("w_min_hz", w_min_hz, p["T"], hz=True)
+        )
         zws.append(zwidth(w_grid(p["T"], n, w_min=w_min), p, d))
     return ZWidthSweep(vary, values, designs, zws)
 
 
 def impedance_zwidth_sweep(m, b, T, vary, values, n=1000, w_min_hz=None) -> ZWidthSweep:
-    """Z-width of the impedance display with its stiffest coupling, as ``vary`` ('m', 'b' or 'T') takes ``values``.
+    """Z-width of the impedance display with its stiffest coupling, as ``vary`` ('m', 'b' or 'T')
+    takes ``values``.
 
     The trade-off of the paper's observations after (10)-(11): device damping
     ``b`` buys stiffness (``k_c,max = 2 KAPPA_STAR b/T``), a slower sample
     rate costs it.
     """
     return _sweep(
-        {"m": m, "b": b, "T": T}, vary, values,
+        {"m": m, "b": b, "T": T},
+        vary,
+        values,
         lambda p: max_stiffness_coupling(p["m"], p["b"], p["T"]),
         lambda w, p, d: impedance_zwidth(w, p["m"], p["b"], p["T"], d.k_c_max, d.b_c),
-        n, w_min_hz,
+        n,
+        w_min_hz,
     )
 
 
 def admittance_zwidth_sweep(m, b, T, K_p, K_i, vary, values, n=1000, w_min_hz=None) -> ZWidthSweep:
-    """Z-width of the admittance display with its least-damping pure damper, as ``vary`` takes ``values``.
+    """Z-width of the admittance display with its least-damping pure damper, as ``vary`` takes
+    ``values``.
 
     ``vary`` is one of 'm', 'b', 'T', 'K_p', 'K_i': the inner-loop gain
     trade-off of the paper's observations after (19)-(20) (the free-motion
     floor ``b_c,min`` against the rigid edge ``Z_dA``).
     """
     return _sweep(
-        {"m": m, "b": b, "T": T, "K_p": K_p, "K_i": K_i}, vary, values,
+        {"m": m, "b": b, "T": T, "K_p": K_p, "K_i": K_i},
+        vary,
+        values,
         lambda p: design_admittance(p["m"], p["b"], p["T"], p["K_p"], p["K_i"], math.inf),
-        lambda w, p, d: admittance_zwidth(w, p["m"], p["b"], p["T"], p["K_p"], p["K_i"], math.inf, d.b_c_min),
-        n, w_min_hz,
+        lambda w, p, d: admittance_zwidth(
+            w, p["m"], p["b"], p["T"], p["K_p"], p["K_i"], math.inf, d.b_c_min
+        ),
+        n,
+        w_min_hz,
     )
