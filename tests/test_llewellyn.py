@@ -63,9 +63,13 @@ def test_sympy_conditions_imply_re_p22_nonnegative():
 @SETTINGS
 @given(p=TWO_PORTS)
 def test_terms_eta_margin_against_independent_formulas(p):
+    # |x| + Re x at 80 digits (mpmath): in doubles it cancels for x near the negative real axis,
+    # where the library's stable form is right and the naive sum is 0.
     prod = p[0, 1] * p[1, 0]
     lhs = 2 * p[0, 0].real * p[1, 1].real
-    rhs = abs(prod) + prod.real
+    with mp.workdps(80):
+        x = mp.mpc(complex(p[0, 1])) * mp.mpc(complex(p[1, 0]))
+        rhs = float(abs(x) + mp.re(x))
     re11, re22, c2 = tp.llewellyn_terms(p)
     assert_allclose(re11, p[0, 0].real, rtol=0, atol=0)
     assert_allclose(re22, p[1, 1].real, rtol=0, atol=0)

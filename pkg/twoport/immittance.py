@@ -85,7 +85,7 @@ def _check(p, name="p") -> np.ndarray:
 def _divide(num, den, what):
     if np.any(den == 0):
         raise ValueError(
-            f"conversion of the two-port parameters p does not exist: {what} = 0 at some frequency"
+            f"conversion does not exist: {what} = 0 at some frequency (two-port parameters p)"
         )
     with np.errstate(over="ignore", invalid="ignore"):
         out = num / den
