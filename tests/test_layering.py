@@ -12,7 +12,7 @@ PKG = Path(__file__).resolve().parents[1] / "pkg" / "twoport"
 #: Import order, lowest layer first (DEVELOPERS.md: algebra -> discretisation -> device and
 #: displays -> design, Z-width, simulation -> figures, CLI, toy).
 ORDER = ["_validate", "immittance", "llewellyn", "discrete", "device", "impedance", "admittance",
-         "duality", "defaults", "design", "zwidth", "passivity", "simulate", "figures", "cli", "toy_sim",
+         "duality", "defaults", "design", "zwidth", "passivity", "sampled", "figures", "cli", "toy_sim",
          "toy_window", "toy", "toy_plots", "__main__"]
 
 
@@ -29,14 +29,15 @@ def _relative_imports(path):
 
 
 def test_every_module_is_placed_in_the_order():
-    modules = {p.stem for p in PKG.glob("*.py")} - {"__init__"}
+    modules = ({p.stem for p in PKG.glob("*.py")} | {p.parent.name for p in PKG.glob("*/__init__.py")}) - {"__init__"}
     assert modules == set(ORDER), modules ^ set(ORDER)
 
 
 @pytest.mark.parametrize("name", ORDER)
 def test_module_imports_only_from_earlier_layers(name):
     later = set(ORDER[ORDER.index(name):])
-    bad = _relative_imports(PKG / f"{name}.py") & later
+    path = PKG / f"{name}.py" if (PKG / f"{name}.py").exists() else PKG / name / "__init__.py"
+    bad = _relative_imports(path) & later
     assert not bad, f"{name} imports {bad}, which are not before it"
 
 

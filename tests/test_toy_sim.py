@@ -3,7 +3,7 @@
 Oracles, independent of the toy's code: closed forms (exponential decay of a
 released device, the zero of the library's Z_cI, static force balance, the
 walls' geometry), the finding-4 closed form of the bound (12), and the exact
-sampled-data analysis of twoport.simulate (closed-loop poles from the matrix
+sampled-data analysis of twoport.sampled (closed-loop poles from the matrix
 exponential), which the toy's scripted pushes are set beside in a pinned
 verdict table.
 """
@@ -14,14 +14,14 @@ import numpy as np
 import pytest
 
 import twoport as tp
-from twoport import simulate as sim
+from twoport import sampled as sim
 from twoport import toy_sim as ts
 
 M_, B_, T_ = tp.defaults.IMPEDANCE["m"], tp.defaults.IMPEDANCE["b"], tp.defaults.IMPEDANCE["T"]
 KP, KI = tp.defaults.ADMITTANCE["K_p"], tp.defaults.ADMITTANCE["K_i"]
 STIFF = tp.max_stiffness_coupling(M_, B_, T_)
 K, BC = STIFF.k_c_max, STIFF.b_c
-#: the worst termination of the family at the stiffest coupling (simulate.worst_termination): a stiff undamped
+#: the worst termination of the family at the stiffest coupling (sampled.worst_termination): a stiff undamped
 #: grip and a lossless trapezoidal wall of about the coupling's stiffness (b_w = k_w T/2 is B_e = 0)
 KW_WORST = 8366.0
 
@@ -76,7 +76,7 @@ def test_verdict_table(row):
         assert _bound_12_closed_form(s.k_c, s.b_c) is bound
     else:
         assert tp.check_admittance(s.m, s.b, s.T, s.K_p, s.K_i, s.m_c, s.b_c).unconditionally_stable is bound
-    # the exact analysis, restated here from twoport.simulate: contact with this wall, and free space
+    # the exact analysis, restated here from twoport.sampled: contact with this wall, and free space
     iface = (sim.ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c) if display == "impedance"
              else sim.AdmittanceInterface(s.m, s.b, s.T, s.K_p, s.K_i, s.m_c, s.b_c))
     env = sim.Environment.rigid() if environment == "rigid" else sim.Environment.wall(s.k_w, s.b_w - s.k_w * s.T / 2)
@@ -301,7 +301,7 @@ def test_grips_are_the_simulation_chapters_plus_a_stiff_undamped_one():
     assert list(ts.TOY_GRIPS) == ["none", "light", "firm", "stiff", "stiff, undamped"]
     for name, g in sim.GRIPS.items():
         assert ts.TOY_GRIPS[name] == (g.m_h, g.b_h, g.k_h)
-    # the undamped one is the worst grip simulate.worst_termination finds at the stiffest coupling (E13)
+    # the undamped one is the worst grip sampled.worst_termination finds at the stiffest coupling (E13)
     w = sim.worst_termination(sim.ImpedanceInterface(M_, B_, T_, K, BC))
     assert ts.TOY_GRIPS["stiff, undamped"] == pytest.approx((w.human.m_h, w.human.b_h, w.human.k_h), abs=1e-6)
     assert w.env.kind == "wall" and w.env.K_e == pytest.approx(KW_WORST, rel=1e-3) and w.env.B_e < 1e-6

@@ -10,7 +10,7 @@ Layers (each imports only from those above it):
 2. :mod:`twoport.discrete` -- z-grid, Tustin, rectangular rule, ZOH (5)
 3. :mod:`twoport.device`, :mod:`twoport.impedance`, :mod:`twoport.admittance` -- eqs. (3)-(21)
 4. :mod:`twoport.duality`, :mod:`twoport.design`, :mod:`twoport.zwidth`,
-   :mod:`twoport.passivity`, :mod:`twoport.simulate` (the true sampled-data loop)
+   :mod:`twoport.passivity`, :mod:`twoport.sampled` (the true sampled-data loop)
 5. :mod:`twoport.cli`, :mod:`twoport.figures` (matplotlib), :mod:`twoport.toy` (pymunk)
 """
 from .immittance import *  # noqa: F401,F403
@@ -24,7 +24,7 @@ from .design import *  # noqa: F401,F403
 from .zwidth import *  # noqa: F401,F403
 from .passivity import *  # noqa: F401,F403
 from . import defaults  # noqa: F401
-from . import simulate  # noqa: F401  (issue 5: the true sampled-data loop; not star-imported)
+from . import sampled  # noqa: F401  (the true sampled-data loop; not star-imported)
 from . import immittance, llewellyn, discrete, device, impedance, admittance, duality, design, zwidth, passivity
 
 __version__ = "0.1.0"
@@ -32,5 +32,5 @@ __version__ = "0.1.0"
 __all__ = (
     immittance.__all__ + llewellyn.__all__ + discrete.__all__ + device.__all__
     + impedance.__all__ + admittance.__all__ + duality.__all__ + design.__all__
-    + zwidth.__all__ + passivity.__all__ + ["defaults", "simulate"]
+    + zwidth.__all__ + passivity.__all__ + ["defaults", "sampled"]
 )

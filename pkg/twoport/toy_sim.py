@@ -105,7 +105,7 @@ import numpy as np
 from . import _validate as v
 from .defaults import ADMITTANCE as _ADM
 from .defaults import IMPEDANCE as _DEV
-from .simulate import GRIPS as _SIM_GRIPS
+from .sampled import GRIPS as _SIM_GRIPS
 
 __all__ = [
     "PROXY_RADIUS",
@@ -873,7 +873,7 @@ def library_verdict(s: Scenario, worst: bool = False) -> LibraryVerdict:
     must be passive (``b_w >= k_w T/2``).  ``worst=True`` adds the worst
     termination of the default family (a search, about 0.1-1 s).
     """
-    from . import simulate as sim
+    from . import sampled as sim
     from .design import check_admittance, check_impedance
 
     if not isinstance(s, Scenario):

@@ -1,4 +1,4 @@
-"""Tests of the true sampled-data loop (twoport.simulate; the chapter "The true sampled-data loop").
+"""Tests of the true sampled-data loop (twoport.sampled; the chapter "The true sampled-data loop").
 
 Oracles, independent of the module's own code paths
 ---------------------------------------------------
@@ -25,7 +25,7 @@ from scipy.integrate import simpson, solve_ivp
 from scipy.signal import cont2discrete
 
 import twoport as tp
-from twoport import simulate as sim
+from twoport import sampled as sim
 
 M, B, T = 0.1, 1.0, 1e-3
 KP, KI = 20.0, 500.0

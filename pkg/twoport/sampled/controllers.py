@@ -1,0 +1,179 @@
+"""The sampled controllers: the coupling (8) or the PI loop (13) with the coupling (17), and the environment,
+written once as the per-sample difference equations a haptic program would run.
+
+Each controller step is ``step(xc, y) -> (xc_next, F_d, v_e)`` with
+``y = [x, v, F_meas]``.  The steps are linear, so their state-space
+matrices are read off by applying a step to unit vectors
+(:func:`controller_ss`): the loop analysed is the loop simulated.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .interfaces import ImpedanceInterface, check_env, check_iface
+from .terminations import Environment
+
+__all__ = ["controller_ss", "controller_frequency_response"]
+
+#: Physical kinds of a loop state, for the balancing scales of the closed-loop matrix.
+POS, VEL, FORCE = 0, 1, 2
+
+
+def controller_layout(iface, env):
+    """Names and physical kinds (position / velocity / force) of the controller states."""
+    names = []
+    if isinstance(iface, ImpedanceInterface):
+        if iface.sensing == "position":
+            if env.kind == "rigid":
+                names = [("x_prev", POS), ("s", POS)]
+        else:
+            if env.kind == "rigid":
+                names = [("s", POS)]
+            elif env.kind == "wall":
+                names = [("s", POS), ("q", POS)]
+            elif env.kind == "mass":
+                names = [("s", POS), ("p", VEL)]
+    else:
+        names = [("I", POS)]
+        if not math.isinf(iface.m_c):
+            names.append(("w", VEL))
+        if env.kind == "wall":
+            names.append(("q", POS))
+        elif env.kind == "mass":
+            names.append(("p", VEL))
+    return names
+
+
+def _impedance_step(iface, env, xc, y):
+    T, k_c, b_c = iface.T, iface.k_c, iface.b_c
+    x, vd = y[0], y[1]
+    if env.kind == "free":
+        return np.zeros(0), 0.0, 0.0
+    if iface.sensing == "position":
+        # Colgate-Schenkel wall: spring on the sampled position, damper on its backward difference.
+        x_prev, s = xc
+        d = x - x_prev
+        s_new = s + d
+        u = k_c * s_new + b_c * d / T
+        return np.array([x, s_new]), u, 0.0
+    if env.kind == "rigid":
+        (s,) = xc
+        u = k_c * s + b_c * vd
+        return np.array([s + T * vd]), u, 0.0
+    if env.kind == "wall":
+        s, q = xc
+        Bw = env.B_e + 0.5 * env.K_e * T  # trapezoidal spring = rectangular spring + K_e T/2 of damping
+        ve = (k_c * s - env.K_e * q + b_c * vd) / (b_c + Bw)
+        u = k_c * s + b_c * (vd - ve)
+        return np.array([s + T * (vd - ve), q + T * ve]), u, ve
+    # mass: v_e = p + tau F, p[k+1] = p[k] + 2 tau F  (trapezoidal)
+    s, p = xc
+    tau = 0.5 * T / env.m_e
+    u = (k_c * s + b_c * (vd - p)) / (1.0 + b_c * tau)
+    ve = p + tau * u
+    return np.array([s + T * (vd - ve), p + 2.0 * tau * u]), u, ve
+
+
+def _admittance_step(iface, env, xc, y):
+    T, b_c, m_c = iface.T, iface.b_c, iface.m_c
+    vd, F = y[1], y[2]
+    i = 0
+    I = xc[i]
+    i += 1
+    finite_mc = not math.isinf(m_c)
+    w = 0.0
+    if finite_mc:
+        w = xc[i]
+        i += 1
+    nxt = []
+    if env.kind == "rigid":
+        vc = 0.0
+        Fc = b_c * (vc - w)
+    elif env.kind == "free":
+        Fc = F
+        vc = w + F / b_c
+    elif env.kind == "wall":
+        q = xc[i]
+        Bw = env.B_e + 0.5 * env.K_e * T
+        vc = (F + b_c * w - env.K_e * q) / (b_c + Bw)
+        Fc = b_c * (vc - w)
+        nxt.append(q + T * vc)
+    else:  # mass
+        p = xc[i]
+        tau = 0.5 * T / env.m_e
+        vc = (p + tau * F + tau * b_c * w) / (1.0 + tau * b_c)
+        Fc = b_c * (vc - w)
+        Fe = F - Fc
+        nxt.append(p + 2.0 * tau * Fe)
+    e = vd - vc
+    u = iface.K_p * e + iface.K_i * I
+    head = [I + T * e]
+    if finite_mc:
+        head.append(w + T * Fc / m_c)
+    return np.array(head + nxt, dtype=float), u, vc
+
+
+def step(iface, env, xc, y):
+    """One controller sample: returns ``(xc_next, F_d, v_e)`` (``v_e``: environment-side velocity)."""
+    if isinstance(iface, ImpedanceInterface):
+        return _impedance_step(iface, env, xc, y)
+    return _admittance_step(iface, env, xc, y)
+
+
+def controller_ss(iface, env: Environment):
+    """State-space matrices of the sampled controller (coupling + environment [+ PI loop]).
+
+    ``xc[k+1] = Ac xc[k] + Bc y[k]``, ``F_d[k] = Cc xc[k] + Dc y[k]`` with
+    ``y = [x, v, F_meas]``.  Obtained from the controller's difference
+    equations (the code :func:`simulate_loop` runs) by linearity.
+
+    Returns
+    -------
+    dict
+        ``Ac (n, n)``, ``Bc (n, 3)``, ``Cc (n,)``, ``Dc (3,)``, ``states`` (names).
+    """
+    check_iface(iface)
+    check_env(iface, env)
+    layout = controller_layout(iface, env)
+    n = len(layout)
+    Ac = np.zeros((n, n))
+    Bc = np.zeros((n, 3))
+    Cc = np.zeros(n)
+    Dc = np.zeros(3)
+    for j in range(n):
+        xn, u, _ = step(iface, env, np.eye(n)[j], np.zeros(3))
+        Ac[:, j] = xn
+        Cc[j] = u
+    for j in range(3):
+        xn, u, _ = step(iface, env, np.zeros(n), np.eye(3)[j])
+        Bc[:, j] = xn
+        Dc[j] = u
+    return {"Ac": Ac, "Bc": Bc, "Cc": Cc, "Dc": Dc, "states": [nm for nm, _ in layout]}
+
+
+def controller_frequency_response(iface, env: Environment, w, input: str = "v"):
+    """Frequency response of the sampled controller at ``z = exp(j w T)``.
+
+    ``input='v'``: ``F_d / v`` (the impedance the controller presents to
+    the sampled velocity, e.g. ``Z_cI`` for a rigid environment);
+    ``input='F'``: ``F_d / F_meas`` (admittance display).  For checking the
+    difference equations against the paper's transfer functions.
+    """
+    if input not in ("v", "F"):
+        raise ValueError(f"input must be 'v' or 'F', got {input!r}")
+    if isinstance(iface, ImpedanceInterface) and iface.sensing == "position" and input == "v":
+        raise ValueError("sensing='position' reads position, not velocity: its response to v is not defined")
+    ss = controller_ss(iface, env)
+    T = iface.T
+    z = np.exp(1j * np.asarray(w, dtype=float) * T)
+    j = 1 if input == "v" else 2
+    Ac, Bc, Cc, Dc = ss["Ac"], ss["Bc"][:, j], ss["Cc"], ss["Dc"][j]
+    n = Ac.shape[0]
+    if n == 0:
+        return np.full(z.shape, Dc, dtype=complex)
+    out = np.empty(z.shape, dtype=complex)
+    for idx, zz in np.ndenumerate(z):
+        out[idx] = Cc @ np.linalg.solve(zz * np.eye(n) - Ac, Bc) + Dc
+    return out

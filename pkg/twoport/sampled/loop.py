@@ -1,0 +1,175 @@
+"""The closed loop ``xi[k+1] = Phi xi[k]`` (plant, held force, delay register, controller) and its poles."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .controllers import FORCE, POS, VEL, controller_layout, controller_ss
+from .interfaces import check_loop
+from .plant import loop_plant
+from .terminations import Environment, Human
+
+__all__ = ["closed_loop_matrix", "ClosedLoopPoles", "closed_loop_poles"]
+
+
+def _layout(iface, env, delay):
+    """(name, kind) of every closed-loop state."""
+    names = [("x", POS), ("v", VEL), ("F_prev", FORCE)]
+    if delay == 1:
+        names.append(("F_next", FORCE))
+    return names + controller_layout(iface, env)
+
+
+def phi_batch(iface, env, m_h, b_h, k_h, delay, model="exact"):
+    """Closed-loop matrices for a batch of operators: ``Phi (N, n, n)``, state scales ``(N, n)``, ``drop_x (N,)``."""
+    Phi, scale, reads_x = assemble(iface, env, loop_plant(iface, m_h, b_h, k_h, model), delay)
+    return Phi, scale, (np.atleast_1d(np.asarray(k_h, dtype=float)) == 0) & (not reads_x)
+
+
+def assemble(iface, env, plant, delay):
+    """Stack a batch of plants (from :func:`~twoport.sampled.plant.loop_plant`) with the controller of ``(iface, env)``.
+
+    Returns ``Phi``, the state scales and whether the controller reads the position ``x``.
+    """
+    Ad, Bd, Cy, Dp, Da, M, alpha, beta = plant
+    ss = controller_ss(iface, env)
+    Ac, Bc, Cc, Dc = ss["Ac"], ss["Bc"], ss["Cc"], ss["Dc"]
+    N = Ad.shape[0]
+    nc = Ac.shape[0]
+    i_f = 2
+    i_q = 3 if delay == 1 else None
+    i_c = 3 + delay
+    n = i_c + nc
+    eye = np.eye(n)
+    DcDa = np.einsum("j,nj->n", Dc, Da)  # (N,)
+    # controller output fc = Cc xc + Dc y with y = Cy p + Dp u_prev + Da f, f = alpha u + beta u_prev
+    base = np.zeros((N, n))
+    base[:, 0:2] = np.einsum("j,njk->nk", Dc, Cy)
+    base[:, i_f] = np.einsum("j,nj->n", Dc, Dp) + beta * DcDa
+    base[:, i_c:] = Cc
+    if delay == 0:
+        fc = base / (1.0 - alpha * DcDa)[:, None]  # u = fc: the algebraic loop solved (paper's model only)
+        urow = fc
+    else:
+        fc = base + (alpha * DcDa)[:, None] * eye[i_q][None, :]
+        urow = np.broadcast_to(eye[i_q], (N, n))
+    frow = alpha * urow + beta * eye[i_f][None, :]
+    yrow = np.zeros((N, 3, n))
+    yrow[:, :, 0:2] = Cy
+    yrow[:, :, i_f] += Dp
+    yrow += Da[:, :, None] * frow[:, None, :]
+    Phi = np.zeros((N, n, n))
+    Phi[:, 0:2, 0:2] = Ad
+    Phi[:, 0:2, :] += Bd[:, :, None] * frow[:, None, :]
+    Phi[:, i_f, :] = urow
+    if delay == 1:
+        Phi[:, i_q, :] = fc
+    Phi[:, i_c:, :] = np.einsum("ij,njk->nik", Bc, yrow)
+    Phi[:, i_c:, i_c:] += Ac
+    kinds = np.array([k for _, k in _layout(iface, env, delay)])
+    T = iface.T
+    scale = np.empty((N, n))
+    scale[:, kinds == POS] = 1.0
+    scale[:, kinds == VEL] = 1.0 / T
+    scale[:, kinds == FORCE] = (M / T**2)[:, None]
+    reads_x = bool(np.any(Bc[:, 0] != 0) or Dc[0] != 0)
+    return Phi, scale, reads_x
+
+
+def closed_loop_matrix(iface, human: Human, env: Environment, delay: int = 0, model: str = "exact"):
+    """The discrete closed loop ``xi[k+1] = Phi xi[k]``: the true sampled-data loop (``model='exact'``) or the paper's model of it (``model='paper'``).
+
+    State ``xi = [x, v, F_prev, (F_next if delay = 1), controller states]``:
+    handle position and velocity, the force held on the previous interval
+    (the force sensor sees it through the hand mass), the force computed
+    but not yet applied (one-sample delay), then the states listed by
+    :func:`controller_ss`.  With ``model='paper'`` the plant is the Tustin
+    model (4) of device and operator (whose state only approximates
+    ``[x, v]``), fed through ``ZOH(z) = (z + 1)/(2 z)`` of (5), and
+    ``F_prev`` is the previous command.
+
+    Returns
+    -------
+    (Phi, names)
+    """
+    delay, model = check_loop(iface, human, env, delay, model)
+    Phi = phi_batch(iface, env, human.m_h, human.b_h, human.k_h, delay, model)[0]
+    return Phi[0], [nm for nm, _ in _layout(iface, env, delay)]
+
+
+_EQ_TOL = 1e-10
+
+
+def metrics(Phi, scale, drop_x=None):
+    """Pole metrics after setting aside the structural equilibria.
+
+    ``drop_x`` (bool per batch entry): the handle position is a pure output
+    (``k_h = 0`` and the controller does not read it) and is left out, so
+    that a steady drift of the whole system is not mistaken for a growing
+    mode.  The eigenvalues are those of the balanced ``D^-1 Phi D`` (``D``
+    the physical state scales); eigenvalues within ``1e-10`` of 1 are the
+    equilibria (for the simple structural eigenvalue at 1 the rounding
+    error is below 1e-14; the nearest genuine poles are orders of magnitude
+    farther) and are set aside.  Returns ``radius (N,)`` (largest modulus
+    of the others), ``zeta (N,)`` (smallest damping ratio ``-Re(s)/|s|``,
+    ``s = log(z)``, of the others: negative iff unstable), ``n_equilibria``
+    and the eigenvalues ``(N, n)`` (NaN in the place of a dropped position).
+    """
+    N, n, _ = Phi.shape
+    S = Phi / scale[:, :, None] * scale[:, None, :]
+    lam = np.full((N, n), np.nan + 0j)
+    if drop_x is None:
+        drop_x = np.zeros(N, dtype=bool)
+    for sel, sub in ((~drop_x, slice(0, n)), (drop_x, slice(1, n))):
+        if np.any(sel):
+            lam[sel, sub] = np.linalg.eigvals(S[sel][:, sub, sub])
+    valid = np.isfinite(lam)
+    eq = valid & (np.abs(lam - 1.0) < _EQ_TOL)
+    keep = valid & ~eq
+    mod = np.where(keep, np.abs(lam), 0.0)
+    rad = mod.max(axis=1) if n else np.zeros(N)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        sl = np.log(np.where(keep & (mod > 1e-300), lam, 1e-300))
+        z = -sl.real / np.abs(sl)
+    z = np.where(np.isfinite(z), z, 1.0)
+    zeta = np.where(keep, z, np.inf).min(axis=1) if n else np.ones(N)
+    zeta = np.where(np.isfinite(zeta), zeta, 1.0)
+    return rad, zeta, eq.sum(axis=1), lam
+
+
+@dataclass(frozen=True)
+class ClosedLoopPoles:
+    """Closed-loop poles of the exact sampled-data loop.
+
+    ``poles``: every eigenvalue of ``Phi``; ``n_equilibria``: how many of
+    them (at ``z = 1``) belong to lines of equilibria and are set aside;
+    ``radius``: the largest modulus of the others; ``stable``:
+    ``radius < 1``; ``rate`` (1/s): ``log(radius)/T``, the exponential growth
+    (> 0) or decay rate of the slowest mode; ``zeta``: the smallest damping
+    ratio ``-Re(s)/|s|`` (``s = log(z)/T``) of the others, negative iff unstable.
+    """
+
+    poles: np.ndarray
+    n_equilibria: int
+    radius: float
+    stable: bool
+    rate: float
+    zeta: float
+
+
+def closed_loop_poles(iface, human: Human, env: Environment, delay: int = 0, model: str = "exact") -> ClosedLoopPoles:
+    """Closed-loop poles for one termination (see :class:`ClosedLoopPoles`).
+
+    ``model='exact'``: the true sampled-data loop; ``model='paper'``: the
+    paper's model of it (Tustin device and operator, ZOH (5)), for comparison.
+    """
+    delay, model = check_loop(iface, human, env, delay, model)
+    Phi, scale, drop = phi_batch(iface, env, human.m_h, human.b_h, human.k_h, delay, model)
+    rad, zeta, nul, _ = metrics(Phi, scale, drop)
+    r = float(rad[0])
+    rate = math.log(r) / iface.T if r > 0 else -math.inf
+    return ClosedLoopPoles(np.sort_complex(np.linalg.eigvals(Phi[0])), int(nul[0]), r, bool(r < 1.0), rate,
+                           float(zeta[0]))
+

@@ -1,0 +1,345 @@
+"""The worst termination of a passive family and the stability limits of the couplings over it."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+from scipy.optimize import minimize
+
+from .. import _validate as v
+from ..design import design_admittance, design_impedance
+from .interfaces import AdmittanceInterface, ImpedanceInterface, check_delay, check_iface, check_model
+from .loop import assemble, closed_loop_poles, metrics, phi_batch
+from .plant import loop_plant
+from .terminations import ENV_KINDS, Environment, Human
+
+__all__ = ["TerminationFamily", "DEFAULT_FAMILY", "WorstCase", "worst_termination", "StableRange",
+           "max_stable_k_c", "min_stable_b_c"]
+
+
+def _zero_log_map(u, hi, decades=4.0):
+    """Map ``u`` in [0, 1] onto [0, hi], logarithmic over ``decades`` decades, with ``u = 0 -> 0``."""
+    u = np.clip(u, 0.0, 1.0)
+    return hi * (10.0 ** (decades * u) - 1.0) / (10.0 ** decades - 1.0)
+
+
+def _log_map(u, lo, hi):
+    u = np.clip(u, 0.0, 1.0)
+    return lo * (hi / lo) ** u
+
+
+@dataclass(frozen=True)
+class TerminationFamily:
+    """The passive terminations searched for the least stable one.
+
+    Operator: ``m_h`` in ``[0, m_h_max]`` kg, ``b_h`` in ``[0, b_h_max]`` N s/m,
+    ``k_h`` in ``[0, k_h_max]`` N/m.  Environments: the kinds in
+    ``environments``; walls with ``K_e`` in ``[0, K_e_max]`` N/m and ``B_e``
+    in ``[0, B_e_max]`` N s/m, virtual masses ``m_e`` in
+    ``[m_e_min, m_e_max]`` kg.  Each parameter with a zero lower end is
+    gridded on ``{0}`` and a logarithmic scale over the four decades below
+    its maximum (``m_e``: logarithmic between its ends), with ``n_mass``
+    points for masses, ``n_spring`` for stiffnesses and ``n_damper`` for
+    dampers.  Then (``refine``) a bounded Nelder-Mead search from the worst
+    grid point of each environment kind, over all parameters.
+    """
+
+    m_h_max: float = 1.0
+    b_h_max: float = 50.0
+    k_h_max: float = 1e5
+    environments: tuple = ("free", "rigid", "wall", "mass")
+    K_e_max: float = 1e6
+    B_e_max: float = 100.0
+    m_e_min: float = 1e-3
+    m_e_max: float = 10.0
+    n_mass: int = 6
+    n_spring: int = 9
+    n_damper: int = 3
+    refine: bool = True
+
+    def __post_init__(self):
+        for name in ("m_h_max", "b_h_max", "k_h_max", "K_e_max", "B_e_max"):
+            object.__setattr__(self, name, v.positive(name, getattr(self, name)))
+        object.__setattr__(self, "m_e_min", v.positive("m_e_min", self.m_e_min, "kg"))
+        object.__setattr__(self, "m_e_max", v.positive("m_e_max", self.m_e_max, "kg"))
+        if self.m_e_min >= self.m_e_max:
+            raise ValueError(f"m_e_min must be < m_e_max, got {self.m_e_min} and {self.m_e_max}")
+        envs = tuple(self.environments)
+        if not envs or any(e not in ENV_KINDS for e in envs):
+            raise ValueError(f"environments must be a non-empty subset of {ENV_KINDS}, got {self.environments!r}")
+        object.__setattr__(self, "environments", envs)
+        for name in ("n_mass", "n_spring", "n_damper"):
+            v.integer(name, getattr(self, name), 2)
+
+    def human(self, u):
+        """Operator for the unit-cube coordinates ``u = (u_m, u_b, u_k)``."""
+        return Human(float(_zero_log_map(u[0], self.m_h_max)), float(_zero_log_map(u[1], self.b_h_max)),
+                     float(_zero_log_map(u[2], self.k_h_max)))
+
+    def env(self, kind, u=()):
+        """Environment of ``kind`` for its unit-cube coordinates (wall: ``(u_K, u_B)``, mass: ``(u_m,)``)."""
+        if kind == "wall":
+            return Environment.wall(float(_zero_log_map(u[0], self.K_e_max)), float(_zero_log_map(u[1], self.B_e_max)))
+        if kind == "mass":
+            return Environment.mass(float(_log_map(u[0], self.m_e_min, self.m_e_max)))
+        return Environment(kind)
+
+    def _human_grid(self):
+        gm, gb, gk = (np.linspace(0.0, 1.0, n) for n in (self.n_mass, self.n_damper, self.n_spring))
+        return np.array(np.meshgrid(gm, gb, gk, indexing="ij")).reshape(3, -1).T
+
+    def _env_grid(self, kind):
+        if kind == "wall":
+            gK, gB = np.linspace(0.0, 1.0, self.n_spring), np.linspace(0.0, 1.0, self.n_damper)
+            return np.array(np.meshgrid(gK, gB, indexing="ij")).reshape(2, -1).T
+        if kind == "mass":
+            return np.linspace(0.0, 1.0, self.n_mass)[:, None]
+        return np.zeros((1, 0))
+
+
+#: The family of the issue: m_h in [0, 1] kg, b_h in [0, 50] N s/m, k_h in [0, 1e5] N/m, every environment kind.
+DEFAULT_FAMILY = TerminationFamily()
+
+
+@dataclass(frozen=True)
+class WorstCase:
+    """The least stable termination found.
+
+    ``zeta``: its smallest closed-loop damping ratio (the search minimises
+    it; negative iff unstable); ``radius``: its spectral radius (equilibria
+    set aside); ``rate = log(radius)/T`` (1/s); ``human``, ``env``.
+    """
+
+    zeta: float
+    radius: float
+    rate: float
+    human: Human
+    env: Environment
+
+    @property
+    def stable(self) -> bool:
+        """True when even the least stable termination found is stable."""
+        return self.radius < 1.0
+
+
+def _family_for(iface, family):
+    if isinstance(iface, ImpedanceInterface) and iface.sensing == "position":
+        kinds = tuple(k for k in family.environments if k in ("free", "rigid"))
+        if not kinds:
+            raise ValueError("sensing='position' supports only the 'free' and 'rigid' environments")
+        return replace(family, environments=kinds)
+    return family
+
+
+def _grid_search(iface, family, delay, model):
+    """For each environment kind, the worst grid point: list of (zeta, radius, u_human, kind, u_env)."""
+    U = family._human_grid()
+    mh = _zero_log_map(U[:, 0], family.m_h_max)
+    bh = _zero_log_map(U[:, 1], family.b_h_max)
+    kh = _zero_log_map(U[:, 2], family.k_h_max)
+    plant = loop_plant(iface, mh, bh, kh, model)
+    best = []
+    for kind in family.environments:
+        top = None
+        for ue in family._env_grid(kind):
+            env = family.env(kind, ue)
+            Phi, scale, reads_x = assemble(iface, env, plant, delay)
+            rad, zeta, _, _ = metrics(Phi, scale, (kh == 0) & (not reads_x))
+            i = int(np.argmin(zeta))
+            if top is None or zeta[i] < top[0]:
+                top = (float(zeta[i]), float(rad[i]), U[i].copy(), kind, np.array(ue, dtype=float))
+        best.append(top)
+    return best
+
+
+def _metrics_at(iface, family, kind, uh, ue, delay, model):
+    h = family.human(uh)
+    env = family.env(kind, ue)
+    rad, zeta, _, _ = metrics(*phi_batch(iface, env, h.m_h, h.b_h, h.k_h, delay, model))
+    return float(zeta[0]), float(rad[0])
+
+
+_NM_EVALS = 30  # Nelder-Mead evaluations per searched parameter
+
+
+def worst_termination(iface, family: TerminationFamily = DEFAULT_FAMILY, delay: int = 0,
+                      model: str = "exact") -> WorstCase:
+    """The termination of ``family`` with the smallest closed-loop damping ratio (the least stable one).
+
+    A grid search over every environment kind, then (``family.refine``) a
+    bounded Nelder-Mead minimisation of the damping ratio from the worst
+    grid point of each kind.  The damping ratio, not the spectral radius, is
+    minimised: slow, heavily loaded modes have radii close to 1 without
+    being close to instability, and would mislead the search.  A search,
+    not a proof: it returns the least stable termination *found*.
+    """
+    check_iface(iface)
+    if not isinstance(family, TerminationFamily):
+        raise ValueError(f"family must be a TerminationFamily, got {type(family).__name__}")
+    delay = check_delay(delay)
+    model = check_model(model)
+    family = _family_for(iface, family)
+    results = []
+    for z0, r0, uh, kind, ue in _grid_search(iface, family, delay, model):
+        x0 = np.concatenate([uh, ue])
+        best = (z0, r0, x0)
+        if family.refine:
+            nh = 3
+
+            def f(xx):
+                return _metrics_at(iface, family, kind, xx[:nh], xx[nh:], delay, model)[0]
+
+            d = len(x0)
+            simplex = [x0] + [np.clip(x0 + 0.08 * np.eye(d)[i] * (1 if x0[i] < 0.5 else -1), 0, 1) for i in range(d)]
+            res = minimize(f, x0, method="Nelder-Mead", bounds=[(0.0, 1.0)] * d,
+                           options={"initial_simplex": np.array(simplex), "xatol": 1e-3, "fatol": 1e-9,
+                                    "maxfev": _NM_EVALS * d})
+            xr = np.clip(res.x, 0.0, 1.0)
+            zr, rr = _metrics_at(iface, family, kind, xr[:nh], xr[nh:], delay, model)
+            if zr < best[0]:
+                best = (zr, rr, xr)
+        results.append((best[0], best[1], kind, best[2]))
+    zeta, r, kind, xx = min(results, key=lambda t: t[0])
+    rate = math.log(r) / iface.T if r > 0 else -math.inf
+    return WorstCase(zeta, r, rate, family.human(xx[:3]), family.env(kind, xx[3:]))
+
+
+# ------------------------------------------------------ stability limits
+
+@dataclass(frozen=True)
+class StableRange:
+    """A stability limit of the true loop over a termination family.
+
+    ``value``: the limit (N/m for :func:`max_stable_k_c`, N s/m for
+    :func:`min_stable_b_c`); ``worst``: the least stable termination just
+    beyond the limit (the one that sets it); ``reason``: non-empty when no
+    stable value was found in the searched range.
+    """
+
+    value: float
+    worst: WorstCase | None
+    reason: str = ""
+
+
+def _per_termination_limit(make, human, env, delay, model, stable, unstable, rtol):
+    """Bisection (geometric) for one termination between a ``stable`` and an ``unstable`` parameter value."""
+    a, c = stable, unstable
+    while abs(math.log(c / a)) > rtol:
+        mid = math.sqrt(a * c)
+        if closed_loop_poles(make(mid), human, env, delay, model).stable:
+            a = mid
+        else:
+            c = mid
+    return a
+
+
+def _worst_limit(make, family, delay, model, stable_end, unstable_end, increasing, rtol, max_iter=6):
+    """Limit over the family between a stable and an unstable parameter value.
+
+    1. bisection with the grid-only search (cheap) to 10 %;
+    2. the refined search at the unstable end gives the termination that
+       sets the limit; bisection for that termination alone (to ``rtol``);
+    3. the refined search just on the stable side of that limit: if it
+       finds an unstable termination, it becomes the new candidate (step 2).
+    """
+    coarse = replace(family, refine=False)
+    w_s = worst_termination(make(stable_end), coarse, delay, model)
+    if not w_s.stable:
+        return StableRange(math.nan, w_s, "the stable end of the searched range is already unstable for some termination of the family")
+    w_u = worst_termination(make(unstable_end), coarse, delay, model)
+    if w_u.stable:
+        w_u = worst_termination(make(unstable_end), family, delay, model)
+        if w_u.stable:
+            return StableRange(unstable_end, w_u, "no instability found in the searched range")
+    a, c = stable_end, unstable_end
+    while abs(math.log(c / a)) > math.log(1.1):
+        mid = math.sqrt(a * c)
+        if worst_termination(make(mid), coarse, delay, model).stable:
+            a = mid
+        else:
+            c = mid
+    worst = worst_termination(make(c), family, delay, model)
+    if worst.stable:
+        worst = worst_termination(make(c), coarse, delay, model)
+    lim = a
+    for _ in range(max_iter):
+        lim = _per_termination_limit(make, worst.human, worst.env, delay, model, stable_end, c, rtol)
+        probe = lim * (1.0 - 10 * rtol) if increasing else lim * (1.0 + 10 * rtol)
+        w = worst_termination(make(probe), family, delay, model)
+        if w.stable:
+            return StableRange(lim, worst)
+        worst, c = w, probe
+    return StableRange(lim, worst, "the family search did not settle")
+
+
+def max_stable_k_c(m: float, b: float, T: float, b_c: float, k_c_start: float | None = None,
+                   k_c_stop: float | None = None, family: TerminationFamily = DEFAULT_FAMILY, delay: int = 0,
+                   rtol: float = 1e-6, model: str = "exact", sensing: str = "velocity") -> StableRange:
+    """The largest spring stiffness ``k_c`` (N/m) for which the loop is stable for every termination found in ``family``.
+
+    ``sensing='velocity'``: the coupling (8) with damping ``b_c``; the
+    paper's counterpart is :func:`twoport.design_impedance` (``k_c_max``
+    from (12)).  ``sensing='position'``: Colgate and Schenkel's wall
+    ``k_c x[k] + b_c (x[k] - x[k-1])/T`` (``b_c >= 0``), whose counterpart is
+    :func:`twoport.colgate_schenkel_max_stiffness`.
+
+    The search starts at ``k_c_start`` (default: the bound's ``k_c_max/20``,
+    or ``0.5 b/T`` when (12) is infeasible), which must be stable for every
+    termination, and looks for the limit below ``k_c_stop`` (default ten
+    times the bound's ``k_c_max``, or ``100 b/T``).  It assumes, as the
+    bisection requires, that for each termination the stable ``k_c`` above
+    ``k_c_start`` form an interval.
+    """
+    probe = ImpedanceInterface(m, b, T, 0.0, b_c, sensing)  # validates m, b, T, b_c and sensing
+    m, b, T, b_c = probe.m, probe.b, probe.T, probe.b_c
+    rtol = v.positive("rtol", rtol)
+    d = design_impedance(m, b, T, b_c) if sensing == "velocity" else None
+    if d is not None and d.feasible:
+        ref_lo, ref_hi = d.k_c_max / 20.0, 10.0 * d.k_c_max
+    else:
+        bb = max(b, 1e-3)
+        ref_lo, ref_hi = 0.5 * bb / T, 100.0 * bb / T
+    lo = v.positive("k_c_start", k_c_start, "N/m") if k_c_start is not None else ref_lo
+    hi = v.positive("k_c_stop", k_c_stop, "N/m") if k_c_stop is not None else ref_hi
+    if lo >= hi:
+        raise ValueError(f"k_c_start must be < k_c_stop, got {lo} and {hi}")
+
+    def make(k):
+        return ImpedanceInterface(m, b, T, k, b_c, sensing)
+
+    return _worst_limit(make, family, check_delay(delay), check_model(model), lo, hi, True, rtol)
+
+
+def min_stable_b_c(m: float, b: float, T: float, K_p: float, K_i: float, m_c: float = math.inf,
+                   b_c_start: float | None = None, b_c_stop: float | None = None,
+                   family: TerminationFamily = DEFAULT_FAMILY, delay: int = 0, rtol: float = 1e-6,
+                   model: str = "exact") -> StableRange:
+    """The smallest coupling damping ``b_c`` (N s/m) of the mass-damper (17) for which the true admittance loop is stable for every termination found in ``family``.
+
+    The paper's counterpart is :func:`twoport.design_admittance`
+    (``b_c_min`` from (21)).  Bisection between ``b_c_stop``, which must be
+    stable for every termination (default: the bound's ``b_c_min`` when
+    (21) is feasible, else ``m_c/T`` for a finite coupling mass -- above
+    ``2 m_c/T`` the coupling's own pole ``1 - b_c T/m_c`` leaves the unit
+    circle -- else ``1e6`` N s/m), and ``b_c_start`` (default
+    ``1e-6 b_c_stop``); assumes that for each termination the stable
+    ``b_c`` below ``b_c_stop`` form an interval.
+    """
+    probe = AdmittanceInterface(m, b, T, K_p, K_i, m_c, 1.0)  # validates m, b, T, K_p, K_i and m_c
+    m, b, T, K_p, K_i, m_c = probe.m, probe.b, probe.T, probe.K_p, probe.K_i, probe.m_c
+    rtol = v.positive("rtol", rtol)
+    if b_c_stop is not None:
+        hi = v.positive("b_c_stop", b_c_stop, "N s/m")
+    else:
+        d = design_admittance(m, b, T, K_p, K_i, m_c)
+        hi = d.b_c_min if d.feasible else (m_c / T if math.isfinite(m_c) else 1e6)
+    lo = v.positive("b_c_start", b_c_start, "N s/m") if b_c_start is not None else 1e-6 * hi
+    if lo >= hi:
+        raise ValueError(f"b_c_start must be < b_c_stop, got {lo} and {hi}")
+
+    def make(bc):
+        return AdmittanceInterface(m, b, T, K_p, K_i, m_c, bc)
+
+    # stable end is hi; the limit is approached from above
+    return _worst_limit(make, family, check_delay(delay), check_model(model), hi, lo, False, rtol)

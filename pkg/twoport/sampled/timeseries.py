@@ -1,0 +1,204 @@
+"""Time series of the sampled-data loop: the simulation with its exact energy flows, the passivity observer,
+and the one growth-rate fit of the library."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import _validate as v
+from .controllers import controller_layout, step
+from .interfaces import ImpedanceInterface, check_loop
+from .plant import continuous_plant, expm, zoh_plant
+from .terminations import Environment, Human
+
+__all__ = ["SimResult", "simulate_loop", "passivity_observer", "growth_rate"]
+
+
+@dataclass(frozen=True)
+class SimResult:
+    """A simulation of the sampled-data loop; arrays at the sample instants ``t[k] = k T`` (``n + 1`` values).
+
+    ``x, v``: handle position (m, from the hand anchor) and velocity (m/s);
+    ``F_d``: the force held on ``[t[k], t[k+1])`` (N); ``F_h``: operator force
+    ``F_h(t[k]^-)`` (N); ``v_e``: environment-side velocity computed by the
+    controller (m/s); ``W``: stored mechanical energy of device + hand (J);
+    ``D``: energy dissipated in ``b`` and ``b_h`` since ``t = 0`` (J);
+    ``E_act``: energy delivered by the handle to the actuator,
+    ``int F_d v dt`` (J; negative: the controller injects energy);
+    ``E_port``: energy the operator put into the device port,
+    ``int F_h v dt`` (J); ``po``: Hannaford-Ryu passivity observer
+    ``T sum_{j <= k} F_h[j] v[j]`` (J); ``xc``: controller states
+    ``(n + 1, n_c)``.  With ``substeps > 1`` the ``fine`` dict holds
+    ``t, x, v, F_d`` on the grid ``T/substeps`` (``F_d`` held, so it steps).
+    """
+
+    t: np.ndarray
+    x: np.ndarray
+    v: np.ndarray
+    F_d: np.ndarray
+    F_h: np.ndarray
+    v_e: np.ndarray
+    W: np.ndarray
+    D: np.ndarray
+    E_act: np.ndarray
+    E_port: np.ndarray
+    po: np.ndarray
+    xc: np.ndarray
+    fine: dict = field(default_factory=dict)
+
+
+
+def _van_loan(A, Q, h):
+    """``int_0^h exp(A' t) Q exp(A t) dt`` by Van Loan's block exponential."""
+    n = A.shape[0]
+    C = np.zeros((2 * n, 2 * n))
+    C[:n, :n] = -A.T
+    C[:n, n:] = Q
+    C[n:, n:] = A
+    E = expm(C * h)
+    W = E[n:, n:].T @ E[:n, n:]
+    return 0.5 * (W + W.T)
+
+
+def _velocity_gram(m, b, human, h):
+    """``Wv`` with ``int_0^h v^2 dt = xi' Wv xi`` over one hold interval, ``xi = [x, v, F_d]`` at its start."""
+    A, Bu, *_ = continuous_plant(m, b, human.m_h, human.b_h, human.k_h)
+    Aa = np.zeros((3, 3))  # the state [x, v] augmented by the held force
+    Aa[:2, :2] = A[0]
+    Aa[:2, 2] = Bu[0, :, 0]
+    return _van_loan(Aa, np.diag([0.0, 1.0, 0.0]), h)
+
+
+def _initial_controller_state(iface, env, x0, xc0):
+    layout = controller_layout(iface, env)
+    nc = len(layout)
+    if xc0 is None:
+        if isinstance(iface, ImpedanceInterface) and iface.sensing == "position" and nc:
+            return np.array([x0, x0])  # the wall surface at the anchor
+        return np.zeros(nc)
+    xc = np.asarray(xc0, dtype=float).reshape(-1)
+    if xc.shape != (nc,) or not np.all(np.isfinite(xc)):
+        raise ValueError(f"xc0 must hold {nc} finite controller states {[n for n, _ in layout]}")
+    return xc
+
+
+def passivity_observer(F, vel, T: float):
+    """Hannaford and Ryu's passivity observer ``E_obs[n] = T sum_{k <= n} F[k] v[k]`` (J).
+
+    With ``F`` the force applied *to* the interface and ``vel`` the velocity
+    of the port, ``E_obs`` is the energy the interface has absorbed; a
+    passive interface started at rest keeps ``E_obs >= 0`` (up to the
+    sampling error of the sum).
+    """
+    T = v.positive("T", T, "s")
+    F = np.asarray(F, dtype=float)
+    vel = np.asarray(vel, dtype=float)
+    if F.shape != vel.shape or F.ndim != 1:
+        raise ValueError(f"F and vel must be 1-D arrays of the same length, got shapes {F.shape} and {vel.shape}")
+    return T * np.cumsum(F * vel)
+
+
+
+def simulate_loop(iface, human: Human, env: Environment, duration: float, x0: float = 0.0, v0: float = 0.0,
+             delay: int = 0, substeps: int = 1, xc0=None, F_prev0: float = 0.0) -> SimResult:
+    """Simulate the sampled-data loop for ``duration`` seconds (``round(duration/T)`` samples).
+
+    The plant is propagated exactly (ZOH equivalent over ``T/substeps``);
+    the controller runs its difference equations once per sample.
+
+    Parameters
+    ----------
+    iface : ImpedanceInterface or AdmittanceInterface
+    human : Human
+    env : Environment
+    duration : float
+        Simulated time (s), at least one sample.
+    x0, v0 : float
+        Initial handle position from the hand anchor (m; ``x0 < 0`` with
+        ``k_h > 0`` is a hand pushing forward) and velocity (m/s).
+    delay : {0, 1}
+        Samples of computational delay (module docstring).
+    substeps : int
+        Plant sub-steps per sample for the ``fine`` output (>= 1).
+    xc0 : array, optional
+        Initial controller state (default zeros; for the position-sensing
+        wall the default is ``[x0, x0]``: the wall surface at the anchor).
+    F_prev0 : float
+        Force held before ``t = 0`` (N), seen by the force sensor at ``t = 0``
+        through the hand mass.
+    """
+    delay, _ = check_loop(iface, human, env, delay)
+    duration = v.positive("duration", duration, "s")
+    x0, v0, F_prev0 = (v.finite_real(n, a) for n, a in (("x0", x0), ("v0", v0), ("F_prev0", F_prev0)))
+    substeps = v.integer("substeps", substeps, 1)
+    T = iface.T
+    nsteps = int(round(duration / T))
+    if nsteps < 1:
+        raise ValueError(f"duration must cover at least one sample period T = {T:.6g} s, got {duration}")
+    xc = _initial_controller_state(iface, env, x0, xc0)
+    m, b, h = iface.m, iface.b, T / substeps
+    Ad, Bd, Cy, Dy, M = (a[0] for a in zoh_plant(m, b, h, human.m_h, human.b_h, human.k_h))
+    Bt = b + human.b_h
+    Wv = _velocity_gram(m, b, human, h)
+    n1 = nsteps + 1
+    rec = np.zeros((n1, 7))  # x, v, F_h, F_d, v_e, D, E_act at the samples
+    XC = np.zeros((n1, xc.size))
+    fine = np.zeros((nsteps * substeps + 1, 3))  # x, v, F_d on the grid T/substeps
+    fine[0, :2] = x0, v0
+    p = np.array([x0, v0])
+    f_prev, f_next = F_prev0, 0.0  # f_next (delay = 1): the force computed at the previous sample
+    D = E_act = 0.0
+    for k in range(n1):
+        F_h = Cy[2] @ p + Dy[2] * f_prev
+        xc_next, u_c, v_e = step(iface, env, xc, np.array([p[0], p[1], F_h]))
+        f = u_c if delay == 0 else f_next
+        rec[k] = p[0], p[1], F_h, f, v_e, D, E_act
+        XC[k] = xc
+        if k == nsteps:
+            break
+        x_start = p[0]
+        for j in range(k * substeps, (k + 1) * substeps):
+            xi = np.array([p[0], p[1], f])
+            D += Bt * float(xi @ Wv @ xi)
+            p = Ad @ p + Bd * f
+            fine[j + 1, :2], fine[j, 2] = p, f
+        E_act += f * (p[0] - x_start)
+        xc, f_prev, f_next = xc_next, f, u_c
+    fine[-1, 2] = f
+    x, vel, F_h, F_d, v_e, D, E_act = rec.T.copy()
+    W = 0.5 * M * vel * vel + 0.5 * human.k_h * x * x
+    # operator -> device port: E_port = (change of device kinetic energy) + b int v^2 + E_act;
+    # the device's share of the dissipation is b/(b + b_h) of D.
+    Wd = 0.5 * m * vel**2
+    E_port = (Wd - Wd[0]) + (D * (b / Bt) if Bt > 0 else 0.0) + E_act
+    fine = {} if substeps == 1 else {"t": np.arange(fine.shape[0]) * h, "x": fine[:, 0], "v": fine[:, 1],
+                                     "F_d": fine[:, 2]}
+    return SimResult(np.arange(n1) * T, x, vel, F_d, F_h, v_e, W, D, E_act, E_port,
+                     passivity_observer(F_h, vel, T), XC, fine)
+
+
+def growth_rate(t, y, n_windows: int = 20, fit_from: float = 0.5) -> float:
+    """Exponential growth rate (1/s) of the envelope of an oscillating signal.
+
+    The record is cut into ``n_windows`` equal windows; the logarithm of the
+    peak ``|y|`` in each window, from the fraction ``fit_from`` of the record
+    onwards, is fitted by a straight line against the window centres.
+    Windows must span several periods of the oscillation.
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.abs(np.asarray(y, dtype=float))
+    if t.shape != y.shape or t.ndim != 1:
+        raise ValueError("t and y must be 1-D arrays of the same length")
+    if not isinstance(n_windows, (int, np.integer)) or n_windows < 4 or len(t) < 4 * n_windows:
+        raise ValueError(f"n_windows must be an integer >= 4 with at least 4 samples per window, got {n_windows!r}")
+    if not 0.0 <= fit_from < 1.0:
+        raise ValueError(f"fit_from must be in [0, 1), got {fit_from}")
+    edges = np.linspace(0, len(t), n_windows + 1).astype(int)
+    peaks = np.array([y[a:c].max() for a, c in zip(edges[:-1], edges[1:])])
+    centres = np.array([t[a:c].mean() for a, c in zip(edges[:-1], edges[1:])])
+    sel = np.arange(n_windows) >= int(fit_from * n_windows)
+    if np.any(peaks[sel] <= 0) or not np.all(np.isfinite(peaks[sel])):
+        raise ValueError("the signal must be finite and nonzero in every fitted window")
+    slope = np.polyfit(centres[sel], np.log(peaks[sel]), 1)[0]
+    return float(slope)
