@@ -81,7 +81,7 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
     import matplotlib.pyplot as plt
     from PIL import Image
 
-    from .figures import write_if_changed
+    from .figures.output import write_if_changed
 
     traces, labels = _check_traces(traces, labels)
     fps = v.integer("fps", fps, 1)

@@ -1,0 +1,52 @@
+"""The paper's figures and the book's design plots (matplotlib + schemdraw).
+
+Figs. 1-6 of Adams & Hannaford (1998) are redrawn as block diagrams and
+mechanical schematics (:mod:`schemdraw` on a matplotlib canvas); four plots
+show the design procedures of the paper with numbers computed by the
+library:
+
+* :func:`fig1_haptic_simulation`: human operator -- haptic interface -- virtual environment;
+* :func:`fig2_benchmark_device`: the benchmark device (3), mass ``m`` and damper ``b``;
+* :func:`fig3_impedance_interface`: impedance display (7) + coupling (8);
+* :func:`fig4_spring_damper_coupling`: spring ``k_c`` in parallel with damper ``b_c``;
+* :func:`fig5_admittance_interface`: admittance display (16) + coupling (17);
+* :func:`fig6_mass_damper_coupling`: mass ``m_c`` in series with damper ``b_c``;
+* :func:`bound12_plot`: the bound (12) and two spring-damper couplings;
+* :func:`bound21_plot`: the bound (21), its limits and the pure-damper coupling;
+* :func:`zwidth_plot`: free and rigid impedances of both interfaces;
+* :func:`zoh_comparison_plot`: the hold model (5) against a true zero-order hold.
+
+Every function returns a :class:`matplotlib.figure.Figure` that is not
+registered with pyplot (nothing to close, no double display in Jupyter).
+All of them build their figure inside one fixed matplotlib style
+(:func:`style`), and :func:`write_all` saves inside it too, without
+metadata, so the PNG files are byte-for-byte reproducible.
+
+Modules: ``style`` (the one matplotlib style, :data:`DPI`), ``schematics``
+(Figs. 1-6), ``plots`` (the design plots) and ``output`` (:func:`write_all`,
+:func:`write_if_changed`: a file is written only when its bytes change).
+"""
+
+from .style import DPI, style
+from .schematics import (fig1_haptic_simulation, fig2_benchmark_device, fig3_impedance_interface,
+                         fig4_spring_damper_coupling, fig5_admittance_interface, fig6_mass_damper_coupling)
+from .plots import bound12_plot, bound21_plot, zoh_comparison_plot, zwidth_plot
+from .output import FILENAMES, write_all, write_if_changed
+
+__all__ = [
+    "DPI",
+    "FILENAMES",
+    "style",
+    "write_if_changed",
+    "fig1_haptic_simulation",
+    "fig2_benchmark_device",
+    "fig3_impedance_interface",
+    "fig4_spring_damper_coupling",
+    "fig5_admittance_interface",
+    "fig6_mass_damper_coupling",
+    "bound12_plot",
+    "bound21_plot",
+    "zwidth_plot",
+    "zoh_comparison_plot",
+    "write_all",
+]

@@ -1,0 +1,94 @@
+"""Figure files: every figure rendered with the default parameters, written only when its bytes change."""
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+from .. import defaults
+from .plots import bound12_plot, bound21_plot, zoh_comparison_plot, zwidth_plot
+from .schematics import (fig1_haptic_simulation, fig2_benchmark_device, fig3_impedance_interface,
+                         fig4_spring_damper_coupling, fig5_admittance_interface, fig6_mass_damper_coupling)
+from .style import DPI, style
+
+__all__ = ["FILENAMES", "write_if_changed", "write_all"]
+
+#: File written by :func:`write_all` for each figure function, in order.
+FILENAMES = {
+    "fig1_haptic_simulation": "fig1_haptic_simulation.png",
+    "fig2_benchmark_device": "fig2_benchmark_device.png",
+    "fig3_impedance_interface": "fig3_impedance_interface.png",
+    "fig4_spring_damper_coupling": "fig4_spring_damper_coupling.png",
+    "fig5_admittance_interface": "fig5_admittance_interface.png",
+    "fig6_mass_damper_coupling": "fig6_mass_damper_coupling.png",
+    "bound12_plot": "bound12.png",
+    "bound21_plot": "bound21.png",
+    "zwidth_plot": "zwidth.png",
+    "zoh_comparison_plot": "zoh_comparison.png",
+}
+
+
+def write_if_changed(path, data: bytes) -> bool:
+    """Write ``data`` to ``path`` unless the file already holds exactly these bytes.
+
+    An unchanged file keeps its modification time: Sphinx re-reads every page
+    whose images are newer than its last read, so rewriting identical
+    figures would turn a no-change rebuild of the book into a partial one.
+    Returns whether the file was written.
+    """
+    path = Path(path)
+    if path.is_file() and path.read_bytes() == data:
+        return False
+    path.write_bytes(data)
+    return True
+
+
+def _all_figures():
+    """(file name, figure builder) for every figure, with the parameters of :mod:`twoport.defaults`."""
+    imp = defaults.IMPEDANCE
+    adm = defaults.ADMITTANCE
+    return [
+        (FILENAMES["fig1_haptic_simulation"], fig1_haptic_simulation),
+        (FILENAMES["fig2_benchmark_device"], fig2_benchmark_device),
+        (FILENAMES["fig3_impedance_interface"], fig3_impedance_interface),
+        (FILENAMES["fig4_spring_damper_coupling"], fig4_spring_damper_coupling),
+        (FILENAMES["fig5_admittance_interface"], fig5_admittance_interface),
+        (FILENAMES["fig6_mass_damper_coupling"], fig6_mass_damper_coupling),
+        (FILENAMES["bound12_plot"], lambda: bound12_plot(imp["m"], imp["b"], imp["T"])),
+        (FILENAMES["bound21_plot"], lambda: bound21_plot(adm["m"], adm["b"], adm["T"], adm["K_p"], adm["K_i"])),
+        (FILENAMES["zwidth_plot"], lambda: zwidth_plot(adm["m"], adm["b"], adm["T"], adm["K_p"], adm["K_i"])),
+        (FILENAMES["zoh_comparison_plot"], lambda: zoh_comparison_plot(imp["T"])),
+    ]
+
+
+def write_all(out_dir) -> list[Path]:
+    """Render every figure with the default parameters and save it as PNG in ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : str or path-like
+        Directory to write into (created if missing).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The ten files, in the order of :data:`FILENAMES`.
+
+    Notes
+    -----
+    A file whose bytes would not change is left untouched
+    (:func:`write_if_changed`).  The output is deterministic: same library,
+    same bytes.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for name, build in _all_figures():
+        with style():
+            fig = build()
+            buffer = io.BytesIO()
+            fig.savefig(buffer, format="png", dpi=DPI, metadata={"Software": None})
+        fig.clf()
+        path = out / name
+        write_if_changed(path, buffer.getvalue())
+        paths.append(path)
+    return paths

@@ -1,0 +1,380 @@
+"""The paper's Figs. 1-6 redrawn as block diagrams and mechanical schematics (schemdraw on a matplotlib canvas)."""
+from __future__ import annotations
+
+from matplotlib.figure import Figure
+
+from .style import DPI, styled
+
+__all__ = [
+    "fig1_haptic_simulation",
+    "fig2_benchmark_device",
+    "fig3_impedance_interface",
+    "fig4_spring_damper_coupling",
+    "fig5_admittance_interface",
+    "fig6_mass_damper_coupling",
+]
+
+
+def _schemdraw():
+    """Import schemdraw lazily (an optional dependency, like matplotlib)."""
+    import schemdraw
+    import schemdraw.elements as elm
+
+    return schemdraw, elm
+
+
+def _damper_class():
+    """A dashpot (viscous damper) as a two-terminal schemdraw element, 1 unit long inside its leads."""
+    _, elm = _schemdraw()
+    from schemdraw.elements.elements import gap
+    from schemdraw.segments import Segment
+
+    class Damper(elm.Element2Term):
+        """Dashpot: piston rod from the start, cylinder open towards it, rod to the end."""
+
+        def __init__(self, **kwargs):
+            super().__init__(**kwargs)
+            h = 0.26
+            # First segment defines the element's length (0..1) so the leads extend properly.
+            self.segments.append(Segment([(0, 0), (0.56, 0), gap, (0.85, 0), (1, 0)]))
+            self.segments.append(Segment([(0.56, -0.72 * h), (0.56, 0.72 * h)], lw=2.6))
+            self.segments.append(Segment([(0.25, h), (0.85, h), (0.85, -h), (0.25, -h)]))
+
+    return Damper
+
+
+def _spring_class():
+    """A coil spring drawn as a zig-zag, 1 unit long inside its leads."""
+    _, elm = _schemdraw()
+    from schemdraw.segments import Segment
+
+    class Spring(elm.Element2Term):
+        """Zig-zag spring with short straight ends."""
+
+        def __init__(self, **kwargs):
+            super().__init__(**kwargs)
+            n, h, e = 8, 0.2, 0.08
+            pts = [(0, 0), (e, 0)]
+            step = (1 - 2 * e) / n
+            for i in range(n):
+                pts.append((e + (i + 0.5) * step, h if i % 2 == 0 else -h))
+            pts += [(1 - e, 0), (1, 0)]
+            self.segments.append(Segment(pts))
+
+    return Spring
+
+
+class _Sketch:
+    """Thin helper over a :class:`schemdraw.Drawing` with absolute coordinates (drawing units)."""
+
+    inches_per_unit = 0.5
+
+    def __init__(self, fontsize=12.0):
+        schemdraw, elm = _schemdraw()
+        self.elm = elm
+        self.d = schemdraw.Drawing(show=False)
+        self.d.config(fontsize=fontsize, font="DejaVu Sans", lw=1.6, margin=0.1, unit=3.0)
+        self.fontsize = fontsize
+
+    def line(self, p0, p1, **style):
+        return self.d.add(self.elm.Line().at(p0).to(p1).style(**style) if style else self.elm.Line().at(p0).to(p1))
+
+    def arrow(self, p0, p1, label=None, loc="top", ofst=None, fontsize=None, lw=None, width=0.18, length=0.3):
+        a = self.elm.Arrow(arrowwidth=width, arrowlength=length).at(p0).to(p1)
+        if lw is not None:
+            a.linewidth(lw)
+        if label is not None:
+            a.label(label, loc=loc, ofst=ofst, fontsize=fontsize)
+        return self.d.add(a)
+
+    def text(self, xy, s, fontsize=None, halign="center", valign="center", color=None, spacing=1.3):
+        """Text at ``xy`` (drawing units); lines of a multi-line ``s`` are spaced ``spacing`` x font size."""
+        from schemdraw.segments import SegmentText
+
+        fs = fontsize or self.fontsize
+        lines = s.split("\n")
+        lh = spacing * fs / 72.0 / self.inches_per_unit
+        y0 = xy[1] + 0.5 * (len(lines) - 1) * lh
+        e = self.elm.Element().at((0, 0)).theta(0)
+        for i, line in enumerate(lines):
+            e.segments.append(SegmentText((xy[0], y0 - i * lh), line, align=(halign, valign),
+                                          fontsize=fs, color=color, rotation_global=False))
+        return self.d.add(e)
+
+    def rect(self, x0, y0, x1, y1, ls="-", fill=None, lw=None, zorder=None):
+        r = self.elm.Rect(corner1=(x0, y1), corner2=(x1, y0)).at((0, 0)).theta(0)
+        if ls != "-":
+            r.linestyle(ls)
+        if fill is not None:
+            r.fill(fill)
+        if lw is not None:
+            r.linewidth(lw)
+        if zorder is not None:
+            r.zorder(zorder)
+        return self.d.add(r)
+
+    def box(self, x0, y0, x1, y1, s, ls="-", fontsize=None, fill=None, dy=0.0):
+        self.rect(x0, y0, x1, y1, ls=ls, fill=fill)
+        if s:
+            self.text((0.5 * (x0 + x1), 0.5 * (y0 + y1) + dy), s, fontsize=fontsize)
+
+    def terminal(self, xy):
+        return self.d.add(self.elm.Dot(open=True, radius=0.09).at(xy).theta(0))
+
+    def dot(self, xy):
+        return self.d.add(self.elm.Dot(radius=0.07).at(xy).theta(0))
+
+    def effort(self, x, y_top, y_bot, s, fontsize=None):
+        """Effort (force) across a pair of terminals: + at the top, - at the bottom, the name between."""
+        g = self.elm.Gap().at((x, y_top)).to((x, y_bot))
+        g.label(["+", s, "\u2212"], fontsize=fontsize or self.fontsize, rotate=False)
+        return self.d.add(g)
+
+    def element(self, cls, p0, p1, label=None, loc="top", ofst=None, scale=1.0):
+        e = cls().at(p0).to(p1)
+        if scale != 1.0:
+            e.scale(scale)
+        if label is not None:
+            e.label(label, loc=loc, ofst=ofst)
+        return self.d.add(e)
+
+    def ground(self, x0, x1, y, below=True, n=None, h=0.25):
+        """A hatched ground (or wall) line from x0 to x1 at height y."""
+        self.line((x0, y), (x1, y), lw=2.2)
+        n = n or max(2, int(round((x1 - x0) / 0.3)))
+        s = -1.0 if below else 1.0
+        for i in range(n):
+            xa = x0 + (i + 0.5) * (x1 - x0) / n
+            self.line((xa, y), (xa - 0.22, y + s * h), lw=1.0)
+
+    def wall(self, x, y0, y1, right=True, h=0.25):
+        """A hatched vertical wall at x from y0 to y1; the hatch is on the right if ``right``."""
+        self.line((x, y0), (x, y1), lw=2.2)
+        n = max(2, int(round((y1 - y0) / 0.3)))
+        s = 1.0 if right else -1.0
+        for i in range(n):
+            ya = y0 + (i + 0.5) * (y1 - y0) / n
+            self.line((x, ya), (x + s * h, ya - 0.22), lw=1.0)
+
+    def figure(self, xlim, ylim):
+        """Draw on a new Figure whose axes span exactly ``xlim`` x ``ylim`` (equal aspect)."""
+        w = (xlim[1] - xlim[0]) * self.inches_per_unit
+        h = (ylim[1] - ylim[0]) * self.inches_per_unit
+        fig = Figure(figsize=(round(w, 2), round(h, 2)), dpi=DPI)
+        ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
+        self.d.draw(canvas=ax, show=False)
+        ax.set_xlim(*xlim)
+        ax.set_ylim(*ylim)
+        ax.set_aspect("equal", adjustable="box")
+        ax.set_axis_off()
+        return fig
+
+
+def _port_pair(s, x0, x1, y_top, y_bot, effort, flow, flow_into_right, dots=(), effort_x=None):
+    """Two wires from x0 to x1 with an effort label between them and a flow arrow on the top wire."""
+    s.line((x0, y_top), (x1, y_top))
+    s.line((x0, y_bot), (x1, y_bot))
+    xm = 0.5 * (x0 + x1) if effort_x is None else effort_x
+    s.effort(xm, y_top - 0.12, y_bot + 0.12, effort)
+    half = 0.42
+    if flow_into_right:
+        s.arrow((xm - half, y_top), (xm + half, y_top), flow, loc="top", ofst=0.05)
+    else:
+        s.arrow((xm + half, y_top), (xm - half, y_top), flow, loc="top", ofst=0.05)
+    for xy in dots:
+        s.terminal(xy)
+
+
+# ================================================================== diagrams
+
+@styled
+def fig1_haptic_simulation() -> Figure:
+    """Paper Fig. 1: the components of a haptic simulation.
+
+    The human operator (port variables ``F_h``, ``v_h``) and the virtual
+    environment (``F_e``, ``-v_e``) terminate the haptic interface, a
+    two-port made of the haptic display and, optionally (dashed), a
+    virtual coupling network.  Flows are counted into the two-port at both
+    ports, as in the paper's network formalism.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    s = _Sketch()
+    yt, yb = 0.7, -0.7
+    s.box(0.0, -1.15, 3.0, 1.15, "Human\noperator")
+    _port_pair(s, 3.0, 5.6, yt, yb, "$F_h$", "$v_h$", True, dots=[(5.6, yt), (5.6, yb)])
+    # the interface two-port
+    s.rect(5.6, -1.75, 13.6, 1.75, lw=2.0)
+    s.text((9.6, 1.38), "Haptic interface", fontsize=12)
+    s.box(6.2, -0.95, 9.0, 0.95, "Haptic\ndisplay")
+    s.box(10.2, -0.95, 13.0, 0.95, "Virtual\ncoupling", ls="--")
+    for y in (yt, yb):
+        s.line((5.6, y), (6.2, y))
+        s.line((9.0, y), (10.2, y))
+        s.line((13.0, y), (13.6, y))
+    s.text((9.6, -1.38), "(coupling optional)", fontsize=9.5)
+    _port_pair(s, 13.6, 16.2, yt, yb, "$F_e$", "$-v_e$", False, dots=[(13.6, yt), (13.6, yb)])
+    s.box(16.2, -1.15, 19.2, 1.15, "Virtual\nenvironment")
+    return s.figure((-0.25, 19.45), (-2.0, 2.0))
+
+
+@styled
+def fig2_benchmark_device() -> Figure:
+    """Paper Fig. 2: the benchmark device of eq. (3).
+
+    A rigid mass ``m`` sliding on the ground with viscous damping ``b``
+    (a dashpot to ground), pushed by the human with ``F_h`` at the contact
+    point and by the actuator with ``F_d`` (counted against the motion, as
+    in ``m dv_d/dt + b v_d = F_h - F_d``); contact and actuation points move
+    together, ``v_h = v_d``.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    s = _Sketch()
+    x0, x1, y0, y1 = 3.0, 6.6, 0.45, 2.85  # the mass
+    s.rect(x0, y0, x1, y1, fill="#e8eef7", lw=2.0)
+    s.text((0.5 * (x0 + x1), 0.5 * (y0 + y1) + 0.25), "$m$", fontsize=18)
+    # rollers and ground
+    for xc in (x0 + 0.75, x1 - 0.75):
+        s.d.add(s.elm.Dot(radius=0.2, open=True).at((xc, 0.2)).theta(0))
+    s.ground(0.6, 10.4, 0.0)
+    # damper b from the mass to a wall on the right
+    yd = 0.95
+    s.wall(9.6, 0.0, 2.0, right=True)
+    s.element(_damper_class(), (x1, yd), (9.6, yd), label="$b$", loc="top", ofst=0.1, scale=1.4)
+    # human force at the contact point, actuator force at the actuation point
+    yh = 1.65
+    s.arrow((0.6, yh), (x0, yh), "$F_h$", loc="top", ofst=0.05, lw=2.2, width=0.25, length=0.38)
+    s.text((x0 - 0.3, yh - 0.4), "contact", fontsize=9.5, halign="right")
+    ya = 2.5
+    s.arrow((9.0, ya), (x1, ya), "$F_d$", loc="top", ofst=0.05, lw=2.2, width=0.25, length=0.38)
+    s.text((x1 + 0.3, ya - 0.4), "actuator", fontsize=9.5, halign="left")
+    # velocities
+    yv = 3.45
+    s.arrow((x0, yv), (x0 + 1.1, yv), "$v_h$", loc="top", ofst=0.02)
+    s.arrow((x1 - 1.1, yv), (x1, yv), "$v_d$", loc="top", ofst=0.02)
+    s.line((x0, y1 + 0.08), (x0, yv + 0.2), ls=":", lw=1.0)
+    s.line((x1, y1 + 0.08), (x1, yv + 0.2), ls=":", lw=1.0)
+    s.text((0.5 * (x0 + x1), yv + 0.05), "$v_h = v_d$", fontsize=11)
+    return s.figure((0.2, 10.8), (-0.6, 4.3))
+
+
+def _interface_chain(display_lines, coupling_lines, mid_effort, mid_flow, mid_flow_into_right):
+    """Human -- display two-port -- coupling two-port -- environment, shared by Figs. 3 and 5."""
+    s = _Sketch(fontsize=12)
+    yt, yb = 0.7, -0.7
+    s.box(0.0, -1.15, 2.8, 1.15, "Human\noperator")
+    _port_pair(s, 2.8, 5.2, yt, yb, "$F_h$", "$v_h$", True, dots=[(5.2, yt), (5.2, yb)])
+    s.box(5.2, -1.15, 8.6, 1.15, display_lines)
+    _port_pair(s, 8.6, 11.0, yt, yb, mid_effort, mid_flow, mid_flow_into_right,
+               dots=[(8.6, yt), (8.6, yb), (11.0, yt), (11.0, yb)])
+    s.box(11.0, -1.15, 14.4, 1.15, coupling_lines)
+    _port_pair(s, 14.4, 16.8, yt, yb, "$F_e$", "$-v_e$", False, dots=[(14.4, yt), (14.4, yb)])
+    s.box(16.8, -1.15, 19.6, 1.15, "Virtual\nenvironment")
+    s.rect(4.75, -1.7, 14.85, 1.85, ls="--", lw=1.2)
+    s.text((9.8, -1.42), "haptic interface", fontsize=10.5)
+    return s.figure((-0.25, 19.85), (-1.95, 2.1))
+
+
+@styled
+def fig3_impedance_interface() -> Figure:
+    """Paper Fig. 3: the haptic interface for the impedance display.
+
+    Human operator -- impedance display, the hybrid two-port (7) with port
+    variables ``(F_h, v_h)`` and ``(F_d, -v_d)`` -- virtual coupling
+    ``Z_cI`` (8) -- virtual environment ``(F_e, -v_e)``; display and
+    coupling together (dashed) are the haptic interface (9).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    return _interface_chain("Impedance\ndisplay (7)\n$Z_{d_I}(z),\\ ZOH(z)$",
+                            "Virtual\ncoupling (8)\n$Z_{c_I}(z)$",
+                            "$F_d$", "$v_d$", True)
+
+
+@styled
+def fig5_admittance_interface() -> Figure:
+    """Paper Fig. 5: the haptic interface for the admittance display.
+
+    Human operator -- admittance display, the alternate hybrid two-port (16)
+    with port variables ``(F_h, v_h)`` and ``(F_meas, -v_com)`` -- virtual
+    coupling ``Z_cA`` (17) -- virtual environment ``(F_e, -v_e)``; together
+    the interface (18).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    return _interface_chain("Admittance\ndisplay (16)\n$Z_{d_A}(z),\\ T(z)$",
+                            "Virtual\ncoupling (17)\n$Z_{c_A}(z)$",
+                            "$F_{meas}$", "$v_{com}$", True)
+
+
+@styled
+def fig4_spring_damper_coupling() -> Figure:
+    """Paper Fig. 4: the virtual coupling of the impedance display.
+
+    A spring ``k_c`` in parallel with a damper ``b_c`` between the device
+    (velocity ``v_d``, force ``F_d``) and the virtual environment
+    (``v_e``, ``F_e``); the discrete impedance is (8).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    s = _Sketch()
+    xl, xr = 2.4, 8.0
+    ytop, ybot = 1.0, -1.0
+    # rigid end bars
+    s.line((xl, -1.55), (xl, 1.55), lw=3.0)
+    s.line((xr, -1.55), (xr, 1.55), lw=3.0)
+    s.element(_spring_class(), (xl, ytop), (xr, ytop), label="$k_c$", loc="top", ofst=0.1, scale=1.8)
+    s.element(_damper_class(), (xl, ybot), (xr, ybot), label="$b_c$", loc="bottom", ofst=0.1, scale=1.6)
+    # port variables: device on the left, environment on the right
+    s.arrow((0.2, 0.0), (xl, 0.0), "$F_d$", loc="top", ofst=0.05)
+    s.arrow((xr, 0.0), (10.2, 0.0), "$F_e$", loc="top", ofst=0.05)
+    s.arrow((xl - 0.9, 2.05), (xl + 0.2, 2.05), "$v_d$", loc="top", ofst=0.02)
+    s.arrow((xr - 0.2, 2.05), (xr + 0.9, 2.05), "$v_e$", loc="top", ofst=0.02)
+    s.text((xl, -1.95), "device side", fontsize=9.5)
+    s.text((xr, -1.95), "environment side", fontsize=9.5)
+    return s.figure((-0.1, 10.5), (-2.4, 2.9))
+
+
+@styled
+def fig6_mass_damper_coupling() -> Figure:
+    """Paper Fig. 6: free-body diagram of the virtual coupling of the admittance display.
+
+    The dual of Fig. 4: a mass ``m_c`` in series with a damper ``b_c``.
+    The coupling point moves with the commanded velocity, ``v_com = v_e``;
+    of the measured force ``F_meas`` the damper-mass branch takes
+    ``Z_cA v_e`` (``Z_cA = 1/(1/b_c + 1/(m_c s))``, discretised in (17))
+    and the rest, ``F_e``, acts on the virtual environment.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    s = _Sketch()
+    xn = 4.2  # the coupling point (a massless bar)
+    s.line((xn, -1.6), (xn, 1.5), lw=3.0)
+    s.arrow((1.2, 0.9), (xn, 0.9), "$F_{meas}$", loc="top", ofst=0.05)
+    s.arrow((xn, 0.9), (7.2, 0.9), "$F_e$", loc="top", ofst=0.05)
+    s.text((7.35, 0.9), "to the virtual\nenvironment", fontsize=9.5, halign="left")
+    s.text((1.05, 0.9), "from the\ndisplay", fontsize=9.5, halign="right")
+    # velocity of the coupling point
+    s.arrow((xn - 0.55, 2.1), (xn + 0.75, 2.1), None)
+    s.text((xn + 0.95, 2.1), "$v_{com} = v_e$", fontsize=12, halign="left")
+    s.line((xn, 1.55), (xn, 2.3), ls=":", lw=1.0)
+    # damper in series with the free mass
+    yb = -0.9
+    xm0, xm1 = 8.0, 9.8
+    s.element(_damper_class(), (xn, yb), (xm0, yb), label="$b_c$", loc="bottom", ofst=0.1, scale=1.6)
+    s.rect(xm0, yb - 0.75, xm1, yb + 0.75, fill="#e8eef7", lw=2.0)
+    s.text((0.5 * (xm0 + xm1), yb), "$m_c$", fontsize=15)
+    return s.figure((-0.3, 10.3), (-2.1, 2.8))
