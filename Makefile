@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed
 # figures/ is regenerated only when the library changes: rewriting the PNGs would
 # make Sphinx re-read every page that shows one (a no-change rebuild must be fast).
 FIGSTAMP := _build/.figures-made
-LIBRARY  := $(wildcard pkg/twoport/*.py)
+LIBRARY  := $(shell find pkg/twoport -name '*.py')
 
 .PHONY: book book-clean check-book test figures benchmarks benchmarks-book clean venv
 

@@ -4,14 +4,19 @@
 Interfaces", IROS 1998.  Every numbered equation of the paper is a named
 function here; see the book's equation index for the map.
 
-Layers (each imports only from those above it):
-
-1. :mod:`twoport.immittance`, :mod:`twoport.llewellyn` -- two-port algebra, eqs. (1)-(2)
-2. :mod:`twoport.discrete` -- z-grid, Tustin, rectangular rule, ZOH (5)
-3. :mod:`twoport.device`, :mod:`twoport.impedance`, :mod:`twoport.admittance` -- eqs. (3)-(21)
-4. :mod:`twoport.duality`, :mod:`twoport.design`, :mod:`twoport.zwidth`,
-   :mod:`twoport.passivity`, :mod:`twoport.sampled` (the true sampled-data loop)
-5. :mod:`twoport.cli`, :mod:`twoport.figures` (matplotlib), :mod:`twoport.toy` (pymunk)
+Layout.  The core is flat, one module per step of the paper, numpy only
+for the algebra: :mod:`~twoport.immittance` and :mod:`~twoport.llewellyn`
+(two-port algebra, criterion (1)), :mod:`~twoport.discrete` (the z-domain),
+:mod:`~twoport.device`, :mod:`~twoport.impedance`, :mod:`~twoport.admittance`,
+:mod:`~twoport.duality`, :mod:`~twoport.design`, :mod:`~twoport.zwidth`,
+:mod:`~twoport.passivity` (one function per equation), :mod:`~twoport.defaults`
+and :mod:`~twoport.cli`.  The wings are subpackages: :mod:`twoport.sampled`
+(the true sampled-data loop: terminations, plant, controllers, closed loop,
+time series, worst-case search; needs scipy), :mod:`twoport.figures`
+(style, schematics of Figs. 1-6, design plots, file output; needs the
+``figures`` extra) and the toy (pymunk; the ``toy`` extra).  The order in
+which the modules may import each other is written once, in
+``tests/test_layering.py``.
 """
 from .immittance import *  # noqa: F401,F403
 from .llewellyn import *  # noqa: F401,F403
@@ -24,7 +29,7 @@ from .design import *  # noqa: F401,F403
 from .zwidth import *  # noqa: F401,F403
 from .passivity import *  # noqa: F401,F403
 from . import defaults  # noqa: F401
-from . import sampled  # noqa: F401  (the true sampled-data loop; not star-imported)
+from . import sampled  # noqa: F401  (a subpackage: not star-imported)
 from . import immittance, llewellyn, discrete, device, impedance, admittance, duality, design, zwidth, passivity
 
 __version__ = "0.1.0"
