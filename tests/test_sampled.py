@@ -148,7 +148,7 @@ def _Y_mass(z, me):
 ])
 def test_impedance_controller_is_eq_8_in_series_with_the_environment(env, expected):
     k_c, b_c = 7000.0, 9.0
-    got = sim.controller_frequency_response(_imp(k_c, b_c), env, W, input="v")
+    got = sim.controller_frequency_response(_imp(k_c, b_c), env, W, signal="v")
     assert_allclose(got, expected(tp.Z_cI(Z, k_c, b_c, T)), rtol=1e-10)
 
 
@@ -169,9 +169,9 @@ def test_admittance_controller_is_eq_13_and_17(m_c, env):
     kpi = tp.K_PI(Z, KP, KI, T)
     zca = tp.Z_cA(Z, m_c, b_c, T)
     # F_d = K_PI (v_d - v_com): the response to v is K_PI whatever the environment
-    assert_allclose(sim.controller_frequency_response(iface, env, W, input="v"), kpi, rtol=1e-10)
+    assert_allclose(sim.controller_frequency_response(iface, env, W, signal="v"), kpi, rtol=1e-10)
     # v_com = F_meas / (Z_cA + Z_e): (18) says F_e = F_meas - Z_cA v_e, the coupling shunts the node
-    got = sim.controller_frequency_response(iface, env, W, input="F")
+    got = sim.controller_frequency_response(iface, env, W, signal="F")
     if env.kind == "rigid":
         assert_allclose(got, 0.0, atol=1e-12)
         return
@@ -226,7 +226,7 @@ def test_poles_with_a_wall_agree_with_python_control():
     res = sim.closed_loop_poles(_imp(k_c, b_c), h, sim.Environment.wall(K_e, B_e))
     big = ref[np.abs(ref - 1) > 1e-6]
     assert np.max(np.abs(big)) == pytest.approx(res.radius, rel=1e-9)
-    assert res.radius > 1.0  # on the boundary of (12), and unstable (the chapter's finding)
+    assert res.radius > 1.0  # on the boundary of (12), and unstable (erratum E13)
 
 
 def test_paper_model_poles_solve_the_papers_characteristic_equation():
@@ -450,7 +450,7 @@ def test_min_stable_b_c_is_a_limit_of_the_true_loop():
     lambda: sim.min_stable_b_c(M, B, T, KP, KI, m_c=-1.0),
     lambda: sim.growth_rate(np.arange(10.0), np.ones(10)),
     lambda: sim.passivity_observer([1.0, 2.0], [1.0], T),
-    lambda: sim.controller_frequency_response(_imp(1.0, 1.0), sim.Environment.rigid(), W, input="x"),
+    lambda: sim.controller_frequency_response(_imp(1.0, 1.0), sim.Environment.rigid(), W, signal="x"),
 ])
 def test_invalid_input_raises_value_error(make):
     with pytest.raises(ValueError):

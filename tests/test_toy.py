@@ -3,7 +3,7 @@
 Every expected value is derived independently of the toy's code: the
 invariant of pymunk's semi-implicit Euler (sympy), Jury's test on the exact
 zero-order-hold map of a released device (sympy), static force balance, the
-closed form (12) of finding 4, the zero of the library's Z_cI, and the exact
+closed form of (12) in u = cos(w T/2) (erratum E9), the zero of the library's Z_cI, and the exact
 (matrix exponential) discretisation against pymunk's fine substeps.
 """
 from dataclasses import replace
@@ -89,7 +89,7 @@ def test_free_proxy_follows_the_zero_of_Z_cI():
 
 
 def test_couplings_at_fractions_and_verdicts():
-    """k_c = fraction * (the library's k_c,max); verdicts cross-checked with finding 4's closed form of (12):
+    """k_c = fraction * (the library's k_c,max); verdicts cross-checked with the closed form of (12) (erratum E9):
     a^2 u(1-u) + K^2 u^3/(1+u) <= 2 b a on u in (0, 1), a = b_c - K, K = k_c T/2."""
     cs = toy.couplings_at_fractions(M_, B_, T_, (0.5, 0.8, 1.0, 2.0, 4.0))
     u = np.linspace(0, 1, 20001)[1:-1]

@@ -2,7 +2,7 @@
 
 Oracles, independent of the toy's code: closed forms (exponential decay of a
 released device, the zero of the library's Z_cI, static force balance, the
-walls' geometry), the finding-4 closed form of the bound (12), and the exact
+walls' geometry), the closed form of the bound (12) (erratum E9), and the exact
 sampled-data analysis of twoport.sampled (closed-loop poles from the matrix
 exponential), which the toy's scripted pushes are set beside in a pinned
 verdict table.

@@ -4,6 +4,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from matplotlib.figure import Figure
 from matplotlib.ticker import LogLocator, NullFormatter
 
 from ..admittance import Z_cA, bound_21, bound_21_dc_limit, bound_21_nyquist_limit

@@ -36,7 +36,7 @@ command takes effect; with ``m_h > 0`` the force jumps with the command).
   the sampled *position* (spring ``k_c`` on the exact position, damper
   ``b_c`` on the backward difference); only the free and rigid environments.
 - admittance display (Section III.B): the PI velocity loop (13) with
-  ``K_PI = K_p + K_i T/(z - 1)`` (the library's reading, finding 2),
+  ``K_PI = K_p + K_i T/(z - 1)`` (the library's reading, erratum E2),
   ``F_d = K_PI (v_d - v_com)``, and the mass-damper coupling (17),
   ``Y_cA = 1/b_c + T/(m_c (z - 1))``, which shunts the node
   ``v_com = v_e`` (this is what (18) says: ``F_e = F_meas - Z_cA v_e``).

@@ -36,7 +36,7 @@ def controller_layout(iface, env):
             elif env.kind == "mass":
                 names = [("s", POS), ("p", VEL)]
     else:
-        names = [("I", POS)]
+        names = [("e_int", POS)]  # the PI integrator: the integral of the velocity error
         if not math.isinf(iface.m_c):
             names.append(("w", VEL))
         if env.kind == "wall":
@@ -80,7 +80,7 @@ def _admittance_step(iface, env, xc, y):
     T, b_c, m_c = iface.T, iface.b_c, iface.m_c
     vd, F = y[1], y[2]
     i = 0
-    I = xc[i]
+    e_int = xc[i]
     i += 1
     finite_mc = not math.isinf(m_c)
     w = 0.0
@@ -108,8 +108,8 @@ def _admittance_step(iface, env, xc, y):
         Fe = F - Fc
         nxt.append(p + 2.0 * tau * Fe)
     e = vd - vc
-    u = iface.K_p * e + iface.K_i * I
-    head = [I + T * e]
+    u = iface.K_p * e + iface.K_i * e_int
+    head = [e_int + T * e]
     if finite_mc:
         head.append(w + T * Fc / m_c)
     return np.array(head + nxt, dtype=float), u, vc
@@ -153,22 +153,22 @@ def controller_ss(iface, env: Environment):
     return {"Ac": Ac, "Bc": Bc, "Cc": Cc, "Dc": Dc, "states": [nm for nm, _ in layout]}
 
 
-def controller_frequency_response(iface, env: Environment, w, input: str = "v"):
+def controller_frequency_response(iface, env: Environment, w, signal: str = "v"):
     """Frequency response of the sampled controller at ``z = exp(j w T)``.
 
-    ``input='v'``: ``F_d / v`` (the impedance the controller presents to
+    ``signal='v'``: ``F_d / v`` (the impedance the controller presents to
     the sampled velocity, e.g. ``Z_cI`` for a rigid environment);
-    ``input='F'``: ``F_d / F_meas`` (admittance display).  For checking the
+    ``signal='F'``: ``F_d / F_meas`` (admittance display).  For checking the
     difference equations against the paper's transfer functions.
     """
-    if input not in ("v", "F"):
-        raise ValueError(f"input must be 'v' or 'F', got {input!r}")
-    if isinstance(iface, ImpedanceInterface) and iface.sensing == "position" and input == "v":
+    if signal not in ("v", "F"):
+        raise ValueError(f"signal must be 'v' or 'F', got {signal!r}")
+    if isinstance(iface, ImpedanceInterface) and iface.sensing == "position" and signal == "v":
         raise ValueError("sensing='position' reads position, not velocity: its response to v is not defined")
     ss = controller_ss(iface, env)
     T = iface.T
     z = np.exp(1j * np.asarray(w, dtype=float) * T)
-    j = 1 if input == "v" else 2
+    j = 1 if signal == "v" else 2
     Ac, Bc, Cc, Dc = ss["Ac"], ss["Bc"][:, j], ss["Cc"], ss["Dc"][j]
     n = Ac.shape[0]
     if n == 0:

@@ -5,7 +5,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _validate as v
+from .. import _validate as check
 from .terminations import Environment, Human
 
 __all__ = ["ImpedanceInterface", "AdmittanceInterface"]
@@ -28,16 +28,16 @@ class ImpedanceInterface:
     sensing: str = "velocity"
 
     def __post_init__(self):
-        object.__setattr__(self, "m", v.positive("m", self.m, "kg"))
-        object.__setattr__(self, "b", v.nonnegative("b", self.b, "N s/m"))
-        object.__setattr__(self, "T", v.positive("T", self.T, "s"))
-        object.__setattr__(self, "k_c", v.nonnegative("k_c", self.k_c, "N/m"))
+        object.__setattr__(self, "m", check.positive("m", self.m, "kg"))
+        object.__setattr__(self, "b", check.nonnegative("b", self.b, "N s/m"))
+        object.__setattr__(self, "T", check.positive("T", self.T, "s"))
+        object.__setattr__(self, "k_c", check.nonnegative("k_c", self.k_c, "N/m"))
         if self.sensing not in ("velocity", "position"):
             raise ValueError(f"sensing must be 'velocity' or 'position', got {self.sensing!r}")
         if self.sensing == "velocity":
-            object.__setattr__(self, "b_c", v.positive("b_c", self.b_c, "N s/m"))
+            object.__setattr__(self, "b_c", check.positive("b_c", self.b_c, "N s/m"))
         else:
-            object.__setattr__(self, "b_c", v.nonnegative("b_c", self.b_c, "N s/m"))
+            object.__setattr__(self, "b_c", check.nonnegative("b_c", self.b_c, "N s/m"))
 
     display = "impedance"
 
@@ -55,13 +55,13 @@ class AdmittanceInterface:
     b_c: float
 
     def __post_init__(self):
-        object.__setattr__(self, "m", v.positive("m", self.m, "kg"))
-        object.__setattr__(self, "b", v.nonnegative("b", self.b, "N s/m"))
-        object.__setattr__(self, "T", v.positive("T", self.T, "s"))
-        object.__setattr__(self, "K_p", v.nonnegative("K_p", self.K_p, "N s/m"))
-        object.__setattr__(self, "K_i", v.nonnegative("K_i", self.K_i, "N/m"))
-        object.__setattr__(self, "m_c", v.positive_or_inf("m_c", self.m_c, "kg"))
-        object.__setattr__(self, "b_c", v.positive("b_c", self.b_c, "N s/m"))
+        object.__setattr__(self, "m", check.positive("m", self.m, "kg"))
+        object.__setattr__(self, "b", check.nonnegative("b", self.b, "N s/m"))
+        object.__setattr__(self, "T", check.positive("T", self.T, "s"))
+        object.__setattr__(self, "K_p", check.nonnegative("K_p", self.K_p, "N s/m"))
+        object.__setattr__(self, "K_i", check.nonnegative("K_i", self.K_i, "N/m"))
+        object.__setattr__(self, "m_c", check.positive_or_inf("m_c", self.m_c, "kg"))
+        object.__setattr__(self, "b_c", check.positive("b_c", self.b_c, "N s/m"))
 
     display = "admittance"
 

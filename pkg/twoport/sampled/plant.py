@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import _validate as v
+from .. import _validate as check
 from ..device import Z_dI
 from ..discrete import ZOH, tustin, z_of_w
 from .interfaces import check_human, check_model
@@ -158,9 +158,9 @@ def loop_plant(iface, m_h, b_h, k_h, model):
 
 
 def _device(m, b, T, human):
-    m = v.positive("m", m, "kg")
-    b = v.nonnegative("b", b, "N s/m")
-    T = v.positive("T", T, "s")
+    m = check.positive("m", m, "kg")
+    b = check.nonnegative("b", b, "N s/m")
+    T = check.positive("T", T, "s")
     check_human(human)
     return m, b, T
 

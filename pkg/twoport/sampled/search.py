@@ -7,7 +7,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.optimize import minimize
 
-from .. import _validate as v
+from .. import _validate as check
 from ..design import design_admittance, design_impedance
 from .interfaces import AdmittanceInterface, ImpedanceInterface, check_delay, check_iface, check_model
 from .loop import assemble, closed_loop_poles, metrics, phi_batch
@@ -60,9 +60,9 @@ class TerminationFamily:
 
     def __post_init__(self):
         for name in ("m_h_max", "b_h_max", "k_h_max", "K_e_max", "B_e_max"):
-            object.__setattr__(self, name, v.positive(name, getattr(self, name)))
-        object.__setattr__(self, "m_e_min", v.positive("m_e_min", self.m_e_min, "kg"))
-        object.__setattr__(self, "m_e_max", v.positive("m_e_max", self.m_e_max, "kg"))
+            object.__setattr__(self, name, check.positive(name, getattr(self, name)))
+        object.__setattr__(self, "m_e_min", check.positive("m_e_min", self.m_e_min, "kg"))
+        object.__setattr__(self, "m_e_max", check.positive("m_e_max", self.m_e_max, "kg"))
         if self.m_e_min >= self.m_e_max:
             raise ValueError(f"m_e_min must be < m_e_max, got {self.m_e_min} and {self.m_e_max}")
         envs = tuple(self.environments)
@@ -70,7 +70,7 @@ class TerminationFamily:
             raise ValueError(f"environments must be a non-empty subset of {ENV_KINDS}, got {self.environments!r}")
         object.__setattr__(self, "environments", envs)
         for name in ("n_mass", "n_spring", "n_damper"):
-            v.integer(name, getattr(self, name), 2)
+            check.integer(name, getattr(self, name), 2)
 
     def human(self, u):
         """Operator for the unit-cube coordinates ``u = (u_m, u_b, u_k)``."""
@@ -98,7 +98,7 @@ class TerminationFamily:
         return np.zeros((1, 0))
 
 
-#: The family of the issue: m_h in [0, 1] kg, b_h in [0, 50] N s/m, k_h in [0, 1e5] N/m, every environment kind.
+#: The default family of passive terminations: m_h in [0, 1] kg, b_h in [0, 50] N s/m, k_h in [0, 1e5] N/m, every environment kind.
 DEFAULT_FAMILY = TerminationFamily()
 
 
@@ -293,15 +293,15 @@ def max_stable_k_c(m: float, b: float, T: float, b_c: float, k_c_start: float | 
     """
     probe = ImpedanceInterface(m, b, T, 0.0, b_c, sensing)  # validates m, b, T, b_c and sensing
     m, b, T, b_c = probe.m, probe.b, probe.T, probe.b_c
-    rtol = v.positive("rtol", rtol)
+    rtol = check.positive("rtol", rtol)
     d = design_impedance(m, b, T, b_c) if sensing == "velocity" else None
     if d is not None and d.feasible:
         ref_lo, ref_hi = d.k_c_max / 20.0, 10.0 * d.k_c_max
     else:
         bb = max(b, 1e-3)
         ref_lo, ref_hi = 0.5 * bb / T, 100.0 * bb / T
-    lo = v.positive("k_c_start", k_c_start, "N/m") if k_c_start is not None else ref_lo
-    hi = v.positive("k_c_stop", k_c_stop, "N/m") if k_c_stop is not None else ref_hi
+    lo = check.positive("k_c_start", k_c_start, "N/m") if k_c_start is not None else ref_lo
+    hi = check.positive("k_c_stop", k_c_stop, "N/m") if k_c_stop is not None else ref_hi
     if lo >= hi:
         raise ValueError(f"k_c_start must be < k_c_stop, got {lo} and {hi}")
 
@@ -328,13 +328,13 @@ def min_stable_b_c(m: float, b: float, T: float, K_p: float, K_i: float, m_c: fl
     """
     probe = AdmittanceInterface(m, b, T, K_p, K_i, m_c, 1.0)  # validates m, b, T, K_p, K_i and m_c
     m, b, T, K_p, K_i, m_c = probe.m, probe.b, probe.T, probe.K_p, probe.K_i, probe.m_c
-    rtol = v.positive("rtol", rtol)
+    rtol = check.positive("rtol", rtol)
     if b_c_stop is not None:
-        hi = v.positive("b_c_stop", b_c_stop, "N s/m")
+        hi = check.positive("b_c_stop", b_c_stop, "N s/m")
     else:
         d = design_admittance(m, b, T, K_p, K_i, m_c)
         hi = d.b_c_min if d.feasible else (m_c / T if math.isfinite(m_c) else 1e6)
-    lo = v.positive("b_c_start", b_c_start, "N s/m") if b_c_start is not None else 1e-6 * hi
+    lo = check.positive("b_c_start", b_c_start, "N s/m") if b_c_start is not None else 1e-6 * hi
     if lo >= hi:
         raise ValueError(f"b_c_start must be < b_c_stop, got {lo} and {hi}")
 

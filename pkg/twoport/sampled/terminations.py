@@ -4,7 +4,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from .. import _validate as v
+from .. import _validate as check
 
 __all__ = ["Human", "GRIPS", "Environment"]
 
@@ -24,9 +24,9 @@ class Human:
     k_h: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "m_h", v.nonnegative("m_h", self.m_h, "kg"))
-        object.__setattr__(self, "b_h", v.nonnegative("b_h", self.b_h, "N s/m"))
-        object.__setattr__(self, "k_h", v.nonnegative("k_h", self.k_h, "N/m"))
+        object.__setattr__(self, "m_h", check.nonnegative("m_h", self.m_h, "kg"))
+        object.__setattr__(self, "b_h", check.nonnegative("b_h", self.b_h, "N s/m"))
+        object.__setattr__(self, "k_h", check.nonnegative("k_h", self.k_h, "N/m"))
 
     def label(self) -> str:
         """A short description, 3 significant digits; values below 1e-4 kg, 1e-3 N s/m, 0.1 N/m print as 0."""
@@ -69,12 +69,12 @@ class Environment:
     def __post_init__(self):
         if self.kind not in ENV_KINDS:
             raise ValueError(f"environment kind must be one of {ENV_KINDS}, got {self.kind!r}")
-        object.__setattr__(self, "K_e", v.nonnegative("K_e", self.K_e, "N/m"))
-        object.__setattr__(self, "B_e", v.nonnegative("B_e", self.B_e, "N s/m"))
+        object.__setattr__(self, "K_e", check.nonnegative("K_e", self.K_e, "N/m"))
+        object.__setattr__(self, "B_e", check.nonnegative("B_e", self.B_e, "N s/m"))
         if self.kind == "mass":
-            object.__setattr__(self, "m_e", v.positive("m_e", self.m_e, "kg"))
+            object.__setattr__(self, "m_e", check.positive("m_e", self.m_e, "kg"))
         else:
-            object.__setattr__(self, "m_e", v.positive_or_inf("m_e", self.m_e, "kg"))
+            object.__setattr__(self, "m_e", check.positive_or_inf("m_e", self.m_e, "kg"))
         if self.kind != "wall" and (self.K_e != 0 or self.B_e != 0):
             raise ValueError(f"K_e and B_e apply only to kind='wall', got kind={self.kind!r}")
         if self.kind != "mass" and not math.isinf(self.m_e):

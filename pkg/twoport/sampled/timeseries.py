@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import _validate as v
+from .. import _validate as check
 from .controllers import controller_layout, step
 from .interfaces import ImpedanceInterface, check_loop
 from .plant import continuous_plant, expm, zoh_plant
@@ -91,7 +91,7 @@ def passivity_observer(F, vel, T: float):
     passive interface started at rest keeps ``E_obs >= 0`` (up to the
     sampling error of the sum).
     """
-    T = v.positive("T", T, "s")
+    T = check.positive("T", T, "s")
     F = np.asarray(F, dtype=float)
     vel = np.asarray(vel, dtype=float)
     if F.shape != vel.shape or F.ndim != 1:
@@ -129,9 +129,9 @@ def simulate_loop(iface, human: Human, env: Environment, duration: float, x0: fl
         through the hand mass.
     """
     delay, _ = check_loop(iface, human, env, delay)
-    duration = v.positive("duration", duration, "s")
-    x0, v0, F_prev0 = (v.finite_real(n, a) for n, a in (("x0", x0), ("v0", v0), ("F_prev0", F_prev0)))
-    substeps = v.integer("substeps", substeps, 1)
+    duration = check.positive("duration", duration, "s")
+    x0, v0, F_prev0 = (check.finite_real(n, a) for n, a in (("x0", x0), ("v0", v0), ("F_prev0", F_prev0)))
+    substeps = check.integer("substeps", substeps, 1)
     T = iface.T
     nsteps = int(round(duration / T))
     if nsteps < 1:
