@@ -20,7 +20,7 @@ PKG = Path(__file__).resolve().parents[1] / "pkg" / "twoport"
 #: two-port algebra and Llewellyn -> discretisation -> device, displays, couplings ->
 #: design, Z-width -> the sampled-data loop -> figures, CLI, toy.
 ORDER = [
-    "_validate", "immittance", "llewellyn", "discrete", "device", "impedance", "admittance",
+    "_optional", "_validate", "immittance", "llewellyn", "discrete", "device", "impedance", "admittance",
     "duality", "defaults", "design", "zwidth", "passivity",
     # the true sampled-data loop
     "sampled.terminations", "sampled.interfaces", "sampled.plant", "sampled.controllers",

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from matplotlib.figure import Figure
 
+from .._optional import require
 from .style import DPI, styled
 
 __all__ = [
@@ -17,10 +18,8 @@ __all__ = [
 
 def _schemdraw():
     """Import schemdraw lazily (an optional dependency, like matplotlib)."""
-    import schemdraw
-    import schemdraw.elements as elm
-
-    return schemdraw, elm
+    return (require("schemdraw", "twoport.figures", "figures"),
+            require("schemdraw.elements", "twoport.figures", "figures"))
 
 
 def _damper_class():
