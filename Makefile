@@ -45,9 +45,11 @@ book-clean: $(STAMP)
 check-book: book
 	TWOPORT_REQUIRE_BOOK=1 $(BIN)/python -m pytest -p no:xdist tests/test_browser.py tests/test_built_book.py
 
-# Everything but the built-book checks: library, CLI, figures, notebooks (nbval),
+# The linter (ruff, configured in pyproject.toml), then everything but the built-book checks:
+# library, CLI, figures, notebooks (nbval),
 # on every core (pytest-xdist; each file stays on one worker, so a notebook keeps its kernel).
 test: $(STAMP)
+	$(BIN)/ruff check pkg tests benchmarks
 	MPLBACKEND=Agg $(BIN)/python -m pytest -m "not built_book" -n auto --dist loadfile
 
 benchmarks: $(STAMP)

@@ -16,6 +16,7 @@ It prints one line per step (best and worst of the runs, seconds) and the
 notebook execution times that the clean build reported.  It removes and
 rebuilds ``_build``: do not run it while you read the built book.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -49,25 +50,41 @@ def main(argv=None):
     if args.runs < 1:
         ap.error(f"--runs must be >= 1, got {args.runs}")
     if not (ROOT / ".venv" / ".installed").exists():
-        raise SystemExit("no .venv: run `make test` or `make book` once first (the install is not timed)")
+        raise SystemExit(
+            "no .venv: run `make test` or `make book` once first (the install is not timed)"
+        )
 
     times = {}
     executions = {}
     for _ in range(args.runs):
         dt, log = timed(["make", "book-clean"])
         times.setdefault("make book-clean", []).append(dt)
-        for name, secs in re.findall(r"book/(\w+)\.ipynb: Executed notebook in ([0-9.]+) seconds", log):
+        for name, secs in re.findall(
+            r"book/(\w+)\.ipynb: Executed notebook in ([0-9.]+) seconds", log
+        ):
             executions.setdefault(name, []).append(float(secs))
         dt, log = timed(["make", "book"])
         times.setdefault("make book (no change)", []).append(dt)
         changed = re.search(r"updating environment: \S*\s*(\d+) added, (\d+) changed", log)
-        times.setdefault("  pages re-read by it", []).append(float(changed.group(2)) if changed else 0.0)
+        times.setdefault("  pages re-read by it", []).append(
+            float(changed.group(2)) if changed else 0.0
+        )
         dt, _ = timed(["make", "book"])
         times.setdefault("make book (no change, again)", []).append(dt)
         if not args.skip_browser:
             env = dict(os.environ, TWOPORT_REQUIRE_BOOK="1")
-            dt, _ = timed([str(ROOT / ".venv/bin/python"), "-m", "pytest", "-q", "-p", "no:xdist",
-                           "tests/test_browser.py"], env=env)
+            dt, _ = timed(
+                [
+                    str(ROOT / ".venv/bin/python"),
+                    "-m",
+                    "pytest",
+                    "-q",
+                    "-p",
+                    "no:xdist",
+                    "tests/test_browser.py",
+                ],
+                env=env,
+            )
             times.setdefault("browser checks (all pages)", []).append(dt)
         if not args.skip_test:
             dt, _ = timed(["make", "test"])
@@ -76,7 +93,11 @@ def main(argv=None):
     print(f"{'step':34s} {'best (s)':>9s} {'worst (s)':>9s} {'target':>8s}")
     for step, values in times.items():
         target = TARGETS.get(step)
-        mark = "" if target is None else (f"< {target:g}" + (" ok" if max(values) < target else " MISSED"))
+        mark = (
+            ""
+            if target is None
+            else (f"< {target:g}" + (" ok" if max(values) < target else " MISSED"))
+        )
         print(f"{step:34s} {min(values):9.1f} {max(values):9.1f} {mark:>8s}")
     if executions:
         print("\nnotebook execution in the clean build (s):")

@@ -7,6 +7,7 @@ documented defaults.  Best of N repeats with ``time.perf_counter``.
 Target: under 50 ms each for the first three.
 Run with ``make benchmarks`` or ``.venv/bin/python benchmarks/bench_design.py``.
 """
+
 from __future__ import annotations
 
 import contextlib
@@ -50,11 +51,27 @@ def main() -> int:
     cases = [
         ("design_impedance(m, b, T, b_c=9.5)", lambda: tp.design_impedance(m, b, T, 9.5), True),
         ("max_stiffness_coupling(m, b, T)", lambda: tp.max_stiffness_coupling(m, b, T), True),
-        ("cli.main design impedance --b-c 9.5", lambda: run_cli(["design", "impedance", *dev, "--b-c", "9.5"]), True),
+        (
+            "cli.main design impedance --b-c 9.5",
+            lambda: run_cli(["design", "impedance", *dev, "--b-c", "9.5"]),
+            True,
+        ),
         ("cli.main design impedance", lambda: run_cli(["design", "impedance", *dev]), True),
-        ("design_admittance(..., m_c=inf)", lambda: tp.design_admittance(m, b, T, K_p, K_i, math.inf), False),
-        ("check_impedance(0.9 k_c*, b_c*)", lambda: tp.check_impedance(m, b, T, 0.9 * stiff.k_c_max, stiff.b_c), False),
-        ("check_admittance(b_c = 4000)", lambda: tp.check_admittance(m, b, T, K_p, K_i, math.inf, 4000.0), False),
+        (
+            "design_admittance(..., m_c=inf)",
+            lambda: tp.design_admittance(m, b, T, K_p, K_i, math.inf),
+            False,
+        ),
+        (
+            "check_impedance(0.9 k_c*, b_c*)",
+            lambda: tp.check_impedance(m, b, T, 0.9 * stiff.k_c_max, stiff.b_c),
+            False,
+        ),
+        (
+            "check_admittance(b_c = 4000)",
+            lambda: tp.check_admittance(m, b, T, K_p, K_i, math.inf, 4000.0),
+            False,
+        ),
     ]
     print(f"Design procedures and CLI (in-process), best of {REPEATS} runs")
     print(f"python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}")

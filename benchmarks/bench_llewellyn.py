@@ -13,6 +13,7 @@ Times are the best of N repeats (``time.perf_counter``).  Targets: the
 twoport path under 10 ms, at least 5x faster than python-control.
 Run with ``make benchmarks`` or ``.venv/bin/python benchmarks/bench_llewellyn.py``.
 """
+
 from __future__ import annotations
 
 import math
@@ -86,7 +87,9 @@ def main() -> int:
 
     def control_tfs():
         dev = tp.device_tf(m, b, T)  # Z_dI and ZOH as control.tf(..., dt=T)
-        y_c = control.tf([1.0, -1.0], [b_c, k_c * T - b_c], dt=T)  # 1/Z_cI, Z_cI = (b_c (z-1) + k_c T)/(z-1)
+        y_c = control.tf(
+            [1.0, -1.0], [b_c, k_c * T - b_c], dt=T
+        )  # 1/Z_cI, Z_cI = (b_c (z-1) + k_c T)/(z-1)
         minus_one = control.tf([-1.0], [1.0], dt=T)
         return [dev["Z_dI"], dev["ZOH"], minus_one, y_c]
 
@@ -122,20 +125,35 @@ def main() -> int:
         ("python-control: 4 tf, tf(z) + terms", t_call, f"max rel. error {err_call:.1e}"),
     ]
     print(f"Llewellyn margin of the impedance interface (9) on {N:,} frequencies")
-    print(f"python {platform.python_version()}, numpy {np.__version__}, control {control.__version__}, "
-          f"{platform.machine()}; best of 30 (twoport) / 5 (python-control) runs")
+    print(
+        f"python {platform.python_version()}, numpy {np.__version__}, "
+        f"control {control.__version__}, "
+        f"{platform.machine()}; best of 30 (twoport) / 5 (python-control) runs"
+    )
     print(f"{'path':52s} {'time [ms]':>10s}  note")
     for name, t, note in rows:
         print(f"{name:52s} {1e3 * t:10.2f}  {note}")
     ratio_fr = t_fr / t_lib
     ratio_call = t_call / t_lib
     ok_time = 1e3 * t_lib < TARGET_MS
-    print(f"speed-up over python-control: {ratio_fr:.1f}x (frequency_response), {ratio_call:.1f}x (tf(z))")
-    verdict = lambda ok: "met" if ok else "MISSED"
-    print(f"target twoport < {TARGET_MS:g} ms: {verdict(ok_time)}; target speed-up >= {TARGET_RATIO:g}x: "
-          f"{verdict(ratio_fr >= TARGET_RATIO)} against frequency_response, "
-          f"{verdict(ratio_call >= TARGET_RATIO)} against calling the transfer functions at z")
-    print("rel. error: of the normalised margin of (1) against 50-digit mpmath, at the 3 lowest, 2 low and 2 mid/high grid points")
+    print(
+        f"speed-up over python-control: {ratio_fr:.1f}x (frequency_response), "
+        f"{ratio_call:.1f}x (tf(z))"
+    )
+
+    def verdict(ok):
+        return "met" if ok else "MISSED"
+
+    print(
+        f"target twoport < {TARGET_MS:g} ms: {verdict(ok_time)}; "
+        f"target speed-up >= {TARGET_RATIO:g}x: "
+        f"{verdict(ratio_fr >= TARGET_RATIO)} against frequency_response, "
+        f"{verdict(ratio_call >= TARGET_RATIO)} against calling the transfer functions at z"
+    )
+    print(
+        "rel. error: of the normalised margin of (1) against 50-digit mpmath, "
+        "at the 3 lowest, 2 low and 2 mid/high grid points"
+    )
     return 0
 
 

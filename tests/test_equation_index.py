@@ -1,4 +1,5 @@
 """The equation index (book/equation_index.md) names only things that exist."""
+
 import ast
 import importlib
 import re
@@ -17,12 +18,20 @@ def _tests_named(text):
 
 
 def _library_names(text):
-    return sorted(set(re.findall(r"`((?:tp|twoport\.(?:figures|toy_sim|toy_plots|toy_window|sampled))\.\w+)`", text)))
+    return sorted(
+        set(
+            re.findall(
+                r"`((?:tp|twoport\.(?:figures|toy_sim|toy_plots|toy_window|sampled))\.\w+)`", text
+            )
+        )
+    )
 
 
 def _defined_tests(path):
     tree = ast.parse((ROOT / path).read_text(encoding="utf-8"))
-    return {n.name for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))}
+    return {
+        n.name for n in ast.walk(tree) if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))
+    }
 
 
 @pytest.mark.parametrize("path,name", _tests_named(INDEX) + _tests_named(ERRATA))

@@ -5,6 +5,7 @@ The committed files in figures/ are the reference: regenerating them must
 give the same images (``compare_images`` RMS <= 1 on a 0-255 scale).  After
 an intended change of a figure, regenerate with ``make figures`` and commit.
 """
+
 from __future__ import annotations
 
 import math
@@ -57,6 +58,7 @@ def _line(fig, gid, axis=None):
 
 # ------------------------------------------------------------ files written
 
+
 def test_write_all_returns_exactly_the_ten_files(generated):
     out, paths = generated
     assert [p.name for p in paths] == EXPECTED_NAMES
@@ -70,7 +72,7 @@ def test_write_all_returns_exactly_the_ten_files(generated):
 
 
 def test_write_all_leaves_identical_files_untouched(tmp_path):
-    """Same bytes: no write (mtime kept, so Sphinx does not re-read pages); other bytes: rewritten."""
+    """Same bytes: no write (mtime kept: Sphinx does not re-read pages); other bytes: rewritten."""
     import os
 
     first = figures.write_all(tmp_path)
@@ -137,7 +139,12 @@ BAD = [
     (figures.bound12_plot, (0.1, 1.0, 1e-3), {"n": 1}, r"^n must be an integer >= 2"),
     (figures.bound21_plot, (0.1, 1.0, 1e-3, -20.0, 500.0), {}, r"^K_p must be in \[0, inf\)"),
     (figures.bound21_plot, (0.1, 1.0, 1e-3, 20.0, math.inf), {}, r"^K_i must be in \[0, inf\)"),
-    (figures.bound21_plot, (0.1, 1.0, 1e-3, 20.0, 500.0), {"m_c_example": -1.0}, r"^m_c must be in \(0, inf\]"),
+    (
+        figures.bound21_plot,
+        (0.1, 1.0, 1e-3, 20.0, 500.0),
+        {"m_c_example": -1.0},
+        r"^m_c must be in \(0, inf\]",
+    ),
     (figures.bound21_plot, (0.1, 1.0, 1e-3, 0.0, 5000.0), {}, r"PI velocity loop is unstable"),
     (figures.zwidth_plot, (0.0, 1.0, 1e-3, 20.0, 500.0), {}, r"^m must be in \(0, inf\)"),
     (figures.zwidth_plot, (0.1, 1.0, -1e-3, 20.0, 500.0), {}, r"^T must be in \(0, inf\)"),
@@ -148,14 +155,16 @@ BAD = [
 ]
 
 
-@pytest.mark.parametrize("func, args, kwargs, match", BAD,
-                         ids=[f"{f.__name__}-{i}" for i, (f, *_rest) in enumerate(BAD)])
+@pytest.mark.parametrize(
+    "func, args, kwargs, match", BAD, ids=[f"{f.__name__}-{i}" for i, (f, *_rest) in enumerate(BAD)]
+)
 def test_plot_functions_reject_bad_parameters(func, args, kwargs, match):
     with pytest.raises(ValueError, match=match):
         func(*args, **kwargs)
 
 
 # ----------------------------------------- plotted data, independent forms
+
 
 def test_bound12_plot_data():
     m, b, T = IMP["m"], IMP["b"], IMP["T"]
@@ -181,7 +190,9 @@ def test_bound12_plot_data():
     u_star = (math.sqrt(17.0) - 1.0) / 4.0
     assert fx == pytest.approx(math.acos(u_star) / (math.pi * T), rel=1e-9)
     assert abs(math.log(fx / f[np.argmin(ratio_stiff)])) < 0.02
-    assert fy == pytest.approx((1 - math.cos(math.pi * fx * T)) * math.cos(math.pi * fx * T) / (2 * b), rel=1e-9)
+    assert fy == pytest.approx(
+        (1 - math.cos(math.pi * fx * T)) * math.cos(math.pi * fx * T) / (2 * b), rel=1e-9
+    )
     # a stiffer spring gives less "give" at low frequency: Re(1/Z_cI) ~ (b_c - k_c T/2) (w/k_c)^2
     assert g_stiff[0] < g_soft[0]
 
@@ -221,7 +232,8 @@ def test_bound21_plot_data():
     _, re_zc = _line(fig, "re_Z_cA")
     np.testing.assert_allclose(re_zc, nyq, rtol=1e-9)
     assert np.all(re_zc >= rhs * (1 - 1e-9))
-    # a finite mass with the same b_c: Re of 1/(1/b_c + T/(m_c (z - 1))) drops below the bound near DC
+    # a finite mass with the same b_c: Re of 1/(1/b_c + T/(m_c (z - 1))) drops below the bound near
+    # DC
     _, re_m = _line(fig, "re_Z_cA_finite_mass")
     z = np.exp(1j * w * T)
     np.testing.assert_allclose(re_m, (1 / (1 / nyq + T / (m_c * (z - 1)))).real, rtol=1e-6)
@@ -239,7 +251,8 @@ def test_zwidth_plot_data():
     zoh = (z + 1) / (2 * z)
     # free environment: the operator feels the device, b + j (2m/T) tan(wT/2)
     np.testing.assert_allclose(zf, np.abs(b + 1j * (2 * m / T) * np.tan(w * T / 2)), rtol=1e-9)
-    # rigid environment: the coupling spring-damper is clamped: Z_dI + ZOH Z_cI with the stiffest coupling
+    # rigid environment: the coupling spring-damper is clamped: Z_dI + ZOH Z_cI with the stiffest
+    # coupling
     u = (math.sqrt(17.0) - 1.0) / 4.0
     alpha = 1 / (u * (1 - u))
     kappa = math.sqrt(alpha * (1 + u) / u**3)

@@ -6,6 +6,7 @@ module of the package and of its subpackages is placed in ORDER, and the
 core never imports matplotlib, pymunk, pygame or python-control at import
 time.
 """
+
 import ast
 import subprocess
 import sys
@@ -20,17 +21,41 @@ PKG = Path(__file__).resolve().parents[1] / "pkg" / "twoport"
 #: two-port algebra and Llewellyn -> discretisation -> device, displays, couplings ->
 #: design, Z-width -> the sampled-data loop -> figures, CLI, toy.
 ORDER = [
-    "_optional", "_validate", "immittance", "llewellyn", "discrete", "device", "impedance", "admittance",
-    "duality", "defaults", "design", "zwidth", "passivity",
+    "_optional",
+    "_validate",
+    "immittance",
+    "llewellyn",
+    "discrete",
+    "device",
+    "impedance",
+    "admittance",
+    "duality",
+    "defaults",
+    "design",
+    "zwidth",
+    "passivity",
     # the true sampled-data loop
-    "sampled.terminations", "sampled.interfaces", "sampled.plant", "sampled.controllers",
-    "sampled.loop", "sampled.timeseries", "sampled.search", "sampled",
+    "sampled.terminations",
+    "sampled.interfaces",
+    "sampled.plant",
+    "sampled.controllers",
+    "sampled.loop",
+    "sampled.timeseries",
+    "sampled.search",
+    "sampled",
     # figures
-    "figures.style", "figures.schematics", "figures.plots", "figures.output", "figures",
+    "figures.style",
+    "figures.schematics",
+    "figures.plots",
+    "figures.output",
+    "figures",
     "cli",
     # the toy: the current flat modules; the toy helper (issue 17) replaces these four
     # entries by the modules of the toy/ subpackage ("toy.scene", ..., "toy").
-    "toy_sim", "toy_window", "toy", "toy_plots",
+    "toy_sim",
+    "toy_window",
+    "toy",
+    "toy_plots",
     "__main__",
 ]
 
@@ -55,7 +80,8 @@ def _resolve(parts):
 
 
 def _imports(name):
-    """Modules of the package that module ``name`` imports (relative and ``twoport.`` imports, anywhere)."""
+    """Modules of the package that module ``name`` imports (relative and ``twoport.`` imports,
+    anywhere)."""
     path = MODULES[name]
     package = name.split(".") if path.name == "__init__.py" else name.split(".")[:-1]
     package = [p for p in package if p]
@@ -63,7 +89,7 @@ def _imports(name):
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
         if isinstance(node, ast.ImportFrom):
             if node.level:
-                base = package[:len(package) - (node.level - 1)]
+                base = package[: len(package) - (node.level - 1)]
             elif (node.module or "").split(".")[0] == "twoport":
                 base = []
             else:
@@ -89,23 +115,32 @@ def test_every_module_is_placed_in_the_order():
 
 @pytest.mark.parametrize("name", ORDER)
 def test_module_imports_only_from_earlier_layers(name):
-    later = set(ORDER[ORDER.index(name):])
+    later = set(ORDER[ORDER.index(name) :])
     bad = _imports(name) & later
     assert not bad, f"{name} imports {sorted(bad)}, which are not before it"
 
 
 def test_the_walk_sees_subpackage_imports():
     # the resolver itself: relative imports of one and two levels, from a package and a module
-    assert {"sampled.interfaces", "sampled.terminations", "_validate", "device", "discrete"} <= _imports(
-        "sampled.plant")
+    assert {
+        "sampled.interfaces",
+        "sampled.terminations",
+        "_validate",
+        "device",
+        "discrete",
+    } <= _imports("sampled.plant")
     assert "sampled.search" in _imports("sampled")
     assert "figures.output" in _imports("toy_plots")
     assert "sampled" in _imports("toy_sim")
 
 
 def test_core_import_pulls_in_no_plotting_physics_or_control():
-    code = ("import sys, twoport, twoport.cli; "
-            "print(sorted(m for m in ('matplotlib', 'pymunk', 'pygame', 'control', 'schemdraw') "
-            "if m in sys.modules))")
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    code = (
+        "import sys, twoport, twoport.cli; "
+        "print(sorted(m for m in ('matplotlib', 'pymunk', 'pygame', 'control', 'schemdraw') "
+        "if m in sys.modules))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True
+    ).stdout
     assert out.strip() == "[]", out

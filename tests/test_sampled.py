@@ -15,6 +15,7 @@ Oracles, independent of the module's own code paths
 * Colgate and Schenkel's passivity condition (``tp.colgate_schenkel_*``)
   for the position-sampled virtual wall.
 """
+
 import math
 
 import control as ct
@@ -42,7 +43,11 @@ def _adm(m_c, b_c, K_i=KI):
 
 # ------------------------------------------------------------------ plant
 
-@pytest.mark.parametrize("human", [sim.Human(), sim.Human(0.3, 5.0, 2e3), sim.Human(0.0, 0.0, 1e5), sim.Human(1.0, 50.0, 0.0)])
+
+@pytest.mark.parametrize(
+    "human",
+    [sim.Human(), sim.Human(0.3, 5.0, 2e3), sim.Human(0.0, 0.0, 1e5), sim.Human(1.0, 50.0, 0.0)],
+)
 def test_plant_is_the_exact_zoh_equivalent(human):
     Mt, Bt = M + human.m_h, B + human.b_h
     A = np.array([[0.0, 1.0], [-human.k_h / Mt, -Bt / Mt]])
@@ -52,7 +57,9 @@ def test_plant_is_the_exact_zoh_equivalent(human):
     assert_allclose(p["Ad"], Ad, rtol=1e-12, atol=1e-12 * np.abs(Ad).max())
     assert_allclose(p["Bd"], Bd[:, 0], rtol=1e-11, atol=1e-13 * np.abs(Bd).max())
     # and against direct integration of the ODE with the force held at 2 N
-    sol = solve_ivp(lambda t, y: A @ y + Bu[:, 0] * 2.0, (0, T), [0.01, -0.3], rtol=1e-12, atol=1e-15)
+    sol = solve_ivp(
+        lambda t, y: A @ y + Bu[:, 0] * 2.0, (0, T), [0.01, -0.3], rtol=1e-12, atol=1e-15
+    )
     assert_allclose(p["Ad"] @ [0.01, -0.3] + p["Bd"] * 2.0, sol.y[:, -1], rtol=1e-8, atol=1e-12)
 
 
@@ -71,10 +78,13 @@ def test_force_sensor_output_is_the_operator_force():
 
 # ------------------------------------------------------------------ energy
 
+
 def test_energy_conserved_without_damping_or_coupling():
     # b = 0, no coupling (free environment: F_d = 0), a mass-spring hand: W must stay constant.
     iface = sim.ImpedanceInterface(M, 0.0, T, 0.0, 1.0)
-    r = sim.simulate_loop(iface, sim.Human(0.2, 0.0, 3e3), sim.Environment.free(), 10.0, x0=0.01, v0=0.05)
+    r = sim.simulate_loop(
+        iface, sim.Human(0.2, 0.0, 3e3), sim.Environment.free(), 10.0, x0=0.01, v0=0.05
+    )
     assert np.all(r.F_d == 0)
     assert np.max(np.abs(r.W / r.W[0] - 1.0)) < 1e-9
     assert np.max(np.abs(r.D)) == 0.0
@@ -82,7 +92,10 @@ def test_energy_conserved_without_damping_or_coupling():
     assert np.sum(np.diff(np.sign(r.x)) != 0) > 300
 
 
-@pytest.mark.parametrize("b, human", [(1.0, sim.Human(0.2, 0.0, 3e3)), (0.0, sim.Human(0.0, 2.0, 1e4)), (2.0, sim.Human())])
+@pytest.mark.parametrize(
+    "b, human",
+    [(1.0, sim.Human(0.2, 0.0, 3e3)), (0.0, sim.Human(0.0, 2.0, 1e4)), (2.0, sim.Human())],
+)
 def test_energy_dissipated_without_coupling(b, human):
     iface = sim.ImpedanceInterface(M, b, T, 0.0, 1.0)
     r = sim.simulate_loop(iface, human, sim.Environment.free(), 2.0, x0=0.01, v0=0.2, substeps=10)
@@ -95,17 +108,21 @@ def test_energy_dissipated_without_coupling(b, human):
     assert r.D[-1] == pytest.approx(D_quad, rel=1e-8)
 
 
-@pytest.mark.parametrize("iface, env", [
-    (_imp(STIFF.k_c_max, STIFF.b_c), sim.Environment.wall(8000.0, 1.0)),
-    (_imp(2000.0, 0.5, sensing="position"), sim.Environment.rigid()),
-    (_adm(math.inf, 200.0), sim.Environment.mass(0.05)),
-    (_adm(0.5, 300.0), sim.Environment.wall(1e4, 2.0)),
-])
+@pytest.mark.parametrize(
+    "iface, env",
+    [
+        (_imp(STIFF.k_c_max, STIFF.b_c), sim.Environment.wall(8000.0, 1.0)),
+        (_imp(2000.0, 0.5, sensing="position"), sim.Environment.rigid()),
+        (_adm(math.inf, 200.0), sim.Environment.mass(0.05)),
+        (_adm(0.5, 300.0), sim.Environment.wall(1e4, 2.0)),
+    ],
+)
 def test_energy_balance_with_the_controller(iface, env):
     h = sim.Human(0.1, 4.0, 5e3)
     r = sim.simulate_loop(iface, h, env, 0.5, x0=-0.005, v0=0.1, substeps=2)
     scale = np.max(np.abs(r.W)) + np.max(np.abs(r.E_act))
-    # stored + dissipated + absorbed by the actuator = 0 (the actuator term is exact for a held force)
+    # stored + dissipated + absorbed by the actuator = 0 (the actuator term is exact for a held
+    # force)
     assert np.max(np.abs(r.W - r.W[0] + r.D + r.E_act)) < 1e-11 * scale
     # the operator's port energy equals minus the change of the hand's own energy and dissipation
     Wh = 0.5 * h.m_h * r.v**2 + 0.5 * h.k_h * r.x**2
@@ -118,9 +135,14 @@ def test_energy_balance_with_the_controller(iface, env):
 def test_passivity_observer():
     F = np.array([1.0, -2.0, 0.5])
     vel = np.array([0.1, 0.2, -0.4])
-    assert_allclose(sim.passivity_observer(F, vel, 0.01), 0.01 * np.array([0.1, 0.1 - 0.4, 0.1 - 0.4 - 0.2]))
-    # well sampled (the motion is slow compared with 1/T), the observer approaches the exact port energy
-    r = sim.simulate_loop(_imp(500.0, 2.0), sim.Human(0.5, 2.0, 100.0), sim.Environment.rigid(), 2.0, x0=-0.01)
+    assert_allclose(
+        sim.passivity_observer(F, vel, 0.01), 0.01 * np.array([0.1, 0.1 - 0.4, 0.1 - 0.4 - 0.2])
+    )
+    # well sampled (the motion is slow compared with 1/T), the observer approaches the exact port
+    # energy
+    r = sim.simulate_loop(
+        _imp(500.0, 2.0), sim.Human(0.5, 2.0, 100.0), sim.Environment.rigid(), 2.0, x0=-0.01
+    )
     scale = np.max(np.abs(r.E_port))
     assert scale > 0
     assert np.max(np.abs(r.po - r.E_port)) < 0.02 * scale
@@ -140,12 +162,18 @@ def _Y_mass(z, me):
     return (T / (2 * me)) * (z + 1) / (z - 1)
 
 
-@pytest.mark.parametrize("env, expected", [
-    (sim.Environment.rigid(), lambda zc: zc),
-    (sim.Environment.free(), lambda zc: 0 * zc),
-    (sim.Environment.wall(3e4, 2.0), lambda zc: zc * _Z_wall(Z, 3e4, 2.0) / (zc + _Z_wall(Z, 3e4, 2.0))),
-    (sim.Environment.mass(0.02), lambda zc: zc / (1 + zc * _Y_mass(Z, 0.02))),
-])
+@pytest.mark.parametrize(
+    "env, expected",
+    [
+        (sim.Environment.rigid(), lambda zc: zc),
+        (sim.Environment.free(), lambda zc: 0 * zc),
+        (
+            sim.Environment.wall(3e4, 2.0),
+            lambda zc: zc * _Z_wall(Z, 3e4, 2.0) / (zc + _Z_wall(Z, 3e4, 2.0)),
+        ),
+        (sim.Environment.mass(0.02), lambda zc: zc / (1 + zc * _Y_mass(Z, 0.02))),
+    ],
+)
 def test_impedance_controller_is_eq_8_in_series_with_the_environment(env, expected):
     k_c, b_c = 7000.0, 9.0
     got = sim.controller_frequency_response(_imp(k_c, b_c), env, W, signal="v")
@@ -156,13 +184,25 @@ def test_position_sensing_is_colgate_schenkel_wall():
     K, Bv = 1500.0, 0.3
     ss = sim.controller_ss(_imp(K, Bv, sensing="position"), sim.Environment.rigid())
     # F / x = K + B (1 - 1/z)/T (input index 0 = position)
-    got = np.array([ss["Cc"] @ np.linalg.solve(z * np.eye(2) - ss["Ac"], ss["Bc"][:, 0]) + ss["Dc"][0] for z in Z])
+    got = np.array(
+        [
+            ss["Cc"] @ np.linalg.solve(z * np.eye(2) - ss["Ac"], ss["Bc"][:, 0]) + ss["Dc"][0]
+            for z in Z
+        ]
+    )
     assert_allclose(got, K + Bv * (1 - 1 / Z) / T, rtol=1e-10)
 
 
 @pytest.mark.parametrize("m_c", [math.inf, 0.4])
-@pytest.mark.parametrize("env", [sim.Environment.free(), sim.Environment.wall(2e4, 1.0), sim.Environment.mass(0.05),
-                                 sim.Environment.rigid()])
+@pytest.mark.parametrize(
+    "env",
+    [
+        sim.Environment.free(),
+        sim.Environment.wall(2e4, 1.0),
+        sim.Environment.mass(0.05),
+        sim.Environment.rigid(),
+    ],
+)
 def test_admittance_controller_is_eq_13_and_17(m_c, env):
     b_c = 150.0
     iface = _adm(m_c, b_c)
@@ -175,11 +215,16 @@ def test_admittance_controller_is_eq_13_and_17(m_c, env):
     if env.kind == "rigid":
         assert_allclose(got, 0.0, atol=1e-12)
         return
-    Ze = {"free": lambda: 0.0, "wall": lambda: _Z_wall(Z, env.K_e, env.B_e), "mass": lambda: 1 / _Y_mass(Z, env.m_e)}
+    Ze = {
+        "free": lambda: 0.0,
+        "wall": lambda: _Z_wall(Z, env.K_e, env.B_e),
+        "mass": lambda: 1 / _Y_mass(Z, env.m_e),
+    }
     assert_allclose(got, -kpi / (zca + Ze[env.kind]()), rtol=1e-9)
 
 
 # ---------------------------------------------------------------- poles
+
 
 def _poly(tf):
     num = np.atleast_1d(np.squeeze(tf.num[0][0]))
@@ -189,7 +234,8 @@ def _poly(tf):
 
 
 def _control_poles(human, k_c, b_c, delay, env=None):
-    """Poles of the true loop from python-control: ZOH equivalent of the plant, controller (8) from its polynomials.
+    """Poles of the true loop from python-control: ZOH equivalent of the plant, controller (8) from
+    its polynomials.
 
     ``env = (num, den)`` of an environment impedance in series with the coupling:
     ``C Z_e/(C + Z_e)``, combined by polynomial arithmetic (no cancellation).
@@ -206,7 +252,10 @@ def _control_poles(human, k_c, b_c, delay, env=None):
     return np.roots(np.polyadd(np.polymul(gd, cd), np.polymul(gn, cn)))
 
 
-@pytest.mark.parametrize("human", [sim.Human(), sim.Human(0.0039, 0.0, 1e6), sim.Human(0.3, 5.0, 2e3), sim.Human(0.0, 0.0, 1e5)])
+@pytest.mark.parametrize(
+    "human",
+    [sim.Human(), sim.Human(0.0039, 0.0, 1e6), sim.Human(0.3, 5.0, 2e3), sim.Human(0.0, 0.0, 1e5)],
+)
 @pytest.mark.parametrize("delay", [0, 1])
 def test_poles_agree_with_python_control(human, delay):
     k_c, b_c = 4000.0, 8.0
@@ -221,7 +270,10 @@ def test_poles_agree_with_python_control(human, delay):
 def test_poles_with_a_wall_agree_with_python_control():
     h, K_e, B_e = sim.Human(0.0, 0.0, 1e5), 8000.0, 0.0
     k_c, b_c = STIFF.k_c_max, STIFF.b_c
-    Ze = (np.array([B_e + K_e * T / 2, -B_e + K_e * T / 2]), np.array([1.0, -1.0]))  # B_e + K_e (T/2)(z+1)/(z-1)
+    Ze = (
+        np.array([B_e + K_e * T / 2, -B_e + K_e * T / 2]),
+        np.array([1.0, -1.0]),
+    )  # B_e + K_e (T/2)(z+1)/(z-1)
     ref = _control_poles(h, k_c, b_c, 0, Ze)
     res = sim.closed_loop_poles(_imp(k_c, b_c), h, sim.Environment.wall(K_e, B_e))
     big = ref[np.abs(ref - 1) > 1e-6]
@@ -230,7 +282,8 @@ def test_poles_with_a_wall_agree_with_python_control():
 
 
 def test_paper_model_poles_solve_the_papers_characteristic_equation():
-    # the paper's loop (7) + (8), rigid environment, operator Z_h(z) by Tustin:  1 + ZOH Z_cI / (Z_dI + Z_h) = 0
+    # the paper's loop (7) + (8), rigid environment, operator Z_h(z) by Tustin:  1 + ZOH Z_cI /
+    # (Z_dI + Z_h) = 0
     h = sim.Human(0.05, 2.0, 3e4)
     k_c, b_c = STIFF.k_c_max, STIFF.b_c
     res = sim.closed_loop_poles(_imp(k_c, b_c), h, sim.Environment.rigid(), model="paper")
@@ -248,20 +301,39 @@ def test_paper_model_poles_solve_the_papers_characteristic_equation():
 
 def test_structural_equilibria():
     iface = _imp(5000.0, 8.0)
-    # a grounded hand + the coupling's own position estimate: a line of equilibria (eigenvalue exactly 1)
-    assert sim.closed_loop_poles(iface, sim.Human(0.1, 1.0, 1e3), sim.Environment.rigid()).n_equilibria == 1
-    assert sim.closed_loop_poles(iface, sim.Human(0.1, 1.0, 1e3), sim.Environment.wall(1e4)).n_equilibria == 1
+    # a grounded hand + the coupling's own position estimate: a line of equilibria (eigenvalue
+    # exactly 1)
+    assert (
+        sim.closed_loop_poles(iface, sim.Human(0.1, 1.0, 1e3), sim.Environment.rigid()).n_equilibria
+        == 1
+    )
+    assert (
+        sim.closed_loop_poles(
+            iface, sim.Human(0.1, 1.0, 1e3), sim.Environment.wall(1e4)
+        ).n_equilibria
+        == 1
+    )
     # no hand spring: the position is a pure output and is left out
-    assert sim.closed_loop_poles(iface, sim.Human(0.1, 1.0, 0.0), sim.Environment.rigid()).n_equilibria == 0
-    assert sim.closed_loop_poles(iface, sim.Human(0.1, 1.0, 1e3), sim.Environment.free()).n_equilibria == 0
-    # the line of equilibria is real: a settled state keeps a split of the force that depends on the history
+    assert (
+        sim.closed_loop_poles(iface, sim.Human(0.1, 1.0, 0.0), sim.Environment.rigid()).n_equilibria
+        == 0
+    )
+    assert (
+        sim.closed_loop_poles(iface, sim.Human(0.1, 1.0, 1e3), sim.Environment.free()).n_equilibria
+        == 0
+    )
+    # the line of equilibria is real: a settled state keeps a split of the force that depends on the
+    # history
     r1 = sim.simulate_loop(iface, sim.Human(0.1, 5.0, 1e3), sim.Environment.rigid(), 3.0, x0=-0.01)
-    r2 = sim.simulate_loop(iface, sim.Human(0.1, 5.0, 1e3), sim.Environment.rigid(), 3.0, x0=-0.01, v0=0.3)
+    r2 = sim.simulate_loop(
+        iface, sim.Human(0.1, 5.0, 1e3), sim.Environment.rigid(), 3.0, x0=-0.01, v0=0.3
+    )
     assert abs(r1.v[-1]) < 1e-9 and abs(r2.v[-1]) < 1e-9
     assert abs(r1.x[-1] - r2.x[-1]) > 1e-6
 
 
 # ------------------------------------------------------ closed loop = simulation
+
 
 def _xi0(iface, env, delay, x0, v0, F0):
     names = sim.closed_loop_matrix(iface, sim.Human(), env, delay)[1]
@@ -270,24 +342,39 @@ def _xi0(iface, env, delay, x0, v0, F0):
     return xi
 
 
-@pytest.mark.parametrize("iface, env", [
-    (_imp(STIFF.k_c_max, STIFF.b_c), sim.Environment.wall(8000.0, 0.5)),
-    (_imp(6000.0, 9.0), sim.Environment.mass(0.2)),
-    (_imp(1800.0, 0.2, sensing="position"), sim.Environment.rigid()),
-    (_adm(math.inf, 120.0), sim.Environment.mass(0.03)),
-    (_adm(0.5, 300.0), sim.Environment.free()),
-    (_adm(0.5, 300.0), sim.Environment.wall(3e4, 1.0)),
-])
+@pytest.mark.parametrize(
+    "iface, env",
+    [
+        (_imp(STIFF.k_c_max, STIFF.b_c), sim.Environment.wall(8000.0, 0.5)),
+        (_imp(6000.0, 9.0), sim.Environment.mass(0.2)),
+        (_imp(1800.0, 0.2, sensing="position"), sim.Environment.rigid()),
+        (_adm(math.inf, 120.0), sim.Environment.mass(0.03)),
+        (_adm(0.5, 300.0), sim.Environment.free()),
+        (_adm(0.5, 300.0), sim.Environment.wall(3e4, 1.0)),
+    ],
+)
 @pytest.mark.parametrize("delay", [0, 1])
 def test_simulation_equals_repeated_multiplication(iface, env, delay):
-    h = sim.Human(0.05, 3.0, 2e4)  # m_h > 0: the force sensor sees the held force through the hand mass
+    h = sim.Human(
+        0.05, 3.0, 2e4
+    )  # m_h > 0: the force sensor sees the held force through the hand mass
     Phi, names = sim.closed_loop_matrix(iface, h, env, delay)
     xi = _xi0(iface, env, delay, -0.004, 0.05, 0.7)
     nc = len(names) - (3 + delay)
     if isinstance(iface, sim.ImpedanceInterface) and iface.sensing == "position":
-        xi[3 + delay:] = [-0.004, -0.004]
-    r = sim.simulate_loop(iface, h, env, 0.3, x0=-0.004, v0=0.05, delay=delay, F_prev0=0.7, substeps=4,
-                     xc0=xi[3 + delay:] if nc else None)
+        xi[3 + delay :] = [-0.004, -0.004]
+    r = sim.simulate_loop(
+        iface,
+        h,
+        env,
+        0.3,
+        x0=-0.004,
+        v0=0.05,
+        delay=delay,
+        F_prev0=0.7,
+        substeps=4,
+        xc0=xi[3 + delay :] if nc else None,
+    )
     traj = [xi]
     for _ in range(len(r.t) - 1):
         traj.append(Phi @ traj[-1])
@@ -295,7 +382,7 @@ def test_simulation_equals_repeated_multiplication(iface, env, delay):
     sc = np.abs(traj).max(axis=0) + 1e-30
     assert_allclose(traj[:, 0] / sc[0], r.x / sc[0], atol=1e-9)
     assert_allclose(traj[:, 1] / sc[1], r.v / sc[1], atol=1e-9)
-    assert_allclose(traj[:, 3 + delay:] / sc[3 + delay:], r.xc / sc[3 + delay:], atol=1e-9)
+    assert_allclose(traj[:, 3 + delay :] / sc[3 + delay :], r.xc / sc[3 + delay :], atol=1e-9)
     # the force held on [t_k, t_k+1) is the state F_prev at k+1
     assert_allclose(traj[1:, 2] / sc[2], r.F_d[:-1] / sc[2], atol=1e-9)
     # the fine grid: the samples are every 4th point, the force is constant within a sample
@@ -312,8 +399,14 @@ def _brute_force(human, k_c, b_c, duration, x0):
         vs.append(y[1])
         F = k_c * s + b_c * y[1]
         s += T * y[1]
-        sol = solve_ivp(lambda t, q: [q[1], (-Bt * q[1] - human.k_h * q[0] - F) / Mt], (0, T), y,
-                        method="DOP853", rtol=1e-11, atol=1e-14)
+        sol = solve_ivp(
+            lambda t, q: [q[1], (-Bt * q[1] - human.k_h * q[0] - F) / Mt],
+            (0, T),
+            y,
+            method="DOP853",
+            rtol=1e-11,
+            atol=1e-14,
+        )
         y = sol.y[:, -1]
     vs.append(y[1])
     return np.array(vs)
@@ -342,6 +435,7 @@ def test_decay_rate_matches_the_poles():
 
 # ------------------------------------------------ the chapter's verdicts
 
+
 def _sim_rate(iface, wc, duration):
     r = sim.simulate_loop(iface, wc.human, wc.env, duration, x0=-1e-3, v0=1e-3)
     return sim.growth_rate(r.t, r.v)
@@ -355,7 +449,8 @@ def test_verdicts_impedance():
     assert freq.unconditionally_stable
     assert wc.stable
     assert _sim_rate(_imp(k_c, STIFF.b_c), wc, 8.0) < 0
-    # the stiffest coupling of (12) itself: the frequency-domain test says stable, the true loop is not
+    # the stiffest coupling of (12) itself: the frequency-domain test says stable, the true loop is
+    # not
     k_c = STIFF.k_c_max
     freq = tp.check_impedance(M, B, T, k_c, STIFF.b_c)
     wc = sim.worst_termination(_imp(k_c, STIFF.b_c))
@@ -373,7 +468,8 @@ def test_verdicts_admittance():
     assert tp.check_admittance(M, B, T, KP, KI, math.inf, d.b_c_min).unconditionally_stable
     wc = sim.worst_termination(_adm(math.inf, d.b_c_min))
     assert wc.stable
-    # far past the bound (50 N s/m against 3950): the frequency test and the true loop both say unstable
+    # far past the bound (50 N s/m against 3950): the frequency test and the true loop both say
+    # unstable
     assert not tp.check_admittance(M, B, T, KP, KI, math.inf, 50.0).unconditionally_stable
     wc = sim.worst_termination(_adm(math.inf, 50.0))
     assert not wc.stable
@@ -384,9 +480,13 @@ def test_max_stable_k_c_is_a_limit_of_the_true_loop():
     res = sim.max_stable_k_c(M, B, T, STIFF.b_c)
     assert not res.reason
     k = res.value
-    assert 0.9 * STIFF.k_c_max < k < STIFF.k_c_max  # the bound is optimistic (chapter: by about 6 %)
+    assert (
+        0.9 * STIFF.k_c_max < k < STIFF.k_c_max
+    )  # the bound is optimistic (chapter: by about 6 %)
     # just above: the termination that sets the limit is unstable; just below: it is stable
-    assert not sim.closed_loop_poles(_imp(k * 1.001, STIFF.b_c), res.worst.human, res.worst.env).stable
+    assert not sim.closed_loop_poles(
+        _imp(k * 1.001, STIFF.b_c), res.worst.human, res.worst.env
+    ).stable
     assert sim.closed_loop_poles(_imp(k * 0.999, STIFF.b_c), res.worst.human, res.worst.env).stable
     assert sim.worst_termination(_imp(k * 0.999, STIFF.b_c)).stable
 
@@ -399,7 +499,9 @@ def test_colgate_schenkel_wall_limit_is_its_passivity_bound():
     assert sim.worst_termination(_imp(0.999 * K_cs, 0.0, sensing="position"), wide).stable
     # just past it a heavy hand (no spring) destabilises the wall: the passivity bound is sharp
     heavy = sim.Human(10.0, 0.0, 0.0)
-    assert not sim.closed_loop_poles(_imp(1.001 * K_cs, 0.0, sensing="position"), heavy, sim.Environment.rigid()).stable
+    assert not sim.closed_loop_poles(
+        _imp(1.001 * K_cs, 0.0, sensing="position"), heavy, sim.Environment.rigid()
+    ).stable
 
 
 def test_min_stable_b_c_is_a_limit_of_the_true_loop():
@@ -407,58 +509,81 @@ def test_min_stable_b_c_is_a_limit_of_the_true_loop():
     res = sim.min_stable_b_c(M, B, T, KP, KI)
     assert not res.reason
     assert res.value < d.b_c_min / 10  # the bound (21) is pessimistic for the true loop
-    assert not sim.closed_loop_poles(_adm(math.inf, res.value * 0.999), res.worst.human, res.worst.env).stable
+    assert not sim.closed_loop_poles(
+        _adm(math.inf, res.value * 0.999), res.worst.human, res.worst.env
+    ).stable
     assert sim.worst_termination(_adm(math.inf, res.value * 1.001)).stable
 
 
 # ------------------------------------------------------------- validation
 
-@pytest.mark.parametrize("make", [
-    lambda: sim.Human(-1.0, 0, 0),
-    lambda: sim.Human(0, math.nan, 0),
-    lambda: sim.Human(0, 0, math.inf),
-    lambda: sim.Environment("sponge"),
-    lambda: sim.Environment.wall(-5.0),
-    lambda: sim.Environment.mass(0.0),
-    lambda: sim.Environment("rigid", K_e=3.0),
-    lambda: sim.ImpedanceInterface(0.0, B, T, 1.0, 1.0),
-    lambda: sim.ImpedanceInterface(M, B, -T, 1.0, 1.0),
-    lambda: sim.ImpedanceInterface(M, B, T, -1.0, 1.0),
-    lambda: sim.ImpedanceInterface(M, B, T, 1.0, 0.0),
-    lambda: sim.ImpedanceInterface(M, B, T, 1.0, 1.0, sensing="force"),
-    lambda: sim.AdmittanceInterface(M, B, T, KP, KI, 0.0, 10.0),
-    lambda: sim.AdmittanceInterface(M, B, T, KP, -KI, math.inf, 10.0),
-    lambda: sim.AdmittanceInterface(M, B, T, KP, KI, math.inf, 0.0),
-    lambda: sim.closed_loop_poles(_imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), delay=2),
-    lambda: sim.closed_loop_poles(_imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), delay=True),
-    lambda: sim.closed_loop_poles(_imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), model="tustin"),
-    lambda: sim.closed_loop_poles(_imp(1.0, 1.0, sensing="position"), sim.Human(), sim.Environment.wall(1.0)),
-    lambda: sim.closed_loop_poles("iface", sim.Human(), sim.Environment.rigid()),
-    lambda: sim.closed_loop_poles(_imp(1.0, 1.0), (0, 0, 0), sim.Environment.rigid()),
-    lambda: sim.simulate_loop(_imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), 0.0),
-    lambda: sim.simulate_loop(_imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), 1e-5),
-    lambda: sim.simulate_loop(_imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), 0.1, substeps=0),
-    lambda: sim.simulate_loop(_imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), 0.1, x0=math.nan),
-    lambda: sim.simulate_loop(_imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), 0.1, xc0=[1.0, 2.0]),
-    lambda: sim.TerminationFamily(k_h_max=0.0),
-    lambda: sim.TerminationFamily(environments=("vacuum",)),
-    lambda: sim.TerminationFamily(n_spring=1),
-    lambda: sim.TerminationFamily(m_e_min=2.0, m_e_max=1.0),
-    lambda: sim.worst_termination(_imp(1.0, 1.0), family="default"),
-    lambda: sim.max_stable_k_c(M, B, T, 0.0),
-    lambda: sim.max_stable_k_c(M, B, T, 10.0, k_c_start=100.0, k_c_stop=10.0),
-    lambda: sim.min_stable_b_c(M, B, T, KP, KI, m_c=-1.0),
-    lambda: sim.growth_rate(np.arange(10.0), np.ones(10)),
-    lambda: sim.passivity_observer([1.0, 2.0], [1.0], T),
-    lambda: sim.controller_frequency_response(_imp(1.0, 1.0), sim.Environment.rigid(), W, signal="x"),
-])
+
+@pytest.mark.parametrize(
+    "make",
+    [
+        lambda: sim.Human(-1.0, 0, 0),
+        lambda: sim.Human(0, math.nan, 0),
+        lambda: sim.Human(0, 0, math.inf),
+        lambda: sim.Environment("sponge"),
+        lambda: sim.Environment.wall(-5.0),
+        lambda: sim.Environment.mass(0.0),
+        lambda: sim.Environment("rigid", K_e=3.0),
+        lambda: sim.ImpedanceInterface(0.0, B, T, 1.0, 1.0),
+        lambda: sim.ImpedanceInterface(M, B, -T, 1.0, 1.0),
+        lambda: sim.ImpedanceInterface(M, B, T, -1.0, 1.0),
+        lambda: sim.ImpedanceInterface(M, B, T, 1.0, 0.0),
+        lambda: sim.ImpedanceInterface(M, B, T, 1.0, 1.0, sensing="force"),
+        lambda: sim.AdmittanceInterface(M, B, T, KP, KI, 0.0, 10.0),
+        lambda: sim.AdmittanceInterface(M, B, T, KP, -KI, math.inf, 10.0),
+        lambda: sim.AdmittanceInterface(M, B, T, KP, KI, math.inf, 0.0),
+        lambda: sim.closed_loop_poles(
+            _imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), delay=2
+        ),
+        lambda: sim.closed_loop_poles(
+            _imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), delay=True
+        ),
+        lambda: sim.closed_loop_poles(
+            _imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), model="tustin"
+        ),
+        lambda: sim.closed_loop_poles(
+            _imp(1.0, 1.0, sensing="position"), sim.Human(), sim.Environment.wall(1.0)
+        ),
+        lambda: sim.closed_loop_poles("iface", sim.Human(), sim.Environment.rigid()),
+        lambda: sim.closed_loop_poles(_imp(1.0, 1.0), (0, 0, 0), sim.Environment.rigid()),
+        lambda: sim.simulate_loop(_imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), 0.0),
+        lambda: sim.simulate_loop(_imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), 1e-5),
+        lambda: sim.simulate_loop(
+            _imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), 0.1, substeps=0
+        ),
+        lambda: sim.simulate_loop(
+            _imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), 0.1, x0=math.nan
+        ),
+        lambda: sim.simulate_loop(
+            _imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), 0.1, xc0=[1.0, 2.0]
+        ),
+        lambda: sim.TerminationFamily(k_h_max=0.0),
+        lambda: sim.TerminationFamily(environments=("vacuum",)),
+        lambda: sim.TerminationFamily(n_spring=1),
+        lambda: sim.TerminationFamily(m_e_min=2.0, m_e_max=1.0),
+        lambda: sim.worst_termination(_imp(1.0, 1.0), family="default"),
+        lambda: sim.max_stable_k_c(M, B, T, 0.0),
+        lambda: sim.max_stable_k_c(M, B, T, 10.0, k_c_start=100.0, k_c_stop=10.0),
+        lambda: sim.min_stable_b_c(M, B, T, KP, KI, m_c=-1.0),
+        lambda: sim.growth_rate(np.arange(10.0), np.ones(10)),
+        lambda: sim.passivity_observer([1.0, 2.0], [1.0], T),
+        lambda: sim.controller_frequency_response(
+            _imp(1.0, 1.0), sim.Environment.rigid(), W, signal="x"
+        ),
+    ],
+)
 def test_invalid_input_raises_value_error(make):
     with pytest.raises(ValueError):
         make()
 
 
 def test_device_response_paper_over_exact_is_cos_squared():
-    # b = 0, no operator: exact ZOH equivalent T/(m (z - 1)); the paper's Y_dI ZOH = T (z+1)^2/(4 m z (z - 1))
+    # b = 0, no operator: exact ZOH equivalent T/(m (z - 1)); the paper's Y_dI ZOH = T (z+1)^2/(4 m
+    # z (z - 1))
     w = np.array([5.0, 400.0, 1349.8, 2900.0])
     ex = sim.device_response(w, M, 0.0, T)
     pa = sim.device_response(w, M, 0.0, T, model="paper")

@@ -18,6 +18,7 @@ time series, worst-case search; needs scipy), :mod:`twoport.figures`
 which the modules may import each other is written once, in
 ``tests/test_layering.py``.
 """
+
 from .immittance import *  # noqa: F401,F403
 from .llewellyn import *  # noqa: F401,F403
 from .discrete import *  # noqa: F401,F403
@@ -30,12 +31,31 @@ from .zwidth import *  # noqa: F401,F403
 from .passivity import *  # noqa: F401,F403
 from . import defaults  # noqa: F401
 from . import sampled  # noqa: F401  (a subpackage: not star-imported)
-from . import immittance, llewellyn, discrete, device, impedance, admittance, duality, design, zwidth, passivity
+from . import (
+    immittance,
+    llewellyn,
+    discrete,
+    device,
+    impedance,
+    admittance,
+    duality,
+    design,
+    zwidth,
+    passivity,
+)
 
 __version__ = "0.1.0"
 
 __all__ = (
-    immittance.__all__ + llewellyn.__all__ + discrete.__all__ + device.__all__
-    + impedance.__all__ + admittance.__all__ + duality.__all__ + design.__all__
-    + zwidth.__all__ + passivity.__all__ + ["defaults", "sampled"]
+    immittance.__all__
+    + llewellyn.__all__
+    + discrete.__all__
+    + device.__all__
+    + impedance.__all__
+    + admittance.__all__
+    + duality.__all__
+    + design.__all__
+    + zwidth.__all__
+    + passivity.__all__
+    + ["defaults", "sampled"]
 )

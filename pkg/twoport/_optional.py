@@ -6,6 +6,7 @@ pygame).  A wing asks for each with :func:`require`, so a missing package
 is always the same :class:`ImportError`, naming the wing, the package and
 the command that installs it.
 """
+
 from __future__ import annotations
 
 import importlib

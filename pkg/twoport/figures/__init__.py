@@ -26,14 +26,20 @@ Modules: ``style`` (the one matplotlib style, :data:`DPI`), ``schematics``
 (Figs. 1-6), ``plots`` (the design plots) and ``output`` (:func:`write_all`,
 :func:`write_if_changed`: a file is written only when its bytes change).
 """
+
 from .._optional import require
 
 require("matplotlib", "twoport.figures", "figures")  # before the modules below import it
 
 from .style import DPI, style  # noqa: E402
-from .schematics import (fig1_haptic_simulation, fig2_benchmark_device,  # noqa: E402
-                         fig3_impedance_interface, fig4_spring_damper_coupling,
-                         fig5_admittance_interface, fig6_mass_damper_coupling)
+from .schematics import (  # noqa: E402
+    fig1_haptic_simulation,
+    fig2_benchmark_device,
+    fig3_impedance_interface,
+    fig4_spring_damper_coupling,
+    fig5_admittance_interface,
+    fig6_mass_damper_coupling,
+)
 from .plots import bound12_plot, bound21_plot, zoh_comparison_plot, zwidth_plot  # noqa: E402
 from .output import FILENAMES, write_all, write_if_changed  # noqa: E402
 

@@ -1,4 +1,6 @@
-"""Figure files: every figure rendered with the default parameters, written only when its bytes change."""
+"""Figure files: every figure rendered with the default parameters, written only when its bytes
+change."""
+
 from __future__ import annotations
 
 import io
@@ -6,8 +8,14 @@ from pathlib import Path
 
 from .. import defaults
 from .plots import bound12_plot, bound21_plot, zoh_comparison_plot, zwidth_plot
-from .schematics import (fig1_haptic_simulation, fig2_benchmark_device, fig3_impedance_interface,
-                         fig4_spring_damper_coupling, fig5_admittance_interface, fig6_mass_damper_coupling)
+from .schematics import (
+    fig1_haptic_simulation,
+    fig2_benchmark_device,
+    fig3_impedance_interface,
+    fig4_spring_damper_coupling,
+    fig5_admittance_interface,
+    fig6_mass_damper_coupling,
+)
 from .style import DPI, style
 
 __all__ = ["FILENAMES", "write_if_changed", "write_all"]
@@ -43,7 +51,7 @@ def write_if_changed(path, data: bytes) -> bool:
 
 
 def _all_figures():
-    """(file name, figure builder) for every figure, with the parameters of :mod:`twoport.defaults`."""
+    """(file name, builder) of every figure, with the parameters of :mod:`twoport.defaults`."""
     imp = defaults.IMPEDANCE
     adm = defaults.ADMITTANCE
     return [
@@ -54,8 +62,14 @@ def _all_figures():
         (FILENAMES["fig5_admittance_interface"], fig5_admittance_interface),
         (FILENAMES["fig6_mass_damper_coupling"], fig6_mass_damper_coupling),
         (FILENAMES["bound12_plot"], lambda: bound12_plot(imp["m"], imp["b"], imp["T"])),
-        (FILENAMES["bound21_plot"], lambda: bound21_plot(adm["m"], adm["b"], adm["T"], adm["K_p"], adm["K_i"])),
-        (FILENAMES["zwidth_plot"], lambda: zwidth_plot(adm["m"], adm["b"], adm["T"], adm["K_p"], adm["K_i"])),
+        (
+            FILENAMES["bound21_plot"],
+            lambda: bound21_plot(adm["m"], adm["b"], adm["T"], adm["K_p"], adm["K_i"]),
+        ),
+        (
+            FILENAMES["zwidth_plot"],
+            lambda: zwidth_plot(adm["m"], adm["b"], adm["T"], adm["K_p"], adm["K_i"]),
+        ),
         (FILENAMES["zoh_comparison_plot"], lambda: zoh_comparison_plot(imp["T"])),
     ]
 

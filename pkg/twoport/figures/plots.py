@@ -1,4 +1,5 @@
 """Plots that run the paper's design procedures with numbers computed by the library."""
+
 from __future__ import annotations
 
 import math
@@ -63,12 +64,36 @@ def bound12_plot(m: float, b: float, T: float, n: int = 1200) -> Figure:
     ax, ax2 = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [2.3, 1.0]})
     lab_soft = f"$k_c$ = {k_soft:.4g} N/m (mid-interval), $b_c$ = {des.b_c:.4g} N s/m"
     lab_stiff = f"$k_c$ = {des.k_c_max:.4g} N/m (stiffest), $b_c$ = {des.b_c:.4g} N s/m"
-    ax.loglog(f, g_soft, color=C_SOFT, lw=1.4, label=f"$\\mathrm{{Re}}(1/Z_{{c_I}})$: {lab_soft}", gid="conductance_soft")
-    ax.loglog(f, g_stiff, color=C_STIFF, lw=1.8, label=f"$\\mathrm{{Re}}(1/Z_{{c_I}})$: {lab_stiff}", gid="conductance_stiff")
-    ax.loglog(f, rhs, color=C_BOUND, lw=2.0, ls="--", label="right-hand side of (12)", gid="bound_12")
+    ax.loglog(
+        f,
+        g_soft,
+        color=C_SOFT,
+        lw=1.4,
+        label=f"$\\mathrm{{Re}}(1/Z_{{c_I}})$: {lab_soft}",
+        gid="conductance_soft",
+    )
+    ax.loglog(
+        f,
+        g_stiff,
+        color=C_STIFF,
+        lw=1.8,
+        label=f"$\\mathrm{{Re}}(1/Z_{{c_I}})$: {lab_stiff}",
+        gid="conductance_stiff",
+    )
+    ax.loglog(
+        f, rhs, color=C_BOUND, lw=2.0, ls="--", label="right-hand side of (12)", gid="bound_12"
+    )
     f_star = hz(des.worst_w)
-    ax.plot([f_star], [r_star], "o", color=C_MARK, ms=6, zorder=5, gid="worst_frequency",
-            label=f"worst frequency {f_star:.4g} Hz: (12) tight for the stiffest")
+    ax.plot(
+        [f_star],
+        [r_star],
+        "o",
+        color=C_MARK,
+        ms=6,
+        zorder=5,
+        gid="worst_frequency",
+        label=f"worst frequency {f_star:.4g} Hz: (12) tight for the stiffest",
+    )
     top = 4.0 * max(float(np.max(g_stiff)), float(np.max(rhs)))
     ax.set_ylim(float(rhs[0]) / 3.0, top)
     ax.set_ylabel("conductance (m/(N s))")
@@ -86,14 +111,23 @@ def bound12_plot(m: float, b: float, T: float, n: int = 1200) -> Figure:
         a_.axvline(f_star, color=C_MARK, lw=0.9, ls=":")
         a_.axvline(0.5 / T, color="0.4", lw=0.9, ls="-.")
     ax2.set_xlim(f[0], 0.5 / T * 1.15)
-    ax2.text(0.5 / T * 1.04, 2.1, "Nyquist", rotation=90, ha="left", va="top", fontsize=8, color="0.3")
+    ax2.text(
+        0.5 / T * 1.04, 2.1, "Nyquist", rotation=90, ha="left", va="top", fontsize=8, color="0.3"
+    )
     fig.tight_layout()
     return fig
 
 
 @styled
-def bound21_plot(m: float, b: float, T: float, K_p: float, K_i: float, n: int = 1200,
-                 m_c_example: float | None = 10.0) -> Figure:
+def bound21_plot(
+    m: float,
+    b: float,
+    T: float,
+    K_p: float,
+    K_i: float,
+    n: int = 1200,
+    m_c_example: float | None = 10.0,
+) -> Figure:
     """The design procedure of the admittance display: the bound (21) and the pure-damper coupling.
 
     Parameters
@@ -138,19 +172,53 @@ def bound21_plot(m: float, b: float, T: float, K_p: float, K_i: float, n: int = 
 
     fig = plot_figure(size=(7.0, 5.0))
     ax = fig.add_subplot()
-    ax.loglog(f, re_zc, color=C_ADM, lw=1.8, gid="re_Z_cA",
-              label=f"$\\mathrm{{Re}}(Z_{{c_A}})$, pure damper $b_c$ = {des.b_c_min:.4g} N s/m ($m_c = \\infty$)")
+    ax.loglog(
+        f,
+        re_zc,
+        color=C_ADM,
+        lw=1.8,
+        gid="re_Z_cA",
+        label=f"$\\mathrm{{Re}}(Z_{{c_A}})$, pure damper $b_c$ = {des.b_c_min:.4g} N s/m "
+        f"($m_c = \\infty$)",
+    )
     if re_zc_m is not None:
-        ax.loglog(f, re_zc_m, color=C_ADM, lw=1.1, ls="-.", gid="re_Z_cA_finite_mass",
-                  label=f"same $b_c$ with $m_c$ = {m_c_example:g} kg: below the bound near DC")
-    ax.loglog(f, rhs, color=C_BOUND, lw=2.0, ls="--", label="right-hand side of (21)", gid="bound_21")
+        ax.loglog(
+            f,
+            re_zc_m,
+            color=C_ADM,
+            lw=1.1,
+            ls="-.",
+            gid="re_Z_cA_finite_mass",
+            label=f"same $b_c$ with $m_c$ = {m_c_example:g} kg: below the bound near DC",
+        )
+    ax.loglog(
+        f, rhs, color=C_BOUND, lw=2.0, ls="--", label="right-hand side of (21)", gid="bound_21"
+    )
     if dc is not None:
         ax.axhline(dc, color=C_SOFT, lw=1.0, ls=":", gid="dc_limit_line")
-        ax.plot([f[0]], [dc], "s", color=C_SOFT, ms=6, zorder=5, clip_on=False, gid="dc_limit",
-                label=f"DC limit $b^2/(4(b+K_p-K_iT))$ = {dc:.4g} N s/m")
+        ax.plot(
+            [f[0]],
+            [dc],
+            "s",
+            color=C_SOFT,
+            ms=6,
+            zorder=5,
+            clip_on=False,
+            gid="dc_limit",
+            label=f"DC limit $b^2/(4(b+K_p-K_iT))$ = {dc:.4g} N s/m",
+        )
     ax.axhline(nyq, color=C_MARK, lw=1.0, ls=":", gid="nyquist_limit_line")
-    ax.plot([0.5 / T], [nyq], "o", color=C_MARK, ms=6, zorder=5, clip_on=False, gid="nyquist_limit",
-            label=f"Nyquist limit $2m(K_p-K_iT/2)/(bT)$ = {nyq:.4g} N s/m")
+    ax.plot(
+        [0.5 / T],
+        [nyq],
+        "o",
+        color=C_MARK,
+        ms=6,
+        zorder=5,
+        clip_on=False,
+        gid="nyquist_limit",
+        label=f"Nyquist limit $2m(K_p-K_iT/2)/(bT)$ = {nyq:.4g} N s/m",
+    )
     ax.axvline(0.5 / T, color="0.4", lw=0.9, ls="-.")
     lo = min(float(np.min(rhs)), dc if dc is not None else np.inf)
     hi = max(float(np.max(rhs[np.isfinite(rhs)])), nyq, des.b_c_min)
@@ -158,11 +226,23 @@ def bound21_plot(m: float, b: float, T: float, K_p: float, K_i: float, n: int = 
         hi = max(hi, float(np.max(re_zc_m)))
     ax.set_ylim(lo / 5.0, hi * 5.0)
     ax.set_xlim(f[0], 0.5 / T * 1.15)
-    ax.text(0.5 / T / 1.04, lo / 3.0, "Nyquist", rotation=90, ha="right", va="bottom", fontsize=8.5, color="0.3")
+    ax.text(
+        0.5 / T / 1.04,
+        lo / 3.0,
+        "Nyquist",
+        rotation=90,
+        ha="right",
+        va="bottom",
+        fontsize=8.5,
+        color="0.3",
+    )
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("damping (N s/m)")
-    ax.set_title(f"Admittance display, bound (21): $m$ = {m:g} kg, $b$ = {b:g} N s/m, $T$ = {T:g} s,\n"
-                 f"PI loop $K_p$ = {K_p:g} N s/m, $K_i$ = {K_i:g} N/m", fontsize=10.5)
+    ax.set_title(
+        f"Admittance display, bound (21): $m$ = {m:g} kg, $b$ = {b:g} N s/m, $T$ = {T:g} s,\n"
+        f"PI loop $K_p$ = {K_p:g} N s/m, $K_i$ = {K_i:g} N/m",
+        fontsize=10.5,
+    )
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2, fontsize=8.2, frameon=False)
     fig.tight_layout()
     return fig
@@ -217,10 +297,20 @@ def zwidth_plot(m: float, b: float, T: float, K_p: float, K_i: float, n: int = 1
     fig = plot_figure(size=(8.0, 4.3))
     axes = fig.subplots(1, 2, sharey=True)
     panels = [
-        (axes[0], zi, C_IMP, "Impedance display + spring-damper",
-         f"$k_c$ = {di.k_c_max:.4g} N/m, $b_c$ = {di.b_c:.4g} N s/m"),
-        (axes[1], za, C_ADM, "Admittance display + damper",
-         f"$b_c$ = {da.b_c_min:.4g} N s/m, $m_c = \\infty$"),
+        (
+            axes[0],
+            zi,
+            C_IMP,
+            "Impedance display + spring-damper",
+            f"$k_c$ = {di.k_c_max:.4g} N/m, $b_c$ = {di.b_c:.4g} N s/m",
+        ),
+        (
+            axes[1],
+            za,
+            C_ADM,
+            "Admittance display + damper",
+            f"$b_c$ = {da.b_c_min:.4g} N s/m, $m_c = \\infty$",
+        ),
     ]
     for ax, zw, color, title, coupling in panels:
         zf, zr = np.abs(zw.Z_free), np.abs(zw.Z_rigid)
@@ -229,9 +319,16 @@ def zwidth_plot(m: float, b: float, T: float, K_p: float, K_i: float, n: int = 1
         ax.loglog(f, zf, color=color, lw=1.4, ls="--", gid="Z_free")
         span = zwidth_db(zw)
         lo_db, hi_db = (f"{x:.3g}".replace("-", "\u2212") for x in (np.min(span), np.max(span)))
-        ax.text(0.94, 0.96, f"$|Z_{{rigid}}/Z_{{free}}|$ from {lo_db} to {hi_db} dB",
-                transform=ax.transAxes, fontsize=8.5, ha="right", va="top",
-                bbox={"facecolor": "white", "edgecolor": "0.8", "pad": 2.5})
+        ax.text(
+            0.94,
+            0.96,
+            f"$|Z_{{rigid}}/Z_{{free}}|$ from {lo_db} to {hi_db} dB",
+            transform=ax.transAxes,
+            fontsize=8.5,
+            ha="right",
+            va="top",
+            bbox={"facecolor": "white", "edgecolor": "0.8", "pad": 2.5},
+        )
         ax.set_xlim(f[0], 0.5 / T)
         ax.set_ylim(lo / 3.0, hi * 3.0)
         ax.set_title(f"{title}\n{coupling}", fontsize=9.5)
@@ -241,10 +338,23 @@ def zwidth_plot(m: float, b: float, T: float, K_p: float, K_i: float, n: int = 1
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    handles = [Line2D([], [], color="0.25", lw=1.8), Line2D([], [], color="0.25", lw=1.4, ls="--"),
-               Patch(facecolor="0.25", alpha=0.18)]
-    fig.legend(handles, ["$|Z_{rigid}|$: rigid environment", "$|Z_{free}|$: free environment",
-                         "Z-width (between the two)"], loc="lower center", ncol=3, fontsize=8.5, frameon=False)
+    handles = [
+        Line2D([], [], color="0.25", lw=1.8),
+        Line2D([], [], color="0.25", lw=1.4, ls="--"),
+        Patch(facecolor="0.25", alpha=0.18),
+    ]
+    fig.legend(
+        handles,
+        [
+            "$|Z_{rigid}|$: rigid environment",
+            "$|Z_{free}|$: free environment",
+            "Z-width (between the two)",
+        ],
+        loc="lower center",
+        ncol=3,
+        fontsize=8.5,
+        frameon=False,
+    )
     axes[0].set_ylabel("impedance felt by the operator (N s/m)")
     fig.tight_layout(rect=(0.0, 0.06, 1.0, 1.0))
     return fig
@@ -282,15 +392,45 @@ def zoh_comparison_plot(T: float, n: int = 600) -> Figure:
 
     fig = plot_figure(size=(7.0, 5.0))
     ax1, ax2 = fig.subplots(2, 1, sharex=True)
-    ax1.plot(f, np.abs(hx), color=C_BOUND, lw=2.4, alpha=0.35, label="true zero-order hold", gid="zoh_exact_magnitude")
-    ax1.plot(f, np.abs(h5), color=C_STIFF, lw=1.6, ls="--", label="approximation (5), $(z+1)/(2z)$", gid="zoh5_magnitude")
+    ax1.plot(
+        f,
+        np.abs(hx),
+        color=C_BOUND,
+        lw=2.4,
+        alpha=0.35,
+        label="true zero-order hold",
+        gid="zoh_exact_magnitude",
+    )
+    ax1.plot(
+        f,
+        np.abs(h5),
+        color=C_STIFF,
+        lw=1.6,
+        ls="--",
+        label="approximation (5), $(z+1)/(2z)$",
+        gid="zoh5_magnitude",
+    )
     ax1.set_ylabel("magnitude")
     ax1.set_ylim(0.0, 1.05)
     ax1.legend(loc="lower left")
-    ax2.plot(f, np.degrees(np.unwrap(np.angle(hx))), color=C_BOUND, lw=2.4, alpha=0.35, gid="zoh_exact_phase",
-             label="true zero-order hold")
-    ax2.plot(f, np.degrees(np.unwrap(np.angle(h5))), color=C_STIFF, lw=1.6, ls="--", gid="zoh5_phase",
-             label="approximation (5)")
+    ax2.plot(
+        f,
+        np.degrees(np.unwrap(np.angle(hx))),
+        color=C_BOUND,
+        lw=2.4,
+        alpha=0.35,
+        gid="zoh_exact_phase",
+        label="true zero-order hold",
+    )
+    ax2.plot(
+        f,
+        np.degrees(np.unwrap(np.angle(h5))),
+        color=C_STIFF,
+        lw=1.6,
+        ls="--",
+        gid="zoh5_phase",
+        label="approximation (5)",
+    )
     ax2.set_ylabel("phase (degrees)")
     ax2.set_ylim(-95.0, 5.0)
     ax2.set_yticks([-90, -60, -30, 0])

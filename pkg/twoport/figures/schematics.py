@@ -1,4 +1,6 @@
-"""The paper's Figs. 1-6 redrawn as block diagrams and mechanical schematics (schemdraw on a matplotlib canvas)."""
+"""The paper's Figs. 1-6 redrawn as block diagrams and mechanical schematics (schemdraw on a
+matplotlib canvas)."""
+
 from __future__ import annotations
 
 from matplotlib.figure import Figure
@@ -18,12 +20,14 @@ __all__ = [
 
 def _schemdraw():
     """Import schemdraw lazily (an optional dependency, like matplotlib)."""
-    return (require("schemdraw", "twoport.figures", "figures"),
-            require("schemdraw.elements", "twoport.figures", "figures"))
+    return (
+        require("schemdraw", "twoport.figures", "figures"),
+        require("schemdraw.elements", "twoport.figures", "figures"),
+    )
 
 
 def _damper_class():
-    """A dashpot (viscous damper) as a two-terminal schemdraw element, 1 unit long inside its leads."""
+    """A dashpot (viscous damper): a two-terminal schemdraw element, 1 unit long between leads."""
     _, elm = _schemdraw()
     from schemdraw.elements.elements import gap
     from schemdraw.segments import Segment
@@ -76,9 +80,22 @@ class _Sketch:
         self.fontsize = fontsize
 
     def line(self, p0, p1, **style):
-        return self.d.add(self.elm.Line().at(p0).to(p1).style(**style) if style else self.elm.Line().at(p0).to(p1))
+        return self.d.add(
+            self.elm.Line().at(p0).to(p1).style(**style) if style else self.elm.Line().at(p0).to(p1)
+        )
 
-    def arrow(self, p0, p1, label=None, loc="top", ofst=None, fontsize=None, lw=None, width=0.18, length=0.3):
+    def arrow(
+        self,
+        p0,
+        p1,
+        label=None,
+        loc="top",
+        ofst=None,
+        fontsize=None,
+        lw=None,
+        width=0.18,
+        length=0.3,
+    ):
         a = self.elm.Arrow(arrowwidth=width, arrowlength=length).at(p0).to(p1)
         if lw is not None:
             a.linewidth(lw)
@@ -87,7 +104,8 @@ class _Sketch:
         return self.d.add(a)
 
     def text(self, xy, s, fontsize=None, halign="center", valign="center", color=None, spacing=1.3):
-        """Text at ``xy`` (drawing units); lines of a multi-line ``s`` are spaced ``spacing`` x font size."""
+        """Text at ``xy`` (drawing units); lines of a multi-line ``s`` are spaced ``spacing`` x font
+        size."""
         from schemdraw.segments import SegmentText
 
         fs = fontsize or self.fontsize
@@ -96,8 +114,16 @@ class _Sketch:
         y0 = xy[1] + 0.5 * (len(lines) - 1) * lh
         e = self.elm.Element().at((0, 0)).theta(0)
         for i, line in enumerate(lines):
-            e.segments.append(SegmentText((xy[0], y0 - i * lh), line, align=(halign, valign),
-                                          fontsize=fs, color=color, rotation_global=False))
+            e.segments.append(
+                SegmentText(
+                    (xy[0], y0 - i * lh),
+                    line,
+                    align=(halign, valign),
+                    fontsize=fs,
+                    color=color,
+                    rotation_global=False,
+                )
+            )
         return self.d.add(e)
 
     def rect(self, x0, y0, x1, y1, ls="-", fill=None, lw=None, zorder=None):
@@ -124,7 +150,8 @@ class _Sketch:
         return self.d.add(self.elm.Dot(radius=0.07).at(xy).theta(0))
 
     def effort(self, x, y_top, y_bot, s, fontsize=None):
-        """Effort (force) across a pair of terminals: + at the top, - at the bottom, the name between."""
+        """Effort (force) across a pair of terminals: + at the top, - at the bottom, the name
+        between."""
         g = self.elm.Gap().at((x, y_top)).to((x, y_bot))
         g.label(["+", s, "\u2212"], fontsize=fontsize or self.fontsize, rotate=False)
         return self.d.add(g)
@@ -170,7 +197,7 @@ class _Sketch:
 
 
 def _port_pair(s, x0, x1, y_top, y_bot, effort, flow, flow_into_right, dots=(), effort_x=None):
-    """Two wires from x0 to x1 with an effort label between them and a flow arrow on the top wire."""
+    """Two wires from x0 to x1, an effort label between them and a flow arrow on the top wire."""
     s.line((x0, y_top), (x1, y_top))
     s.line((x0, y_bot), (x1, y_bot))
     xm = 0.5 * (x0 + x1) if effort_x is None else effort_x
@@ -185,6 +212,7 @@ def _port_pair(s, x0, x1, y_top, y_bot, effort, flow, flow_into_right, dots=(), 
 
 
 # ================================================================== diagrams
+
 
 @styled
 def fig1_haptic_simulation() -> Figure:
@@ -269,8 +297,17 @@ def _interface_chain(display_lines, coupling_lines, mid_effort, mid_flow, mid_fl
     s.box(0.0, -1.15, 2.8, 1.15, "Human\noperator")
     _port_pair(s, 2.8, 5.2, yt, yb, "$F_h$", "$v_h$", True, dots=[(5.2, yt), (5.2, yb)])
     s.box(5.2, -1.15, 8.6, 1.15, display_lines)
-    _port_pair(s, 8.6, 11.0, yt, yb, mid_effort, mid_flow, mid_flow_into_right,
-               dots=[(8.6, yt), (8.6, yb), (11.0, yt), (11.0, yb)])
+    _port_pair(
+        s,
+        8.6,
+        11.0,
+        yt,
+        yb,
+        mid_effort,
+        mid_flow,
+        mid_flow_into_right,
+        dots=[(8.6, yt), (8.6, yb), (11.0, yt), (11.0, yb)],
+    )
     s.box(11.0, -1.15, 14.4, 1.15, coupling_lines)
     _port_pair(s, 14.4, 16.8, yt, yb, "$F_e$", "$-v_e$", False, dots=[(14.4, yt), (14.4, yb)])
     s.box(16.8, -1.15, 19.6, 1.15, "Virtual\nenvironment")
@@ -292,9 +329,13 @@ def fig3_impedance_interface() -> Figure:
     -------
     matplotlib.figure.Figure
     """
-    return _interface_chain("Impedance\ndisplay (7)\n$Z_{d_I}(z),\\ ZOH(z)$",
-                            "Virtual\ncoupling (8)\n$Z_{c_I}(z)$",
-                            "$F_d$", "$v_d$", True)
+    return _interface_chain(
+        "Impedance\ndisplay (7)\n$Z_{d_I}(z),\\ ZOH(z)$",
+        "Virtual\ncoupling (8)\n$Z_{c_I}(z)$",
+        "$F_d$",
+        "$v_d$",
+        True,
+    )
 
 
 @styled
@@ -310,9 +351,13 @@ def fig5_admittance_interface() -> Figure:
     -------
     matplotlib.figure.Figure
     """
-    return _interface_chain("Admittance\ndisplay (16)\n$Z_{d_A}(z),\\ T(z)$",
-                            "Virtual\ncoupling (17)\n$Z_{c_A}(z)$",
-                            "$F_{meas}$", "$v_{com}$", True)
+    return _interface_chain(
+        "Admittance\ndisplay (16)\n$Z_{d_A}(z),\\ T(z)$",
+        "Virtual\ncoupling (17)\n$Z_{c_A}(z)$",
+        "$F_{meas}$",
+        "$v_{com}$",
+        True,
+    )
 
 
 @styled
@@ -333,8 +378,12 @@ def fig4_spring_damper_coupling() -> Figure:
     # rigid end bars
     s.line((xl, -1.55), (xl, 1.55), lw=3.0)
     s.line((xr, -1.55), (xr, 1.55), lw=3.0)
-    s.element(_spring_class(), (xl, ytop), (xr, ytop), label="$k_c$", loc="top", ofst=0.1, scale=1.8)
-    s.element(_damper_class(), (xl, ybot), (xr, ybot), label="$b_c$", loc="bottom", ofst=0.1, scale=1.6)
+    s.element(
+        _spring_class(), (xl, ytop), (xr, ytop), label="$k_c$", loc="top", ofst=0.1, scale=1.8
+    )
+    s.element(
+        _damper_class(), (xl, ybot), (xr, ybot), label="$b_c$", loc="bottom", ofst=0.1, scale=1.6
+    )
     # port variables: device on the left, environment on the right
     s.arrow((0.2, 0.0), (xl, 0.0), "$F_d$", loc="top", ofst=0.05)
     s.arrow((xr, 0.0), (10.2, 0.0), "$F_e$", loc="top", ofst=0.05)
@@ -373,7 +422,9 @@ def fig6_mass_damper_coupling() -> Figure:
     # damper in series with the free mass
     yb = -0.9
     xm0, xm1 = 8.0, 9.8
-    s.element(_damper_class(), (xn, yb), (xm0, yb), label="$b_c$", loc="bottom", ofst=0.1, scale=1.6)
+    s.element(
+        _damper_class(), (xn, yb), (xm0, yb), label="$b_c$", loc="bottom", ofst=0.1, scale=1.6
+    )
     s.rect(xm0, yb - 0.75, xm1, yb + 0.75, fill="#e8eef7", lw=2.0)
     s.text((0.5 * (xm0 + xm1), yb), "$m_c$", fontsize=15)
     return s.figure((-0.3, 10.3), (-2.1, 2.8))

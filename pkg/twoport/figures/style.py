@@ -1,4 +1,6 @@
-"""The one fixed matplotlib style of every figure, so the same figure renders to the same bytes on every run."""
+"""The one fixed matplotlib style of every figure, so the same figure renders to the same bytes on
+every run."""
+
 from __future__ import annotations
 
 import contextlib
@@ -49,7 +51,9 @@ _RC = {
     "lines.antialiased": True,
     "patch.antialiased": True,
     "axes.formatter.use_mathtext": True,
-    "axes.prop_cycle": matplotlib.cycler(color=["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#7f7f7f"]),
+    "axes.prop_cycle": matplotlib.cycler(
+        color=["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#7f7f7f"]
+    ),
 }
 
 # Colours used consistently across the plots.

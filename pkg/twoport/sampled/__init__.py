@@ -116,6 +116,7 @@ difference equations), ``loop`` (the closed-loop matrix and its poles),
 ``timeseries`` (simulation, passivity observer, the growth-rate fit) and
 ``search`` (worst termination, stability limits).
 """
+
 from .._optional import require
 
 require("scipy", "twoport.sampled")  # before the modules below import it
@@ -126,8 +127,15 @@ from .plant import device_response, plant_zoh  # noqa: E402
 from .controllers import controller_frequency_response, controller_ss  # noqa: E402
 from .loop import ClosedLoopPoles, closed_loop_matrix, closed_loop_poles  # noqa: E402
 from .timeseries import SimResult, growth_rate, passivity_observer, simulate_loop  # noqa: E402
-from .search import (DEFAULT_FAMILY, StableRange, TerminationFamily, WorstCase, max_stable_k_c,  # noqa: E402
-                     min_stable_b_c, worst_termination)
+from .search import (  # noqa: E402
+    DEFAULT_FAMILY,
+    StableRange,
+    TerminationFamily,
+    WorstCase,
+    max_stable_k_c,
+    min_stable_b_c,
+    worst_termination,
+)
 
 __all__ = [
     "Human",

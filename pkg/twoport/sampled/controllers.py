@@ -1,4 +1,5 @@
-"""The sampled controllers: the coupling (8) or the PI loop (13) with the coupling (17), and the environment,
+"""The sampled controllers: the coupling (8) or the PI loop (13) with the coupling (17), and the
+environment,
 written once as the per-sample difference equations a haptic program would run.
 
 Each controller step is ``step(xc, y) -> (xc_next, F_d, v_e)`` with
@@ -6,6 +7,7 @@ Each controller step is ``step(xc, y) -> (xc_next, F_d, v_e)`` with
 matrices are read off by applying a step to unit vectors
 (:func:`controller_ss`): the loop analysed is the loop simulated.
 """
+
 from __future__ import annotations
 
 import math
@@ -64,7 +66,9 @@ def _impedance_step(iface, env, xc, y):
         return np.array([s + T * vd]), u, 0.0
     if env.kind == "wall":
         s, q = xc
-        Bw = env.B_e + 0.5 * env.K_e * T  # trapezoidal spring = rectangular spring + K_e T/2 of damping
+        Bw = (
+            env.B_e + 0.5 * env.K_e * T
+        )  # trapezoidal spring = rectangular spring + K_e T/2 of damping
         ve = (k_c * s - env.K_e * q + b_c * vd) / (b_c + Bw)
         u = k_c * s + b_c * (vd - ve)
         return np.array([s + T * (vd - ve), q + T * ve]), u, ve
@@ -116,7 +120,7 @@ def _admittance_step(iface, env, xc, y):
 
 
 def step(iface, env, xc, y):
-    """One controller sample: returns ``(xc_next, F_d, v_e)`` (``v_e``: environment-side velocity)."""
+    """One controller sample: ``(xc_next, F_d, v_e)`` (``v_e``: the environment-side velocity)."""
     if isinstance(iface, ImpedanceInterface):
         return _impedance_step(iface, env, xc, y)
     return _admittance_step(iface, env, xc, y)
@@ -164,7 +168,9 @@ def controller_frequency_response(iface, env: Environment, w, signal: str = "v")
     if signal not in ("v", "F"):
         raise ValueError(f"signal must be 'v' or 'F', got {signal!r}")
     if isinstance(iface, ImpedanceInterface) and iface.sensing == "position" and signal == "v":
-        raise ValueError("sensing='position' reads position, not velocity: its response to v is not defined")
+        raise ValueError(
+            "sensing='position' reads position, not velocity: its response to v is not defined"
+        )
     ss = controller_ss(iface, env)
     T = iface.T
     z = np.exp(1j * np.asarray(w, dtype=float) * T)

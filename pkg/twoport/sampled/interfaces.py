@@ -1,4 +1,6 @@
-"""The two sampled haptic interfaces (device + display + coupling) and the loop's argument checks, written once."""
+"""The two sampled haptic interfaces (device + display + coupling) and the loop's argument checks,
+written once."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -44,7 +46,8 @@ class ImpedanceInterface:
 
 @dataclass(frozen=True)
 class AdmittanceInterface:
-    """Admittance display (13) + mass-damper coupling (17), sampled at ``T``; ``m_c = inf`` is a pure damper."""
+    """Admittance display (13) + mass-damper coupling (17), sampled at ``T``; ``m_c = inf`` is a
+    pure damper."""
 
     m: float
     b: float
@@ -66,7 +69,6 @@ class AdmittanceInterface:
     display = "admittance"
 
 
-
 #: The two models of the loop: the true sampled-data loop and the paper's (Tustin device, hold (5)).
 MODELS = ("exact", "paper")
 
@@ -74,18 +76,25 @@ MODELS = ("exact", "paper")
 def check_iface(iface):
     """``iface`` must be one of the two interfaces."""
     if not isinstance(iface, (ImpedanceInterface, AdmittanceInterface)):
-        raise ValueError(f"iface must be an ImpedanceInterface or AdmittanceInterface, "
-                         f"got {type(iface).__name__}")
+        raise ValueError(
+            f"iface must be an ImpedanceInterface or AdmittanceInterface, "
+            f"got {type(iface).__name__}"
+        )
 
 
 def check_env(iface, env):
     """``env`` must be an :class:`Environment` the interface can render."""
     if not isinstance(env, Environment):
         raise ValueError(f"env must be an Environment, got {type(env).__name__}")
-    if (isinstance(iface, ImpedanceInterface) and iface.sensing == "position"
-            and env.kind not in ("free", "rigid")):
-        raise ValueError("sensing='position' (Colgate-Schenkel wall) supports only the 'free' "
-                         "and 'rigid' environments")
+    if (
+        isinstance(iface, ImpedanceInterface)
+        and iface.sensing == "position"
+        and env.kind not in ("free", "rigid")
+    ):
+        raise ValueError(
+            "sensing='position' (Colgate-Schenkel wall) supports only the 'free' "
+            "and 'rigid' environments"
+        )
 
 
 def check_human(human):
@@ -104,8 +113,10 @@ def check_delay(delay) -> int:
 def check_model(model) -> str:
     """``model`` must be one of :data:`MODELS`."""
     if model not in MODELS:
-        raise ValueError(f"model must be 'exact' (true sampled-data loop) or 'paper' "
-                         f"(Tustin + (5)), got {model!r}")
+        raise ValueError(
+            f"model must be 'exact' (true sampled-data loop) or 'paper' "
+            f"(Tustin + (5)), got {model!r}"
+        )
     return model
 
 

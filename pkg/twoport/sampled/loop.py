@@ -1,4 +1,6 @@
-"""The closed loop ``xi[k+1] = Phi xi[k]`` (plant, held force, delay register, controller) and its poles."""
+"""The closed loop ``xi[k+1] = Phi xi[k]`` (plant, held force, delay register, controller) and its
+poles."""
+
 from __future__ import annotations
 
 import math
@@ -23,13 +25,15 @@ def _layout(iface, env, delay):
 
 
 def phi_batch(iface, env, m_h, b_h, k_h, delay, model="exact"):
-    """Closed-loop matrices for a batch of operators: ``Phi (N, n, n)``, state scales ``(N, n)``, ``drop_x (N,)``."""
+    """Closed-loop matrices for a batch of operators: ``Phi (N, n, n)``, state scales ``(N, n)``,
+    ``drop_x (N,)``."""
     Phi, scale, reads_x = assemble(iface, env, loop_plant(iface, m_h, b_h, k_h, model), delay)
     return Phi, scale, (np.atleast_1d(np.asarray(k_h, dtype=float)) == 0) & (not reads_x)
 
 
 def assemble(iface, env, plant, delay):
-    """Stack a batch of plants (from :func:`~twoport.sampled.plant.loop_plant`) with the controller of ``(iface, env)``.
+    """Stack a batch of plants (from :func:`~twoport.sampled.plant.loop_plant`) with the controller
+    of ``(iface, env)``.
 
     Returns ``Phi``, the state scales and whether the controller reads the position ``x``.
     """
@@ -44,13 +48,16 @@ def assemble(iface, env, plant, delay):
     n = i_c + nc
     eye = np.eye(n)
     DcDa = np.einsum("j,nj->n", Dc, Da)  # (N,)
-    # controller output fc = Cc xc + Dc y with y = Cy p + Dp u_prev + Da f, f = alpha u + beta u_prev
+    # controller output fc = Cc xc + Dc y with y = Cy p + Dp u_prev + Da f, f = alpha u + beta
+    # u_prev
     base = np.zeros((N, n))
     base[:, 0:2] = np.einsum("j,njk->nk", Dc, Cy)
     base[:, i_f] = np.einsum("j,nj->n", Dc, Dp) + beta * DcDa
     base[:, i_c:] = Cc
     if delay == 0:
-        fc = base / (1.0 - alpha * DcDa)[:, None]  # u = fc: the algebraic loop solved (paper's model only)
+        fc = (
+            base / (1.0 - alpha * DcDa)[:, None]
+        )  # u = fc: the algebraic loop solved (paper's model only)
         urow = fc
     else:
         fc = base + (alpha * DcDa)[:, None] * eye[i_q][None, :]
@@ -79,7 +86,8 @@ def assemble(iface, env, plant, delay):
 
 
 def closed_loop_matrix(iface, human: Human, env: Environment, delay: int = 0, model: str = "exact"):
-    """The discrete closed loop ``xi[k+1] = Phi xi[k]``: the true sampled-data loop (``model='exact'``) or the paper's model of it (``model='paper'``).
+    """The discrete closed loop ``xi[k+1] = Phi xi[k]``: the true sampled-data loop
+    (``model='exact'``) or the paper's model of it (``model='paper'``).
 
     State ``xi = [x, v, F_prev, (F_next if delay = 1), controller states]``:
     handle position and velocity, the force held on the previous interval
@@ -159,7 +167,9 @@ class ClosedLoopPoles:
     zeta: float
 
 
-def closed_loop_poles(iface, human: Human, env: Environment, delay: int = 0, model: str = "exact") -> ClosedLoopPoles:
+def closed_loop_poles(
+    iface, human: Human, env: Environment, delay: int = 0, model: str = "exact"
+) -> ClosedLoopPoles:
     """Closed-loop poles for one termination (see :class:`ClosedLoopPoles`).
 
     ``model='exact'``: the true sampled-data loop; ``model='paper'``: the
@@ -170,6 +180,11 @@ def closed_loop_poles(iface, human: Human, env: Environment, delay: int = 0, mod
     rad, zeta, nul, _ = metrics(Phi, scale, drop)
     r = float(rad[0])
     rate = math.log(r) / iface.T if r > 0 else -math.inf
-    return ClosedLoopPoles(np.sort_complex(np.linalg.eigvals(Phi[0])), int(nul[0]), r, bool(r < 1.0), rate,
-                           float(zeta[0]))
-
+    return ClosedLoopPoles(
+        np.sort_complex(np.linalg.eigvals(Phi[0])),
+        int(nul[0]),
+        r,
+        bool(r < 1.0),
+        rate,
+        float(zeta[0]),
+    )

@@ -1,4 +1,5 @@
-"""The plant: device (3) gripped by the operator, discretised exactly (the one zero-order-hold path) or by
+"""The plant: device (3) gripped by the operator, discretised exactly (the one zero-order-hold path)
+or by
 the paper's Tustin rule (4).
 
 The continuous model is written once (:func:`continuous_plant`); the exact
@@ -7,6 +8,7 @@ caller: the closed-loop matrix, the worst-case search and the time
 simulation); the paper's model applies the bilinear transform to the same
 matrices.
 """
+
 from __future__ import annotations
 
 import numpy as np
@@ -21,7 +23,8 @@ __all__ = ["plant_zoh", "device_response"]
 
 
 def expm(X):
-    """Matrix exponential of a stack ``(..., n, n)`` of small matrices: scaling and squaring with a degree-16
+    """Matrix exponential of a stack ``(..., n, n)`` of small matrices: scaling and squaring with a
+    degree-16
     Taylor polynomial, carried as ``exp(X) - I``.
 
     Each matrix is scaled by ``2^-s`` to a norm below 1/4 (truncation error
@@ -39,7 +42,7 @@ def expm(X):
     N = A.shape[0]
     nrm = np.abs(A).sum(axis=2).max(axis=1)
     s = np.maximum(0, np.ceil(np.log2(np.maximum(nrm, 1e-300) / 0.25))).astype(int)
-    A = A / (2.0 ** s)[:, None, None]
+    A = A / (2.0**s)[:, None, None]
     term = A.copy()
     R = A.copy()
     for k in range(2, 17):
@@ -52,7 +55,8 @@ def expm(X):
 
 
 def exact_zoh(A, B, T, scale=None):
-    """Exact zero-order-hold equivalent ``Ad = exp(A T)``, ``Bd = int_0^T exp(A t) dt B``, batched over the
+    """Exact zero-order-hold equivalent ``Ad = exp(A T)``, ``Bd = int_0^T exp(A t) dt B``, batched
+    over the
     leading axes of ``A (..., n, n)`` and ``B (..., n, k)``.
 
     Both come from one exponential of the augmented matrix
@@ -184,7 +188,8 @@ def plant_zoh(m: float, b: float, T: float, human: Human = Human()):
 
 
 def device_response(w, m: float, b: float, T: float, human: Human = Human(), model: str = "exact"):
-    """Sampled velocity per unit commanded force, ``Y(z) = -v/F_d`` at ``z = exp(j w T)`` (device + operator).
+    """Sampled velocity per unit commanded force, ``Y(z) = -v/F_d`` at ``z = exp(j w T)`` (device +
+    operator).
 
     ``model='exact'``: the zero-order-hold equivalent of the continuous
     plant, ``-e_v (z I - Ad)^-1 Bd`` (what the true loop sees);

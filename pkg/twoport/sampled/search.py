@@ -1,4 +1,5 @@
 """The worst termination of a passive family and the stability limits of the couplings over it."""
+
 from __future__ import annotations
 
 import math
@@ -9,19 +10,32 @@ from scipy.optimize import minimize
 
 from .. import _validate as check
 from ..design import design_admittance, design_impedance
-from .interfaces import AdmittanceInterface, ImpedanceInterface, check_delay, check_iface, check_model
+from .interfaces import (
+    AdmittanceInterface,
+    ImpedanceInterface,
+    check_delay,
+    check_iface,
+    check_model,
+)
 from .loop import assemble, closed_loop_poles, metrics, phi_batch
 from .plant import loop_plant
 from .terminations import ENV_KINDS, Environment, Human
 
-__all__ = ["TerminationFamily", "DEFAULT_FAMILY", "WorstCase", "worst_termination", "StableRange",
-           "max_stable_k_c", "min_stable_b_c"]
+__all__ = [
+    "TerminationFamily",
+    "DEFAULT_FAMILY",
+    "WorstCase",
+    "worst_termination",
+    "StableRange",
+    "max_stable_k_c",
+    "min_stable_b_c",
+]
 
 
 def _zero_log_map(u, hi, decades=4.0):
-    """Map ``u`` in [0, 1] onto [0, hi], logarithmic over ``decades`` decades, with ``u = 0 -> 0``."""
+    """Map ``u`` in [0, 1] onto [0, hi], logarithmic over ``decades`` decades, ``u = 0 -> 0``."""
     u = np.clip(u, 0.0, 1.0)
-    return hi * (10.0 ** (decades * u) - 1.0) / (10.0 ** decades - 1.0)
+    return hi * (10.0 ** (decades * u) - 1.0) / (10.0**decades - 1.0)
 
 
 def _log_map(u, lo, hi):
@@ -67,20 +81,28 @@ class TerminationFamily:
             raise ValueError(f"m_e_min must be < m_e_max, got {self.m_e_min} and {self.m_e_max}")
         envs = tuple(self.environments)
         if not envs or any(e not in ENV_KINDS for e in envs):
-            raise ValueError(f"environments must be a non-empty subset of {ENV_KINDS}, got {self.environments!r}")
+            raise ValueError(
+                f"environments must be a non-empty subset of {ENV_KINDS}, got {self.environments!r}"
+            )
         object.__setattr__(self, "environments", envs)
         for name in ("n_mass", "n_spring", "n_damper"):
             check.integer(name, getattr(self, name), 2)
 
     def human(self, u):
         """Operator for the unit-cube coordinates ``u = (u_m, u_b, u_k)``."""
-        return Human(float(_zero_log_map(u[0], self.m_h_max)), float(_zero_log_map(u[1], self.b_h_max)),
-                     float(_zero_log_map(u[2], self.k_h_max)))
+        return Human(
+            float(_zero_log_map(u[0], self.m_h_max)),
+            float(_zero_log_map(u[1], self.b_h_max)),
+            float(_zero_log_map(u[2], self.k_h_max)),
+        )
 
     def env(self, kind, u=()):
-        """Environment of ``kind`` for its unit-cube coordinates (wall: ``(u_K, u_B)``, mass: ``(u_m,)``)."""
+        """Environment of ``kind`` for its unit-cube coordinates (wall: ``(u_K, u_B)``, mass:
+        ``(u_m,)``)."""
         if kind == "wall":
-            return Environment.wall(float(_zero_log_map(u[0], self.K_e_max)), float(_zero_log_map(u[1], self.B_e_max)))
+            return Environment.wall(
+                float(_zero_log_map(u[0], self.K_e_max)), float(_zero_log_map(u[1], self.B_e_max))
+            )
         if kind == "mass":
             return Environment.mass(float(_log_map(u[0], self.m_e_min, self.m_e_max)))
         return Environment(kind)
@@ -98,7 +120,8 @@ class TerminationFamily:
         return np.zeros((1, 0))
 
 
-#: The default family of passive terminations: m_h in [0, 1] kg, b_h in [0, 50] N s/m, k_h in [0, 1e5] N/m, every environment kind.
+#: The default family of passive terminations: m_h in [0, 1] kg, b_h in [0, 50] N s/m, k_h in [0,
+#: 1e5] N/m, every environment kind.
 DEFAULT_FAMILY = TerminationFamily()
 
 
@@ -133,7 +156,8 @@ def _family_for(iface, family):
 
 
 def _grid_search(iface, family, delay, model):
-    """For each environment kind, the worst grid point: list of (zeta, radius, u_human, kind, u_env)."""
+    """For each environment kind, the worst grid point: list of (zeta, radius, u_human, kind,
+    u_env)."""
     U = family._human_grid()
     mh = _zero_log_map(U[:, 0], family.m_h_max)
     bh = _zero_log_map(U[:, 1], family.b_h_max)
@@ -163,9 +187,11 @@ def _metrics_at(iface, family, kind, uh, ue, delay, model):
 _NM_EVALS = 30  # Nelder-Mead evaluations per searched parameter
 
 
-def worst_termination(iface, family: TerminationFamily = DEFAULT_FAMILY, delay: int = 0,
-                      model: str = "exact") -> WorstCase:
-    """The termination of ``family`` with the smallest closed-loop damping ratio (the least stable one).
+def worst_termination(
+    iface, family: TerminationFamily = DEFAULT_FAMILY, delay: int = 0, model: str = "exact"
+) -> WorstCase:
+    """The termination of ``family`` with the smallest closed-loop damping ratio (the least stable
+    one).
 
     A grid search over every environment kind, then (``family.refine``) a
     bounded Nelder-Mead minimisation of the damping ratio from the worst
@@ -191,10 +217,22 @@ def worst_termination(iface, family: TerminationFamily = DEFAULT_FAMILY, delay: 
                 return _metrics_at(iface, family, kind, xx[:nh], xx[nh:], delay, model)[0]
 
             d = len(x0)
-            simplex = [x0] + [np.clip(x0 + 0.08 * np.eye(d)[i] * (1 if x0[i] < 0.5 else -1), 0, 1) for i in range(d)]
-            res = minimize(f, x0, method="Nelder-Mead", bounds=[(0.0, 1.0)] * d,
-                           options={"initial_simplex": np.array(simplex), "xatol": 1e-3, "fatol": 1e-9,
-                                    "maxfev": _NM_EVALS * d})
+            simplex = [x0] + [
+                np.clip(x0 + 0.08 * np.eye(d)[i] * (1 if x0[i] < 0.5 else -1), 0, 1)
+                for i in range(d)
+            ]
+            res = minimize(
+                f,
+                x0,
+                method="Nelder-Mead",
+                bounds=[(0.0, 1.0)] * d,
+                options={
+                    "initial_simplex": np.array(simplex),
+                    "xatol": 1e-3,
+                    "fatol": 1e-9,
+                    "maxfev": _NM_EVALS * d,
+                },
+            )
             xr = np.clip(res.x, 0.0, 1.0)
             zr, rr = _metrics_at(iface, family, kind, xr[:nh], xr[nh:], delay, model)
             if zr < best[0]:
@@ -206,6 +244,7 @@ def worst_termination(iface, family: TerminationFamily = DEFAULT_FAMILY, delay: 
 
 
 # ------------------------------------------------------ stability limits
+
 
 @dataclass(frozen=True)
 class StableRange:
@@ -223,7 +262,8 @@ class StableRange:
 
 
 def _per_termination_limit(make, human, env, delay, model, stable, unstable, rtol):
-    """Bisection (geometric) for one termination between a ``stable`` and an ``unstable`` parameter value."""
+    """Bisection (geometric) for one termination between a ``stable`` and an ``unstable`` parameter
+    value."""
     a, c = stable, unstable
     while abs(math.log(c / a)) > rtol:
         mid = math.sqrt(a * c)
@@ -234,7 +274,9 @@ def _per_termination_limit(make, human, env, delay, model, stable, unstable, rto
     return a
 
 
-def _worst_limit(make, family, delay, model, stable_end, unstable_end, increasing, rtol, max_iter=6):
+def _worst_limit(
+    make, family, delay, model, stable_end, unstable_end, increasing, rtol, max_iter=6
+):
     """Limit over the family between a stable and an unstable parameter value.
 
     1. bisection with the grid-only search (cheap) to 10 %;
@@ -246,7 +288,12 @@ def _worst_limit(make, family, delay, model, stable_end, unstable_end, increasin
     coarse = replace(family, refine=False)
     w_s = worst_termination(make(stable_end), coarse, delay, model)
     if not w_s.stable:
-        return StableRange(math.nan, w_s, "the stable end of the searched range is already unstable for some termination of the family")
+        return StableRange(
+            math.nan,
+            w_s,
+            "the stable end of the searched range is already unstable for some termination of "
+            "the family",
+        )
     w_u = worst_termination(make(unstable_end), coarse, delay, model)
     if w_u.stable:
         w_u = worst_termination(make(unstable_end), family, delay, model)
@@ -264,7 +311,9 @@ def _worst_limit(make, family, delay, model, stable_end, unstable_end, increasin
         worst = worst_termination(make(c), coarse, delay, model)
     lim = a
     for _ in range(max_iter):
-        lim = _per_termination_limit(make, worst.human, worst.env, delay, model, stable_end, c, rtol)
+        lim = _per_termination_limit(
+            make, worst.human, worst.env, delay, model, stable_end, c, rtol
+        )
         probe = lim * (1.0 - 10 * rtol) if increasing else lim * (1.0 + 10 * rtol)
         w = worst_termination(make(probe), family, delay, model)
         if w.stable:
@@ -273,10 +322,21 @@ def _worst_limit(make, family, delay, model, stable_end, unstable_end, increasin
     return StableRange(lim, worst, "the family search did not settle")
 
 
-def max_stable_k_c(m: float, b: float, T: float, b_c: float, k_c_start: float | None = None,
-                   k_c_stop: float | None = None, family: TerminationFamily = DEFAULT_FAMILY, delay: int = 0,
-                   rtol: float = 1e-6, model: str = "exact", sensing: str = "velocity") -> StableRange:
-    """The largest spring stiffness ``k_c`` (N/m) for which the loop is stable for every termination found in ``family``.
+def max_stable_k_c(
+    m: float,
+    b: float,
+    T: float,
+    b_c: float,
+    k_c_start: float | None = None,
+    k_c_stop: float | None = None,
+    family: TerminationFamily = DEFAULT_FAMILY,
+    delay: int = 0,
+    rtol: float = 1e-6,
+    model: str = "exact",
+    sensing: str = "velocity",
+) -> StableRange:
+    """The largest spring stiffness ``k_c`` (N/m) for which the loop is stable for every termination
+    found in ``family``.
 
     ``sensing='velocity'``: the coupling (8) with damping ``b_c``; the
     paper's counterpart is :func:`twoport.design_impedance` (``k_c_max``
@@ -311,11 +371,22 @@ def max_stable_k_c(m: float, b: float, T: float, b_c: float, k_c_start: float | 
     return _worst_limit(make, family, check_delay(delay), check_model(model), lo, hi, True, rtol)
 
 
-def min_stable_b_c(m: float, b: float, T: float, K_p: float, K_i: float, m_c: float = math.inf,
-                   b_c_start: float | None = None, b_c_stop: float | None = None,
-                   family: TerminationFamily = DEFAULT_FAMILY, delay: int = 0, rtol: float = 1e-6,
-                   model: str = "exact") -> StableRange:
-    """The smallest coupling damping ``b_c`` (N s/m) of the mass-damper (17) for which the true admittance loop is stable for every termination found in ``family``.
+def min_stable_b_c(
+    m: float,
+    b: float,
+    T: float,
+    K_p: float,
+    K_i: float,
+    m_c: float = math.inf,
+    b_c_start: float | None = None,
+    b_c_stop: float | None = None,
+    family: TerminationFamily = DEFAULT_FAMILY,
+    delay: int = 0,
+    rtol: float = 1e-6,
+    model: str = "exact",
+) -> StableRange:
+    """The smallest coupling damping ``b_c`` (N s/m) of the mass-damper (17) for which the true
+    admittance loop is stable for every termination found in ``family``.
 
     The paper's counterpart is :func:`twoport.design_admittance`
     (``b_c_min`` from (21)).  Bisection between ``b_c_stop``, which must be

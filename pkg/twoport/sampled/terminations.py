@@ -1,4 +1,6 @@
-"""Terminations of the sampled-data loop: the passive operator grip and the passive discrete environment."""
+"""Terminations of the sampled-data loop: the passive operator grip and the passive discrete
+environment."""
+
 from __future__ import annotations
 
 import math
@@ -14,7 +16,8 @@ ENV_KINDS = ("free", "rigid", "wall", "mass")
 
 @dataclass(frozen=True)
 class Human:
-    """A passive operator grip: hand mass ``m_h`` (kg) on the handle, damper ``b_h`` (N s/m) and spring ``k_h`` (N/m) to a fixed hand anchor.
+    """A passive operator grip: hand mass ``m_h`` (kg) on the handle, damper ``b_h`` (N s/m) and
+    spring ``k_h`` (N/m) to a fixed hand anchor.
 
     All three are >= 0 and finite; ``Human()`` is no contact.
     """
@@ -29,7 +32,8 @@ class Human:
         object.__setattr__(self, "k_h", check.nonnegative("k_h", self.k_h, "N/m"))
 
     def label(self) -> str:
-        """A short description, 3 significant digits; values below 1e-4 kg, 1e-3 N s/m, 0.1 N/m print as 0."""
+        """A short description, 3 significant digits; values below 1e-4 kg, 1e-3 N s/m, 0.1 N/m
+        print as 0."""
         m_h, b_h, k_h = _tiny(self.m_h, 1e-4), _tiny(self.b_h, 1e-3), _tiny(self.k_h, 0.1)
         if m_h == 0 and b_h == 0 and k_h == 0:
             return "no contact"
@@ -92,7 +96,8 @@ class Environment:
 
     @classmethod
     def wall(cls, K_e: float, B_e: float = 0.0):
-        """A virtual wall, ``Z_e = B_e + K_e (T/2)(z + 1)/(z - 1)`` (passive for all ``K_e, B_e >= 0``)."""
+        """A virtual wall, ``Z_e = B_e + K_e (T/2)(z + 1)/(z - 1)`` (passive for all ``K_e, B_e >=
+        0``)."""
         return cls("wall", K_e=K_e, B_e=B_e)
 
     @classmethod
@@ -101,10 +106,10 @@ class Environment:
         return cls("mass", m_e=m_e)
 
     def label(self) -> str:
-        """A short description, 3 significant digits; values below 0.1 N/m and 1e-3 N s/m print as 0."""
+        """A short description, 3 significant digits; values below 0.1 N/m and 1e-3 N s/m print as
+        0."""
         if self.kind == "wall":
             return f"wall K_e={_tiny(self.K_e, 0.1):.3g} N/m, B_e={_tiny(self.B_e, 1e-3):.3g} N s/m"
         if self.kind == "mass":
             return f"virtual mass m_e={self.m_e:.3g} kg"
         return self.kind
-

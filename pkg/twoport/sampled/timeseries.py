@@ -1,5 +1,7 @@
-"""Time series of the sampled-data loop: the simulation with its exact energy flows, the passivity observer,
+"""Time series of the sampled-data loop: the simulation with its exact energy flows, the passivity
+observer,
 and the one growth-rate fit of the library."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -17,7 +19,8 @@ __all__ = ["SimResult", "simulate_loop", "passivity_observer", "growth_rate"]
 
 @dataclass(frozen=True)
 class SimResult:
-    """A simulation of the sampled-data loop; arrays at the sample instants ``t[k] = k T`` (``n + 1`` values).
+    """A simulation of the sampled-data loop; arrays at the sample instants ``t[k] = k T`` (``n +
+    1`` values).
 
     ``x, v``: handle position (m, from the hand anchor) and velocity (m/s);
     ``F_d``: the force held on ``[t[k], t[k+1])`` (N); ``F_h``: operator force
@@ -48,7 +51,6 @@ class SimResult:
     fine: dict = field(default_factory=dict)
 
 
-
 def _van_loan(A, Q, h):
     """``int_0^h exp(A' t) Q exp(A t) dt`` by Van Loan's block exponential."""
     n = A.shape[0]
@@ -62,7 +64,8 @@ def _van_loan(A, Q, h):
 
 
 def _velocity_gram(m, b, human, h):
-    """``Wv`` with ``int_0^h v^2 dt = xi' Wv xi`` over one hold interval, ``xi = [x, v, F_d]`` at its start."""
+    """``Wv`` with ``int_0^h v^2 dt = xi' Wv xi`` over one hold interval, ``xi = [x, v, F_d]`` at
+    its start."""
     A, Bu, *_ = continuous_plant(m, b, human.m_h, human.b_h, human.k_h)
     Aa = np.zeros((3, 3))  # the state [x, v] augmented by the held force
     Aa[:2, :2] = A[0]
@@ -95,13 +98,24 @@ def passivity_observer(F, vel, T: float):
     F = np.asarray(F, dtype=float)
     vel = np.asarray(vel, dtype=float)
     if F.shape != vel.shape or F.ndim != 1:
-        raise ValueError(f"F and vel must be 1-D arrays of the same length, got shapes {F.shape} and {vel.shape}")
+        raise ValueError(
+            f"F and vel must be 1-D arrays of the same length, got shapes {F.shape} and {vel.shape}"
+        )
     return T * np.cumsum(F * vel)
 
 
-
-def simulate_loop(iface, human: Human, env: Environment, duration: float, x0: float = 0.0, v0: float = 0.0,
-             delay: int = 0, substeps: int = 1, xc0=None, F_prev0: float = 0.0) -> SimResult:
+def simulate_loop(
+    iface,
+    human: Human,
+    env: Environment,
+    duration: float,
+    x0: float = 0.0,
+    v0: float = 0.0,
+    delay: int = 0,
+    substeps: int = 1,
+    xc0=None,
+    F_prev0: float = 0.0,
+) -> SimResult:
     """Simulate the sampled-data loop for ``duration`` seconds (``round(duration/T)`` samples).
 
     The plant is propagated exactly (ZOH equivalent over ``T/substeps``);
@@ -130,12 +144,16 @@ def simulate_loop(iface, human: Human, env: Environment, duration: float, x0: fl
     """
     delay, _ = check_loop(iface, human, env, delay)
     duration = check.positive("duration", duration, "s")
-    x0, v0, F_prev0 = (check.finite_real(n, a) for n, a in (("x0", x0), ("v0", v0), ("F_prev0", F_prev0)))
+    x0, v0, F_prev0 = (
+        check.finite_real(n, a) for n, a in (("x0", x0), ("v0", v0), ("F_prev0", F_prev0))
+    )
     substeps = check.integer("substeps", substeps, 1)
     T = iface.T
     nsteps = int(round(duration / T))
     if nsteps < 1:
-        raise ValueError(f"duration must cover at least one sample period T = {T:.6g} s, got {duration}")
+        raise ValueError(
+            f"duration must cover at least one sample period T = {T:.6g} s, got {duration}"
+        )
     xc = _initial_controller_state(iface, env, x0, xc0)
     m, b, h = iface.m, iface.b, T / substeps
     Ad, Bd, Cy, Dy, M = (a[0] for a in zoh_plant(m, b, h, human.m_h, human.b_h, human.k_h))
@@ -172,10 +190,31 @@ def simulate_loop(iface, human: Human, env: Environment, duration: float, x0: fl
     # the device's share of the dissipation is b/(b + b_h) of D.
     Wd = 0.5 * m * vel**2
     E_port = (Wd - Wd[0]) + (D * (b / Bt) if Bt > 0 else 0.0) + E_act
-    fine = {} if substeps == 1 else {"t": np.arange(fine.shape[0]) * h, "x": fine[:, 0], "v": fine[:, 1],
-                                     "F_d": fine[:, 2]}
-    return SimResult(np.arange(n1) * T, x, vel, F_d, F_h, v_e, W, D, E_act, E_port,
-                     passivity_observer(F_h, vel, T), XC, fine)
+    fine = (
+        {}
+        if substeps == 1
+        else {
+            "t": np.arange(fine.shape[0]) * h,
+            "x": fine[:, 0],
+            "v": fine[:, 1],
+            "F_d": fine[:, 2],
+        }
+    )
+    return SimResult(
+        np.arange(n1) * T,
+        x,
+        vel,
+        F_d,
+        F_h,
+        v_e,
+        W,
+        D,
+        E_act,
+        E_port,
+        passivity_observer(F_h, vel, T),
+        XC,
+        fine,
+    )
 
 
 def growth_rate(t, y, n_windows: int = 20, fit_from: float = 0.5) -> float:
@@ -191,7 +230,10 @@ def growth_rate(t, y, n_windows: int = 20, fit_from: float = 0.5) -> float:
     if t.shape != y.shape or t.ndim != 1:
         raise ValueError("t and y must be 1-D arrays of the same length")
     if not isinstance(n_windows, (int, np.integer)) or n_windows < 4 or len(t) < 4 * n_windows:
-        raise ValueError(f"n_windows must be an integer >= 4 with at least 4 samples per window, got {n_windows!r}")
+        raise ValueError(
+            f"n_windows must be an integer >= 4 with at least 4 samples per window, "
+            f"got {n_windows!r}"
+        )
     if not 0.0 <= fit_from < 1.0:
         raise ValueError(f"fit_from must be in [0, 1), got {fit_from}")
     edges = np.linspace(0, len(t), n_windows + 1).astype(int)
