@@ -31,32 +31,10 @@ from .._optional import require
 
 require("matplotlib", "twoport.figures", "figures")  # before the modules below import it
 
-from .style import DPI, style  # noqa: E402
-from .schematics import (  # noqa: E402
-    fig1_haptic_simulation,
-    fig2_benchmark_device,
-    fig3_impedance_interface,
-    fig4_spring_damper_coupling,
-    fig5_admittance_interface,
-    fig6_mass_damper_coupling,
-)
-from .plots import bound12_plot, bound21_plot, zoh_comparison_plot, zwidth_plot  # noqa: E402
-from .output import FILENAMES, write_all, write_if_changed  # noqa: E402
+from . import output, plots, schematics, style as _style  # noqa: E402
+from .style import *  # noqa: E402,F401,F403
+from .schematics import *  # noqa: E402,F401,F403
+from .plots import *  # noqa: E402,F401,F403
+from .output import *  # noqa: E402,F401,F403
 
-__all__ = [
-    "DPI",
-    "FILENAMES",
-    "style",
-    "write_if_changed",
-    "fig1_haptic_simulation",
-    "fig2_benchmark_device",
-    "fig3_impedance_interface",
-    "fig4_spring_damper_coupling",
-    "fig5_admittance_interface",
-    "fig6_mass_damper_coupling",
-    "bound12_plot",
-    "bound21_plot",
-    "zwidth_plot",
-    "zoh_comparison_plot",
-    "write_all",
-]
+__all__ = _style.__all__ + schematics.__all__ + plots.__all__ + output.__all__

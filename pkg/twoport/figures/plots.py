@@ -392,44 +392,16 @@ def zoh_comparison_plot(T: float, n: int = 600) -> Figure:
 
     fig = plot_figure(size=(7.0, 5.0))
     ax1, ax2 = fig.subplots(2, 1, sharex=True)
-    ax1.plot(
-        f,
-        np.abs(hx),
-        color=C_BOUND,
-        lw=2.4,
-        alpha=0.35,
-        label="true zero-order hold",
-        gid="zoh_exact_magnitude",
-    )
-    ax1.plot(
-        f,
-        np.abs(h5),
-        color=C_STIFF,
-        lw=1.6,
-        ls="--",
-        label="approximation (5), $(z+1)/(2z)$",
-        gid="zoh5_magnitude",
-    )
+    exact = dict(color=C_BOUND, lw=2.4, alpha=0.35, label="true zero-order hold")
+    model = dict(color=C_STIFF, lw=1.6, ls="--")
+    ax1.plot(f, np.abs(hx), gid="zoh_exact_magnitude", **exact)
+    ax1.plot(f, np.abs(h5), gid="zoh5_magnitude", label="approximation (5), $(z+1)/(2z)$", **model)
     ax1.set_ylabel("magnitude")
     ax1.set_ylim(0.0, 1.05)
     ax1.legend(loc="lower left")
+    ax2.plot(f, np.degrees(np.unwrap(np.angle(hx))), gid="zoh_exact_phase", **exact)
     ax2.plot(
-        f,
-        np.degrees(np.unwrap(np.angle(hx))),
-        color=C_BOUND,
-        lw=2.4,
-        alpha=0.35,
-        gid="zoh_exact_phase",
-        label="true zero-order hold",
-    )
-    ax2.plot(
-        f,
-        np.degrees(np.unwrap(np.angle(h5))),
-        color=C_STIFF,
-        lw=1.6,
-        ls="--",
-        gid="zoh5_phase",
-        label="approximation (5)",
+        f, np.degrees(np.unwrap(np.angle(h5))), gid="zoh5_phase", label="approximation (5)", **model
     )
     ax2.set_ylabel("phase (degrees)")
     ax2.set_ylim(-95.0, 5.0)

@@ -121,44 +121,21 @@ from .._optional import require
 
 require("scipy", "twoport.sampled")  # before the modules below import it
 
-from .terminations import GRIPS, Environment, Human  # noqa: E402
-from .interfaces import AdmittanceInterface, ImpedanceInterface  # noqa: E402
-from .plant import device_response, plant_zoh  # noqa: E402
-from .controllers import controller_frequency_response, controller_ss  # noqa: E402
-from .loop import ClosedLoopPoles, closed_loop_matrix, closed_loop_poles  # noqa: E402
-from .timeseries import SimResult, growth_rate, passivity_observer, simulate_loop  # noqa: E402
-from .search import (  # noqa: E402
-    DEFAULT_FAMILY,
-    StableRange,
-    TerminationFamily,
-    WorstCase,
-    max_stable_k_c,
-    min_stable_b_c,
-    worst_termination,
-)
+from . import controllers, interfaces, loop, plant, search, terminations, timeseries  # noqa: E402
+from .terminations import *  # noqa: E402,F401,F403
+from .interfaces import *  # noqa: E402,F401,F403
+from .plant import *  # noqa: E402,F401,F403
+from .controllers import *  # noqa: E402,F401,F403
+from .loop import *  # noqa: E402,F401,F403
+from .timeseries import *  # noqa: E402,F401,F403
+from .search import *  # noqa: E402,F401,F403
 
-__all__ = [
-    "Human",
-    "GRIPS",
-    "Environment",
-    "ImpedanceInterface",
-    "AdmittanceInterface",
-    "plant_zoh",
-    "device_response",
-    "controller_ss",
-    "controller_frequency_response",
-    "closed_loop_matrix",
-    "ClosedLoopPoles",
-    "closed_loop_poles",
-    "SimResult",
-    "simulate_loop",
-    "passivity_observer",
-    "growth_rate",
-    "TerminationFamily",
-    "DEFAULT_FAMILY",
-    "WorstCase",
-    "worst_termination",
-    "StableRange",
-    "max_stable_k_c",
-    "min_stable_b_c",
-]
+__all__ = (
+    terminations.__all__
+    + interfaces.__all__
+    + plant.__all__
+    + controllers.__all__
+    + loop.__all__
+    + timeseries.__all__
+    + search.__all__
+)
