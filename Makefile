@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed
 # figures/ is regenerated only when the library changes: rewriting the PNGs would
 # make Sphinx re-read every page that shows one (a no-change rebuild must be fast).
 FIGSTAMP := _build/.figures-made
-LIBRARY  := $(wildcard pkg/twoport/*.py)
+LIBRARY  := $(shell find pkg/twoport -name '*.py')
 
 .PHONY: book book-clean check-book test figures benchmarks benchmarks-book clean venv
 
@@ -51,9 +51,11 @@ book-clean: $(STAMP)
 check-book: book
 	TWOPORT_REQUIRE_BOOK=1 $(BIN)/python -m pytest -p no:xdist tests/test_browser.py tests/test_built_book.py
 
-# Everything but the built-book checks: library, CLI, figures, notebooks (nbval),
+# The linter (ruff, configured in pyproject.toml), then everything but the built-book checks:
+# library, CLI, figures, notebooks (nbval),
 # on every core (pytest-xdist; each file stays on one worker, so a notebook keeps its kernel).
 test: $(STAMP)
+	$(BIN)/ruff check pkg tests benchmarks
 	MPLBACKEND=Agg $(BIN)/python -m pytest -m "not built_book" -n auto --dist loadfile
 
 benchmarks: $(STAMP)
