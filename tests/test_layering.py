@@ -12,7 +12,7 @@ PKG = Path(__file__).resolve().parents[1] / "pkg" / "twoport"
 #: Import order, lowest layer first (DEVELOPERS.md: algebra -> discretisation -> device and
 #: displays -> design, Z-width, simulation -> figures, CLI, toy).
 ORDER = ["_validate", "immittance", "llewellyn", "discrete", "device", "impedance", "admittance",
-         "duality", "defaults", "design", "zwidth", "passivity", "simulate", "figures", "cli", "toy_sim",
+         "duality", "defaults", "design", "zwidth", "passivity", "simulate", "line_trace", "figures", "cli", "toy_sim",
          "toy_window", "toy", "toy_plots", "__main__"]
 
 

@@ -1,0 +1,255 @@
+"""A push along a line into a virtual wall: the library's true sampled-data loop driven by a moving hand.
+
+This is the engine of the book's in-page toy (``book/push``).  The page runs
+its JavaScript twin, ``window.twoportToy.simulate`` in
+``book/_static/twoport_toy.js``, written with the same arithmetic; the
+browser test holds the two equal.  Everything here is the loop of
+:mod:`twoport.simulate` (its docstring is the reference) with two additions
+that a reader's push needs: a *moving* hand anchor and a *unilateral* wall
+(contact begins and ends).
+
+The loop, precisely
+-------------------
+*Positions.*  One axis, metres.  ``x_d`` is the device (handle) position,
+``a(t)`` the hand anchor, ``wall`` the wall surface; the device approaches
+the wall from below (``x_d < wall`` is free space).
+
+*Device and grip (continuous).*  The device of (3) with the hand mass
+rigidly on the handle, ``M = m + m_h``, and the grip a spring ``k_h`` and a
+damper ``b_h`` from the anchor::
+
+    M dv/dt = -b v + k_h (a - x_d) + b_h (da/dt - v) - F_d(t).
+
+*Hand (sampled, then linear).*  The waypoints ``hand = [[t, x], ...]`` (times
+strictly increasing) are linear between them and constant before the
+first and after the last.  The simulation uses the anchor values at the
+sample instants, ``a_k = a(k T)`` (``numpy.interp``), and moves the anchor
+linearly from ``a_k`` to ``a_{k+1}`` within each period, at
+``r_k = (a_{k+1} - a_k)/T``.  This *is* the waypoint path when every
+waypoint time is a multiple of ``T``; otherwise it is the path's linear
+interpolant on the sample grid (the corners are rounded within one period).
+The reason: with a constant anchor velocity ``r_k`` over the period, the
+relative coordinates ``e = x_d - a``, ``w = v - r_k`` obey the library's
+grip-to-a-fixed-anchor plant exactly, ``M dw/dt = -(b + b_h) w - k_h e -
+(F_d + b r_k)``, with the held input ``F_d + b r_k``: the period is
+integrated *exactly* by the library's zero-order-hold discretisation
+(:func:`twoport.simulate.plant_zoh`, the matrix exponential), no new
+discretisation.
+
+*Controller (every T).*  At ``t_k = k T`` it samples the device velocity
+``v_k`` and keeps ``xh``, the device position as the coupling (8) knows it:
+``xh_0 = x_d(0)``, ``xh_{k+1} = xh_k + T v_k`` (the rectangular rule, as the
+library).  The coupling's far end is a massless proxy ``p``:
+
+- *free space* (``wall=None``): the proxy is the device, ``p = xh``;
+  ``F_d = 0`` (the library's ``free`` environment).
+- *rigid wall* (``k_w`` None or inf): the proxy is ``p_k = min(xh_k, wall)``.
+  In contact (``xh_k > wall``) the proxy is held (``v_e = 0``), the spring
+  extension is ``s_k = xh_k - wall`` and ``F_d = k_c s_k + b_c v_k``: exactly
+  the library's ``rigid`` environment (``s[k+1] = s[k] + T v_d[k]``).
+  Outside contact ``F_d = 0``.
+- *spring wall* (``k_w`` finite): the library's ``wall`` environment
+  (``K_e = k_w``, ``B_e = 0``, the trapezoidal rule) with the proxy's depth
+  in the wall ``q = p - wall`` as its state.  At a sample with ``q_k <= 0``
+  (the proxy is not in the wall) the proxy is released to
+  ``p_k = min(xh_k, wall)``, i.e. ``q_k = 0``, and contact is
+  ``xh_k > wall``.  In contact, with ``s = xh_k - wall - q_k`` and
+  ``B_w = k_w T/2``: ``v_e = (k_c s - k_w q_k + b_c v_k)/(b_c + B_w)``,
+  ``F_d = k_c s + b_c (v_k - v_e)``, ``q_{k+1} = q_k + T v_e``.
+
+The force ``F_d`` is held on ``[t_k, t_{k+1})`` (exact zero-order hold, no
+computational delay: ``delay=0`` of the library).  In contact the loop is
+therefore the library's loop term for term, and its growth rate is that of
+:func:`twoport.simulate.closed_loop_poles`; the tests check it.  The wall
+is unilateral in position, not in force: a device leaving the wall fast
+feels the coupling damper pull for the samples it is still "in" (as a
+real coupling does).
+
+Initial state: the device at rest at the hand, ``x_d(0) = a(0)``, ``v = 0``.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from . import _validate as v
+
+# The library's exact discretisation and closed loop: the one place this module
+# reaches into the sampled-data loop (helper R is moving it to twoport.sampled).
+from .simulate import Environment, ImpedanceInterface, _assemble, _metrics, _plant, _plant_batch
+
+__all__ = ["line_trace", "stability_map", "MAX_SAMPLES"]
+
+#: Longest trace, in samples (a guard against a typo in ``duration`` or ``T``).
+MAX_SAMPLES = 2_000_000
+
+
+def _hand(hand):
+    """Waypoints as two float arrays ``(t, x)``; ValueError naming ``hand`` otherwise."""
+    try:
+        h = np.asarray(hand, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError("hand must be a list of [t, x] waypoints (s, m) with finite numbers") from None
+    if h.ndim != 2 or h.shape[1] != 2 or h.shape[0] < 1:
+        raise ValueError(f"hand must be a non-empty list of [t, x] waypoints (s, m), got shape {h.shape}")
+    if not np.all(np.isfinite(h)):
+        raise ValueError("hand waypoints must be finite numbers")
+    if np.any(np.diff(h[:, 0]) <= 0):
+        raise ValueError("hand waypoint times must be strictly increasing")
+    return h[:, 0].copy(), h[:, 1].copy()
+
+
+def _wall(wall, k_w):
+    if wall is None:
+        if k_w is not None:
+            raise ValueError("k_w applies only with a wall position: wall=None is free space")
+        return None, math.inf
+    wall = v.finite_real("wall", wall)
+    k_w = math.inf if k_w is None else v.positive_or_inf("k_w", k_w, "N/m")
+    return wall, k_w
+
+
+def line_trace(m, b, T, k_c, b_c, m_h, b_h, k_h, wall, hand, duration, k_w=None):
+    """Push the device along a line into a virtual wall through the coupling (8): the true sampled-data loop.
+
+    Semantics in the module docstring.  Every value is sampled at
+    ``t_k = k T``, ``k = 0 .. round(duration/T)``.
+
+    Parameters
+    ----------
+    m : float > 0
+        Device mass (kg).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    k_c : float >= 0
+        Coupling stiffness (N/m).
+    b_c : float > 0
+        Coupling damping (N s/m).
+    m_h, b_h, k_h : float >= 0
+        Grip: hand mass on the handle (kg), damper (N s/m) and spring (N/m) to the hand anchor.
+    wall : float or None
+        Wall surface position (m), approached from below; None is free space.
+    hand : sequence of [t, x]
+        Hand-anchor waypoints (s, m), times strictly increasing, linear between them.
+    duration : float > 0
+        Simulated time (s), at least one sample, at most :data:`MAX_SAMPLES`.
+    k_w : float in (0, inf] or None
+        Wall stiffness (N/m); None or inf is a rigid wall.
+
+    Returns
+    -------
+    dict of 1-D float arrays (one value per sample)
+        ``t`` (s), ``x_device`` (m), ``force`` (N, the coupling force ``F_d``
+        held from ``t_k``; positive pushes the device back from the wall),
+        ``x_proxy`` (m, the coupling's far end), ``x_hand`` (m, the anchor).
+    """
+    m = v.positive("m", m, "kg")
+    b = v.nonnegative("b", b, "N s/m")
+    T = v.positive("T", T, "s")
+    k_c = v.nonnegative("k_c", k_c, "N/m")
+    b_c = v.positive("b_c", b_c, "N s/m")
+    m_h = v.nonnegative("m_h", m_h, "kg")
+    b_h = v.nonnegative("b_h", b_h, "N s/m")
+    k_h = v.nonnegative("k_h", k_h, "N/m")
+    wall, k_w = _wall(wall, k_w)
+    tw, xw = _hand(hand)
+    duration = v.positive("duration", duration, "s")
+    n = int(round(duration / T))
+    if n < 1:
+        raise ValueError(f"duration must cover at least one sample period T = {T:.6g} s, got {duration}")
+    if n > MAX_SAMPLES:
+        raise ValueError(f"duration must cover at most {MAX_SAMPLES} samples, got {duration} s = {n} samples of T = {T:.6g} s")
+
+    Ad, Bd = (a[0] for a in _plant_batch(m, b, T, m_h, b_h, k_h)[:2])
+    a00, a01, a10, a11 = (float(Ad[i, j]) for i in (0, 1) for j in (0, 1))
+    g0, g1 = float(Bd[0]), float(Bd[1])
+    t = np.arange(n + 1) * T
+    a = np.interp(t, tw, xw)
+    xd = np.empty(n + 1)
+    force = np.empty(n + 1)
+    proxy = np.empty(n + 1)
+    x, vel = float(a[0]), 0.0
+    xh = x
+    q = 0.0
+    rigid = math.isinf(k_w)
+    Bw = 0.0 if rigid else 0.5 * k_w * T
+    for k in range(n + 1):
+        u = 0.0
+        ve = vel
+        if wall is None:
+            p = xh
+        else:
+            if q <= 0.0:
+                q = 0.0
+            if q > 0.0 or xh > wall:  # in contact (the spring wall holds it while q > 0)
+                s = xh - wall - q
+                if rigid:
+                    ve = 0.0
+                else:
+                    ve = (k_c * s - k_w * q + b_c * vel) / (b_c + Bw)
+                u = k_c * s + b_c * (vel - ve)
+                p = wall + q
+                q = q + T * ve  # 0 for the rigid wall
+            else:
+                p = xh
+        xd[k], force[k], proxy[k] = x, u, p
+        if k == n:
+            break
+        r = (a[k + 1] - a[k]) / T
+        e, w = x - a[k], vel - r
+        fe = u + b * r
+        e, w = a00 * e + a01 * w + g0 * fe, a10 * e + a11 * w + g1 * fe
+        xh = xh + T * vel
+        x, vel = e + a[k + 1], w + r
+    return {"t": t, "x_device": xd, "force": force, "x_proxy": proxy, "x_hand": a}
+
+
+def stability_map(m, b, T, k_c, b_c, m_h, b_h, k_h, k_w=None):
+    """Growth rate (1/s) of the true loop in contact, on a grid of couplings: the design map of the page.
+
+    ``rate[i, j] = log(radius)/T`` of :func:`twoport.simulate.closed_loop_poles`
+    for the coupling ``(k_c[j], b_c[i])``, the grip ``(m_h, b_h, k_h)`` and
+    the environment in contact (``k_w`` None or inf: ``Environment.rigid()``;
+    finite: ``Environment.wall(k_w)``); negative is stable.  The same matrices
+    and pole metrics as ``closed_loop_poles``, with the plant discretised
+    once for the whole grid and the eigenvalues computed in one batch.
+
+    Parameters
+    ----------
+    m : float > 0
+    b : float >= 0
+    T : float > 0
+    k_c : 1-D array of float >= 0
+        Coupling stiffnesses (N/m).
+    b_c : 1-D array of float > 0
+        Coupling dampings (N s/m).
+    m_h, b_h, k_h : float >= 0
+        The grip.
+    k_w : float in (0, inf] or None
+
+    Returns
+    -------
+    ndarray (len(b_c), len(k_c))
+    """
+    k_c = np.atleast_1d(np.asarray(k_c, dtype=float))
+    b_c = np.atleast_1d(np.asarray(b_c, dtype=float))
+    if k_c.ndim != 1 or b_c.ndim != 1:
+        raise ValueError("k_c and b_c must be 1-D grids")
+    env = Environment.rigid() if k_w is None or math.isinf(v.positive_or_inf("k_w", k_w, "N/m")) \
+        else Environment.wall(k_w)
+    ifaces = [ImpedanceInterface(m, b, T, float(kc), float(bc)) for bc in b_c for kc in k_c]  # validates
+    m_h = v.nonnegative("m_h", m_h, "kg")
+    b_h = v.nonnegative("b_h", b_h, "N s/m")
+    k_h = v.nonnegative("k_h", k_h, "N/m")
+    plant = _plant(ifaces[0], m_h, b_h, k_h, "exact")
+    mats = [_assemble(iface, env, plant, 0) for iface in ifaces]
+    Phi = np.concatenate([p for p, _, _ in mats])
+    scale = np.concatenate([s for _, s, _ in mats])
+    drop = np.array([(k_h == 0) and not rx for _, _, rx in mats])
+    rad, _, _, _ = _metrics(Phi, scale, drop)
+    with np.errstate(divide="ignore"):
+        rate = np.log(rad) / T
+    return rate.reshape(len(b_c), len(k_c))
