@@ -43,7 +43,7 @@ book-clean: $(STAMP)
 # checks of the built HTML (tests/test_built_book.py).  Needs /usr/bin/chromium
 # (Debian's chromium package: .ci/run installs it).
 check-book: book
-	TWOPORT_REQUIRE_BOOK=1 $(BIN)/python -m pytest -p no:xdist tests/test_browser.py tests/test_built_book.py
+	TWOPORT_REQUIRE_BOOK=1 $(BIN)/python -m pytest -p no:xdist tests/test_browser.py tests/test_browser_toy.py tests/test_built_book.py
 
 # Everything but the built-book checks: library, CLI, figures, notebooks (nbval),
 # on every core (pytest-xdist; each file stays on one worker, so a notebook keeps its kernel).

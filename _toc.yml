@@ -13,6 +13,7 @@ parts:
     chapters:
       - file: book/sampled_data
       - file: book/toy
+      - file: book/push
   - caption: Reference
     chapters:
       - file: book/errata

@@ -1,4 +1,4 @@
-"""A push along a line into a virtual wall: the library's true sampled-data loop driven by a moving hand.
+"""A push along a line into a virtual wall: the library's true loop driven by a moving hand.
 
 This is the engine of the book's in-page toy (``book/push``).  The page runs
 its JavaScript twin, ``window.twoportToy.simulate`` in
@@ -67,6 +67,7 @@ real coupling does).
 
 Initial state: the device at rest at the hand, ``x_d(0) = a(0)``, ``v = 0``.
 """
+
 from __future__ import annotations
 
 import math
@@ -90,9 +91,13 @@ def _hand(hand):
     try:
         h = np.asarray(hand, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError("hand must be a list of [t, x] waypoints (s, m) with finite numbers") from None
+        raise ValueError(
+            "hand must be a list of [t, x] waypoints (s, m) with finite numbers"
+        ) from None
     if h.ndim != 2 or h.shape[1] != 2 or h.shape[0] < 1:
-        raise ValueError(f"hand must be a non-empty list of [t, x] waypoints (s, m), got shape {h.shape}")
+        raise ValueError(
+            f"hand must be a non-empty list of [t, x] waypoints (s, m), got shape {h.shape}"
+        )
     if not np.all(np.isfinite(h)):
         raise ValueError("hand waypoints must be finite numbers")
     if np.any(np.diff(h[:, 0]) <= 0):
@@ -111,7 +116,7 @@ def _wall(wall, k_w):
 
 
 def line_trace(m, b, T, k_c, b_c, m_h, b_h, k_h, wall, hand, duration, k_w=None):
-    """Push the device along a line into a virtual wall through the coupling (8): the true sampled-data loop.
+    """Push the device along a line into a virtual wall through the coupling (8), the true loop.
 
     Semantics in the module docstring.  Every value is sampled at
     ``t_k = k T``, ``k = 0 .. round(duration/T)``.
@@ -159,9 +164,14 @@ def line_trace(m, b, T, k_c, b_c, m_h, b_h, k_h, wall, hand, duration, k_w=None)
     duration = v.positive("duration", duration, "s")
     n = int(round(duration / T))
     if n < 1:
-        raise ValueError(f"duration must cover at least one sample period T = {T:.6g} s, got {duration}")
+        raise ValueError(
+            f"duration must cover at least one sample period T = {T:.6g} s, got {duration}"
+        )
     if n > MAX_SAMPLES:
-        raise ValueError(f"duration must cover at most {MAX_SAMPLES} samples, got {duration} s = {n} samples of T = {T:.6g} s")
+        raise ValueError(
+            f"duration must cover at most {MAX_SAMPLES} samples, got {duration} s = {n} samples"
+            f" of T = {T:.6g} s"
+        )
 
     Ad, Bd = (a[0] for a in _plant_batch(m, b, T, m_h, b_h, k_h)[:2])
     a00, a01, a10, a11 = (float(Ad[i, j]) for i in (0, 1) for j in (0, 1))
@@ -208,7 +218,7 @@ def line_trace(m, b, T, k_c, b_c, m_h, b_h, k_h, wall, hand, duration, k_w=None)
 
 
 def stability_map(m, b, T, k_c, b_c, m_h, b_h, k_h, k_w=None):
-    """Growth rate (1/s) of the true loop in contact, on a grid of couplings: the design map of the page.
+    """Growth rate (1/s) of the true loop in contact on a grid of couplings: the page's design map.
 
     ``rate[i, j] = log(radius)/T`` of :func:`twoport.simulate.closed_loop_poles`
     for the coupling ``(k_c[j], b_c[i])``, the grip ``(m_h, b_h, k_h)`` and
@@ -238,9 +248,14 @@ def stability_map(m, b, T, k_c, b_c, m_h, b_h, k_h, k_w=None):
     b_c = np.atleast_1d(np.asarray(b_c, dtype=float))
     if k_c.ndim != 1 or b_c.ndim != 1:
         raise ValueError("k_c and b_c must be 1-D grids")
-    env = Environment.rigid() if k_w is None or math.isinf(v.positive_or_inf("k_w", k_w, "N/m")) \
+    env = (
+        Environment.rigid()
+        if k_w is None or math.isinf(v.positive_or_inf("k_w", k_w, "N/m"))
         else Environment.wall(k_w)
-    ifaces = [ImpedanceInterface(m, b, T, float(kc), float(bc)) for bc in b_c for kc in k_c]  # validates
+    )
+    ifaces = [
+        ImpedanceInterface(m, b, T, float(kc), float(bc)) for bc in b_c for kc in k_c
+    ]  # validates
     m_h = v.nonnegative("m_h", m_h, "kg")
     b_h = v.nonnegative("b_h", b_h, "N s/m")
     k_h = v.nonnegative("k_h", k_h, "N/m")

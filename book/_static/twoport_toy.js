@@ -1,0 +1,570 @@
+/* twoport_toy.js: the in-page virtual wall of the book (page book/push).
+ *
+ * The engine is the twin of twoport.line_trace.line_trace (Python): the same
+ * loop, the same arithmetic in the same order, held equal to it by
+ * tests/test_browser_toy.py.  Read the Python module's docstring for the
+ * semantics; in short, every T the controller samples the device velocity,
+ * updates the coupling (8) by the rectangular rule and holds the force; between
+ * samples device and grip are integrated exactly (the library's matrix
+ * exponential: scaling and squaring with a degree-16 Taylor polynomial, as
+ * twoport.simulate._expm_batch); the hand anchor moves linearly within a period.
+ *
+ * Plain JavaScript, no library, no request: the design map is embedded in the
+ * page by the notebook (computed by the library at build time).
+ */
+(function () {
+  "use strict";
+
+  // ------------------------------------------------------------------ engine
+
+  function fail(msg) { throw new RangeError(msg); }
+
+  function num(name, x, ok, rule) {
+    if (typeof x !== "number" || Number.isNaN(x) || !ok(x)) fail(name + " must be " + rule + ", got " + x);
+    return x;
+  }
+  function positive(name, x) { return num(name, x, function (y) { return y > 0 && y < Infinity; }, "in (0, inf)"); }
+  function nonnegative(name, x) { return num(name, x, function (y) { return y >= 0 && y < Infinity; }, "in [0, inf)"); }
+  function finite(name, x) { return num(name, x, Number.isFinite, "finite"); }
+
+  // The 3x3 matrix exponential exactly as _expm_batch computes it for one matrix.
+  function matmul3(P, Q) {
+    var R = [[0, 0, 0], [0, 0, 0], [0, 0, 0]];
+    for (var i = 0; i < 3; i++) {
+      for (var j = 0; j < 3; j++) {
+        R[i][j] = P[i][0] * Q[0][j] + P[i][1] * Q[1][j] + P[i][2] * Q[2][j];
+      }
+    }
+    return R;
+  }
+
+  function expm3(A) {
+    var nrm = 0;
+    for (var i = 0; i < 3; i++) nrm = Math.max(nrm, Math.abs(A[i][0]) + Math.abs(A[i][1]) + Math.abs(A[i][2]));
+    var s = Math.max(0, Math.ceil(Math.log2(Math.max(nrm, 1e-300) / 0.25)));
+    var f = Math.pow(2, s);
+    var X = A.map(function (row) { return row.map(function (a) { return a / f; }); });
+    var E = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
+    var term = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
+    for (var k = 1; k <= 16; k++) {
+      term = matmul3(term, X).map(function (row) { return row.map(function (a) { return a / k; }); });
+      for (i = 0; i < 3; i++) for (var j = 0; j < 3; j++) E[i][j] = E[i][j] + term[i][j];
+    }
+    for (k = 0; k < s; k++) E = matmul3(E, E);
+    return E;
+  }
+
+  // Exact ZOH discretisation of device + grip (twoport.simulate._plant_batch), state [x - a, v].
+  function plant(m, b, T, m_h, b_h, k_h) {
+    var M = m + m_h, Bt = b + b_h;
+    var At = [[0, 1, 0], [-k_h * T * T / M, -Bt * T / M, -1], [0, 0, 0]];
+    var E = expm3(At);
+    var sc = [1, 1 / T, M / (T * T)];
+    var e = function (i, j) { return E[i][j] * sc[i] / sc[j]; };
+    return {a00: e(0, 0), a01: e(0, 1), a10: e(1, 0), a11: e(1, 1), g0: e(0, 2), g1: e(1, 2)};
+  }
+
+  // numpy.interp for one point (the same branches).
+  function interp(x, xp, fp) {
+    var n = xp.length;
+    if (x < xp[0]) return fp[0];
+    if (x > xp[n - 1]) return fp[n - 1];
+    var lo = 0, hi = n - 1;
+    while (hi - lo > 1) { var mid = (lo + hi) >> 1; if (xp[mid] <= x) lo = mid; else hi = mid; }
+    if (x >= xp[n - 1]) return fp[n - 1];
+    if (xp[lo] === x) return fp[lo];
+    var slope = (fp[lo + 1] - fp[lo]) / (xp[lo + 1] - xp[lo]);
+    return slope * (x - xp[lo]) + fp[lo];
+  }
+
+  function checkParams(p) {
+    var q = {
+      m: positive("m", p.m), b: nonnegative("b", p.b), T: positive("T", p.T),
+      k_c: nonnegative("k_c", p.k_c), b_c: positive("b_c", p.b_c),
+      m_h: nonnegative("m_h", p.m_h), b_h: nonnegative("b_h", p.b_h), k_h: nonnegative("k_h", p.k_h)
+    };
+    if (p.wall === null || p.wall === undefined) {
+      if (p.k_w !== null && p.k_w !== undefined) fail("k_w applies only with a wall position: wall=null is free space");
+      q.wall = null; q.k_w = Infinity;
+    } else {
+      q.wall = finite("wall", p.wall);
+      q.k_w = (p.k_w === null || p.k_w === undefined) ? Infinity
+        : num("k_w", p.k_w, function (y) { return y > 0; }, "in (0, inf]");
+    }
+    return q;
+  }
+
+  // One loop: sample() runs the controller at t_k, advance() integrates to t_{k+1}.
+  function Loop(params, x0) {
+    var p = checkParams(params);
+    this.p = p;
+    this.P = plant(p.m, p.b, p.T, p.m_h, p.b_h, p.k_h);
+    this.rigid = p.k_w === Infinity;
+    this.Bw = this.rigid ? 0 : 0.5 * p.k_w * p.T;
+    this.x = x0; this.v = 0; this.xh = x0; this.q = 0; this.u = 0; this.proxy = x0;
+  }
+  Loop.prototype.sample = function () {
+    var p = this.p, u = 0, ve = this.v, pr;
+    if (p.wall === null) {
+      pr = this.xh;
+    } else {
+      if (this.q <= 0) this.q = 0;
+      if (this.q > 0 || this.xh > p.wall) {
+        var s = this.xh - p.wall - this.q;
+        if (this.rigid) ve = 0;
+        else ve = (p.k_c * s - p.k_w * this.q + p.b_c * this.v) / (p.b_c + this.Bw);
+        u = p.k_c * s + p.b_c * (this.v - ve);
+        pr = p.wall + this.q;
+        this.q = this.q + p.T * ve;
+      } else {
+        pr = this.xh;
+      }
+    }
+    this.u = u; this.proxy = pr;
+    return u;
+  };
+  Loop.prototype.advance = function (a0, a1) {
+    var P = this.P, T = this.p.T;
+    var r = (a1 - a0) / T;
+    var e = this.x - a0, w = this.v - r;
+    var fe = this.u + this.p.b * r;
+    var e1 = P.a00 * e + P.a01 * w + P.g0 * fe;
+    var w1 = P.a10 * e + P.a11 * w + P.g1 * fe;
+    this.xh = this.xh + T * this.v;
+    this.x = e1 + a1;
+    this.v = w1 + r;
+  };
+
+  function simulate(params) {
+    var hand = params.hand;
+    if (!Array.isArray(hand) || hand.length < 1) fail("hand must be a non-empty list of [t, x] waypoints (s, m)");
+    var tw = [], xw = [];
+    hand.forEach(function (h) {
+      if (!Array.isArray(h) || h.length !== 2) fail("hand must be a list of [t, x] waypoints (s, m)");
+      tw.push(finite("hand waypoint t", h[0])); xw.push(finite("hand waypoint x", h[1]));
+    });
+    for (var i = 1; i < tw.length; i++) if (!(tw[i] > tw[i - 1])) fail("hand waypoint times must be strictly increasing");
+    var T = positive("T", params.T);
+    var duration = positive("duration", params.duration);
+    var n = Math.round(duration / T);
+    if (n < 1) fail("duration must cover at least one sample period T");
+    if (n > 2000000) fail("duration must cover at most 2000000 samples");
+    var t = new Array(n + 1), a = new Array(n + 1);
+    for (var k = 0; k <= n; k++) { t[k] = k * T; a[k] = interp(t[k], tw, xw); }
+    var loop = new Loop(params, a[0]);
+    var xd = new Array(n + 1), force = new Array(n + 1), proxy = new Array(n + 1);
+    for (k = 0; k <= n; k++) {
+      loop.sample();
+      xd[k] = loop.x; force[k] = loop.u; proxy[k] = loop.proxy;
+      if (k === n) break;
+      loop.advance(a[k], a[k + 1]);
+    }
+    return {t: t, x_device: xd, force: force, x_proxy: proxy, x_hand: a};
+  }
+
+  // ---------------------------------------------------------------------- UI
+
+  var COLORS = {device: "#1f77b4", proxy: "#ff7f0e", hand: "#555", wall: "#444", force: "#d62728",
+                stable: "#cfe8cf", unstable: "#f3c9c9", bound: "#1f4e9c", grid: "#ddd", text: "#222"};
+
+  function el(tag, attrs, parent) {
+    var e = document.createElement(tag);
+    Object.keys(attrs || {}).forEach(function (k) {
+      if (k === "text") e.textContent = attrs[k]; else e.setAttribute(k, attrs[k]);
+    });
+    if (parent) parent.appendChild(e);
+    return e;
+  }
+
+  function decodeRates(b64) {
+    var bin = atob(b64), n = bin.length / 2, out = new Float64Array(n);
+    for (var i = 0; i < n; i++) {
+      var v = bin.charCodeAt(2 * i) | (bin.charCodeAt(2 * i + 1) << 8);
+      if (v >= 32768) v -= 65536;
+      out[i] = v / 10;
+    }
+    return out;
+  }
+
+  function fmt(x, d) {
+    if (!Number.isFinite(x)) return String(x);
+    var a = Math.abs(x);
+    if (a !== 0 && (a >= 1e5 || a < 1e-3)) return x.toExponential(d === undefined ? 2 : d);
+    return x.toFixed(d === undefined ? (a >= 100 ? 0 : a >= 10 ? 1 : 2) : d);
+  }
+
+  function App(root, data) {
+    this.root = root; this.data = data;
+    this.rates = {};
+    var self = this;
+    Object.keys(data.maps).forEach(function (key) { self.rates[key] = decodeRates(data.maps[key]); });
+    this.iT = data.T_default; this.grip = data.grip_default; this.wall = data.wall_default;
+    this.ik = data.op_default[0]; this.ib = data.op_default[1];
+    this.paused = false;
+    this.build();
+    this.reset();
+    this.last = null;
+    requestAnimationFrame(function (ts) { self.frame(ts); });
+  }
+
+  App.prototype.params = function () {
+    var d = this.data, T = d.T[this.iT], g = d.grips[this.grip];
+    return {m: d.m, b: d.b, T: T, k_c: d.kappa[this.ik] * d.b / T, b_c: d.beta[this.ib] * d.b,
+            m_h: g[0], b_h: g[1], k_h: g[2], wall: 0.0, k_w: d.walls[this.wall]};
+  };
+
+  App.prototype.build = function () {
+    var self = this, d = this.data, root = this.root;
+    root.innerHTML = "";
+    var controls = el("div", {"class": "tp-controls"}, root);
+    function select(label, options, value, onchange) {
+      var wrap = el("label", {"class": "tp-ctl"}, controls);
+      el("span", {text: label}, wrap);
+      var s = el("select", {}, wrap);
+      options.forEach(function (o) { var op = el("option", {value: o[0], text: o[1]}, s); if (o[0] === String(value)) op.selected = true; });
+      s.addEventListener("change", function () { onchange(s.value); });
+      return s;
+    }
+    function slider(label, n, value, onchange) {
+      var wrap = el("label", {"class": "tp-ctl"}, controls);
+      var span = el("span", {text: label}, wrap);
+      var s = el("input", {type: "range", min: 0, max: n - 1, step: 1, value: value}, wrap);
+      s.addEventListener("input", function () { onchange(parseInt(s.value, 10)); });
+      return {input: s, label: span};
+    }
+    this.kSlider = slider("k_c", d.kappa.length, this.ik, function (i) { self.ik = i; self.reset(); });
+    this.bSlider = slider("b_c", d.beta.length, this.ib, function (i) { self.ib = i; self.reset(); });
+    select("grip", Object.keys(d.grips).map(function (g) { return [g, g]; }), this.grip,
+           function (v) { self.grip = v; self.reset(); });
+    select("wall", Object.keys(d.walls).map(function (w) { return [w, w]; }), this.wall,
+           function (v) { self.wall = v; self.reset(); });
+    select("T", d.T.map(function (T, i) { return [String(i), (T * 1e3) + " ms"]; }), this.iT,
+           function (v) { self.iT = parseInt(v, 10); self.reset(); });
+    this.pauseBtn = el("button", {type: "button", "class": "tp-btn", text: "pause"}, controls);
+    this.pauseBtn.addEventListener("click", function () {
+      self.paused = !self.paused; self.pauseBtn.textContent = self.paused ? "run" : "pause";
+    });
+    var resetBtn = el("button", {type: "button", "class": "tp-btn", text: "reset"}, controls);
+    resetBtn.addEventListener("click", function () { self.reset(); });
+
+    this.verdict = el("div", {"class": "tp-verdict", "aria-live": "polite"}, root);
+    el("div", {"class": "tp-caption", text: "Drag the hand (or focus and use the arrow keys) to push the device into the wall."}, root);
+    this.scene = el("canvas", {"class": "tp-canvas tp-scene", tabindex: "0", "aria-label": "device, hand and wall"}, root);
+    var panels = el("div", {"class": "tp-panels"}, root);
+    var left = el("div", {"class": "tp-col"}, panels);
+    var right = el("div", {"class": "tp-col"}, panels);
+    this.strip = el("canvas", {"class": "tp-canvas tp-strip", "aria-label": "penetration and force against time"}, left);
+    el("div", {"class": "tp-caption", text: "Design map: click to choose (k_c, b_c)."}, right);
+    this.map = el("canvas", {"class": "tp-canvas tp-map", "aria-label": "design map"}, right);
+    this.fx = el("canvas", {"class": "tp-canvas tp-fx", "aria-label": "force against penetration"}, right);
+
+    // hand input: pointer (mouse, touch, pen) on the scene, arrow keys
+    this.dragging = false;
+    this.scene.addEventListener("pointerdown", function (ev) {
+      self.dragging = true; self.scene.setPointerCapture(ev.pointerId); self.pointer(ev); ev.preventDefault();
+    });
+    this.scene.addEventListener("pointermove", function (ev) { if (self.dragging) self.pointer(ev); });
+    ["pointerup", "pointercancel"].forEach(function (n) {
+      self.scene.addEventListener(n, function () { self.dragging = false; });
+    });
+    this.scene.addEventListener("keydown", function (ev) {
+      var step = ev.shiftKey ? 5e-3 : 1e-3;
+      if (ev.key === "ArrowRight") { self.target += step; ev.preventDefault(); }
+      else if (ev.key === "ArrowLeft") { self.target -= step; ev.preventDefault(); }
+      self.target = Math.min(Math.max(self.target, d.view[0]), d.view[1]);
+    });
+    this.map.addEventListener("click", function (ev) { self.pick(ev); });
+    window.addEventListener("resize", function () { self.resize(); });
+    this.resize();
+  };
+
+  App.prototype.resize = function () {
+    var dpr = window.devicePixelRatio || 1;
+    [[this.scene, 0.3], [this.strip, 0.6], [this.map, 0.75], [this.fx, 0.6]].forEach(function (c) {
+      var w = Math.max(200, c[0].clientWidth || 300);
+      var h = Math.round(Math.max(w * c[1], 150));
+      c[0].style.height = h + "px";
+      c[0].width = Math.round(w * dpr); c[0].height = Math.round(h * dpr);
+      c[0]._w = w; c[0]._h = h; c[0]._dpr = dpr;
+    });
+  };
+
+  App.prototype.sceneX = function (x) {  // world (m) -> scene px
+    var v = this.data.view, c = this.scene;
+    return 20 + (x - v[0]) / (v[1] - v[0]) * (c._w - 40);
+  };
+
+  App.prototype.pointer = function (ev) {
+    var r = this.scene.getBoundingClientRect(), v = this.data.view;
+    var x = v[0] + (ev.clientX - r.left - 20) / (this.scene._w - 40) * (v[1] - v[0]);
+    this.target = Math.min(Math.max(x, v[0]), v[1]);
+  };
+
+  App.prototype.reset = function () {
+    var d = this.data;
+    this.target = d.hand_start;
+    this.anchor = d.hand_start;
+    this.loop = new Loop(this.params(), d.hand_start);
+    this.loop.sample();
+    this.t = 0; this.acc = 0;
+    this.hist = [];  // [t, penetration, force]
+    this.diverged = false;
+    this.kSlider.input.value = this.ik; this.bSlider.input.value = this.ib;
+    var p = this.params();
+    this.kSlider.label.textContent = "k_c = " + fmt(p.k_c) + " N/m";
+    this.bSlider.label.textContent = "b_c = " + fmt(p.b_c) + " N s/m";
+    this.updateVerdict();
+  };
+
+  App.prototype.key = function () { return this.iT + "|" + this.grip + "|" + this.wall; };
+
+  App.prototype.updateVerdict = function () {
+    var d = this.data, p = this.params(), nk = d.kappa.length;
+    var bound = d.bound[this.iT];
+    var kmin = bound.k_c_min[this.ib], kmax = bound.k_c_max[this.ib];
+    var inBound = bound.ok[this.ib * nk + this.ik] === "1";
+    var rate = this.rates[this.key()][this.ib * nk + this.ik];
+    var b1 = inBound ? "satisfied" : "violated";
+    var range = kmax === null ? "no k_c satisfies (12) at this b_c"
+      : "it admits " + fmt(kmin) + " \u2264 k_c \u2264 " + fmt(kmax) + " N/m at this b_c";
+    var exact = rate < 0
+      ? "stable: the slowest mode decays at " + fmt(-rate) + " /s"
+      : "unstable: it grows at " + fmt(rate) + " /s (e-fold in " + fmt(1e3 / rate) + " ms)";
+    this.verdict.innerHTML = "";
+    el("div", {"class": "tp-v " + (inBound ? "tp-ok" : "tp-bad"), "data-verdict": "bound",
+               text: "Bound (12): " + b1 + " (" + range + ")."}, this.verdict);
+    el("div", {"class": "tp-v " + (rate < 0 ? "tp-ok" : "tp-bad"), "data-verdict": "exact",
+               text: "Exact loop in contact (" + this.grip + " grip, " + this.wall + " wall): " + exact + "."}, this.verdict);
+    this.status = el("div", {"class": "tp-v tp-status"}, this.verdict);
+  };
+
+  App.prototype.pick = function (ev) {
+    var r = this.map.getBoundingClientRect(), g = this.mapGeom();
+    var x = ev.clientX - r.left, y = ev.clientY - r.top;
+    var i = Math.round((x - g.x0) / g.cw - 0.5), j = Math.round((g.y0 - y) / g.ch - 0.5);
+    if (i < 0 || j < 0 || i >= this.data.kappa.length || j >= this.data.beta.length) return;
+    this.ik = i; this.ib = j; this.reset();
+  };
+
+  App.prototype.frame = function (ts) {
+    var self = this;
+    var dt = this.last === null ? 0 : Math.min((ts - this.last) / 1000, 0.05);
+    this.last = ts;
+    if (!this.paused && !this.diverged) this.run(dt);
+    this.draw();
+    requestAnimationFrame(function (t2) { self.frame(t2); });
+  };
+
+  // Real time: the samples of this frame, the hand moving linearly from its last position to the target.
+  App.prototype.run = function (dt) {
+    var T = this.loop.p.T;
+    this.acc += dt;
+    var n = Math.min(Math.floor(this.acc / T), 400);
+    this.acc -= n * T;
+    if (this.acc > T) this.acc = 0;
+    var a0 = this.anchor, a1 = this.target;
+    for (var k = 0; k < n; k++) {
+      var aa = a0 + (a1 - a0) * (k / n), ab = a0 + (a1 - a0) * ((k + 1) / n);
+      this.loop.advance(aa, ab);
+      this.loop.sample();
+      this.t += T;
+      this.hist.push([this.t, this.loop.x, this.loop.u]);
+    }
+    if (n > 0) this.anchor = a1;
+    var keep = 2.0;
+    while (this.hist.length && this.hist[0][0] < this.t - keep) this.hist.shift();
+    if (!(Math.abs(this.loop.x) < 1.0)) {
+      this.diverged = true;
+      this.status.textContent = "The loop diverged (|x| > 1 m): reset.";
+    }
+  };
+
+  function ctx2d(c) {
+    var g = c.getContext("2d");
+    g.setTransform(c._dpr, 0, 0, c._dpr, 0, 0);
+    g.clearRect(0, 0, c._w, c._h);
+    g.font = "12px sans-serif";
+    g.fillStyle = COLORS.text;
+    return g;
+  }
+
+  App.prototype.draw = function () {
+    this.drawScene(); this.drawStrip(); this.drawMap(); this.drawFx();
+  };
+
+  App.prototype.drawScene = function () {
+    var c = this.scene, g = ctx2d(c), L = this.loop, self = this;
+    var y = c._h * 0.35, X = function (x) { return self.sceneX(x); };
+    // line and wall
+    g.strokeStyle = COLORS.grid; g.beginPath(); g.moveTo(10, y); g.lineTo(c._w - 10, y); g.stroke();
+    var xw = X(0);
+    g.fillStyle = "#bbb"; g.fillRect(xw, y - 40, c._w - xw, 80);
+    g.strokeStyle = COLORS.wall; g.lineWidth = 2; g.beginPath(); g.moveTo(xw, y - 40); g.lineTo(xw, y + 40); g.stroke();
+    g.lineWidth = 1;
+    // grip spring from hand to device
+    var xd = X(L.x), xa = X(this.anchor);
+    g.strokeStyle = COLORS.hand; g.beginPath();
+    var nz = 10;
+    for (var i = 0; i <= nz; i++) {
+      var xx = xa + (xd - xa) * i / nz, yy = y + 22 + ((i % 2) ? 5 : -5) * (i > 0 && i < nz ? 1 : 0);
+      if (i === 0) g.moveTo(xx, yy); else g.lineTo(xx, yy);
+    }
+    g.stroke();
+    g.fillStyle = COLORS.hand; g.beginPath(); g.arc(xa, y + 22, 7, 0, 2 * Math.PI); g.fill();
+    g.fillText("hand", xa - 12, y + 44);
+    // target (where the pointer/keys hold the hand)
+    g.strokeStyle = COLORS.hand; g.setLineDash([3, 3]); g.beginPath(); g.moveTo(X(this.target), y - 45);
+    g.lineTo(X(this.target), y + 30); g.stroke(); g.setLineDash([]);
+    // device
+    g.fillStyle = COLORS.device; g.fillRect(xd - 16, y - 14, 16, 28);
+    g.fillStyle = COLORS.text; g.fillText("device", xd - 40, y - 20);
+    // proxy
+    g.fillStyle = COLORS.proxy; g.beginPath(); g.arc(X(L.proxy), y, 4, 0, 2 * Math.PI); g.fill();
+    // force arrow to scale (on the device, pointing away from the wall for F > 0)
+    var Fs = this.data.force_scale_px_per_N, len = -L.u * Fs;
+    len = Math.max(-c._w, Math.min(c._w, len));
+    if (Math.abs(len) > 1) {
+      g.strokeStyle = COLORS.force; g.fillStyle = COLORS.force; g.lineWidth = 3;
+      g.beginPath(); g.moveTo(xd, y - 30); g.lineTo(xd + len, y - 30); g.stroke();
+      var hd = len > 0 ? 7 : -7;
+      g.beginPath(); g.moveTo(xd + len + hd, y - 30); g.lineTo(xd + len, y - 35); g.lineTo(xd + len, y - 25); g.fill();
+      g.lineWidth = 1;
+    }
+    g.fillStyle = COLORS.text;
+    g.fillText("F = " + fmt(L.u) + " N", 10, 16);
+    g.fillText("arrow: 1 cm = " + fmt(10 / Fs) + " N", 10, 30);
+    // zoomed view of the penetration: +-zoom m around the wall
+    var zw = Math.min(170, c._w * 0.45), zh = c._h * 0.3, zx = c._w - zw - 8, zy = c._h - zh - 6;
+    var Z = this.data.zoom_m;
+    var ZX = function (x) { return zx + zw * 0.5 + (x / Z) * zw * 0.5; };
+    g.fillStyle = "#fff"; g.fillRect(zx, zy, zw, zh); g.strokeStyle = "#888"; g.strokeRect(zx, zy, zw, zh);
+    g.save(); g.beginPath(); g.rect(zx, zy, zw, zh); g.clip();
+    g.fillStyle = "#ddd"; g.fillRect(ZX(0), zy, zw, zh);
+    g.strokeStyle = COLORS.wall; g.beginPath(); g.moveTo(ZX(0), zy); g.lineTo(ZX(0), zy + zh); g.stroke();
+    var ym = zy + zh * 0.55;
+    g.strokeStyle = COLORS.proxy; g.beginPath(); g.moveTo(ZX(L.proxy), ym); g.lineTo(ZX(L.x), ym); g.stroke();
+    g.fillStyle = COLORS.device; g.fillRect(ZX(L.x) - 3, ym - 9, 3, 18);
+    g.fillStyle = COLORS.proxy; g.beginPath(); g.arc(ZX(L.proxy), ym, 3, 0, 2 * Math.PI); g.fill();
+    g.restore();
+    g.fillStyle = COLORS.text;
+    g.fillText("zoom \u00b1" + fmt(Z * 1e3) + " mm", zx + 3, zy + 13);
+    g.fillText("penetration " + fmt(L.x * 1e3, 3) + " mm", 10, 44);
+  };
+
+  function axes(g, c, x0, x1, y0, y1, labelx, labely) {
+    var L = 54, R = 8, Tp = 22, B = 30, w = c._w - L - R, h = c._h - Tp - B;
+    var fx = function (x) { return L + (x - x0) / (x1 - x0) * w; };
+    var fy = function (y) { return Tp + (1 - (y - y0) / (y1 - y0)) * h; };
+    g.strokeStyle = "#999"; g.strokeRect(L, Tp, w, h);
+    g.fillStyle = COLORS.text;
+    g.textAlign = "center"; g.fillText(labelx, L + w / 2, c._h - 4);
+    g.save(); g.translate(12, Tp + h / 2); g.rotate(-Math.PI / 2); g.fillText(labely, 0, 0); g.restore();
+    g.textAlign = "right"; g.fillText(fmt(y1), L - 3, Tp + 10); g.fillText(fmt(y0), L - 3, Tp + h);
+    g.textAlign = "left"; g.fillText(fmt(x0), L, Tp + h + 13);
+    g.textAlign = "right"; g.fillText(fmt(x1), L + w, Tp + h + 13); g.textAlign = "left";
+    return {fx: fx, fy: fy, L: L, Tp: Tp, w: w, h: h};
+  }
+
+  function range(vals, pad) {
+    var lo = Infinity, hi = -Infinity;
+    vals.forEach(function (v) { if (v < lo) lo = v; if (v > hi) hi = v; });
+    if (!(hi > lo)) { lo -= pad; hi += pad; }
+    return [lo, hi];
+  }
+
+  App.prototype.drawStrip = function () {
+    var c = this.strip, g = ctx2d(c), H = this.hist;
+    var t1 = this.t, t0 = t1 - 2.0;
+    var pen = H.map(function (h) { return h[1] * 1e3; }), F = H.map(function (h) { return h[2]; });
+    var rp = range(pen.concat([0]), 1), rf = range(F.concat([0]), 1);
+    var A = axes(g, c, t0, t1, rp[0], rp[1], "t (s), the last 2 s", "penetration (mm)");
+    var fyF = function (f) { return A.Tp + (1 - (f - rf[0]) / (rf[1] - rf[0])) * A.h; };
+    g.strokeStyle = COLORS.grid; g.beginPath(); g.moveTo(A.L, A.fy(0)); g.lineTo(A.L + A.w, A.fy(0)); g.stroke();
+    [[pen, A.fy, COLORS.device], [F, fyF, COLORS.force]].forEach(function (s) {
+      g.strokeStyle = s[2]; g.beginPath();
+      for (var i = 0; i < H.length; i++) { var x = A.fx(H[i][0]), y = s[1](s[0][i]); if (i) g.lineTo(x, y); else g.moveTo(x, y); }
+      g.stroke();
+    });
+    g.fillStyle = COLORS.device; g.fillText("penetration (left axis)", A.L, 14);
+    g.fillStyle = COLORS.force; g.fillText("force " + fmt(rf[0]) + " .. " + fmt(rf[1]) + " N", A.L + 150, 14);
+  };
+
+  App.prototype.drawFx = function () {
+    var c = this.fx, g = ctx2d(c), H = this.hist.filter(function (h) { return h[2] !== 0; });
+    var pen = H.map(function (h) { return h[1] * 1e3; }), F = H.map(function (h) { return h[2]; });
+    var p = this.params();
+    var k = p.k_w === null ? p.k_c : 1 / (1 / p.k_c + 1 / p.k_w);
+    var rp = range(pen.concat([0]), 0.5), rf = range(F.concat([0]), 1);
+    var A = axes(g, c, rp[0], rp[1], rf[0], rf[1], "penetration (mm)", "force (N)");
+    // slope guide: the rendered stiffness k_c (in series with a spring wall)
+    g.strokeStyle = COLORS.bound; g.setLineDash([4, 3]); g.beginPath();
+    g.moveTo(A.fx(rp[0]), A.fy(k * rp[0] * 1e-3)); g.lineTo(A.fx(rp[1]), A.fy(k * rp[1] * 1e-3)); g.stroke(); g.setLineDash([]);
+    g.save(); g.beginPath(); g.rect(A.L, A.Tp, A.w, A.h); g.clip();
+    g.strokeStyle = COLORS.force; g.beginPath();
+    for (var i = 0; i < H.length; i++) { var x = A.fx(pen[i]), y = A.fy(F[i]); if (i) g.lineTo(x, y); else g.moveTo(x, y); }
+    g.stroke(); g.restore();
+    g.fillStyle = COLORS.bound; g.fillText("dashed: slope " + fmt(k) + " N/m (rendered stiffness)", A.L, 14);
+  };
+
+  App.prototype.mapGeom = function () {
+    var c = this.map, L = 48, B = 30, Tp = 8, R = 8;
+    var nk = this.data.kappa.length, nb = this.data.beta.length;
+    var w = c._w - L - R, h = c._h - Tp - B;
+    return {x0: L, y0: Tp + h, cw: w / nk, ch: h / nb, w: w, h: h, Tp: Tp};
+  };
+
+  App.prototype.drawMap = function () {
+    var c = this.map, g = ctx2d(c), d = this.data, G = this.mapGeom();
+    var nk = d.kappa.length, nb = d.beta.length, rates = this.rates[this.key()], ok = d.bound[this.iT].ok;
+    var T = d.T[this.iT];
+    for (var j = 0; j < nb; j++) {
+      for (var i = 0; i < nk; i++) {
+        g.fillStyle = rates[j * nk + i] < 0 ? COLORS.stable : COLORS.unstable;
+        g.fillRect(G.x0 + i * G.cw, G.y0 - (j + 1) * G.ch, Math.ceil(G.cw), Math.ceil(G.ch));
+      }
+    }
+    // the region the bound (12) admits, outlined cell by cell
+    g.fillStyle = "rgba(31, 78, 156, 0.35)";
+    for (j = 0; j < nb; j++) for (i = 0; i < nk; i++) {
+      if (ok[j * nk + i] === "1") g.fillRect(G.x0 + i * G.cw, G.y0 - (j + 1) * G.ch, Math.ceil(G.cw), Math.ceil(G.ch));
+    }
+    // the bound's exact edge k_c_max(b_c), from design_impedance on a fine b_c grid
+    var edge = d.edge, kap0 = d.kappa[0], dk = d.kappa[1] - d.kappa[0], bet0 = d.beta[0], db = d.beta[1] - d.beta[0];
+    var px = function (kap) { return G.x0 + ((kap - kap0) / dk + 0.5) * G.cw; };
+    var py = function (bet) { return G.y0 - ((bet - bet0) / db + 0.5) * G.ch; };
+    g.strokeStyle = COLORS.bound; g.lineWidth = 2; g.beginPath();
+    for (i = 0; i < edge.beta.length; i++) {
+      var X = px(edge.kappa_max[i]), Y = py(edge.beta[i]);
+      if (i) g.lineTo(X, Y); else g.moveTo(X, Y);
+    }
+    for (i = edge.beta.length - 1; i >= 0; i--) g.lineTo(px(edge.kappa_min[i]), py(edge.beta[i]));
+    g.stroke(); g.lineWidth = 1;
+    // stiffest coupling of the bound (max_stiffness_coupling)
+    g.fillStyle = COLORS.bound; g.beginPath(); g.arc(px(d.best[0]), py(d.best[1]), 4, 0, 2 * Math.PI); g.fill();
+    // operating point
+    var ox = G.x0 + (this.ik + 0.5) * G.cw, oy = G.y0 - (this.ib + 0.5) * G.ch;
+    g.strokeStyle = "#000"; g.lineWidth = 2; g.beginPath(); g.arc(ox, oy, 6, 0, 2 * Math.PI); g.stroke();
+    g.beginPath(); g.moveTo(ox - 9, oy); g.lineTo(ox + 9, oy); g.moveTo(ox, oy - 9); g.lineTo(ox, oy + 9); g.stroke();
+    g.lineWidth = 1;
+    g.fillStyle = COLORS.text;
+    g.fillText("k_c (N/m): " + fmt(d.kappa[0] * d.b / T) + " .. " + fmt(d.kappa[nk - 1] * d.b / T), G.x0 + 4, c._h - 10);
+    g.save(); g.translate(14, G.y0 - 4); g.rotate(-Math.PI / 2);
+    g.fillText("b_c (N s/m): " + fmt(d.beta[0] * d.b) + " .. " + fmt(d.beta[nb - 1] * d.b), 0, 0); g.restore();
+    g.fillStyle = "#1f4e9c"; g.fillText("blue: bound (12)", G.x0 + 6, G.Tp + 14);
+    g.fillStyle = "#2a7a2a"; g.fillText("green: exact loop stable", G.x0 + 6, G.Tp + 28);
+    g.fillStyle = "#a33"; g.fillText("red: unstable", G.x0 + 6, G.Tp + 42);
+  };
+
+  function start() {
+    var root = document.getElementById("twoport-toy");
+    var src = document.getElementById("twoport-toy-data");
+    if (!root || !src) return;
+    var app = new App(root, JSON.parse(src.textContent));
+    window.twoportToy.app = app;
+    root.setAttribute("data-ready", "1");
+  }
+
+  window.twoportToy = {simulate: simulate, expm3: expm3, plant: plant, Loop: Loop};
+  if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", start);
+  else start();
+})();

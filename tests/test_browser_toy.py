@@ -1,0 +1,346 @@
+"""The in-page virtual wall (book/push) in headless Chromium, offline.
+
+* ``window.twoportToy.simulate`` (the page's JavaScript engine) equals
+  :func:`twoport.line_trace.line_trace` computed here, to 1e-6 of the
+  largest value, on scenarios inside, on and past the bound (12), in free
+  space, against a spring wall and with waypoints off the sample grid.
+* A scripted drag (Playwright's mouse) pushes the device into the wall: the
+  scene's pixels change, the coupling force appears, the verdicts of the
+  bound and of the exact loop are shown and follow a click on the design map.
+* At 390 px with touch the page does not overflow and a tap moves the hand.
+* No console error, no page error, no request leaves the book.
+
+Screenshots (1280 px and 390 px) go to ``_build/screenshots-toy/``.  Skipped
+like tests/test_browser.py without a build or Chromium, unless
+``TWOPORT_REQUIRE_BOOK=1``.
+"""
+
+from __future__ import annotations
+
+import functools
+import http.server
+import math
+import os
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+HTML = ROOT / "_build" / "html"
+PAGE = "book/push.html"
+SHOTS = ROOT / "_build" / "screenshots-toy"
+CHROMIUM = os.environ.get("TWOPORT_CHROMIUM", "/usr/bin/chromium")
+REQUIRE = os.environ.get("TWOPORT_REQUIRE_BOOK") == "1"
+#: The flags of tests/test_browser.py: headless, no sandbox, no traffic of Chromium's own,
+#: no name resolves.
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--disable-quic",
+    "--no-first-run",
+    "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
+]
+
+
+def _missing_reason():
+    if not (HTML / PAGE).exists():
+        return f"{PAGE} not built: run `make book` first"
+    if not Path(CHROMIUM).exists():
+        return f"no Chromium at {CHROMIUM} (apt-get install chromium; .ci/run does)"
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:  # pragma: no cover - pinned in requirements.txt
+        return "playwright is not installed"
+    return None
+
+
+pytestmark = pytest.mark.built_book
+
+_REASON = _missing_reason()
+if _REASON is not None:
+    if REQUIRE:
+        raise RuntimeError(f"TWOPORT_REQUIRE_BOOK=1 but {_REASON}")
+    pytest.skip(_REASON, allow_module_level=True)
+
+
+class _QuietHandler(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+@pytest.fixture(scope="module")
+def browser():
+    from playwright.sync_api import sync_playwright
+
+    server = http.server.ThreadingHTTPServer(
+        ("127.0.0.1", 0), functools.partial(_QuietHandler, directory=str(HTML))
+    )
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    base = f"http://127.0.0.1:{server.server_address[1]}/"
+    SHOTS.mkdir(parents=True, exist_ok=True)
+    try:
+        with sync_playwright() as pw:
+            b = pw.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
+            yield b, base
+            b.close()
+    finally:
+        server.shutdown()
+
+
+def _open(browser, **context_kw):
+    b, base = browser
+    ctx = b.new_context(service_workers="block", **context_kw)
+    page = ctx.new_page()
+    log = {"outside": [], "failed": [], "console": [], "errors": [], "status": []}
+    page.on(
+        "request",
+        lambda r: (
+            log["outside"].append(r.url)
+            if not (r.url.startswith(base) or r.url.split(":", 1)[0] in ("data", "blob", "about"))
+            else None
+        ),
+    )
+    page.on("requestfailed", lambda r: log["failed"].append(f"{r.url} ({r.failure})"))
+    page.on(
+        "response",
+        lambda r: log["status"].append(f"{r.url} -> {r.status}") if r.status >= 400 else None,
+    )
+    page.on(
+        "console",
+        lambda m: (
+            log["console"].append(f"{m.text} at {m.location.get('url')}")
+            if m.type == "error" and not _theme_noise(m.text)
+            else None
+        ),
+    )
+    page.on(
+        "pageerror", lambda e: log["errors"].append(str(e)) if not _theme_noise(str(e)) else None
+    )
+    page.goto(base + PAGE, wait_until="load")
+    page.wait_for_selector('#twoport-toy[data-ready="1"]', timeout=20_000)
+    return ctx, page, log
+
+
+#: Errors that every page of the book logs, from the theme, not from this page (book/toy too):
+#: sphinx-book-theme's theme-mode check and sphinx-thebe's script declared twice.  A 404 is
+#: reported by
+#: its response (log["status"]) with its address, so its console line is not needed.
+THEME_NOISE = (
+    "Got invalid theme mode",
+    "Identifier 'THEBE_JS_URL' has already been declared",
+    "Failed to load resource: the server responded with a status of 404",
+)
+
+
+def _theme_noise(text):
+    return any(text.startswith(n) for n in THEME_NOISE)
+
+
+def _clean(log):
+    assert not log["status"], f"HTTP errors: {log['status']}"
+    assert not log["outside"], f"requests outside the book: {log['outside']}"
+    assert not log["failed"], f"failed requests: {log['failed']}"
+    assert not log["console"], f"console errors: {log['console']}"
+    assert not log["errors"], f"page errors: {log['errors']}"
+
+
+@pytest.fixture(scope="module")
+def desktop(browser):
+    ctx, page, log = _open(browser, viewport={"width": 1280, "height": 900})
+    yield page, log
+    ctx.close()
+
+
+def _scenarios():
+    from twoport import max_stiffness_coupling
+    from twoport import simulate as sim
+
+    m, b, T = 0.1, 1.0, 1e-3
+    best = max_stiffness_coupling(m, b, T)
+    K, bc = best.k_c_max, best.b_c
+    firm = [sim.GRIPS["firm"].m_h, sim.GRIPS["firm"].b_h, sim.GRIPS["firm"].k_h]
+    light = [sim.GRIPS["light"].m_h, sim.GRIPS["light"].b_h, sim.GRIPS["light"].k_h]
+    undamped = [0.0, 0.0, sim.GRIPS["stiff"].k_h]
+    push = [[0.0, -1e-3], [0.3, 5e-3], [2.0, 5e-3]]
+
+    def sc(k_c, grip, wall, hand=push, duration=0.5, k_w=None, T_=T, b_c=bc):
+        return dict(
+            m=m,
+            b=b,
+            T=T_,
+            k_c=k_c,
+            b_c=b_c,
+            m_h=grip[0],
+            b_h=grip[1],
+            k_h=grip[2],
+            wall=wall,
+            hand=hand,
+            duration=duration,
+            k_w=k_w,
+        )
+
+    return {
+        "inside the bound": sc(0.5 * K, firm, 0.0),
+        "on the bound": sc(K, firm, 0.0),
+        "past the bound": sc(2.0 * K, undamped, 0.0),
+        "free space": sc(K, firm, None, hand=[[0.0, 0.0], [0.2, 0.03], [0.4, -0.01]]),
+        "spring wall": sc(K, light, 0.0, hand=[[0.0, -2e-3], [0.25, 0.02], [1.0, 0.02]], k_w=1e4),
+        "off-grid waypoints, T = 0.7 ms": sc(
+            3000.0,
+            firm,
+            1e-3,
+            hand=[[0.00035, -0.01], [0.12345, 0.012], [0.3001, 0.004]],
+            T_=7e-4,
+            b_c=4.0,
+        ),
+    }
+
+
+SCENARIOS = _scenarios()
+
+
+@pytest.mark.parametrize("name", list(SCENARIOS))
+def test_js_simulate_equals_line_trace(desktop, name):
+    from twoport.line_trace import line_trace
+
+    page, _ = desktop
+    params = SCENARIOS[name]
+    py = line_trace(**params)
+    js = page.evaluate("p => window.twoportToy.simulate(p)", params)
+    for key in ("t", "x_device", "force", "x_proxy", "x_hand"):
+        a, j = np.asarray(py[key]), np.asarray(js[key], dtype=float)
+        assert a.shape == j.shape, key
+        scale = max(np.max(np.abs(a)), 1e-300)
+        err = np.max(np.abs(a - j)) / scale
+        assert err <= 1e-6, f"{name}: {key} differs by {err:.3g} of its largest value"
+    if name == "past the bound":  # it did grow: the scenario is the unstable one
+        assert np.max(np.abs(py["force"])) > 50.0 * np.abs(py["force"][300])
+    if name == "free space":
+        assert np.all(py["force"] == 0)
+
+
+def test_js_rejects_bad_parameters_by_name(desktop):
+    page, _ = desktop
+    params = dict(SCENARIOS["on the bound"], k_c=-1.0)
+    msg = page.evaluate(
+        "p => { try { window.twoportToy.simulate(p); return ''; }"
+        " catch (e) { return e.message; } }",
+        params,
+    )
+    assert "k_c" in msg
+
+
+def _scene_pixels(page):
+    return page.evaluate("() => document.querySelector('#twoport-toy canvas.tp-scene').toDataURL()")
+
+
+def test_a_scripted_drag_pushes_into_the_wall(desktop):
+    page, log = desktop
+    page.locator("#twoport-toy").scroll_into_view_if_needed()
+    page.wait_for_timeout(300)
+    before = _scene_pixels(page)
+    box = page.locator("#twoport-toy canvas.tp-scene").bounding_box()
+    data = page.evaluate("() => window.twoportToy.app.data")
+
+    def px(x):
+        v = data["view"]
+        return box["x"] + 20 + (x - v[0]) / (v[1] - v[0]) * (box["width"] - 40)
+
+    y = box["y"] + box["height"] * 0.35
+    page.mouse.move(px(data["hand_start"]), y)
+    page.mouse.down()
+    page.mouse.move(px(0.01), y, steps=25)
+    page.wait_for_timeout(1500)
+    state = page.evaluate(
+        "() => { const a = window.twoportToy.app; return {x: a.loop.x, u: a.loop.u, t: a.t}; }"
+    )
+    page.mouse.up()
+    after = _scene_pixels(page)
+    assert after != before, "the scene did not change"
+    assert state["t"] > 0.5, state  # real time: many periods ran
+    assert state["x"] > 0 and state["u"] > 0, f"not pushing the wall: {state}"
+    bound = page.locator('[data-verdict="bound"]').inner_text()
+    exact = page.locator('[data-verdict="exact"]').inner_text()
+    assert bound.startswith("Bound (12): satisfied"), bound
+    assert exact.startswith("Exact loop in contact") and "stable" in exact, exact
+    page.screenshot(path=str(SHOTS / "push_1280.png"), full_page=True)
+    _clean(log)
+
+
+def test_clicking_the_map_chooses_the_coupling_and_the_verdicts_follow(desktop):
+    page, log = desktop
+    box = page.locator("#twoport-toy canvas.tp-map").bounding_box()
+    # the right-hand column of the map (the stiffest coupling of the grid) at b_c = 10.5 N s/m
+    g = page.evaluate("() => window.twoportToy.app.mapGeom()")
+    nk = len(page.evaluate("() => window.twoportToy.app.data.kappa"))
+    nb = len(page.evaluate("() => window.twoportToy.app.data.beta"))
+    ib = page.evaluate("() => window.twoportToy.app.data.beta.indexOf(10.5)")
+    page.mouse.click(
+        box["x"] + g["x0"] + (nk - 0.5) * g["cw"], box["y"] + g["y0"] - (ib + 0.5) * g["ch"]
+    )
+    page.wait_for_timeout(200)
+    app = page.evaluate("() => ({ik: window.twoportToy.app.ik, ib: window.twoportToy.app.ib})")
+    data = page.evaluate(
+        "() => { const d = window.twoportToy.app.data;"
+        " return {nk: d.kappa.length, nb: d.beta.length}; }"
+    )
+    assert app == {"ik": data["nk"] - 1, "ib": ib} and nb == data["nb"]
+    assert page.locator('[data-verdict="bound"]').inner_text().startswith("Bound (12): violated")
+    # the grip decides the exact loop's verdict: a stiff damped grip is stable there, undamped not
+    for grip, verdict in (("stiff", ": stable"), ("stiff undamped", ": unstable")):
+        page.select_option("#twoport-toy select >> nth=0", grip)
+        page.wait_for_timeout(200)
+        assert verdict in page.locator('[data-verdict="exact"]').inner_text(), grip
+    _clean(log)
+
+
+def test_narrow_touch_screen(browser):
+    ctx, page, log = _open(
+        browser,
+        viewport={"width": 390, "height": 844},
+        has_touch=True,
+        is_mobile=True,
+        device_scale_factor=2,
+    )
+    try:
+        width = page.evaluate("() => document.documentElement.scrollWidth")
+        assert width <= 392, f"the page overflows 390 px: {width}"
+        toy_width = page.evaluate(
+            "() => document.getElementById('twoport-toy').getBoundingClientRect().right"
+        )
+        assert toy_width <= 391, toy_width
+        scene = page.locator("#twoport-toy canvas.tp-scene")
+        scene.scroll_into_view_if_needed()
+        box = scene.bounding_box()
+        target0 = page.evaluate("() => window.twoportToy.app.target")
+        page.touchscreen.tap(box["x"] + box["width"] * 0.8, box["y"] + box["height"] * 0.35)
+        page.wait_for_timeout(500)
+        target1 = page.evaluate("() => window.twoportToy.app.target")
+        assert target1 > target0 + 0.01, (target0, target1)
+        page.screenshot(path=str(SHOTS / "push_390.png"), full_page=True)
+        _clean(log)
+    finally:
+        ctx.close()
+
+
+def test_page_with_assets_is_under_2_MB():
+    page = HTML / PAGE
+    static = HTML / "_static"
+    size = (
+        page.stat().st_size
+        + (static / "twoport_toy.js").stat().st_size
+        + (static / "twoport_toy.css").stat().st_size
+    )
+    size += sum(
+        p.stat().st_size
+        for p in (HTML / "_images").glob("*")
+        if p.name in page.read_text(encoding="utf-8")
+    )
+    assert size < 2e6, f"{size / 1e6:.2f} MB"
+    assert math.isfinite(size)
