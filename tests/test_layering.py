@@ -43,6 +43,8 @@ ORDER = [
     "sampled.timeseries",
     "sampled.search",
     "sampled",
+    # the in-page toy's reference trace (moves into the toy package)
+    "line_trace",
     # figures
     "figures.style",
     "figures.schematics",
