@@ -3,6 +3,7 @@
 Imported by the test modules as ``from _oracles import ...`` (pytest puts
 ``tests/`` on ``sys.path``, as it has no ``__init__.py``).
 """
+
 import numpy as np
 from hypothesis import settings
 from hypothesis import strategies as st
@@ -22,7 +23,9 @@ IO = {
 UNIT = st.floats(-1.0, 1.0, allow_nan=False, allow_infinity=False)
 
 #: A complex number with modulus in [10^-0.6, 10^0.6] (about 0.25 to 4) and arbitrary phase.
-ENTRY = st.tuples(UNIT, UNIT).map(lambda t: complex(10.0 ** (0.6 * t[0]) * np.exp(1j * np.pi * t[1])))
+ENTRY = st.tuples(UNIT, UNIT).map(
+    lambda t: complex(10.0 ** (0.6 * t[0]) * np.exp(1j * np.pi * t[1]))
+)
 
 
 def _matrix(a):

@@ -11,6 +11,7 @@
 * ``_config.yml`` enables the launch buttons, keeps thebe off, and serves
   MathJax from the book (``sphinx-mathjax-offline``).
 """
+
 from __future__ import annotations
 
 import json
@@ -38,7 +39,11 @@ def _install_cell(path):
     return code[0]
 
 
-SOURCES = sorted(BOOK.glob("*.md")) + NOTEBOOKS + [ROOT / "_config.yml", ROOT / "_toc.yml", ROOT / "README.md"]
+SOURCES = (
+    sorted(BOOK.glob("*.md"))
+    + NOTEBOOKS
+    + [ROOT / "_config.yml", ROOT / "_toc.yml", ROOT / "README.md"]
+)
 
 
 @pytest.mark.parametrize("path", SOURCES, ids=lambda p: p.name)
@@ -48,8 +53,11 @@ def test_no_control_characters(path):
         texts = [(f"cell {i}", c.source) for i, c in enumerate(nb.cells)]
     else:
         texts = [("file", path.read_text(encoding="utf-8"))]
-    bad = [(where, repr(m.group()), text[max(0, m.start() - 30):m.end() + 10])
-           for where, text in texts for m in CONTROL.finditer(text)]
+    bad = [
+        (where, repr(m.group()), text[max(0, m.start() - 30) : m.end() + 10])
+        for where, text in texts
+        for m in CONTROL.finditer(text)
+    ]
     assert not bad, bad
 
 

@@ -3,6 +3,7 @@
 Independent derivations only: closed forms written here, python-control, or
 the library's generic two-port algebra used against its specialised functions.
 """
+
 import math
 
 import control
@@ -32,7 +33,9 @@ def test_E1_only_minus_one_in_9_turns_1_into_11():
     kc = 0.999 * s.k_c_max
     assert tp.impedance_interface_hybrid(w, m, b, T, kc, s.b_c).to("h") is not None
     assert tp.is_unconditionally_stable(tp.impedance_interface_hybrid(w, m, b, T, kc, s.b_c).p, w)
-    assert not tp.is_unconditionally_stable(tp.impedance_interface_hybrid(w, m, b, T, kc, s.b_c, sign="printed").p, w)
+    assert not tp.is_unconditionally_stable(
+        tp.impedance_interface_hybrid(w, m, b, T, kc, s.b_c, sign="printed").p, w
+    )
 
 
 def test_E2_K_PI_is_the_rectangular_rule():
@@ -69,7 +72,8 @@ def test_E6_mass_damper_violates_21_near_dc(m_c):
     m, b, T, K_p, K_i = (A[k] for k in ("m", "b", "T", "K_p", "K_i"))
     b_c = 1.01 * tp.bound_21_nyquist_limit(m, b, T, K_p, K_i)
     R0 = b * b / (4 * (b + K_p - K_i * T))  # the DC limit, written out
-    # Re Z_cA of the series mass-damper, continuous form b_c m_c^2 w^2/(b_c^2 + m_c^2 w^2) ~ m_c^2 w^2/b_c
+    # Re Z_cA of the series mass-damper, continuous form
+    # b_c m_c^2 w^2/(b_c^2 + m_c^2 w^2) ~ m_c^2 w^2/b_c
     w0 = math.sqrt(R0 * b_c) / m_c  # below this the coupling's resistance is under the DC limit
     w = np.geomspace(1e-3 * w0, 0.5 * w0, 20)
     z = np.exp(1j * w * T)
@@ -100,8 +104,10 @@ def test_E9_bound_12_does_not_depend_on_the_mass():
 def test_E10_eta_tends_to_one_at_dc_for_every_coupling():
     m, b, T, K_p, K_i = (A[k] for k in ("m", "b", "T", "K_p", "K_i"))
     w = np.array([1e-7, 1e-6]) * math.pi / T
-    interfaces = [tp.impedance_interface_hybrid(w, m, b, T, k_c, b_c)
-                  for k_c, b_c in [(100.0, 1.0), (5000.0, 5.0), (9000.0, 10.5)]]
+    interfaces = [
+        tp.impedance_interface_hybrid(w, m, b, T, k_c, b_c)
+        for k_c, b_c in [(100.0, 1.0), (5000.0, 5.0), (9000.0, 10.5)]
+    ]
     interfaces.append(tp.admittance_interface_alt_hybrid(w, m, b, T, K_p, K_i, math.inf, 4000.0))
     for tpt in interfaces:
         excess = tp.llewellyn_eta(tpt.p) - 1.0

@@ -92,7 +92,9 @@ def test_write_all_leaves_identical_files_untouched(tmp_path):
 
 
 def _image_difference(expected: Path, actual: Path):
-    """None when the two PNGs are the same image (same bytes, or same decoded RGBA pixels), else why not.
+    """None when the two PNGs are the same image, else why not.
+
+    Same image: the same bytes, or the same decoded RGBA pixels.
 
     Exact: the figures are byte-reproducible, so any tolerance would only let
     a visible change through (an RMS tolerance of 1.0 passed a 4x4 red patch).
@@ -122,7 +124,10 @@ def test_regression_against_committed_png(generated, name):
 
 
 def test_regression_catches_a_4x4_patch(tmp_path):
-    """The comparison fails for a 4x4 red patch in a copy of bound12.png (issue 12), passes for a re-encoding."""
+    """The comparison fails for a 4x4 red patch in a copy of bound12.png (issue 12).
+
+    It passes for a re-encoding of the same pixels.
+    """
     from PIL import Image
 
     img = Image.open(COMMITTED / "bound12.png").convert("RGBA")

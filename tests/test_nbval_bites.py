@@ -11,6 +11,7 @@ The remaining tests inspect every committed notebook in ``book/``: at least
 one checked cell (each with an output), no error or stderr outputs, every
 code cell executed, and no SVG images (the book is PNG only).
 """
+
 from __future__ import annotations
 
 import os
@@ -58,7 +59,7 @@ def _change_one_digit(nb) -> str:
                 if re.search(r"0x[0-9a-fA-F]*$", text[: m.start() + 1]):
                     continue
                 new_digit = str((int(m.group()) + 1) % 10)
-                out["text"] = text[: m.start()] + new_digit + text[m.end():]
+                out["text"] = text[: m.start()] + new_digit + text[m.end() :]
                 line = out["text"].splitlines()[text.count("\n", 0, m.start())]
                 return f"cell {index}: {m.group()} -> {new_digit} in line {line!r}"
     raise AssertionError("no digit found in the stdout of any # NBVAL_CHECK_OUTPUT cell")
@@ -74,17 +75,28 @@ def _run_nbval(notebook: Path, workdir: Path) -> subprocess.CompletedProcess:
     ini = workdir / "pytest.ini"
     ini.write_text("[pytest]\n", encoding="utf-8")
     cmd = [
-        sys.executable, "-m", "pytest",
-        "-c", str(ini), "--rootdir", str(workdir),
-        "--nbval-lax", "--nbval-current-env",
-        "--nbval-sanitize-with", str(SANITIZE),
-        "-p", "no:cacheprovider",
-        "-W", "error::RuntimeWarning",
-        "-q", str(notebook),
+        sys.executable,
+        "-m",
+        "pytest",
+        "-c",
+        str(ini),
+        "--rootdir",
+        str(workdir),
+        "--nbval-lax",
+        "--nbval-current-env",
+        "--nbval-sanitize-with",
+        str(SANITIZE),
+        "-p",
+        "no:cacheprovider",
+        "-W",
+        "error::RuntimeWarning",
+        "-q",
+        str(notebook),
     ]
     env = dict(os.environ, MPLBACKEND="Agg")
-    return subprocess.run(cmd, cwd=notebook.parent, env=env, capture_output=True, text=True,
-                          timeout=600)
+    return subprocess.run(
+        cmd, cwd=notebook.parent, env=env, capture_output=True, text=True, timeout=600
+    )
 
 
 def _copy(src: Path, tmp_path: Path, nb=None) -> Path:
@@ -140,14 +152,21 @@ def test_notebook_is_executed_and_clean(path):
     nb = _read(path)
     code_cells = [c for c in nb.cells if c.cell_type == "code"]
     assert code_cells, f"{path.name}: no code cells"
-    not_run = [i for i, c in enumerate(nb.cells) if c.cell_type == "code" and c.get("execution_count") is None]
+    not_run = [
+        i
+        for i, c in enumerate(nb.cells)
+        if c.cell_type == "code" and c.get("execution_count") is None
+    ]
     assert not not_run, f"{path.name}: code cells without execution_count: {not_run}"
     for i, cell in enumerate(nb.cells):
         for out in cell.get("outputs", []):
             kind = out.get("output_type")
-            assert kind != "error", f"{path.name}, cell {i}: error output {out.get('ename')}: {out.get('evalue')}"
-            assert not (kind == "stream" and out.get("name") == "stderr"), \
+            assert kind != "error", (
+                f"{path.name}, cell {i}: error output {out.get('ename')}: {out.get('evalue')}"
+            )
+            assert not (kind == "stream" and out.get("name") == "stderr"), (
                 f"{path.name}, cell {i}: stderr output {out.get('text', '')[:200]!r}"
+            )
             data = out.get("data", {})
             assert "image/svg+xml" not in data, f"{path.name}, cell {i}: SVG output"
         for name, bundle in (cell.get("attachments") or {}).items():

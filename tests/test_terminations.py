@@ -61,6 +61,7 @@ real part of the operator-port input immittance, and an operator equal to
 minus that input immittance (a root on the circle), with its damping then
 lowered.
 """
+
 import math
 from fractions import Fraction as Fr
 
@@ -81,6 +82,7 @@ UNSTABLE = 1e-8  # a destabilised loop must have a pole beyond |z| = 1 + UNSTABL
 
 # --------------------------------------------------------- polynomial algebra
 # ascending coefficient lists; exact with Fractions, fast with floats
+
 
 def padd(*ps):
     n = max(len(p) for p in ps)
@@ -116,8 +118,11 @@ ONE = [1]
 #   's'  fast path: floats, powers of s = z - 1 (roots near z = 1, the slow modes, stay well
 #        conditioned and the cancellations at z = 1 are exact zero coefficients);
 #   't'  fast path: floats, powers of t = z + 1 (the same near z = -1, the Nyquist modes).
-BASIS = {"z": ([-1, 1], [1, 1], [0, 1]), "s": ([0.0, 1.0], [2.0, 1.0], [1.0, 1.0]),
-         "t": ([-2.0, 1.0], [0.0, 1.0], [-1.0, 1.0])}
+BASIS = {
+    "z": ([-1, 1], [1, 1], [0, 1]),
+    "s": ([0.0, 1.0], [2.0, 1.0], [1.0, 1.0]),
+    "t": ([-2.0, 1.0], [0.0, 1.0], [-1.0, 1.0]),
+}
 SHIFT = {"s": 1.0, "t": -1.0}  # z = variable + shift
 
 
@@ -175,8 +180,12 @@ def msd_value(term, x, T):
 
 # ------------------------------------------------------ closed-loop polynomials
 
+
 def _den(D):
-    """A rigid termination (D = 0) is a constraint, not a subsystem with poles: it adds nothing to M."""
+    """A rigid termination (D = 0) is a constraint, not a subsystem with poles.
+
+    It adds nothing to M.
+    """
     return D if any(D) else ONE
 
 
@@ -207,9 +216,15 @@ def char_admittance(m, b, T, K_p, K_i, m_c, b_c, h, e, basis="z"):
         Nca, Dca = [b_c], ONE
     else:
         m_c = _num(m_c, basis)
-        Nca, Dca = pscale(ZM1, b_c * m_c), padd(pscale(ZM1, m_c), [b_c * T])  # Z_cA = 1/(1/b_c + T/(m_c (z-1)))
+        Nca, Dca = (
+            pscale(ZM1, b_c * m_c),
+            padd(pscale(ZM1, m_c), [b_c * T]),
+        )  # Z_cA = 1/(1/b_c + T/(m_c (z-1)))
     # (Z_dA + Z_h) 2z(z+1) Dk Dh, with Z_dA = [2z Dk Nd + (z+1)^2 Nk] / (2z(z+1) Dk)
-    B = padd(pmul(padd(pmul(pscale(ZZ, 2), Dk, Nd), pmul(ZP1, ZP1, Nk)), Dh), pmul(pscale(ZZ, 2), ZP1, Dk, Nh))
+    B = padd(
+        pmul(padd(pmul(pscale(ZZ, 2), Dk, Nd), pmul(ZP1, ZP1, Nk)), Dh),
+        pmul(pscale(ZZ, 2), ZP1, Dk, Nh),
+    )
     E = padd(pmul(Ne, Dca), pmul(Nca, De))  # (Z_e + Z_cA) De Dca
     P = padd(pmul(B, E), pmul(Nh, Nk, ZP1, ZP1, De, Dca))
     M = pmul(pscale(ZZ, 2), ZP1, Dk, _den(Dh), _den(De), Dca)
@@ -256,7 +271,9 @@ def _roots_shifted(charfun, pair, basis):
 
 
 def radius_fast(charfun, pair, delta=1e-3):
-    """Float spectral radius, the search objective: roots with Re z > 0 from powers of z - 1, the others from z + 1.
+    """Float spectral radius, the search objective.
+
+    Roots with Re z > 0 from powers of z - 1, the others from z + 1.
 
     Each root is taken from the expansion about the nearer of z = +-1, where clustered
     slow or Nyquist modes are well conditioned; the cancellations there are exact zero
@@ -280,6 +297,7 @@ def unstable_root(P, M):
 
 # ---------------------------------------------------------- random terminations
 
+
 def random_termination(rng, T):
     """A seeded random passive termination: rigid, free, lossless or lossy, possibly resonant."""
     u = rng.random()
@@ -299,8 +317,11 @@ def random_termination(rng, T):
 
 
 def _params_to_terms(v, lows):
-    """Search vector of log10 (m_h, b_h, k_h, m_e, b_e, k_e); the lowest decade of each bound means 'absent'."""
-    vals = [0.0 if vi <= lo + 1.0 else 10.0 ** vi for vi, lo in zip(v, lows)]
+    """Search vector of log10 (m_h, b_h, k_h, m_e, b_e, k_e).
+
+    The lowest decade of each bound means 'absent'.
+    """
+    vals = [0.0 if vi <= lo + 1.0 else 10.0**vi for vi, lo in zip(v, lows)]
     h, e = tuple(vals[:3]), tuple(vals[3:])
     return (FREE if not any(h) else h), (FREE if not any(e) else e)
 
@@ -353,6 +374,7 @@ def search_destabilising(charfun, seed, n_random=300, de_iter=40):
 
 # ------------------------------------------------ constructive (worst frequency)
 
+
 def impedance_H(x, m, b, T, k_c, b_c):
     """Own unit-circle values of the hybrid matrix: [[Z_dI, ZOH], [-1, 1/Z_cI]]."""
     e = np.exp(1j * x)
@@ -401,7 +423,10 @@ def conjugate_match(p, x, form, T):
 
 
 def constructive_destabilise(charfun, pfun, T, form, n_candidates=40):
-    """Scan the band where (1) fails, conjugate-match there, vary the operator damping; best pair."""
+    """Scan the band where (1) fails, conjugate-match there, vary the operator damping.
+
+    Returns the best pair.
+    """
     x = np.linspace(1e-4, np.pi / 2 - 1e-6, 20001)
     p = pfun(x)
     P = p[1] * p[2]
@@ -409,7 +434,9 @@ def constructive_destabilise(charfun, pfun, T, form, n_candidates=40):
     bad = np.flatnonzero(margin < 0)
     assert bad.size, "criterion (1) holds everywhere: nothing to destabilise"
     order = bad[np.argsort(margin[bad] / np.abs(p[0][bad]))]
-    cands = np.unique(np.concatenate([order[:5], bad[np.linspace(0, bad.size - 1, n_candidates).astype(int)]]))
+    cands = np.unique(
+        np.concatenate([order[:5], bad[np.linspace(0, bad.size - 1, n_candidates).astype(int)]])
+    )
     found = []
     for i in cands:
         h, e = conjugate_match([c[i] for c in p], float(x[i]), form, T)
@@ -437,6 +464,7 @@ def adm_loop(b_c):
 
 # ---------------------------------------------------------------------- tests
 
+
 def test_terminations_are_passive():
     rng = np.random.default_rng(0)
     x = np.linspace(1e-4, np.pi / 2 - 1e-4, 2001)
@@ -448,7 +476,10 @@ def test_terminations_are_passive():
         assert np.all(Z.real >= 0)
         N, D = msd(t, T0)
         # poles only at z = +-1, simple
-        assert all(abs(abs(complex(r)) - 1) < 1e-12 for r in np.roots(np.array(D[::-1], dtype=float))) or len(D) == 1
+        assert (
+            all(abs(abs(complex(r)) - 1) < 1e-12 for r in np.roots(np.array(D[::-1], dtype=float)))
+            or len(D) == 1
+        )
         assert len(D) - 1 == (t[0] != 0) + (t[2] != 0)
         # the polynomial form evaluates to the same impedance
         z = np.exp(2j * x[::97])
@@ -458,7 +489,10 @@ def test_terminations_are_passive():
 
 
 def test_closed_loop_model_matches_library_interfaces():
-    """Phi/(...) equals Z_h + Z_in with Z_in from the library's (9) and (18) (not the printed (9))."""
+    """Phi/(...) equals Z_h + Z_in with Z_in from the library's (9) and (18).
+
+    (Not the printed (9).)
+    """
     rng = np.random.default_rng(1)
     w = np.array([3.0, 300.0, 1349.0, 2500.0, 3100.0])
     x = w * T0 / 2
@@ -481,8 +515,11 @@ def test_closed_loop_model_matches_library_interfaces():
         np.testing.assert_allclose(Phi / (Ze + ZcI), Zh + H.input_impedance(Z_L=Ze), rtol=1e-6)
         P, M = char_admittance(M0, B0, T0, KP0, KI0, math.inf, b_ca, h, e, "s")
         Phi = np.polyval(np.array(P[::-1]), s) / np.polyval(np.array(M[::-1]), s)
-        np.testing.assert_allclose(Phi / (Z_dA * (Ze + b_ca) * Zh), 1 / Zh + 1 / G.input_impedance(Z_L=Ze), rtol=1e-6)
-    # with moderate terminations the port-1 input impedance itself is resolved: it is (9) with -1, not +1
+        np.testing.assert_allclose(
+            Phi / (Z_dA * (Ze + b_ca) * Zh), 1 / Zh + 1 / G.input_impedance(Z_L=Ze), rtol=1e-6
+        )
+    # with moderate terminations the port-1 input impedance itself is resolved:
+    # it is (9) with -1, not +1
     h, e = (0.05, 2.0, 300.0), (0.01, 1.0, 2e4)
     Zh, Ze = msd_value(h, x, T0), msd_value(e, x, T0)
     P, M = char_impedance(M0, B0, T0, k_c, b_c, h, e, "s")
@@ -492,13 +529,20 @@ def test_closed_loop_model_matches_library_interfaces():
 
 
 def test_free_and_rigid_limits_give_known_poles():
-    """Operator and environment free: the coupling's own pole z = 1 - k_c T/b_c and the device's (2m - bT)/(2m + bT)."""
+    """Operator and environment free: the coupling's and the device's own poles.
+
+    The coupling's z = 1 - k_c T/b_c, the device's (2m - bT)/(2m + bT).
+    """
     k_c, b_c = 4000.0, 8.0
     roots, _ = closed_loop_poles(*char_impedance(M0, B0, T0, k_c, b_c, FREE, FREE))
     got = sorted(complex(r).real for r in roots if abs(r) > 1e-30)
-    assert got == pytest.approx(sorted([1 - k_c * T0 / b_c, (2 * M0 - B0 * T0) / (2 * M0 + B0 * T0)]), rel=1e-12)
+    assert got == pytest.approx(
+        sorted([1 - k_c * T0 / b_c, (2 * M0 - B0 * T0) / (2 * M0 + B0 * T0)]), rel=1e-12
+    )
     # admittance display with a free operator: the inner PI loop's poles
-    roots, _ = closed_loop_poles(*char_admittance(M0, B0, T0, KP0, KI0, math.inf, 5000.0, FREE, FREE))
+    roots, _ = closed_loop_poles(
+        *char_admittance(M0, B0, T0, KP0, KI0, math.inf, 5000.0, FREE, FREE)
+    )
     inner = tp.inner_loop_poles(M0, B0, T0, KP0, KI0)
     for p in inner:
         assert min(abs(complex(r) - p) for r in roots) < 1e-9
@@ -509,7 +553,10 @@ def _random_pairs(seed, n):
     return [(random_termination(rng, T0), random_termination(rng, T0)) for _ in range(n)]
 
 
-@pytest.mark.parametrize("k_c,b_c", [(0.9 * STIFF.k_c_max, STIFF.b_c), (0.5 * tp.design_impedance(M0, B0, T0, 4.0).k_c_max, 4.0)])
+@pytest.mark.parametrize(
+    "k_c,b_c",
+    [(0.9 * STIFF.k_c_max, STIFF.b_c), (0.5 * tp.design_impedance(M0, B0, T0, 4.0).k_c_max, 4.0)],
+)
 def test_satisfying_impedance_coupling_is_stable_for_random_passive_terminations(k_c, b_c):
     assert tp.check_impedance(M0, B0, T0, k_c, b_c).unconditionally_stable
     loop = imp_loop(k_c, b_c)
@@ -521,7 +568,9 @@ def test_satisfying_impedance_coupling_is_stable_for_random_passive_terminations
         r = max((float(abs(q)) for q in roots), default=0.0)
         assert r <= 1 + TOL, (h, e, r)
         worst = max(worst, r)
-    assert worst > 0.99  # the set does probe slow, nearly marginal loops (the interface is marginal at DC)
+    assert (
+        worst > 0.99
+    )  # the set does probe slow, nearly marginal loops (the interface is marginal at DC)
     assert n_cancel > 0  # and it exercised the cancellations at z = +-1
 
 
@@ -535,7 +584,12 @@ def test_satisfying_admittance_coupling_is_stable_for_random_passive_termination
 
 
 # beyond the stiffest spring (tight at 214.8 Hz, the 1.3x also at DC), and a pure damper above 8 b
-VIOLATING_IMPEDANCE = [(1.3 * STIFF.k_c_max, STIFF.b_c), (1.05 * STIFF.k_c_max, STIFF.b_c), (0.0, 12.0 * B0), (0.0, 8.5 * B0)]
+VIOLATING_IMPEDANCE = [
+    (1.3 * STIFF.k_c_max, STIFF.b_c),
+    (1.05 * STIFF.k_c_max, STIFF.b_c),
+    (0.0, 12.0 * B0),
+    (0.0, 8.5 * B0),
+]
 VIOLATING_ADMITTANCE = [0.7 * ADM_DESIGN.b_c_min, 0.95 * ADM_DESIGN.b_c_min]
 
 
@@ -549,7 +603,9 @@ def test_search_destabilises_violating_impedance_coupling(k_c, b_c):
 
 @pytest.mark.parametrize("k_c,b_c", VIOLATING_IMPEDANCE)
 def test_conjugate_match_destabilises_violating_impedance_coupling(k_c, b_c):
-    r_fast, (h, e), x = constructive_destabilise(imp_loop(k_c, b_c), lambda x: impedance_H(x, M0, B0, T0, k_c, b_c), T0, "h")
+    r_fast, (h, e), x = constructive_destabilise(
+        imp_loop(k_c, b_c), lambda x: impedance_H(x, M0, B0, T0, k_c, b_c), T0, "h"
+    )
     P, M = imp_loop(k_c, b_c)(h, e)
     assert radius_exact(P, M) > 1 + UNSTABLE
     # the growing mode oscillates near the frequency the termination was tuned to
@@ -566,7 +622,9 @@ def test_search_destabilises_violating_admittance_coupling(b_c):
 
 @pytest.mark.parametrize("b_c", VIOLATING_ADMITTANCE)
 def test_conjugate_match_destabilises_violating_admittance_coupling(b_c):
-    pf = lambda x: admittance_G(x, M0, B0, T0, KP0, KI0, math.inf, b_c)
+    def pf(x):
+        return admittance_G(x, M0, B0, T0, KP0, KI0, math.inf, b_c)
+
     r_fast, (h, e), x = constructive_destabilise(adm_loop(b_c), pf, T0, "g")
     P, M = adm_loop(b_c)(h, e)
     assert radius_exact(P, M) > 1 + UNSTABLE
@@ -576,8 +634,15 @@ def test_conjugate_match_destabilises_violating_admittance_coupling(b_c):
 
 @pytest.mark.parametrize("which", ["impedance", "admittance"])
 def test_same_search_cannot_destabilise_satisfying_coupling(which):
-    """The search that breaks the violating couplings finds nothing against the ones that satisfy (12)/(21)."""
-    loop = imp_loop(0.9 * STIFF.k_c_max, STIFF.b_c) if which == "impedance" else adm_loop(1.1 * ADM_DESIGN.b_c_min)
+    """The search that breaks the violating couplings finds nothing against the others.
+
+    The others: the couplings that satisfy (12)/(21).
+    """
+    loop = (
+        imp_loop(0.9 * STIFF.k_c_max, STIFF.b_c)
+        if which == "impedance"
+        else adm_loop(1.1 * ADM_DESIGN.b_c_min)
+    )
     (h, e), r, how = search_destabilising(loop, seed=6)
     assert how == "differential evolution"  # the random stage found nothing
     assert r <= 1 + TOL
