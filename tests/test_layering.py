@@ -28,9 +28,9 @@ ORDER = [
     # figures
     "figures.style", "figures.schematics", "figures.plots", "figures.output", "figures",
     "cli",
-    # the toy: the current flat modules; the toy helper (issue 17) replaces these four
-    # entries by the modules of the toy/ subpackage ("toy.scene", ..., "toy").
-    "toy_sim", "toy_window", "toy", "toy_plots",
+    # the toy: scene -> the one engine -> verdicts -> headless runs -> the 1-D analysis -> plots, window
+    "toy.scene", "toy.engine", "toy.verdict", "toy.trace", "toy.line", "toy.plots", "toy.window",
+    "toy.__main__", "toy",
     "__main__",
 ]
 
@@ -99,8 +99,9 @@ def test_the_walk_sees_subpackage_imports():
     assert {"sampled.interfaces", "sampled.terminations", "_validate", "device", "discrete"} <= _imports(
         "sampled.plant")
     assert "sampled.search" in _imports("sampled")
-    assert "figures.output" in _imports("toy_plots")
-    assert "sampled" in _imports("toy_sim")
+    assert "figures.output" in _imports("toy.plots")
+    assert "sampled" in _imports("toy.scene")
+    assert "sampled.timeseries" in _imports("toy.verdict")
 
 
 def test_core_import_pulls_in_no_plotting_physics_or_control():

@@ -1,4 +1,4 @@
-"""Tests of twoport.toy_plots (matplotlib drawings of the 2-D toy) and of the chapter's animation's size."""
+"""Tests of twoport.toy.plots (matplotlib drawings of the 2-D toy) and of the chapter's animation's size."""
 from pathlib import Path
 
 import matplotlib
@@ -9,7 +9,8 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 from PIL import Image  # noqa: E402
 
-from twoport import toy_plots, toy_sim  # noqa: E402
+from twoport import toy as toy_sim  # noqa: E402
+from twoport.toy import plots as toy_plots  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 

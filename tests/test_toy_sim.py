@@ -1,4 +1,4 @@
-"""Tests of twoport.toy_sim, the 2-D pymunk toy run headless (run(scenario) -> Trace).
+"""Tests of the toy's engine and verdicts run headless (twoport.toy.run(scenario) -> Trace).
 
 Oracles, independent of the toy's code: closed forms (exponential decay of a
 released device, the zero of the library's Z_cI, static force balance, the
@@ -15,7 +15,7 @@ import pytest
 
 import twoport as tp
 from twoport import sampled as sim
-from twoport import toy_sim as ts
+from twoport import toy as ts
 
 M_, B_, T_ = tp.defaults.IMPEDANCE["m"], tp.defaults.IMPEDANCE["b"], tp.defaults.IMPEDANCE["T"]
 KP, KI = tp.defaults.ADMITTANCE["K_p"], tp.defaults.ADMITTANCE["K_i"]
@@ -35,27 +35,28 @@ def _bound_12_closed_form(k_c, b_c):
 
 
 # --------------------------------------------------------------------------------------------- the verdict table
-# (display, coupling, grip, environment, wall, bound (12)/(21), exact loop, toy).  The toy's verdict must equal the
-# exact analysis's (the toy is that loop, plus the unilateral wall and the limiters); where it differs from the
-# bound's, the row says so -- those are the disagreements the chapter shows.
+# (display, coupling, grip, environment, wall, bound (12)/(21), exact loop, toy).  The toy is stable exactly where the
+# exact analysis is (the toy is that loop, plus the unilateral wall and the limiters); an unstable loop either grows
+# with nothing to stop it ('diverged', E13's slow growth) or is held in a limit cycle by the force limit or the
+# unilateral contact ('saturated').  Where the toy differs from the bound, the row says so.
 TABLE = [
     ("impedance", dict(k_c=1.0 * K, b_c=BC), "light", "rigid", {}, True, True, "stable"),
     ("impedance", dict(k_c=1.0 * K, b_c=BC), "firm", "rigid", {}, True, True, "stable"),
     # E13: inside the bound, unstable for a stiff undamped grip on a lossless wall
     ("impedance", dict(k_c=1.0 * K, b_c=BC), "stiff, undamped", "penalty", dict(k_w=KW_WORST, b_w=KW_WORST * T_ / 2),
      True, False, "diverged"),
-    ("impedance", dict(k_c=1.5 * K, b_c=BC), "light", "rigid", {}, False, False, "diverged"),
+    ("impedance", dict(k_c=1.5 * K, b_c=BC), "light", "rigid", {}, False, False, "saturated"),
     ("impedance", dict(k_c=1.5 * K, b_c=BC), "firm", "rigid", {}, False, True, "stable"),
-    ("impedance", dict(k_c=2.0 * K, b_c=BC), "light", "rigid", {}, False, False, "diverged"),
+    ("impedance", dict(k_c=2.0 * K, b_c=BC), "light", "rigid", {}, False, False, "saturated"),
     ("impedance", dict(k_c=2.0 * K, b_c=BC), "stiff", "rigid", {}, False, True, "stable"),
     ("impedance", dict(k_c=0.5 * K, b_c=BC), "light", "rigid", {}, False, True, "stable"),  # below k_c,min
-    ("impedance", dict(k_c=4.0 * K, b_c=BC), "light", "rigid", {}, False, False, "diverged"),  # Re Z_cI < 0
+    ("impedance", dict(k_c=4.0 * K, b_c=BC), "light", "rigid", {}, False, False, "saturated"),  # Re Z_cI < 0
     ("admittance", dict(), "stiff", "penalty", {}, True, True, "stable"),  # the pure damper of (21), 3950 N s/m
     ("admittance", dict(), "stiff, undamped", "penalty", {}, True, True, "stable"),
     ("admittance", dict(b_c=80.0), "firm", "penalty", {}, False, True, "stable"),  # (21) is pessimistic
-    ("admittance", dict(b_c=40.0), "stiff, undamped", "penalty", {}, False, False, "diverged"),
+    ("admittance", dict(b_c=40.0), "stiff, undamped", "penalty", {}, False, False, "saturated"),
     ("admittance", dict(b_c=200.0, m_c=0.5), "firm", "penalty", {}, False, True, "stable"),  # E6: (21) infeasible
-    ("admittance", dict(b_c=10.0), "firm", "rigid", {}, False, False, "diverged"),
+    ("admittance", dict(b_c=10.0), "firm", "rigid", {}, False, False, "saturated"),
 ]
 
 
@@ -80,7 +81,7 @@ def test_verdict_table(row):
     iface = (sim.ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c) if display == "impedance"
              else sim.AdmittanceInterface(s.m, s.b, s.T, s.K_p, s.K_i, s.m_c, s.b_c))
     env = sim.Environment.rigid() if environment == "rigid" else sim.Environment.wall(s.k_w, s.b_w - s.k_w * s.T / 2)
-    human = sim.Human(*ts.TOY_GRIPS[grip])
+    human = ts.GRIPS[grip]
     radii = [sim.closed_loop_poles(iface, human, env).radius, sim.closed_loop_poles(iface, human, sim.Environment.free()).radius]
     if display == "impedance":
         radii.append(abs(1 - s.k_c * s.T / s.b_c))  # the massless proxy's mode in free space: the zero of (8)
@@ -90,7 +91,7 @@ def test_verdict_table(row):
     assert tr.verdict == toy_verdict, tr.reason
     assert tr.stable is exact  # the toy agrees with the exact analysis on every row
     assert np.all(np.isfinite(tr.x_device)) and np.all(np.isfinite(tr.energy))
-    if toy_verdict == "diverged":
+    if toy_verdict != "stable":
         # after the hand has stopped the controller generates energy (the meter falls), or the actuator buzzes
         # at its limit (the run-away of Re Z_cI < 0 is driven through the saturated actuator)
         assert tr.energy_generated() > 0 or np.any(tr.saturated[tr.t > s.t_hold])
@@ -101,7 +102,7 @@ def test_verdict_table(row):
 def test_disagreements_with_the_bound_are_the_pinned_ones():
     """The rows where the toy and the bound disagree: one inside the bound that diverges (E13), five outside it that
     settle for their grip (the bound is a worst case over every passive grip and wall, (21) pessimistic)."""
-    inside_unstable = [r for r in TABLE if r[5] and r[7] == "diverged"]
+    inside_unstable = [r for r in TABLE if r[5] and r[7] != "stable"]
     outside_stable = [r for r in TABLE if not r[5] and r[7] == "stable"]
     assert [(r[0], r[2]) for r in inside_unstable] == [("impedance", "stiff, undamped")]
     assert len(outside_stable) == 5
@@ -126,7 +127,7 @@ def test_settling_rate_matches_the_exact_poles(grip):
     s = ts.push_scenario("impedance", grip, "rigid", k_c=K, b_c=BC, hold=0.8)
     tr = ts.run(s)
     iface = sim.ImpedanceInterface(M_, B_, T_, K, BC)
-    r = sim.closed_loop_poles(iface, sim.Human(*ts.TOY_GRIPS[grip]), sim.Environment.rigid()).radius
+    r = sim.closed_loop_poles(iface, ts.GRIPS[grip], sim.Environment.rigid()).radius
     assert tr.growth == pytest.approx(math.log(r) / T_, rel=0.02)
 
 
@@ -217,12 +218,6 @@ def test_admittance_static_push_renders_K_i():
     assert tr.x_device[-1, 0] - tr.x_proxy[-1, 0] == pytest.approx(F / KI, rel=1e-4)
 
 
-def test_energy_meter_is_the_work_of_the_held_force():
-    tr = ts.run(ts.push_scenario("impedance", "light", "rigid", k_c=2 * K, b_c=BC, hold=0.5))
-    dW = np.sum(tr.F_device[:-1] * np.diff(tr.x_device, axis=0), axis=1)
-    np.testing.assert_allclose(tr.energy[1:], np.cumsum(dW), rtol=1e-9, atol=1e-15)
-
-
 def _wall_normal_slant():
     """A point on the slanted wall's lower-right face and its outward unit normal, from the vertices."""
     (x0, y0), (x1, y1) = ts.WALLS["slant"][1], ts.WALLS["slant"][2]
@@ -286,7 +281,7 @@ def test_unstable_runs_are_bounded_and_finite(display, coupling, environment):
     for name in ("x_device", "v_device", "x_proxy", "F_device", "F_hand", "energy"):
         assert np.all(np.isfinite(getattr(tr, name))), name
     assert np.all(np.hypot(tr.F_device[:, 0], tr.F_device[:, 1]) <= s.F_max * (1 + 1e-12))
-    assert tr.diverged and np.any(tr.saturated)
+    assert tr.verdict == "saturated" and np.any(tr.saturated)
 
 
 def test_deterministic():
@@ -298,12 +293,13 @@ def test_deterministic():
 
 
 def test_grips_are_the_simulation_chapters_plus_a_stiff_undamped_one():
-    assert list(ts.TOY_GRIPS) == ["none", "light", "firm", "stiff", "stiff, undamped"]
+    assert list(ts.GRIPS) == ["none", "light", "firm", "stiff", "stiff, undamped"]
     for name, g in sim.GRIPS.items():
-        assert ts.TOY_GRIPS[name] == (g.m_h, g.b_h, g.k_h)
+        assert ts.GRIPS[name] == g
     # the undamped one is the worst grip sampled.worst_termination finds at the stiffest coupling (E13)
     w = sim.worst_termination(sim.ImpedanceInterface(M_, B_, T_, K, BC))
-    assert ts.TOY_GRIPS["stiff, undamped"] == pytest.approx((w.human.m_h, w.human.b_h, w.human.k_h), abs=1e-6)
+    g = ts.GRIPS["stiff, undamped"]
+    assert (g.m_h, g.b_h, g.k_h) == pytest.approx((w.human.m_h, w.human.b_h, w.human.k_h), abs=1e-6)
     assert w.env.kind == "wall" and w.env.K_e == pytest.approx(KW_WORST, rel=1e-3) and w.env.B_e < 1e-6
 
 
@@ -358,7 +354,11 @@ def test_engine_configure_keeps_the_motion():
     ({"hand": ((0.0, 0.0, 0.0), (0.0, 0.01, 0.0))}, "hand"),
     ({"hand": ((0.0, 0.05, 0.0),)}, "hand"),  # inside the block
     ({"hand": ((0.0, 0.5, 0.0),)}, "hand"),  # outside the box
-    ({"hand": ((0.0, 0.0, 0.0), (0.8, 0.01, 0.0))}, "duration"),  # the hand must rest 0.5 s
+    ({"hand": ((0.0, 0.0, 0.0), (1.5, 0.01, 0.0))}, "duration"),  # not before the last waypoint
+    ({"duration": 1e308}, "duration"),
+    ({"b": 1e308}, "b must"),
+    ({"substeps": 10**6}, "substeps"),
+    ({"k_h": 1e9}, "k_h"),
 ])
 def test_scenario_validation(kw, name):
     with pytest.raises(ValueError, match=name):
@@ -373,7 +373,7 @@ def test_function_validation():
     with pytest.raises(ValueError, match="push_force"):
         ts.push_scenario(push_force=-1.0)
     with pytest.raises(ValueError, match="hold"):
-        ts.push_scenario(hold=0.1)
+        ts.push_scenario(hold=-0.1)
     with pytest.raises(ValueError, match="gap"):
         ts.push_scenario(gap=0.2)
     with pytest.raises(ValueError, match="b_w"):

@@ -1,8 +1,8 @@
-"""Tests of twoport.toy_window, the pygame window, run headless (SDL_VIDEODRIVER=dummy).
+"""Tests of twoport.toy.window, the pygame window, run headless (SDL_VIDEODRIVER=dummy).
 
 The window is driven for a number of frames with posted mouse and key
 events; the screenshot must show the walls, the device, the proxy and the
-hand where the geometry (twoport.toy_sim.WALLS, to_pixels) puts them.
+hand where the geometry (twoport.toy.WALLS, to_pixels) puts them.
 """
 import math
 import os
@@ -18,8 +18,8 @@ import pygame  # noqa: E402
 import pytest  # noqa: E402
 
 import twoport as tp  # noqa: E402
-from twoport import toy_sim as ts  # noqa: E402
-from twoport import toy_window as tw  # noqa: E402
+from twoport import toy as ts  # noqa: E402
+from twoport.toy import window as tw  # noqa: E402
 
 
 def _load(path):
@@ -100,7 +100,7 @@ def test_keys_change_the_parameters():
     events = [(0, _key("K")), (1, _key("c")), (2, _key("g")), (3, _key("e"))]
     s = tw.run_window(max_frames=5, events=events, realtime=False)["scenario"]
     assert s.k_c == pytest.approx(1.25 * best.k_c_max) and s.b_c == pytest.approx(0.8 * best.b_c)
-    assert (s.m_h, s.b_h, s.k_h) == ts.TOY_GRIPS["stiff"]  # firm -> stiff
+    assert s.grip == ts.GRIPS["stiff"]  # firm -> stiff
     assert s.environment == "penalty"
     # b: back to the bound's design; d: the admittance display with its own design (the pure damper of (21))
     s = tw.run_window(max_frames=4, events=[(0, _key("K")), (1, _key("b")), (2, _key("d"))], realtime=False)["scenario"]

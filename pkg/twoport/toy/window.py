@@ -1,7 +1,7 @@
 """The desktop toy: ``python -m twoport.toy`` opens a pygame window; the mouse is the hand.
 
-The physics and the controller are :class:`twoport.toy_sim.Engine`, the same
-code :func:`twoport.toy_sim.run` runs headless; this module only moves the
+The physics and the controller are :class:`twoport.toy.Engine`, the same
+code :func:`twoport.toy.run` runs headless; this module only moves the
 hand, handles the keys and draws (pixels exist only here).  Each frame
 simulates ``1/fps`` s of the 1 kHz loop (about 17 periods, a fraction of a
 millisecond) and then draws the walls, the device, the proxy and the hand.
@@ -10,7 +10,7 @@ Keys (a help line is shown on screen)
     ``k`` / ``K``  coupling spring ``k_c`` down / up (x 1.25; impedance display)
     ``c`` / ``C``  coupling damper ``b_c`` down / up (x 1.25)
     ``m`` / ``M``  coupling mass ``m_c`` down / up (x 2; admittance display; above 64 kg: a pure damper)
-    ``g``          next grip (:data:`twoport.toy_sim.TOY_GRIPS`, a light touch to a stiff grip)
+    ``g``          next grip (:data:`twoport.toy.GRIPS`, a light touch to a stiff grip)
     ``d``          impedance / admittance display
     ``e``          rigid / penalty walls
     ``b``          the library's design coupling for this display (the bound's)
@@ -35,7 +35,9 @@ from dataclasses import replace
 
 import numpy as np
 
-from .toy_sim import PROXY_RADIUS, ROOM, TOY_GRIPS, WALLS, Engine, Scenario, library_verdict
+from .engine import Engine
+from .scene import GRIPS, PROXY_RADIUS, ROOM, WALLS, Scenario
+from .verdict import library_verdict
 
 __all__ = ["SIZE", "SCALE", "BACKGROUND", "to_pixels", "to_metres", "run_window", "main"]
 
@@ -85,7 +87,7 @@ class _Toy:
         self.hand = scenario.hand[0][1:]
         self.target = self.hand
         self.carry = 0.0
-        self.grip = next((n for n, g in TOY_GRIPS.items() if g == (scenario.m_h, scenario.b_h, scenario.k_h)), "custom")
+        self.grip = next((n for n, g in GRIPS.items() if g == scenario.grip), "custom")
         self.verdict = None
         self._update_verdict()
 
@@ -141,10 +143,10 @@ class _Toy:
                 m_c = math.inf if s.m_c >= 64.0 else s.m_c * 2
             self.set(m_c=m_c)
         elif ch == "g":
-            names = list(TOY_GRIPS)
+            names = list(GRIPS)
             self.grip = names[(names.index(self.grip) + 1) % len(names)] if self.grip in names else names[0]
-            m_h, b_h, k_h = TOY_GRIPS[self.grip]
-            self.set(m_h=m_h, b_h=b_h, k_h=k_h)
+            g = GRIPS[self.grip]
+            self.set(m_h=g.m_h, b_h=g.b_h, k_h=g.k_h)
         elif ch == "d":
             new = "admittance" if s.display == "impedance" else "impedance"
             c = self.couplings[new] or {}
@@ -265,7 +267,7 @@ def run_window(scenario: Scenario | None = None, max_frames: int | None = None, 
     try:
         import pygame
     except ImportError as exc:  # pragma: no cover
-        raise RuntimeError("the desktop toy needs pygame (pip install pygame); twoport.toy_sim runs without it") from exc
+        raise RuntimeError("the desktop toy needs pygame (pip install pygame); twoport.toy.run runs without it") from exc
     if scenario is None:
         scenario = Scenario(hand=((0.0, -0.02, 0.0),), duration=0.5)
     if not isinstance(scenario, Scenario):
@@ -334,12 +336,12 @@ def main(argv=None) -> int:  # pragma: no cover - interactive
     p = argparse.ArgumentParser(prog="python -m twoport.toy", description="Push a haptic device against virtual walls.")
     p.add_argument("--display", choices=("impedance", "admittance"), default="impedance")
     p.add_argument("--environment", choices=("rigid", "penalty"), default="rigid")
-    p.add_argument("--grip", choices=list(TOY_GRIPS), default="firm")
+    p.add_argument("--grip", choices=list(GRIPS), default="firm")
     p.add_argument("--frames", type=int, default=None, help="stop after this many frames")
     p.add_argument("--screenshot", default=None, help="save the window to this PNG at the end")
     a = p.parse_args(argv)
-    m_h, b_h, k_h = TOY_GRIPS[a.grip]
-    s = Scenario(display=a.display, environment=a.environment, m_h=m_h, b_h=b_h, k_h=k_h,
+    g = GRIPS[a.grip]
+    s = Scenario(display=a.display, environment=a.environment, m_h=g.m_h, b_h=g.b_h, k_h=g.k_h,
                  hand=((0.0, -0.02, 0.0),), duration=0.5)
     out = run_window(s, max_frames=a.frames, screenshot=a.screenshot)
     print(f"{out['frames']} frames, {out['sim_time']:.2f} s simulated, {out['fps']:.1f} fps")

@@ -4,7 +4,7 @@
 (an animated GIF: it embeds in a static page, no kernel and no network);
 :func:`plot_traces` draws penetration, actuator force and the energy meter
 against time.  Metres are drawn as millimetres; the geometry is
-:data:`twoport.toy_sim.WALLS`.
+:data:`twoport.toy.WALLS`.
 """
 from __future__ import annotations
 
@@ -12,8 +12,9 @@ import io
 
 import numpy as np
 
-from . import _validate as v
-from .toy_sim import PROXY_RADIUS, PUSH_FACE_X, WALLS, Trace
+from .. import _validate as v
+from .scene import PROXY_RADIUS, PUSH_FACE_X, WALLS
+from .trace import Trace
 
 __all__ = ["draw_scene", "push_animation", "plot_traces"]
 
@@ -24,7 +25,7 @@ _WALL, _DEVICE, _PROXY, _HAND, _COUPLING = "0.45", "C0", "C1", "C2", "C3"
 def _check_traces(traces, labels):
     traces = list(traces)
     if not traces or not all(isinstance(t, Trace) for t in traces):
-        raise ValueError("traces must be a non-empty sequence of toy_sim.Trace")
+        raise ValueError("traces must be a non-empty sequence of twoport.toy.Trace")
     labels = [str(x) for x in labels] if labels is not None else [t.verdict for t in traces]
     if len(labels) != len(traces):
         raise ValueError(f"labels must have one entry per trace ({len(traces)}), got {len(labels)}")
@@ -81,7 +82,7 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
     import matplotlib.pyplot as plt
     from PIL import Image
 
-    from .figures.output import write_if_changed
+    from ..figures.output import write_if_changed
 
     traces, labels = _check_traces(traces, labels)
     fps = v.integer("fps", fps, 1)

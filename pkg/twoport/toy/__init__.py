@@ -1,0 +1,47 @@
+"""The pymunk toy: push a simulated haptic device against virtual walls through the paper's couplings.
+
+One folder, one step per file (each imports only from those before it):
+
+``scene``
+    the room's walls, the grips (:data:`GRIPS`, the exact loop's
+    :class:`~twoport.sampled.Human`), :class:`Scenario` (one run as plain
+    data) and :func:`push_scenario`;
+``engine``
+    :class:`Engine`, the one pymunk loop: the device and the grip in pymunk,
+    the controller every ``T`` with a true zero-order hold, the god-object
+    or penalty proxy, the exact energy meter;
+``verdict``
+    :func:`judge` (stable, saturated, diverged, undetermined) and
+    :func:`library_verdict` (the bound (12)/(21) and the exact sampled-data
+    loop of :mod:`twoport.sampled` for the same grip and wall);
+``trace``
+    :func:`run` ``(scenario) -> Trace`` headless, :func:`contact_run`;
+``line``
+    the push along one line: the bound's couplings, the exact contact poles
+    (from :func:`twoport.sampled.closed_loop_poles`), thresholds, the
+    rendered stiffness;
+``plots``
+    matplotlib figures and the chapter's animation;
+``window``
+    the pygame window (``python -m twoport.toy``).
+
+pymunk is imported at call time (``pip install 'twoport[toy]'``); matplotlib
+only by ``plots``, pygame only by ``window``.
+"""
+from .engine import Engine, grip_force
+from .line import (BoundCoupling, contact_growth_rate, contact_poles, couplings_at_fractions,
+                   expected_contact_stiffness, instability_threshold, released_hand_rigid_limit)
+from .scene import (GRIPS, MAX_PERIODS, MAX_SUBSTEPS, PROXY_RADIUS, PUSH_FACE_X, ROOM, V_MAX, WALLS, Scenario,
+                    contact_stiffness, push_scenario)
+from .trace import Trace, contact_run, run
+from .verdict import SETTLE_SPEED, VERDICTS, LibraryVerdict, judge, library_verdict
+
+__all__ = [
+    "GRIPS", "MAX_PERIODS", "MAX_SUBSTEPS", "PROXY_RADIUS", "PUSH_FACE_X", "ROOM", "V_MAX", "WALLS",
+    "Scenario", "push_scenario", "contact_stiffness",
+    "Engine", "grip_force",
+    "VERDICTS", "SETTLE_SPEED", "judge", "LibraryVerdict", "library_verdict",
+    "Trace", "run", "contact_run",
+    "BoundCoupling", "couplings_at_fractions", "contact_poles", "released_hand_rigid_limit",
+    "expected_contact_stiffness", "contact_growth_rate", "instability_threshold",
+]

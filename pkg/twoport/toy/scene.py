@@ -1,0 +1,354 @@
+"""The toy's scene: the room and its walls, the grips, and :class:`Scenario`, one run as plain data.
+
+SI units everywhere (metres, newtons, seconds); pixels exist only in the
+window and the plots.  The walls are static convex polygons in pymunk
+coordinates (y up): a box, an inner block and a slanted wall
+(:data:`WALLS`).  The grips are the operator terminations of the true
+sampled-data loop, :data:`twoport.sampled.GRIPS`, plus the stiff undamped
+grip that :func:`twoport.sampled.worst_termination` finds at the bound's
+stiffest coupling (:data:`GRIPS`, the same :class:`~twoport.sampled.Human`
+objects, so the toy and the exact analysis speak of the same grip).
+
+A :class:`Scenario` holds the device, the coupling of one of the two
+displays, the grip, the virtual environment and the hand's trajectory
+(waypoints); :func:`push_scenario` builds the scripted push into the
+block's face that the tests and the book use.  Parameters that pymunk's
+integrator cannot honour (a grip resonance the substep does not resolve,
+a device damping whose per-second factor underflows) are refused here,
+with the reason, rather than run into NaN.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, replace
+
+import numpy as np
+
+from .. import _validate as v
+from ..defaults import ADMITTANCE as _ADM
+from ..defaults import IMPEDANCE as _DEV
+from ..sampled import GRIPS as _SIM_GRIPS
+from ..sampled import Human
+
+__all__ = [
+    "PROXY_RADIUS",
+    "V_MAX",
+    "WALLS",
+    "ROOM",
+    "PUSH_FACE_X",
+    "GRIPS",
+    "MAX_SUBSTEPS",
+    "MAX_PERIODS",
+    "Scenario",
+    "push_scenario",
+    "contact_stiffness",
+]
+
+#: Radius of the proxy disc (m).
+PROXY_RADIUS = 0.004
+#: Speed limit of the proxy and of the coupling mass (m/s); engages only in a run-away.
+V_MAX = 10.0
+#: The virtual walls (m): convex polygons, pymunk coordinates (y up).  A 0.2 m x 0.12 m box
+#: (walls 2 cm thick), an inner block and a slanted wall.
+WALLS = {
+    "box_left": ((-0.12, -0.08), (-0.10, -0.08), (-0.10, 0.08), (-0.12, 0.08)),
+    "box_right": ((0.10, -0.08), (0.12, -0.08), (0.12, 0.08), (0.10, 0.08)),
+    "box_bottom": ((-0.12, -0.08), (0.12, -0.08), (0.12, -0.06), (-0.12, -0.06)),
+    "box_top": ((-0.12, 0.06), (0.12, 0.06), (0.12, 0.08), (-0.12, 0.08)),
+    "block": ((0.03, -0.025), (0.07, -0.025), (0.07, 0.025), (0.03, 0.025)),
+    "slant": ((-0.085, 0.006), (-0.079, 0.0), (-0.034, 0.045), (-0.040, 0.051)),
+}
+#: The inside of the box (m): ``(x_min, x_max, y_min, y_max)``, the inner faces of its four walls.
+ROOM = (max(x for x, _ in WALLS["box_left"]), min(x for x, _ in WALLS["box_right"]),
+        max(y for _, y in WALLS["box_bottom"]), min(y for _, y in WALLS["box_top"]))
+#: The block's left face (m): the scripted pushes go along y = 0 in +x into it.
+PUSH_FACE_X = 0.03
+
+#: Grips from none to a stiff grip (:class:`twoport.sampled.Human`).  The first four are
+#: :data:`twoport.sampled.GRIPS`; 'stiff, undamped' is the worst grip of
+#: :func:`twoport.sampled.worst_termination` at the bound's stiffest coupling (erratum E13).
+GRIPS = dict(_SIM_GRIPS)
+GRIPS["stiff, undamped"] = Human(0.0, 0.0, _SIM_GRIPS["stiff"].k_h)
+#: Most pymunk substeps per period (10**6 would run for minutes per simulated second).
+MAX_SUBSTEPS = 1000
+#: Most sample periods in one scenario (a :class:`~twoport.toy.Trace` holds about 20 floats per period).
+MAX_PERIODS = 10**6
+#: pymunk applies the device damping as the per-second factor ``exp(-b/M)``; it underflows beyond this ``b/M`` (1/s).
+_MAX_DAMPING_RATE = 700.0
+#: Largest ``omega_h h`` (grip resonance times substep) accepted: semi-implicit Euler is unstable at 2.
+_MAX_OMEGA_H = 1.0
+
+_DISPLAYS = ("impedance", "admittance")
+_ENVIRONMENTS = ("rigid", "penalty")
+
+
+def _inside_room(x, y, margin):
+    x0, x1, y0, y1 = ROOM
+    return x0 + margin < x < x1 - margin and y0 + margin < y < y1 - margin
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One toy run, as plain data (SI units).
+
+    Parameters
+    ----------
+    display : {'impedance', 'admittance'}
+        The impedance display with the spring-damper coupling (8), or the
+        admittance display (13) with the mass-damper coupling (17).
+    m, b, T : float
+        Device mass (kg), damping (N s/m), sample period (s); default
+        :data:`twoport.defaults.IMPEDANCE`.
+    k_c, b_c : float or None
+        Coupling spring (N/m, impedance display only) and damper (N s/m) of
+        the chosen display.  ``None``: the library's design -- the stiffest
+        coupling of the bound (12) (:func:`twoport.max_stiffness_coupling`)
+        for the impedance display; for the admittance display ``b_c`` from
+        the bound (21) (:func:`twoport.design_admittance`, the pure damper's
+        3950 N s/m at the defaults, finding E7) or, when (21) is infeasible
+        for ``m_c`` (finding E6), the pure damper's value.  Give ``b_c``
+        again when switching display with :func:`dataclasses.replace`.
+    m_c : float
+        Coupling mass of (17) (kg, ``inf``: a pure damper).
+    K_p, K_i : float
+        PI velocity loop (13), N s/m and N/m; default :data:`twoport.defaults.ADMITTANCE`.
+    m_h, b_h, k_h : float
+        The grip: hand mass (kg), damper (N s/m), spring (N/m); see :data:`GRIPS`.
+    environment : {'rigid', 'penalty'}
+        Rigid walls (a constraint on the proxy) or penalty walls ``k_w`` (N/m), ``b_w`` (N s/m).
+    hand : tuple of (t, x, y)
+        The hand's waypoints (s, m, m), ``t`` strictly increasing from 0;
+        the hand moves linearly between them and holds the last.  The device
+        and the proxy start at rest at the first.
+    duration : float
+        Simulated time (s), a whole number of periods (at most
+        :data:`MAX_PERIODS`), not before the last waypoint.  The verdict looks
+        at how the run settles after the hand has stopped; a run with too
+        little of that is 'undetermined' (:func:`twoport.toy.judge`).
+    substeps : int
+        pymunk steps per period, 1 to :data:`MAX_SUBSTEPS`; the substep
+        ``h = T/substeps`` must resolve the grip's resonance,
+        ``sqrt(k_h/(m + m_h)) h <= 1``.
+    F_max : float
+        Actuator force limit (N).
+    """
+
+    display: str = "impedance"
+    m: float = _DEV["m"]
+    b: float = _DEV["b"]
+    T: float = _DEV["T"]
+    k_c: float | None = None
+    b_c: float | None = None
+    m_c: float = math.inf
+    K_p: float = _ADM["K_p"]
+    K_i: float = _ADM["K_i"]
+    m_h: float = GRIPS["firm"].m_h
+    b_h: float = GRIPS["firm"].b_h
+    k_h: float = GRIPS["firm"].k_h
+    environment: str = "rigid"
+    k_w: float = 2.0e4
+    b_w: float = 20.0
+    hand: tuple = ((0.0, 0.0, 0.0),)
+    duration: float = 1.0
+    substeps: int = 8
+    F_max: float = 10.0
+
+    def __post_init__(self):
+        s = lambda name, val: object.__setattr__(self, name, val)  # noqa: E731
+        if self.display not in _DISPLAYS:
+            raise ValueError(f"display must be one of {_DISPLAYS}, got {self.display!r}")
+        s("m", v.positive("m", self.m, "kg"))
+        s("m_h", v.nonnegative("m_h", self.m_h, "kg"))
+        b_max = _MAX_DAMPING_RATE * (self.m + self.m_h)
+        s("b", v.nonnegative("b", self.b, "N s/m"))
+        if self.b > b_max:
+            raise ValueError(f"b must be in [0, {b_max:.6g}] N s/m (700 (m + m_h): pymunk's per-second damping "
+                             f"factor exp(-b/(m + m_h)) underflows beyond), got {self.b:.6g}")
+        s("T", v.positive("T", self.T, "s"))
+        s("m_c", v.positive_or_inf("m_c", self.m_c, "kg"))
+        s("K_p", v.nonnegative("K_p", self.K_p, "N s/m"))
+        s("K_i", v.nonnegative("K_i", self.K_i, "N/m"))
+        if self.display == "impedance":
+            if self.k_c is None or self.b_c is None:
+                if self.k_c is not None or self.b_c is not None:
+                    raise ValueError("k_c and b_c must be given together (or both None: the library's stiffest coupling of (12))")
+                from ..design import max_stiffness_coupling
+
+                d = max_stiffness_coupling(self.m, self.b, self.T)
+                if not d.feasible:
+                    raise ValueError(f"k_c and b_c must be given: no coupling satisfies (12) here ({d.reason})")
+                s("k_c", float(d.k_c_max))
+                s("b_c", float(d.b_c))
+            s("k_c", v.nonnegative("k_c", self.k_c, "N/m"))
+            s("b_c", v.positive("b_c", self.b_c, "N s/m"))
+        else:
+            if self.b_c is None:
+                from ..design import design_admittance
+
+                d = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, self.m_c)
+                if not d.feasible:
+                    d = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, math.inf)
+                if not d.feasible:
+                    raise ValueError(f"b_c must be given: (21) is infeasible here ({d.reason})")
+                s("b_c", float(d.b_c_min))
+            s("b_c", v.positive("b_c", self.b_c, "N s/m"))
+            if self.k_c is not None:
+                s("k_c", v.nonnegative("k_c", self.k_c, "N/m"))
+        s("b_h", v.nonnegative("b_h", self.b_h, "N s/m"))
+        s("k_h", v.nonnegative("k_h", self.k_h, "N/m"))
+        if self.environment not in _ENVIRONMENTS:
+            raise ValueError(f"environment must be one of {_ENVIRONMENTS}, got {self.environment!r}")
+        s("k_w", v.positive("k_w", self.k_w, "N/m"))
+        s("b_w", v.nonnegative("b_w", self.b_w, "N s/m"))
+        s("substeps", v.integer("substeps", self.substeps, 1))
+        if self.substeps > MAX_SUBSTEPS:
+            raise ValueError(f"substeps must be an integer in [1, {MAX_SUBSTEPS}], got {self.substeps}")
+        h = self.T / self.substeps
+        if math.sqrt(self.k_h / self.mass) * h > _MAX_OMEGA_H:
+            k_max = _MAX_OMEGA_H**2 * self.mass / h**2
+            raise ValueError(f"k_h must be <= (m + m_h)/h^2 = {k_max:.6g} N/m with h = T/substeps = {h:.6g} s "
+                             f"(pymunk's semi-implicit Euler must resolve the grip's resonance; raise substeps), "
+                             f"got {self.k_h:.6g}")
+        s("F_max", v.positive("F_max", self.F_max, "N"))
+        s("duration", v.positive("duration", self.duration, "s"))
+        n = self.duration / self.T
+        if not n <= MAX_PERIODS:
+            raise ValueError(f"duration must be in (0, {MAX_PERIODS:g} T] = (0, {MAX_PERIODS * self.T:.6g}] s "
+                             f"(at most {MAX_PERIODS:g} periods), got {self.duration:.6g} s")
+        if abs(n - round(n)) > 1e-6 * max(1.0, n):
+            raise ValueError(f"duration must be a whole number of periods T = {self.T:.6g} s, got {self.duration:.6g} s")
+        try:
+            pts = [tuple(p) for p in self.hand]
+        except TypeError:
+            raise ValueError(f"hand must be a sequence of waypoints (t, x, y), got {self.hand!r}") from None
+        if not pts or any(len(p) != 3 for p in pts):
+            raise ValueError(f"hand must be a non-empty sequence of waypoints (t, x, y), got {self.hand!r}")
+        pts = tuple((v.finite_real("hand t", t), v.finite_real("hand x", x), v.finite_real("hand y", y))
+                    for t, x, y in pts)
+        if pts[0][0] != 0.0 or any(b[0] <= a[0] for a, b in zip(pts, pts[1:])):
+            raise ValueError("hand waypoint times t must start at 0 and increase strictly")
+        s("hand", pts)
+        x0, y0 = pts[0][1:]
+        if not _inside_room(x0, y0, PROXY_RADIUS) or _overlaps_wall(x0, y0, PROXY_RADIUS):
+            raise ValueError(f"hand must start in free space inside the box (the device and proxy start there), "
+                             f"got ({x0:.6g}, {y0:.6g}) m")
+        if self.duration < self.t_hold - 1e-12:
+            raise ValueError(f"duration must be >= the last waypoint's time {self.t_hold:.6g} s, got {self.duration:.6g} s")
+
+    @property
+    def n_periods(self) -> int:
+        """Number of sample periods simulated."""
+        return int(round(self.duration / self.T))
+
+    @property
+    def t_hold(self) -> float:
+        """Time (s) from which the hand holds still: the last waypoint's."""
+        return self.hand[-1][0]
+
+    @property
+    def grip(self) -> Human:
+        """The grip ``(m_h, b_h, k_h)`` as the exact loop's :class:`~twoport.sampled.Human`."""
+        return Human(self.m_h, self.b_h, self.k_h)
+
+    @property
+    def mass(self) -> float:
+        """The moving mass ``M = m + m_h`` (kg)."""
+        return self.m + self.m_h
+
+    def hand_at(self, t):
+        """Hand position(s) ``(N, 2)`` (m) at time(s) ``t`` (s): linear between the waypoints."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        tw = np.array([p[0] for p in self.hand])
+        return np.stack([np.interp(t, tw, [p[1] for p in self.hand]), np.interp(t, tw, [p[2] for p in self.hand])],
+                        axis=-1)
+
+    def to_dict(self) -> dict:
+        """The scenario as a plain dict (``Scenario(**d)`` rebuilds it)."""
+        return asdict(self)
+
+
+_WALL_SPACE = None
+
+
+def _walls_space():
+    """A pymunk space holding the static walls (built once; queries only)."""
+    global _WALL_SPACE
+    if _WALL_SPACE is None:
+        import pymunk
+
+        sp = pymunk.Space()
+        for verts in WALLS.values():
+            sp.add(pymunk.Poly(sp.static_body, verts))
+        _WALL_SPACE = sp
+    return _WALL_SPACE
+
+
+def _overlaps_wall(x, y, r):
+    import pymunk
+
+    return _walls_space().point_query_nearest((x, y), r, pymunk.ShapeFilter()) is not None
+
+
+def push_scenario(display: str = "impedance", grip="firm", environment: str = "rigid",
+                  push_force: float = 2.0, speed: float | None = None, gap: float | None = None, hold: float = 2.0,
+                  **params) -> Scenario:
+    """A scripted push along ``y = 0`` into the block's face :data:`PUSH_FACE_X`.
+
+    The hand starts ``gap`` (m) in front of the point where the proxy
+    touches the face, approaches at ``speed`` (m/s) and stops where the
+    static force through the grip, the coupling and the wall would be
+    ``push_force`` (N) (:func:`contact_stiffness`); it then holds still for
+    ``hold`` (s).  Defaults: the impedance display's massless proxy follows
+    the hand freely, ``speed = 0.05``, ``gap = 0.02``; the admittance
+    display renders the damper ``b_c`` in free space, so the hand moves at
+    ``2 push_force/b_c`` (at most 0.05)
+    from ``gap = 0.001``.  ``grip`` names one of :data:`GRIPS` (not
+    'none': nothing would push) or is a :class:`~twoport.sampled.Human`.  Other keyword arguments are
+    :class:`Scenario` fields.
+    """
+    if isinstance(grip, Human):
+        g = grip
+    elif isinstance(grip, str) and grip in GRIPS and grip != "none":
+        g = GRIPS[grip]
+    else:
+        raise ValueError(f"grip must be one of {[g for g in GRIPS if g != 'none']} or a twoport.sampled.Human, "
+                         f"got {grip!r}")
+    F0 = v.positive("push_force", push_force, "N")
+    hold = v.positive("hold", hold, "s")
+    m_h, b_h, k_h = g.m_h, g.b_h, g.k_h
+    base = Scenario(display=display, environment=environment, m_h=m_h, b_h=b_h, k_h=k_h, **params)
+    imp = base.display == "impedance"
+    if speed is None:
+        speed = 0.05 if imp else min(0.05, 2.0 * F0 / base.b_c)
+    speed = v.positive("speed", speed, "m/s")
+    if gap is None:
+        gap = 0.02 if imp else 0.001
+    gap = v.positive("gap", gap, "m")
+    if gap > 0.05:
+        raise ValueError(f"gap must be in (0, 0.05] m (the hand starts inside the box), got {gap}")
+    x_contact = PUSH_FACE_X - PROXY_RADIUS
+    x_start = x_contact - gap
+    x_end = x_contact + F0 / contact_stiffness(base)
+    T = base.T
+    t_end = math.ceil((x_end - x_start) / speed / T) * T
+    duration = round((t_end + hold) / T) * T
+    return replace(base, hand=((0.0, x_start, 0.0), (t_end, x_end, 0.0)), duration=duration)
+
+
+def contact_stiffness(s: Scenario) -> float:
+    """Static stiffness (N/m) from the hand to a wall: the grip, the rendered contact and the wall in series.
+
+    Impedance display: ``1/k = 1/k_h + 1/k_c (+ 1/k_w)``; admittance display:
+    the PI loop holds the device ``F/K_i`` from the proxy, ``1/k = 1/k_h +
+    1/K_i (+ 1/k_w)`` (a rigid wall adds nothing).  Static force balance, to
+    leading order (the rectangular rule's ``T^2/(12 M)`` is left out).
+    """
+    if not isinstance(s, Scenario):
+        raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
+    k_r = s.k_c if s.display == "impedance" else s.K_i
+    if s.k_h == 0 or k_r == 0:
+        raise ValueError("k_h and the rendered stiffness (k_c or K_i) must be > 0 for a static push")
+    inv = 1.0 / s.k_h + 1.0 / k_r + (1.0 / s.k_w if s.environment == "penalty" else 0.0)
+    return 1.0 / inv
+
+
