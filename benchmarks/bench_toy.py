@@ -1,4 +1,4 @@
-"""Speed of the 2-D pymunk toy (twoport.toy_sim, twoport.toy_window).
+"""Speed of the 2-D pymunk toy (twoport.toy, twoport.toy.window).
 
 1. Headless: 10 simulated seconds at T = 1 ms with the default substeps
    (a scripted push into the block, then holding it): wall-clock time and
@@ -18,10 +18,10 @@ os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 
-from twoport import toy_sim as ts  # noqa: E402
+from twoport import toy as ts  # noqa: E402
 
 
-def headless(repeats=5):
+def headless(repeats=7):
     rows = []
     for name, s in [
         ("impedance, firm grip, rigid wall", ts.push_scenario("impedance", "firm", "rigid", hold=9.5)),
@@ -42,7 +42,7 @@ def headless(repeats=5):
 
 
 def window(frames=600):
-    from twoport import toy_window as tw
+    from twoport.toy import window as tw
     import pygame
 
     ev = [(0, pygame.event.Event(pygame.MOUSEMOTION, pos=tw.to_pixels(ts.PUSH_FACE_X + 0.001, 0.0), rel=(0, 0),
@@ -54,7 +54,7 @@ def window(frames=600):
 
 def main():
     print(f"python {sys.version.split()[0]}; T = 1 ms, {ts.Scenario().substeps} pymunk substeps per period")
-    print("headless, 10 simulated seconds (wall clock: best and median of 5; CPU time: best):")
+    print("headless, 10 simulated seconds (wall clock: best and median of 7; CPU time: best):")
     for name, best, med, cpu, factor in headless():
         print(f"  {name:40s} best {best:6.3f} s, median {med:6.3f} s, CPU {cpu:6.3f} s -> {factor:5.0f}x real time (median)")
     fast, real = window()

@@ -17,7 +17,7 @@ def _tests_named(text):
 
 
 def _library_names(text):
-    return sorted(set(re.findall(r"`((?:tp|twoport\.(?:figures|toy_sim|toy_plots|toy_window|sampled))\.\w+)`", text)))
+    return sorted(set(re.findall(r"`((?:tp|twoport\.(?:figures|toy|sampled))\.\w+)`", text)))
 
 
 def _defined_tests(path):
