@@ -27,26 +27,14 @@ Modules: ``style`` (the one matplotlib style, :data:`DPI`), ``schematics``
 :func:`write_if_changed`: a file is written only when its bytes change).
 """
 
-from .style import DPI, style
-from .schematics import (fig1_haptic_simulation, fig2_benchmark_device, fig3_impedance_interface,
-                         fig4_spring_damper_coupling, fig5_admittance_interface, fig6_mass_damper_coupling)
-from .plots import bound12_plot, bound21_plot, zoh_comparison_plot, zwidth_plot
-from .output import FILENAMES, write_all, write_if_changed
+from .._optional import require
 
-__all__ = [
-    "DPI",
-    "FILENAMES",
-    "style",
-    "write_if_changed",
-    "fig1_haptic_simulation",
-    "fig2_benchmark_device",
-    "fig3_impedance_interface",
-    "fig4_spring_damper_coupling",
-    "fig5_admittance_interface",
-    "fig6_mass_damper_coupling",
-    "bound12_plot",
-    "bound21_plot",
-    "zwidth_plot",
-    "zoh_comparison_plot",
-    "write_all",
-]
+require("matplotlib", "twoport.figures", "figures")  # before the modules below import it
+
+from . import output, plots, schematics, style as _style  # noqa: E402
+from .style import *  # noqa: E402,F401,F403
+from .schematics import *  # noqa: E402,F401,F403
+from .plots import *  # noqa: E402,F401,F403
+from .output import *  # noqa: E402,F401,F403
+
+__all__ = _style.__all__ + schematics.__all__ + plots.__all__ + output.__all__

@@ -36,7 +36,7 @@ command takes effect; with ``m_h > 0`` the force jumps with the command).
   the sampled *position* (spring ``k_c`` on the exact position, damper
   ``b_c`` on the backward difference); only the free and rigid environments.
 - admittance display (Section III.B): the PI velocity loop (13) with
-  ``K_PI = K_p + K_i T/(z - 1)`` (the library's reading, finding 2),
+  ``K_PI = K_p + K_i T/(z - 1)`` (the library's reading, erratum E2),
   ``F_d = K_PI (v_d - v_com)``, and the mass-damper coupling (17),
   ``Y_cA = 1/b_c + T/(m_c (z - 1))``, which shunts the node
   ``v_com = v_e`` (this is what (18) says: ``F_e = F_meas - Z_cA v_e``).
@@ -116,37 +116,26 @@ difference equations), ``loop`` (the closed-loop matrix and its poles),
 ``timeseries`` (simulation, passivity observer, the growth-rate fit) and
 ``search`` (worst termination, stability limits).
 """
-from .terminations import GRIPS, Environment, Human
-from .interfaces import AdmittanceInterface, ImpedanceInterface
-from .plant import device_response, plant_zoh
-from .controllers import controller_frequency_response, controller_ss
-from .loop import ClosedLoopPoles, closed_loop_matrix, closed_loop_poles
-from .timeseries import SimResult, growth_rate, passivity_observer, simulate_loop
-from .search import (DEFAULT_FAMILY, StableRange, TerminationFamily, WorstCase, max_stable_k_c,
-                     min_stable_b_c, worst_termination)
 
-__all__ = [
-    "Human",
-    "GRIPS",
-    "Environment",
-    "ImpedanceInterface",
-    "AdmittanceInterface",
-    "plant_zoh",
-    "device_response",
-    "controller_ss",
-    "controller_frequency_response",
-    "closed_loop_matrix",
-    "ClosedLoopPoles",
-    "closed_loop_poles",
-    "SimResult",
-    "simulate_loop",
-    "passivity_observer",
-    "growth_rate",
-    "TerminationFamily",
-    "DEFAULT_FAMILY",
-    "WorstCase",
-    "worst_termination",
-    "StableRange",
-    "max_stable_k_c",
-    "min_stable_b_c",
-]
+from .._optional import require
+
+require("scipy", "twoport.sampled")  # before the modules below import it
+
+from . import controllers, interfaces, loop, plant, search, terminations, timeseries  # noqa: E402
+from .terminations import *  # noqa: E402,F401,F403
+from .interfaces import *  # noqa: E402,F401,F403
+from .plant import *  # noqa: E402,F401,F403
+from .controllers import *  # noqa: E402,F401,F403
+from .loop import *  # noqa: E402,F401,F403
+from .timeseries import *  # noqa: E402,F401,F403
+from .search import *  # noqa: E402,F401,F403
+
+__all__ = (
+    terminations.__all__
+    + interfaces.__all__
+    + plant.__all__
+    + controllers.__all__
+    + loop.__all__
+    + timeseries.__all__
+    + search.__all__
+)

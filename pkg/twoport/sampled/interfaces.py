@@ -1,11 +1,13 @@
-"""The two sampled haptic interfaces (device + display + coupling) and the loop's argument checks, written once."""
+"""The two sampled haptic interfaces (device + display + coupling) and the loop's argument checks,
+written once."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
 
-from .. import _validate as v
+from .. import _validate as check
 from .terminations import Environment, Human
 
 __all__ = ["ImpedanceInterface", "AdmittanceInterface"]
@@ -28,23 +30,24 @@ class ImpedanceInterface:
     sensing: str = "velocity"
 
     def __post_init__(self):
-        object.__setattr__(self, "m", v.positive("m", self.m, "kg"))
-        object.__setattr__(self, "b", v.nonnegative("b", self.b, "N s/m"))
-        object.__setattr__(self, "T", v.positive("T", self.T, "s"))
-        object.__setattr__(self, "k_c", v.nonnegative("k_c", self.k_c, "N/m"))
+        object.__setattr__(self, "m", check.positive("m", self.m, "kg"))
+        object.__setattr__(self, "b", check.nonnegative("b", self.b, "N s/m"))
+        object.__setattr__(self, "T", check.positive("T", self.T, "s"))
+        object.__setattr__(self, "k_c", check.nonnegative("k_c", self.k_c, "N/m"))
         if self.sensing not in ("velocity", "position"):
             raise ValueError(f"sensing must be 'velocity' or 'position', got {self.sensing!r}")
         if self.sensing == "velocity":
-            object.__setattr__(self, "b_c", v.positive("b_c", self.b_c, "N s/m"))
+            object.__setattr__(self, "b_c", check.positive("b_c", self.b_c, "N s/m"))
         else:
-            object.__setattr__(self, "b_c", v.nonnegative("b_c", self.b_c, "N s/m"))
+            object.__setattr__(self, "b_c", check.nonnegative("b_c", self.b_c, "N s/m"))
 
     display = "impedance"
 
 
 @dataclass(frozen=True)
 class AdmittanceInterface:
-    """Admittance display (13) + mass-damper coupling (17), sampled at ``T``; ``m_c = inf`` is a pure damper."""
+    """Admittance display (13) + mass-damper coupling (17), sampled at ``T``; ``m_c = inf`` is a
+    pure damper."""
 
     m: float
     b: float
@@ -55,16 +58,15 @@ class AdmittanceInterface:
     b_c: float
 
     def __post_init__(self):
-        object.__setattr__(self, "m", v.positive("m", self.m, "kg"))
-        object.__setattr__(self, "b", v.nonnegative("b", self.b, "N s/m"))
-        object.__setattr__(self, "T", v.positive("T", self.T, "s"))
-        object.__setattr__(self, "K_p", v.nonnegative("K_p", self.K_p, "N s/m"))
-        object.__setattr__(self, "K_i", v.nonnegative("K_i", self.K_i, "N/m"))
-        object.__setattr__(self, "m_c", v.positive_or_inf("m_c", self.m_c, "kg"))
-        object.__setattr__(self, "b_c", v.positive("b_c", self.b_c, "N s/m"))
+        object.__setattr__(self, "m", check.positive("m", self.m, "kg"))
+        object.__setattr__(self, "b", check.nonnegative("b", self.b, "N s/m"))
+        object.__setattr__(self, "T", check.positive("T", self.T, "s"))
+        object.__setattr__(self, "K_p", check.nonnegative("K_p", self.K_p, "N s/m"))
+        object.__setattr__(self, "K_i", check.nonnegative("K_i", self.K_i, "N/m"))
+        object.__setattr__(self, "m_c", check.positive_or_inf("m_c", self.m_c, "kg"))
+        object.__setattr__(self, "b_c", check.positive("b_c", self.b_c, "N s/m"))
 
     display = "admittance"
-
 
 
 #: The two models of the loop: the true sampled-data loop and the paper's (Tustin device, hold (5)).
@@ -74,18 +76,25 @@ MODELS = ("exact", "paper")
 def check_iface(iface):
     """``iface`` must be one of the two interfaces."""
     if not isinstance(iface, (ImpedanceInterface, AdmittanceInterface)):
-        raise ValueError(f"iface must be an ImpedanceInterface or AdmittanceInterface, "
-                         f"got {type(iface).__name__}")
+        raise ValueError(
+            f"iface must be an ImpedanceInterface or AdmittanceInterface, "
+            f"got {type(iface).__name__}"
+        )
 
 
 def check_env(iface, env):
     """``env`` must be an :class:`Environment` the interface can render."""
     if not isinstance(env, Environment):
         raise ValueError(f"env must be an Environment, got {type(env).__name__}")
-    if (isinstance(iface, ImpedanceInterface) and iface.sensing == "position"
-            and env.kind not in ("free", "rigid")):
-        raise ValueError("sensing='position' (Colgate-Schenkel wall) supports only the 'free' "
-                         "and 'rigid' environments")
+    if (
+        isinstance(iface, ImpedanceInterface)
+        and iface.sensing == "position"
+        and env.kind not in ("free", "rigid")
+    ):
+        raise ValueError(
+            "sensing='position' (Colgate-Schenkel wall) supports only the 'free' "
+            "and 'rigid' environments"
+        )
 
 
 def check_human(human):
@@ -104,8 +113,10 @@ def check_delay(delay) -> int:
 def check_model(model) -> str:
     """``model`` must be one of :data:`MODELS`."""
     if model not in MODELS:
-        raise ValueError(f"model must be 'exact' (true sampled-data loop) or 'paper' "
-                         f"(Tustin + (5)), got {model!r}")
+        raise ValueError(
+            f"model must be 'exact' (true sampled-data loop) or 'paper' "
+            f"(Tustin + (5)), got {model!r}"
+        )
     return model
 
 

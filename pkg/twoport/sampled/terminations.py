@@ -1,10 +1,12 @@
-"""Terminations of the sampled-data loop: the passive operator grip and the passive discrete environment."""
+"""Terminations of the sampled-data loop: the passive operator grip and the passive discrete
+environment."""
+
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
 
-from .. import _validate as v
+from .. import _validate as check
 
 __all__ = ["Human", "GRIPS", "Environment"]
 
@@ -14,7 +16,8 @@ ENV_KINDS = ("free", "rigid", "wall", "mass")
 
 @dataclass(frozen=True)
 class Human:
-    """A passive operator grip: hand mass ``m_h`` (kg) on the handle, damper ``b_h`` (N s/m) and spring ``k_h`` (N/m) to a fixed hand anchor.
+    """A passive operator grip: hand mass ``m_h`` (kg) on the handle, damper ``b_h`` (N s/m) and
+    spring ``k_h`` (N/m) to a fixed hand anchor.
 
     All three are >= 0 and finite; ``Human()`` is no contact.
     """
@@ -24,12 +27,13 @@ class Human:
     k_h: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "m_h", v.nonnegative("m_h", self.m_h, "kg"))
-        object.__setattr__(self, "b_h", v.nonnegative("b_h", self.b_h, "N s/m"))
-        object.__setattr__(self, "k_h", v.nonnegative("k_h", self.k_h, "N/m"))
+        object.__setattr__(self, "m_h", check.nonnegative("m_h", self.m_h, "kg"))
+        object.__setattr__(self, "b_h", check.nonnegative("b_h", self.b_h, "N s/m"))
+        object.__setattr__(self, "k_h", check.nonnegative("k_h", self.k_h, "N/m"))
 
     def label(self) -> str:
-        """A short description, 3 significant digits; values below 1e-4 kg, 1e-3 N s/m, 0.1 N/m print as 0."""
+        """A short description, 3 significant digits; values below 1e-4 kg, 1e-3 N s/m, 0.1 N/m
+        print as 0."""
         m_h, b_h, k_h = _tiny(self.m_h, 1e-4), _tiny(self.b_h, 1e-3), _tiny(self.k_h, 0.1)
         if m_h == 0 and b_h == 0 and k_h == 0:
             return "no contact"
@@ -69,12 +73,12 @@ class Environment:
     def __post_init__(self):
         if self.kind not in ENV_KINDS:
             raise ValueError(f"environment kind must be one of {ENV_KINDS}, got {self.kind!r}")
-        object.__setattr__(self, "K_e", v.nonnegative("K_e", self.K_e, "N/m"))
-        object.__setattr__(self, "B_e", v.nonnegative("B_e", self.B_e, "N s/m"))
+        object.__setattr__(self, "K_e", check.nonnegative("K_e", self.K_e, "N/m"))
+        object.__setattr__(self, "B_e", check.nonnegative("B_e", self.B_e, "N s/m"))
         if self.kind == "mass":
-            object.__setattr__(self, "m_e", v.positive("m_e", self.m_e, "kg"))
+            object.__setattr__(self, "m_e", check.positive("m_e", self.m_e, "kg"))
         else:
-            object.__setattr__(self, "m_e", v.positive_or_inf("m_e", self.m_e, "kg"))
+            object.__setattr__(self, "m_e", check.positive_or_inf("m_e", self.m_e, "kg"))
         if self.kind != "wall" and (self.K_e != 0 or self.B_e != 0):
             raise ValueError(f"K_e and B_e apply only to kind='wall', got kind={self.kind!r}")
         if self.kind != "mass" and not math.isinf(self.m_e):
@@ -92,7 +96,8 @@ class Environment:
 
     @classmethod
     def wall(cls, K_e: float, B_e: float = 0.0):
-        """A virtual wall, ``Z_e = B_e + K_e (T/2)(z + 1)/(z - 1)`` (passive for all ``K_e, B_e >= 0``)."""
+        """A virtual wall, ``Z_e = B_e + K_e (T/2)(z + 1)/(z - 1)`` (passive for all ``K_e, B_e >=
+        0``)."""
         return cls("wall", K_e=K_e, B_e=B_e)
 
     @classmethod
@@ -101,10 +106,10 @@ class Environment:
         return cls("mass", m_e=m_e)
 
     def label(self) -> str:
-        """A short description, 3 significant digits; values below 0.1 N/m and 1e-3 N s/m print as 0."""
+        """A short description, 3 significant digits; values below 0.1 N/m and 1e-3 N s/m print as
+        0."""
         if self.kind == "wall":
             return f"wall K_e={_tiny(self.K_e, 0.1):.3g} N/m, B_e={_tiny(self.B_e, 1e-3):.3g} N s/m"
         if self.kind == "mass":
             return f"virtual mass m_e={self.m_e:.3g} kg"
         return self.kind
-
