@@ -50,7 +50,7 @@ ORDER = [
     "figures.output",
     "figures",
     "cli",
-    # the toy: scene -> the one engine -> verdicts -> headless runs -> the 1-D analysis -> plots, window
+    # the toy: scene -> the one engine -> verdicts -> runs -> the 1-D analysis -> plots, window
     "toy.scene",
     "toy.engine",
     "toy.verdict",

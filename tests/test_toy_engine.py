@@ -1,4 +1,5 @@
-"""The toy's engine held to account: the exact energy meter, the four verdicts, the dynamics against the exact loop.
+"""The toy's engine held to account: the exact energy meter, the four verdicts, the dynamics against
+the exact loop.
 
 Oracles independent of the engine's code: a numpy replica of pymunk's
 semi-implicit substep for a free device (positions with the old velocity,
@@ -6,6 +7,7 @@ then the per-substep damping factor exp(-b h/M), then the force's kick a h),
 a brute-force meter from pymunk's own reported grip impulse, and the exact
 sampled-data poles of twoport.sampled.
 """
+
 import math
 from dataclasses import replace
 
@@ -22,12 +24,17 @@ K, BC = STIFF.k_c_max, STIFF.b_c
 PRESSING = ["light", "firm", "stiff", "stiff, undamped"]  # 'none' cannot press
 
 
-# --------------------------------------------------------------------------------------------- the meter
+# --------------------------------------------------------------------------------------------- the
+# meter
+
 
 def test_meter_free_device_bang_bang_at_nyquist():
-    """A free device driven at +-F_max, switching every period (the Nyquist rate): the energy the meter says the
-    actuator supplied equals the damping losses plus the kinetic energy gained, to 1e-6 J (here to rounding).
-    The losses and the velocities come from a numpy replica of pymunk's substep; F dx (the old meter) is off by
+    """A free device driven at +-F_max, switching every period (the Nyquist rate): the energy the
+    meter says the
+    actuator supplied equals the damping losses plus the kinetic energy gained, to 1e-6 J (here to
+    rounding).
+    The losses and the velocities come from a numpy replica of pymunk's substep; F dx (the old
+    meter) is off by
     F^2 T^2/(2 M N) per period."""
     s = toy.Scenario(m_h=0.0, b_h=0.0, k_h=0.0, hand=((0.0, -0.05, 0.0),), duration=0.5)
     eng = toy.Engine(s)
@@ -53,19 +60,23 @@ def test_meter_free_device_bang_bang_at_nyquist():
     x = np.array([r[0:2] for r in rec] + [tuple(eng.device.position)])
     old = sum(np.dot(F[k], x[k + 1] - x[k]) for k in range(n))
     bias = n * sum(f * f for f in F[0]) * s.T**2 / (2 * M * N)
-    assert old - eng.energy == pytest.approx(bias, rel=0.01)  # what F dx missed (to the damping's O(b h/M) share)
+    assert old - eng.energy == pytest.approx(
+        bias, rel=0.01
+    )  # what F dx missed (to the damping's O(b h/M) share)
     assert bias > 1e-3
 
 
 def test_meter_with_a_damped_grip_matches_pymunks_own_impulses():
-    """With a grip, the meter's closed form (the grip damper's impulses undone along the hand-device line) equals
-    the actuator's work computed substep by substep from the velocity pymunk reports and the grip impulse it
+    """With a grip, the meter's closed form (the grip damper's impulses undone along the hand-device
+    line) equals
+    the actuator's work computed substep by substep from the velocity pymunk reports and the grip
+    impulse it
     reports (DampedSpring.impulse = spring + damper impulse), in a saturated limit cycle."""
     s = toy.push_scenario("impedance", "light", "rigid", k_c=4 * K, b_c=BC, hold=1.0)
     eng = toy.Engine(s)
     hand = s.hand_at(np.arange(s.n_periods + 1) * s.T)
     k0 = int(round(1.0 / s.T))
-    eng.advance(hand[:k0 + 1, 0].tolist(), hand[:k0 + 1, 1].tolist())
+    eng.advance(hand[: k0 + 1, 0].tolist(), hand[: k0 + 1, 1].tolist())
     M, h = s.mass, s.T / s.substeps
     work = [0.0]
     cstep = eng._cstep
@@ -90,7 +101,8 @@ def test_meter_with_a_damped_grip_matches_pymunks_own_impulses():
 
 
 def test_saturated_limit_cycle_shows_energy_generated():
-    """Outside the bound (2 k_c,max, light grip) the contact chatters in a limit cycle the actuator must power
+    """Outside the bound (2 k_c,max, light grip) the contact chatters in a limit cycle the actuator
+    must power
     against the dampers: once it is steady the meter falls (energy generated > 0)."""
     s = toy.push_scenario("impedance", "light", "rigid", k_c=2 * K, b_c=BC, hold=3.0)
     tr = toy.run(s)
@@ -98,14 +110,17 @@ def test_saturated_limit_cycle_shows_energy_generated():
     assert tr.energy_generated(s.t_hold + 1.0) > 1e-3
 
 
-# --------------------------------------------------------------------------------------------- four verdicts
+# --------------------------------------------------------------------------------------------- four
+# verdicts
+
 
 def test_verdicts_are_four():
     assert toy.VERDICTS == ("stable", "saturated", "diverged", "undetermined")
 
 
 def test_resting_push_near_the_force_limit_is_stable():
-    """Issue 17: pushed with 9.9 N (below F_max = 10 N) the device comes to rest; it used to be called diverged
+    """Issue 17: pushed with 9.9 N (below F_max = 10 N) the device comes to rest; it used to be
+    called diverged
     because the limiter engaged during the transient."""
     tr = toy.run(toy.push_scenario("impedance", "firm", "rigid", push_force=9.9))
     assert tr.verdict == "stable", tr.reason
@@ -113,7 +128,8 @@ def test_resting_push_near_the_force_limit_is_stable():
 
 
 def test_resting_at_the_force_limit_is_saturated():
-    """Pushed with 12 N against a 10 N actuator: the device rests with the force at its limit (it gives way until
+    """Pushed with 12 N against a 10 N actuator: the device rests with the force at its limit (it
+    gives way until
     the grip's pull is 10 N): bounded, not stable, not diverged."""
     tr = toy.run(toy.push_scenario("impedance", "firm", "rigid", push_force=12.0))
     assert tr.verdict == "saturated", tr.reason
@@ -122,7 +138,9 @@ def test_resting_at_the_force_limit_is_saturated():
 
 
 def test_growing_motion_is_diverged():
-    s = toy.push_scenario("impedance", "stiff, undamped", "penalty", k_c=K, b_c=BC, k_w=8366.0, b_w=8366.0 * T_ / 2)
+    s = toy.push_scenario(
+        "impedance", "stiff, undamped", "penalty", k_c=K, b_c=BC, k_w=8366.0, b_w=8366.0 * T_ / 2
+    )
     tr = toy.run(s)
     assert tr.verdict == "diverged" and tr.growth > 0.3
 
@@ -134,19 +152,24 @@ def test_too_short_is_undetermined():
 
 
 def test_non_finite_state_stops_the_run_and_is_never_stable():
-    """A state that overflows stops the engine; the trace ends at the last finite sample and says so."""
+    """A state that overflows stops the engine; the trace ends at the last finite sample and says
+
+    so.
+    """
     s = toy.Scenario(m_h=0.0, b_h=0.0, k_h=0.0, hand=((0.0, -0.05, 0.0),), duration=0.5)
     eng = toy.Engine(s)
     done = eng.advance([-0.05] * 11, [0.0] * 11, forces=[(1e308, 0.0)] * 3 + [(math.inf, 0.0)] * 7)
     assert done < 10 and eng.failed is not None and "finite" in eng.failed
     assert eng.advance([-0.05] * 3, [0.0] * 3) == 0  # stopped for good
-    verdict, growth, reason = toy.judge(s, np.arange(3) * s.T, np.zeros((3, 2)), np.zeros(3, bool), np.zeros(3, bool),
-                                        eng.failed)
+    verdict, growth, reason = toy.judge(
+        s, np.arange(3) * s.T, np.zeros((3, 2)), np.zeros(3, bool), np.zeros(3, bool), eng.failed
+    )
     assert verdict == "diverged" and reason == eng.failed
 
 
 def test_issue_cases_never_stable():
-    """The issue's NaN cases: k_h = 1e9 is refused up front (the substep cannot resolve it); b_c = 1e308 runs
+    """The issue's NaN cases: k_h = 1e9 is refused up front (the substep cannot resolve it); b_c =
+    1e308 runs
     finite and is not called stable."""
     with pytest.raises(ValueError, match="k_h"):
         toy.Scenario(k_h=1e9, hand=((0, 0, 0), (0.1, 0.02, 0)), duration=1.0)
@@ -155,18 +178,24 @@ def test_issue_cases_never_stable():
     assert np.all(np.isfinite(tr.x_device))
 
 
-# --------------------------------------------------------------------------------------------- the dynamics pinned
+# --------------------------------------------------------------------------------------------- the
+# dynamics pinned
+
 
 def _contact(grip, environment, **kw):
     g = toy.GRIPS[grip]
-    return toy.Scenario(k_c=K, b_c=BC, m_h=g.m_h, b_h=g.b_h, k_h=g.k_h, environment=environment, **kw)
+    return toy.Scenario(
+        k_c=K, b_c=BC, m_h=g.m_h, b_h=g.b_h, k_h=g.k_h, environment=environment, **kw
+    )
 
 
 @pytest.mark.parametrize("environment", ["rigid", "penalty"])
 @pytest.mark.parametrize("grip", PRESSING)
 def test_contact_rate_matches_the_exact_poles(grip, environment):
-    """A kicked steady contact decays (or grows) at the rate of the exact loop's slowest pole, within 5 %.  With
-    the grip's damping halved the exact rate moves by more than 15 %, so an engine that halved it would fail."""
+    """A kicked steady contact decays (or grows) at the rate of the exact loop's slowest pole,
+    within 5 %.  With
+    the grip's damping halved the exact rate moves by more than 15 %, so an engine that halved it
+    would fail."""
     s = _contact(grip, environment)
     exact = toy.contact_poles(s).rate
     got = toy.contact_growth_rate(s)
@@ -179,7 +208,8 @@ def test_contact_rate_matches_the_exact_poles(grip, environment):
 @pytest.mark.parametrize("environment", ["rigid", "penalty"])
 @pytest.mark.parametrize("grip", PRESSING)
 def test_rendered_stiffness_is_k_c_with_its_T2_term(grip, environment):
-    """The scripted push at rest renders k_c in series with the wall, with the rectangular rule's T^2/(12 M), to 1 %
+    """The scripted push at rest renders k_c in series with the wall, with the rectangular rule's
+    T^2/(12 M), to 1 %
     (here to 0.1 %); without the T^2 term the rigid wall's excess is 0.8 %."""
     s = toy.push_scenario("impedance", grip, environment, k_c=K, b_c=BC, hold=1.0)
     tr = toy.run(s)
@@ -192,6 +222,9 @@ def test_rendered_stiffness_is_k_c_with_its_T2_term(grip, environment):
 def test_contact_poles_are_sampleds():
     s = _contact("firm", "penalty")
     p = toy.contact_poles(s)
-    q = sim.closed_loop_poles(sim.ImpedanceInterface(M_, B_, T_, K, BC), s.grip,
-                              sim.Environment.wall(s.k_w, s.b_w - s.k_w * T_ / 2))
+    q = sim.closed_loop_poles(
+        sim.ImpedanceInterface(M_, B_, T_, K, BC),
+        s.grip,
+        sim.Environment.wall(s.k_w, s.b_w - s.k_w * T_ / 2),
+    )
     assert p.radius == q.radius and p.rate == q.rate

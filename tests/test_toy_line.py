@@ -1,8 +1,11 @@
-"""Tests of twoport.toy.line, the push along one line: the bound's couplings, the exact contact poles, the limits.
+"""Tests of twoport.toy.line, the push along one line: the bound's couplings, the exact contact
+poles, the limits.
 
-Oracles: the closed form (12) of erratum E4's derivation, Jury's test on the exact zero-order-hold map of a
+Oracles: the closed form (12) of erratum E4's derivation, Jury's test on the exact zero-order-hold
+map of a
 released device (sympy), the roots of that 2x2 map, and the exact loop of twoport.sampled.
 """
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -24,18 +27,24 @@ def test_couplings_at_fractions_and_verdicts():
         assert c.k_c == pytest.approx(c.fraction * STIFF.k_c_max, rel=1e-15)
         K = c.k_c * T_ / 2
         a = c.b_c - K
-        ok = a > 0 and bool(np.all(a * a * u * (1 - u) + K * K * u**3 / (1 + u) <= 2 * B_ * a * (1 + 1e-9)))
+        ok = a > 0 and bool(
+            np.all(a * a * u * (1 - u) + K * K * u**3 / (1 + u) <= 2 * B_ * a * (1 + 1e-9))
+        )
         assert c.unconditionally_stable == ok, c
     assert [c.unconditionally_stable for c in cs] == [False, True, True, False, False]
 
 
 def _released(m, b, T, k_c, b_c):
-    return sim.closed_loop_poles(sim.ImpedanceInterface(m, b, T, k_c, b_c), sim.Human(), sim.Environment.rigid())
+    return sim.closed_loop_poles(
+        sim.ImpedanceInterface(m, b, T, k_c, b_c), sim.Human(), sim.Environment.rigid()
+    )
 
 
 def test_released_hand_jury_symbolic_both_conditions():
-    """Exact ZOH map of m dv/dt = -b v - F: v+ = a v - g F, a = exp(-bT/m), g = (1-a)/b; F = b_c v + k_c delta,
-    delta+ = delta + T v.  Jury: a0 < 1 <=> k_c < (b + b_c)/T, and P(-1) > 0 <=> b_c - k_c T/2 < b coth(bT/2m)."""
+    """Exact ZOH map of m dv/dt = -b v - F: v+ = a v - g F, a = exp(-bT/m), g = (1-a)/b; F = b_c v +
+    k_c delta,
+    delta+ = delta + T v.  Jury: a0 < 1 <=> k_c < (b + b_c)/T, and P(-1) > 0 <=> b_c - k_c T/2 <
+    b coth(bT/2m)."""
     a, g, bc, kc, T, b = sp.symbols("a g b_c k_c T b", positive=True)
     z = sp.symbols("z")
     P = sp.Poly(sp.Matrix([[a - g * bc, -g * kc], [T, 1]]).charpoly(z).as_expr(), z)
@@ -46,13 +55,20 @@ def test_released_hand_jury_symbolic_both_conditions():
     assert sp.simplify(Pm1 * b / (2 * (1 - a)) - (b * (1 + a) / (1 - a) - bc + kc * T / 2)) == 0
     lim = (B_ + STIFF.b_c) / T_
     assert toy.released_hand_rigid_limit(M_, B_, T_, STIFF.b_c) == pytest.approx(lim, rel=1e-14)
-    assert toy.instability_threshold(toy.Scenario(k_c=STIFF.k_c_max, b_c=STIFF.b_c, m_h=0, b_h=0, k_h=0),
-                                     0.5 * lim, 2 * lim, rel_tol=1e-9, method="poles") == pytest.approx(lim, rel=1e-7)
+    assert toy.instability_threshold(
+        toy.Scenario(k_c=STIFF.k_c_max, b_c=STIFF.b_c, m_h=0, b_h=0, k_h=0),
+        0.5 * lim,
+        2 * lim,
+        rel_tol=1e-9,
+        method="poles",
+    ) == pytest.approx(lim, rel=1e-7)
 
 
 def test_whatever_the_mass_fails_for_a_light_damped_device():
-    """The chapter's old claim 'k_c < (b + b_c)/T whatever the mass' omits the second condition: at m = 0.05 kg,
-    b = 20 N s/m, T = 5 ms the bound's stiffest coupling, below (b + b_c)/T, has a pole of radius 8.07 with no grip
+    """The chapter's old claim 'k_c < (b + b_c)/T whatever the mass' omits the second condition: at
+    m = 0.05 kg,
+    b = 20 N s/m, T = 5 ms the bound's stiffest coupling, below (b + b_c)/T, has a pole of radius
+    8.07 with no grip
     at all, because b_c - k_c T/2 exceeds b coth(bT/2m)."""
     m, b, T = 0.05, 20.0, 5e-3
     best = tp.max_stiffness_coupling(m, b, T)
@@ -65,7 +81,10 @@ def test_whatever_the_mass_fails_for_a_light_damped_device():
 
 
 def test_contact_poles_released_closed_form():
-    """Released hand (with a hand mass), rigid wall: the exact poles are the roots of the 2x2 map derived by hand."""
+    """Released hand (with a hand mass), rigid wall: the exact poles are the roots of the 2x2 map
+
+    derived by hand.
+    """
     s = toy.Scenario(k_c=0.9 * STIFF.k_c_max, b_c=STIFF.b_c, m_h=0.05, b_h=0.0, k_h=0.0)
     Mt = s.mass
     a = np.exp(-B_ * T_ / Mt)
@@ -75,7 +94,8 @@ def test_contact_poles_released_closed_form():
 
 
 def test_threshold_simulation_and_poles_agree():
-    """The firm grip on a rigid wall: the engine's bisection (growth-rate sign of kicked contact runs) and the exact
+    """The firm grip on a rigid wall: the engine's bisection (growth-rate sign of kicked contact
+    runs) and the exact
     poles' bisection find the same k_c within 1 %."""
     g = toy.GRIPS["firm"]
     s = toy.Scenario(k_c=STIFF.k_c_max, b_c=STIFF.b_c, m_h=g.m_h, b_h=g.b_h, k_h=g.k_h)
@@ -88,7 +108,9 @@ def test_threshold_simulation_and_poles_agree():
 def test_expected_contact_stiffness():
     assert toy.expected_contact_stiffness(1000.0) == 1000.0
     assert toy.expected_contact_stiffness(1000.0, 1000.0) == pytest.approx(500.0)
-    assert toy.expected_contact_stiffness(1000.0, np.inf, 1e-3, 0.1) == pytest.approx(1 / (1e-3 - 1e-6 / 1.2))
+    assert toy.expected_contact_stiffness(1000.0, np.inf, 1e-3, 0.1) == pytest.approx(
+        1 / (1e-3 - 1e-6 / 1.2)
+    )
 
 
 def test_function_validation():

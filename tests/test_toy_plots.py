@@ -1,4 +1,8 @@
-"""Tests of twoport.toy.plots (matplotlib drawings of the 2-D toy) and of the chapter's animation's size."""
+"""Tests of twoport.toy.plots (matplotlib drawings of the 2-D toy) and of the chapter's animation's
+
+size.
+"""
+
 from pathlib import Path
 
 import matplotlib
@@ -17,13 +21,23 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="module")
 def traces():
-    return [toy_sim.run(toy_sim.push_scenario("impedance", "light", "rigid", hold=0.5)),
-            toy_sim.run(toy_sim.push_scenario("impedance", "firm", "penalty", hold=0.5))]
+    return [
+        toy_sim.run(toy_sim.push_scenario("impedance", "light", "rigid", hold=0.5)),
+        toy_sim.run(toy_sim.push_scenario("impedance", "firm", "penalty", hold=0.5)),
+    ]
 
 
 def test_push_animation_writes_a_gif_with_one_frame_per_step(tmp_path, traces):
-    path = toy_plots.push_animation(traces, tmp_path / "a.gif", labels=["a", "b"], t0=0.4, t1=0.5, frame_dt=0.025,
-                                    fps=10, dpi=40)
+    path = toy_plots.push_animation(
+        traces,
+        tmp_path / "a.gif",
+        labels=["a", "b"],
+        t0=0.4,
+        t1=0.5,
+        frame_dt=0.025,
+        fps=10,
+        dpi=40,
+    )
     im = Image.open(path)
     assert im.format == "GIF" and im.n_frames == 5  # 0.40, 0.425, ..., 0.50 s
 
@@ -81,7 +95,10 @@ def test_validation(traces, tmp_path):
 
 
 def test_chapter_animation_is_committed_and_small():
-    """The chapter embeds figures/toy_push.gif (no kernel, no network); with the notebook the page stays under 2 MB."""
+    """The chapter embeds figures/toy_push.gif (no kernel, no network); with the notebook the page
+
+    stays under 2 MB.
+    """
     gif = ROOT / "figures" / "toy_push.gif"
     assert Image.open(gif).format == "GIF" and Image.open(gif).n_frames > 50
     assert gif.stat().st_size + (ROOT / "book" / "toy.ipynb").stat().st_size < 2e6

@@ -4,6 +4,7 @@ The window is driven for a number of frames with posted mouse and key
 events; the screenshot must show the walls, the device, the proxy and the
 hand where the geometry (twoport.toy.WALLS, to_pixels) puts them.
 """
+
 import math
 import os
 import subprocess
@@ -28,22 +29,29 @@ def _load(path):
 
 
 def _non_background(img, cx, cy, r):
-    patch = img[max(0, cy - r):cy + r + 1, max(0, cx - r):cx + r + 1].reshape(-1, 3)
+    patch = img[max(0, cy - r) : cy + r + 1, max(0, cx - r) : cx + r + 1].reshape(-1, 3)
     return np.any(np.abs(patch.astype(int) - np.array(tw.BACKGROUND)).sum(axis=1) > 60)
 
 
 def _colour_near(img, cx, cy, r, colour, tol=40):
-    patch = img[max(0, cy - r):cy + r + 1, max(0, cx - r):cx + r + 1].reshape(-1, 3).astype(int)
+    patch = img[max(0, cy - r) : cy + r + 1, max(0, cx - r) : cx + r + 1].reshape(-1, 3).astype(int)
     return np.any(np.abs(patch - np.array(colour)).sum(axis=1) < tol)
 
 
 def _motion(x, y):
-    return pygame.event.Event(pygame.MOUSEMOTION, pos=tw.to_pixels(x, y), rel=(0, 0), buttons=(0, 0, 0))
+    return pygame.event.Event(
+        pygame.MOUSEMOTION, pos=tw.to_pixels(x, y), rel=(0, 0), buttons=(0, 0, 0)
+    )
 
 
 def _key(ch):
-    return pygame.event.Event(pygame.KEYDOWN, key=getattr(pygame, f"K_{ch.lower()}"), unicode=ch,
-                              mod=pygame.KMOD_SHIFT if ch.isupper() else 0, scancode=0)
+    return pygame.event.Event(
+        pygame.KEYDOWN,
+        key=getattr(pygame, f"K_{ch.lower()}"),
+        unicode=ch,
+        mod=pygame.KMOD_SHIFT if ch.isupper() else 0,
+        scancode=0,
+    )
 
 
 def test_pixels_round_trip():
@@ -53,13 +61,20 @@ def test_pixels_round_trip():
 
 
 def test_screenshot_shows_walls_device_proxy_and_hand(tmp_path):
-    """Move the hand (mouse) to a point in free space, let the device follow, then check the screenshot."""
+    """Move the hand (mouse) to a point in free space, let the device follow, then check the
+
+    screenshot.
+    """
     target = (-0.01, 0.02)
     shot = tmp_path / "toy.png"
-    out = tw.run_window(max_frames=40, events=[(0, _motion(*target))], screenshot=shot, realtime=False)
+    out = tw.run_window(
+        max_frames=40, events=[(0, _motion(*target))], screenshot=shot, realtime=False
+    )
     assert out["frames"] == 40 and shot.exists()
     st = out["state"]
-    assert st["x_hand"] == pytest.approx(target, abs=1e-9)  # the hand reached the mouse (0.5 m/s limit, 0.67 s)
+    assert st["x_hand"] == pytest.approx(
+        target, abs=1e-9
+    )  # the hand reached the mouse (0.5 m/s limit, 0.67 s)
     img = _load(shot)
     assert img.shape[:2] == (tw.SIZE[1], tw.SIZE[0])
     # walls: the centres of the block, the slanted wall and a box wall are wall-coloured
@@ -81,7 +96,10 @@ def test_screenshot_shows_walls_device_proxy_and_hand(tmp_path):
 
 
 def test_pushing_into_the_block_keeps_the_proxy_out(tmp_path):
-    """The mouse pushes the hand into the block: the proxy stops on the face, the device goes a little past it."""
+    """The mouse pushes the hand into the block: the proxy stops on the face, the device goes a
+
+    little past it.
+    """
     face = ts.PUSH_FACE_X
     events = [(0, _motion(face - 0.02, 0.0)), (20, _motion(face + 0.001, 0.0))]
     shot = tmp_path / "push.png"
@@ -102,22 +120,43 @@ def test_keys_change_the_parameters():
     assert s.k_c == pytest.approx(1.25 * best.k_c_max) and s.b_c == pytest.approx(0.8 * best.b_c)
     assert s.grip == ts.GRIPS["stiff"]  # firm -> stiff
     assert s.environment == "penalty"
-    # b: back to the bound's design; d: the admittance display with its own design (the pure damper of (21))
-    s = tw.run_window(max_frames=4, events=[(0, _key("K")), (1, _key("b")), (2, _key("d"))], realtime=False)["scenario"]
+    # b: back to the bound's design; d: the admittance display with its own design (the pure damper
+    # of (21))
+    s = tw.run_window(
+        max_frames=4, events=[(0, _key("K")), (1, _key("b")), (2, _key("d"))], realtime=False
+    )["scenario"]
     assert s.display == "admittance" and math.isinf(s.m_c)
-    assert s.b_c == pytest.approx(tp.design_admittance(0.1, 1.0, 1e-3, 20.0, 500.0, math.inf).b_c_min)
-    s = tw.run_window(max_frames=4, events=[(0, _key("d")), (1, _key("m")), (2, _key("d"))], realtime=False)["scenario"]
+    assert s.b_c == pytest.approx(
+        tp.design_admittance(0.1, 1.0, 1e-3, 20.0, 500.0, math.inf).b_c_min
+    )
+    s = tw.run_window(
+        max_frames=4, events=[(0, _key("d")), (1, _key("m")), (2, _key("d"))], realtime=False
+    )["scenario"]
     assert s.display == "impedance" and s.k_c == pytest.approx(best.k_c_max)
 
 
 def test_unstable_setting_buzzes_bounded(tmp_path):
-    """Four times the bound's spring, pushed into the block: the actuator saturates, nothing is NaN, the window runs."""
+    """Four times the bound's spring, pushed into the block: the actuator saturates, nothing is NaN,
+
+    the window runs.
+    """
     best = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
-    s = ts.Scenario(k_c=4 * best.k_c_max, b_c=best.b_c, hand=((0.0, 0.0, 0.0),), duration=0.5,
-                    m_h=0.05, b_h=1.0, k_h=100.0)
-    out = tw.run_window(s, max_frames=120, events=[(0, _motion(ts.PUSH_FACE_X + 0.002, 0.0))], realtime=False)
+    s = ts.Scenario(
+        k_c=4 * best.k_c_max,
+        b_c=best.b_c,
+        hand=((0.0, 0.0, 0.0),),
+        duration=0.5,
+        m_h=0.05,
+        b_h=1.0,
+        k_h=100.0,
+    )
+    out = tw.run_window(
+        s, max_frames=120, events=[(0, _motion(ts.PUSH_FACE_X + 0.002, 0.0))], realtime=False
+    )
     st = out["state"]
-    assert all(math.isfinite(v) for v in st["x_device"] + st["x_proxy"] + st["F_device"] + (st["energy"],))
+    assert all(
+        math.isfinite(v) for v in st["x_device"] + st["x_proxy"] + st["F_device"] + (st["energy"],)
+    )
     assert math.hypot(*st["F_device"]) <= s.F_max * (1 + 1e-12)
 
 
@@ -125,7 +164,9 @@ def test_escape_and_quit_end_the_loop():
     esc = pygame.event.Event(pygame.KEYDOWN, key=pygame.K_ESCAPE, unicode="\x1b", mod=0, scancode=0)
     out = tw.run_window(max_frames=50, events=[(3, esc)], realtime=False)
     assert out["frames"] == 4  # the frame that saw the key is still drawn
-    out = tw.run_window(max_frames=50, events=[(2, pygame.event.Event(pygame.QUIT))], realtime=False)
+    out = tw.run_window(
+        max_frames=50, events=[(2, pygame.event.Event(pygame.QUIT))], realtime=False
+    )
     assert out["frames"] == 3
 
 
@@ -143,7 +184,12 @@ def test_validation():
 def test_python_m_twoport_toy_opens_the_window(tmp_path):
     shot = tmp_path / "cli.png"
     env = dict(os.environ, SDL_VIDEODRIVER="dummy", SDL_AUDIODRIVER="dummy")
-    r = subprocess.run([sys.executable, "-m", "twoport.toy", "--frames", "5", "--screenshot", str(shot)],
-                       capture_output=True, text=True, env=env, timeout=60)
+    r = subprocess.run(
+        [sys.executable, "-m", "twoport.toy", "--frames", "5", "--screenshot", str(shot)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=60,
+    )
     assert r.returncode == 0, r.stderr
     assert "5 frames" in r.stdout and shot.exists()

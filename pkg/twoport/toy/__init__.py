@@ -1,4 +1,5 @@
-"""The pymunk toy: push a simulated haptic device against virtual walls through the paper's couplings.
+"""The pymunk toy: push a simulated haptic device against virtual walls through the paper's
+couplings.
 
 One folder, one step per file (each imports only from those before it):
 
@@ -28,20 +29,60 @@ One folder, one step per file (each imports only from those before it):
 pymunk is imported at call time (``pip install 'twoport[toy]'``); matplotlib
 only by ``plots``, pygame only by ``window``.
 """
+
 from .engine import Engine, grip_force
-from .line import (BoundCoupling, contact_growth_rate, contact_poles, couplings_at_fractions,
-                   expected_contact_stiffness, instability_threshold, released_hand_rigid_limit)
-from .scene import (GRIPS, MAX_PERIODS, MAX_SUBSTEPS, PROXY_RADIUS, PUSH_FACE_X, ROOM, V_MAX, WALLS, Scenario,
-                    contact_stiffness, push_scenario)
+from .line import (
+    BoundCoupling,
+    contact_growth_rate,
+    contact_poles,
+    couplings_at_fractions,
+    expected_contact_stiffness,
+    instability_threshold,
+    released_hand_rigid_limit,
+)
+from .scene import (
+    GRIPS,
+    MAX_PERIODS,
+    MAX_SUBSTEPS,
+    PROXY_RADIUS,
+    PUSH_FACE_X,
+    ROOM,
+    V_MAX,
+    WALLS,
+    Scenario,
+    contact_stiffness,
+    push_scenario,
+)
 from .trace import Trace, contact_run, run
 from .verdict import SETTLE_SPEED, VERDICTS, LibraryVerdict, judge, library_verdict
 
 __all__ = [
-    "GRIPS", "MAX_PERIODS", "MAX_SUBSTEPS", "PROXY_RADIUS", "PUSH_FACE_X", "ROOM", "V_MAX", "WALLS",
-    "Scenario", "push_scenario", "contact_stiffness",
-    "Engine", "grip_force",
-    "VERDICTS", "SETTLE_SPEED", "judge", "LibraryVerdict", "library_verdict",
-    "Trace", "run", "contact_run",
-    "BoundCoupling", "couplings_at_fractions", "contact_poles", "released_hand_rigid_limit",
-    "expected_contact_stiffness", "contact_growth_rate", "instability_threshold",
+    "GRIPS",
+    "MAX_PERIODS",
+    "MAX_SUBSTEPS",
+    "PROXY_RADIUS",
+    "PUSH_FACE_X",
+    "ROOM",
+    "V_MAX",
+    "WALLS",
+    "Scenario",
+    "push_scenario",
+    "contact_stiffness",
+    "Engine",
+    "grip_force",
+    "VERDICTS",
+    "SETTLE_SPEED",
+    "judge",
+    "LibraryVerdict",
+    "library_verdict",
+    "Trace",
+    "run",
+    "contact_run",
+    "BoundCoupling",
+    "couplings_at_fractions",
+    "contact_poles",
+    "released_hand_rigid_limit",
+    "expected_contact_stiffness",
+    "contact_growth_rate",
+    "instability_threshold",
 ]

@@ -1,4 +1,5 @@
 """``python -m twoport.toy``: open the toy's window (:func:`twoport.toy.window.main`)."""
+
 import sys
 
 from .window import main

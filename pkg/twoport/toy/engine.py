@@ -112,6 +112,7 @@ Nothing is random and the step sizes are fixed: identical scenarios give
 identical traces.  pymunk is imported at call time; this module never
 imports matplotlib or pygame.
 """
+
 from __future__ import annotations
 
 import math
@@ -120,13 +121,14 @@ from .scene import PROXY_RADIUS, V_MAX, Scenario, _walls_space
 
 __all__ = ["Engine", "grip_force"]
 
-_EPS = 1e-7          # the god-object proxy stops this far (m) before a wall
-_CLEAR_MAX = 0.01    # clearance (m) looked for around the proxy; beyond it no query is needed
-_QUERY_LEN = 1e-3    # shortest swept-disc query (m)
+_EPS = 1e-7  # the god-object proxy stops this far (m) before a wall
+_CLEAR_MAX = 0.01  # clearance (m) looked for around the proxy; beyond it no query is needed
+_QUERY_LEN = 1e-3  # shortest swept-disc query (m)
 
 
 def grip_force(k_h, b_h, dx, dy, dvx, dvy):
-    """The grip's force (N) on the device, as pymunk's :class:`~pymunk.DampedSpring` of rest length 0 applies it.
+    """The grip's force (N) on the device, as pymunk's :class:`~pymunk.DampedSpring` of rest length
+    0 applies it.
 
     ``(dx, dy)``: hand minus device position (m); ``(dvx, dvy)``: hand minus
     device velocity (m/s).  The spring ``k_h (dx, dy)``, plus the damper
@@ -144,7 +146,8 @@ def grip_force(k_h, b_h, dx, dy, dvx, dvy):
 
 
 class Engine:
-    """The toy's physics and controller, advanced period by period (used by :func:`run` and the window).
+    """The toy's physics and controller, advanced period by period (used by :func:`run` and the
+    window).
 
     ``Engine(scenario)`` places the device, the proxy and the hand at rest at
     the scenario's first waypoint.  :meth:`configure` changes parameters
@@ -168,9 +171,13 @@ class Engine:
         self.hand = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         self.hand.position = (x0, y0)
         self.space.add(self.device, self.hand)
-        self.space.step(0.0)  # pymunk's checks of newly added bodies (a zero step does not move anything)
-        try:  # pymunk's own cpSpaceStep: Space.step's Python bookkeeping (add/remove queues, post-step
-            # callbacks, none of which this space uses) costs twice the step itself; fall back if it moves
+        self.space.step(
+            0.0
+        )  # pymunk's checks of newly added bodies (a zero step does not move anything)
+        # pymunk's own cpSpaceStep: Space.step's Python bookkeeping (add/remove queues, post-step
+        try:
+            # callbacks, none of which this space uses) costs twice the step itself; fall back if it
+            # moves
             from pymunk._chipmunk import lib as _lib
 
             self._cstep, self._cspace = _lib.cpSpaceStep, self.space._space
@@ -193,9 +200,9 @@ class Engine:
         self.configure(scenario)
 
     def _reset_controller(self):
-        self.sx = self.sy = 0.0   # (8): coupling spring stretch
-        self.wx = self.wy = 0.0   # (17): coupling mass velocity
-        self.Ix = self.Iy = 0.0   # (13): PI integrator
+        self.sx = self.sy = 0.0  # (8): coupling spring stretch
+        self.wx = self.wy = 0.0  # (17): coupling mass velocity
+        self.Ix = self.Iy = 0.0  # (13): PI integrator
         self._clear = 0.0
 
     def configure(self, scenario: Scenario, reset_controller: bool | None = None):
@@ -208,7 +215,9 @@ class Engine:
             raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
         old = self.scenario
         if reset_controller is None:
-            reset_controller = old is not None and (old.display != scenario.display or old.environment != scenario.environment)
+            reset_controller = old is not None and (
+                old.display != scenario.display or old.environment != scenario.environment
+            )
         if reset_controller:
             self._reset_controller()
         s = scenario
@@ -220,21 +229,41 @@ class Engine:
             self.grip = None
         if s.k_h > 0 or s.b_h > 0:
             pm = self._pymunk
-            self.grip = pm.DampedSpring(self.hand, self.device, (0.0, 0.0), (0.0, 0.0), 0.0, s.k_h, s.b_h)
+            self.grip = pm.DampedSpring(
+                self.hand, self.device, (0.0, 0.0), (0.0, 0.0), 0.0, s.k_h, s.b_h
+            )
             self.space.add(self.grip)
 
     def state(self):
-        """Current sample: dict of device/proxy/hand positions (m), device velocity, held force, energy."""
+        """Current sample: dict of device/proxy/hand positions (m), device velocity, held force,
+
+        energy.
+        """
         p, vv = self.device.position, self.device.velocity
-        return {"t": self.t, "x_device": (p.x, p.y), "v_device": (vv.x, vv.y), "x_proxy": (self.xp, self.yp),
-                "x_hand": (self.rx, self.ry), "F_device": self.F, "energy": self.energy,
-                "contact": self.contact, "saturated": self.saturated,
-                "F_hand": grip_force(self.scenario.k_h, self.scenario.b_h, self.rx - p.x, self.ry - p.y,
-                                      self._hand_v[0] - vv.x, self._hand_v[1] - vv.y)}
+        return {
+            "t": self.t,
+            "x_device": (p.x, p.y),
+            "v_device": (vv.x, vv.y),
+            "x_proxy": (self.xp, self.yp),
+            "x_hand": (self.rx, self.ry),
+            "F_device": self.F,
+            "energy": self.energy,
+            "contact": self.contact,
+            "saturated": self.saturated,
+            "F_hand": grip_force(
+                self.scenario.k_h,
+                self.scenario.b_h,
+                self.rx - p.x,
+                self.ry - p.y,
+                self._hand_v[0] - vv.x,
+                self._hand_v[1] - vv.y,
+            ),
+        }
 
     # -- the proxy's environment ------------------------------------------------
     def _rigid(self, px, py, gx, gy):
-        """God-object move from (px, py) toward (gx, gy): new position and whether a wall stopped it.
+        """God-object move from (px, py) toward (gx, gy): new position and whether a wall stopped
+        it.
 
         :meth:`advance` calls it only for a move not shorter than the known
         clearance ``self._clear`` (shorter moves it makes itself, with no query).
@@ -242,8 +271,12 @@ class Engine:
         dx, dy = gx - px, gy - py
         L = math.sqrt(dx * dx + dy * dy)
         if self._clear != 0.0:  # 0: in contact last period, go straight to the sweep
-            nearest = self.walls.point_query_nearest((px, py), PROXY_RADIUS + _CLEAR_MAX, self.filter)
-            self._clear = (nearest.distance - PROXY_RADIUS - 2 * _EPS) if nearest is not None else _CLEAR_MAX
+            nearest = self.walls.point_query_nearest(
+                (px, py), PROXY_RADIUS + _CLEAR_MAX, self.filter
+            )
+            self._clear = (
+                (nearest.distance - PROXY_RADIUS - 2 * _EPS) if nearest is not None else _CLEAR_MAX
+            )
             if L < self._clear:
                 self._clear -= L
                 return gx, gy, False
@@ -261,7 +294,8 @@ class Engine:
             L = math.sqrt(dx * dx + dy * dy)
             if L <= 1e-15:
                 return px, py, hit_any
-            # pymunk's swept-disc query misses contacts along very short segments: query at least _QUERY_LEN
+            # pymunk's swept-disc query misses contacts along very short segments: query at least
+            # _QUERY_LEN
             Lq = max(L, _QUERY_LEN)
             hit = query((px, py), (px + dx * Lq / L, py + dy * Lq / L), PROXY_RADIUS, self.filter)
             if hit is None:
@@ -291,7 +325,9 @@ class Engine:
         s = self.scenario
         infos = self.walls.point_query((px, py), PROXY_RADIUS, self.filter)
         if not infos:
-            nearest = self.walls.point_query_nearest((px, py), PROXY_RADIUS + _CLEAR_MAX, self.filter)
+            nearest = self.walls.point_query_nearest(
+                (px, py), PROXY_RADIUS + _CLEAR_MAX, self.filter
+            )
             self._clear = (nearest.distance - PROXY_RADIUS) if nearest is not None else _CLEAR_MAX
             return vfx, vfy, False
         contacts = [(PROXY_RADIUS - i.distance, i.gradient.x, i.gradient.y) for i in infos]
@@ -316,17 +352,29 @@ class Engine:
         return vfx, vfy, False
 
     # -- placing the state ---------------------------------------------------------
-    def set_state(self, x_device, x_proxy, x_hand, v_device=(0.0, 0.0), s=(0.0, 0.0), I=(0.0, 0.0),
-                  w=(0.0, 0.0), F=(0.0, 0.0)):
-        """Place the device, the proxy and the hand (m), the device velocity (m/s) and the controller state.
+    def set_state(
+        self,
+        x_device,
+        x_proxy,
+        x_hand,
+        v_device=(0.0, 0.0),
+        s=(0.0, 0.0),
+        e_int=(0.0, 0.0),
+        w=(0.0, 0.0),
+        F=(0.0, 0.0),
+    ):
+        """Place the device, the proxy and the hand (m), the device velocity (m/s) and the
+        controller state.
 
-        ``s``: the coupling spring's stretch of (8) (m); ``I``: the PI
+        ``s``: the coupling spring's stretch of (8) (m); ``e_int``: the PI
         integrator of (13) (m); ``w``: the coupling mass's velocity of (17)
         (m/s); ``F``: the held force (N).  The hand rests at ``x_hand``; the
         proxy's wall clearance is looked up afresh.  Used to start a run in
         steady contact (:func:`twoport.toy.contact_run`).
         """
-        vals = [float(c) for pair in (x_device, x_proxy, x_hand, v_device, s, I, w, F) for c in pair]
+        vals = [
+            float(c) for pair in (x_device, x_proxy, x_hand, v_device, s, e_int, w, F) for c in pair
+        ]
         if len(vals) != 16 or not all(math.isfinite(c) for c in vals):
             raise ValueError("set_state takes finite (x, y) pairs")
         self.device.position = tuple(vals[0:2])
@@ -343,7 +391,8 @@ class Engine:
 
     # -- the loop ---------------------------------------------------------------
     def advance(self, hx, hy, record=None, forces=None):
-        """Simulate ``len(hx) - 1`` periods while the hand moves through ``(hx[k], hy[k])`` at ``t = kT``.
+        """Simulate ``len(hx) - 1`` periods while the hand moves through ``(hx[k], hy[k])`` at ``t =
+        kT``.
 
         ``hx[0], hy[0]`` must be the current hand position; the hand moves
         linearly within each period.  When ``record`` is a list, one tuple per
@@ -368,7 +417,8 @@ class Engine:
         rigid = s.environment == "rigid"
         F_max, vmax_T = s.F_max, V_MAX * T
         k_h, b_h = s.k_h, s.b_h
-        # the meter: the force stage's kick is h/M per unit force; the grip damper's decay c per substep
+        # the meter: the force stage's kick is h/M per unit force; the grip damper's decay c per
+        # substep
         kick_E = N * h * h / (2.0 * M)
         c_grip = -math.expm1(-b_h * h / M) if (b_h > 0.0 and self.grip is not None) else 0.0
         dev, hand, space = self.device, self.hand, self.space
@@ -402,7 +452,8 @@ class Engine:
                 if imp:
                     vfx, vfy = vx + k_c * sx / b_c, vy + k_c * sy / b_c
                 else:
-                    # force sensor: F_h(kT^-) = grip force - m_h a(kT^-), a under the previous held force
+                    # force sensor: F_h(kT^-) = grip force - m_h a(kT^-), a under the previous held
+                    # force
                     Fmx = ghx - m_h * (ghx - b * vx - Fx) / M
                     Fmy = ghy - m_h * (ghy - b * vy - Fy) / M
                     vfx, vfy = wx + Fmx / b_c, wy + Fmy / b_c
@@ -492,8 +543,11 @@ class Engine:
             xp, yp = nxp, nyp
             if not isfinite(E + xd + yd + vx + vy + xp + yp + sx + sy + wx + wy + Ix + Iy):
                 done = k + 1
-                self.failed = (f"the state stopped being finite in the period starting at t = {(self.k + k) * T:.6g} s "
-                               f"(overflow or NaN); the run stopped")
+                self.failed = (
+                    f"the state stopped being finite in the period starting at "
+                    f"t = {(self.k + k) * T:.6g} s "
+                    f"(overflow or NaN); the run stopped"
+                )
                 break
         self._clear = clear
         self.xp, self.yp = xp, yp

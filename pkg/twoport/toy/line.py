@@ -1,4 +1,5 @@
-"""The toy's contact along one line: the bound's couplings, the exact contact poles, thresholds, the rendered stiffness.
+"""The toy's contact along one line: the bound's couplings, the exact contact poles, thresholds, the
+rendered stiffness.
 
 A push into the block's face along x is a one-dimensional loop: the device
 and the grip under the held force, the coupling (8), and a rigid or
@@ -9,6 +10,7 @@ So the poles here come from :mod:`twoport.sampled`, and the simulated
 side is the toy's one engine, started in steady contact
 (:func:`twoport.toy.contact_run`).
 """
+
 from __future__ import annotations
 
 import math
@@ -40,14 +42,16 @@ class BoundCoupling:
     ``unconditionally_stable`` is the verdict of :func:`twoport.check_impedance`.
     """
 
-    fraction: float   # multiple of the bound's k_c,max
-    k_c: float        # N/m
-    b_c: float        # N s/m
+    fraction: float  # multiple of the bound's k_c,max
+    k_c: float  # N/m
+    b_c: float  # N s/m
     k_c_bound: float  # N/m, the bound's k_c,max at this b_c
     unconditionally_stable: bool  # check_impedance's verdict
 
 
-def couplings_at_fractions(m: float, b: float, T: float, fractions=(0.5, 1.0, 2.0, 4.0), b_c: float | None = None):
+def couplings_at_fractions(
+    m: float, b: float, T: float, fractions=(0.5, 1.0, 2.0, 4.0), b_c: float | None = None
+):
     """Couplings at multiples of the bound's stiffest ``k_c``, with the library's verdicts.
 
     ``b_c=None``: the stiffest coupling of (12), :func:`twoport.max_stiffness_coupling`
@@ -64,7 +68,15 @@ def couplings_at_fractions(m: float, b: float, T: float, fractions=(0.5, 1.0, 2.
     for f in np.atleast_1d(np.asarray(fractions, dtype=float)):
         f = v.positive("fraction", f)
         k_c = f * d.k_c_max
-        out.append(BoundCoupling(f, k_c, d.b_c, d.k_c_max, check_impedance(m, b, T, k_c, d.b_c).unconditionally_stable))
+        out.append(
+            BoundCoupling(
+                f,
+                k_c,
+                d.b_c,
+                d.k_c_max,
+                check_impedance(m, b, T, k_c, d.b_c).unconditionally_stable,
+            )
+        )
     return tuple(out)
 
 
@@ -86,7 +98,10 @@ def contact_poles(s: Scenario):
         env = sim.Environment.rigid()
     else:
         if s.b_w < s.k_w * s.T / 2 * (1 - 1e-12):
-            raise ValueError(f"b_w must be >= k_w T/2 = {s.k_w * s.T / 2:.6g} N s/m (a passive wall), got {s.b_w:.6g}")
+            raise ValueError(
+                f"b_w must be >= k_w T/2 = {s.k_w * s.T / 2:.6g} N s/m (a passive wall), "
+                f"got {s.b_w:.6g}"
+            )
         env = sim.Environment.wall(s.k_w, max(0.0, s.b_w - s.k_w * s.T / 2))
     return sim.closed_loop_poles(sim.ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c), s.grip, env)
 
@@ -115,12 +130,16 @@ def released_hand_rigid_limit(m: float, b: float, T: float, b_c: float) -> float
     coth = 2.0 * m / T if b == 0 else b / math.tanh(x)
     k_lim = (b + b_c) / T
     if not b_c - k_lim * T / 2 < coth:
-        raise ValueError(f"b_c must satisfy b_c - (b + b_c)/2 < b coth(b T/(2 m)) = {coth:.6g} N s/m, i.e. "
-                         f"b_c < {2 * coth + b:.6g} N s/m, for this closed form, got {b_c:.6g}")
+        raise ValueError(
+            f"b_c must satisfy b_c - (b + b_c)/2 < b coth(b T/(2 m)) = {coth:.6g} N s/m, i.e. "
+            f"b_c < {2 * coth + b:.6g} N s/m, for this closed form, got {b_c:.6g}"
+        )
     return k_lim
 
 
-def expected_contact_stiffness(k_c: float, k_w: float = math.inf, T: float = 0.0, M: float = math.inf) -> float:
+def expected_contact_stiffness(
+    k_c: float, k_w: float = math.inf, T: float = 0.0, M: float = math.inf
+) -> float:
     """Static stiffness (N/m) the toy renders: ``1/k = 1/k_c + 1/k_w - T^2/(12 M)``.
 
     The coupling spring ``k_c`` in series with the wall (``k_w = inf``: rigid).
@@ -140,8 +159,11 @@ def expected_contact_stiffness(k_c: float, k_w: float = math.inf, T: float = 0.0
     return 1.0 / (1.0 / k_c + 1.0 / k_w - T * T / (12.0 * M))
 
 
-def contact_growth_rate(s: Scenario, push_force: float = 2.0, kick: float = 1e-3, duration: float = 0.5) -> float:
-    """Growth rate (1/s) of a kicked steady contact simulated by the engine (:func:`twoport.toy.contact_run`).
+def contact_growth_rate(
+    s: Scenario, push_force: float = 2.0, kick: float = 1e-3, duration: float = 0.5
+) -> float:
+    """Growth rate (1/s) of a kicked steady contact simulated by the engine
+    (:func:`twoport.toy.contact_run`).
 
     :func:`twoport.sampled.growth_rate` of the device's velocity along x;
     compare ``contact_poles(s).rate``.
@@ -152,9 +174,16 @@ def contact_growth_rate(s: Scenario, push_force: float = 2.0, kick: float = 1e-3
     return growth_rate(tr.t, tr.v_device[:, 0])
 
 
-def instability_threshold(s: Scenario, k_lo: float, k_hi: float, rel_tol: float = 2e-3, method: str = "simulation",
-                          **contact_kw) -> float:
-    """The coupling stiffness (N/m, at ``s.b_c``) where the scenario's contact becomes unstable, by bisection.
+def instability_threshold(
+    s: Scenario,
+    k_lo: float,
+    k_hi: float,
+    rel_tol: float = 2e-3,
+    method: str = "simulation",
+    **contact_kw,
+) -> float:
+    """The coupling stiffness (N/m, at ``s.b_c``) where the scenario's contact becomes unstable, by
+    bisection.
 
     ``method='simulation'``: the sign of :func:`contact_growth_rate` (the
     engine); ``method='poles'``: whether ``contact_poles(...).radius >= 1``

@@ -6,6 +6,7 @@
 against time.  Metres are drawn as millimetres; the geometry is
 :data:`twoport.toy.WALLS`.
 """
+
 from __future__ import annotations
 
 import io
@@ -33,7 +34,8 @@ def _check_traces(traces, labels):
 
 
 def draw_scene(ax, trace: Trace, k: int, xlim=(-12.0, 4.0), ylim=(-5.0, 5.0)):
-    """Draw sample ``k`` of ``trace`` on ``ax``: walls, proxy (ring), device (dot), hand (cross), in mm from the block's face.
+    """Draw sample ``k`` of ``trace`` on ``ax``: walls, proxy (ring), device (dot), hand (cross), in
+    mm from the block's face.
 
     Returns the artists that change from frame to frame (for animation).
     """
@@ -41,7 +43,9 @@ def draw_scene(ax, trace: Trace, k: int, xlim=(-12.0, 4.0), ylim=(-5.0, 5.0)):
 
     x0 = PUSH_FACE_X
     for verts in WALLS.values():
-        ax.add_patch(Polygon([((x - x0) * MM, y * MM) for x, y in verts], closed=True, color=_WALL, zorder=1))
+        ax.add_patch(
+            Polygon([((x - x0) * MM, y * MM) for x, y in verts], closed=True, color=_WALL, zorder=1)
+        )
     ax.set_xlim(*xlim)
     ax.set_ylim(*ylim)
     ax.set_aspect("equal")
@@ -69,9 +73,20 @@ def _update_scene(arts, tr, k):
     arts["hand"].set_data([xh], [yh])
 
 
-def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, frame_dt: float = 0.01,
-                   fps: int = 20, dpi: int = 60, xlim=(-7.5, 1.0), ylim=(-2.5, 2.5)):
-    """Write an animated GIF of ``traces`` side by side: the scene above, the penetration below with a moving cursor.
+def push_animation(
+    traces,
+    path,
+    labels=None,
+    t0: float = 0.3,
+    t1: float = 1.3,
+    frame_dt: float = 0.01,
+    fps: int = 20,
+    dpi: int = 60,
+    xlim=(-7.5, 1.0),
+    ylim=(-2.5, 2.5),
+):
+    """Write an animated GIF of ``traces`` side by side: the scene above, the penetration below with
+    a moving cursor.
 
     Frames every ``frame_dt`` s of simulated time from ``t0`` to ``t1``,
     played at ``fps`` frames per second; the scene shows ``xlim``, ``ylim``
@@ -90,10 +105,19 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
     T = traces[0].scenario.T
     ks = np.arange(int(round(t0 / T)), int(round(t1 / T)) + 1, max(1, int(round(frame_dt / T))))
     if ks[-1] >= min(len(t.t) for t in traces):
-        raise ValueError(f"t1 must be within every trace (the shortest ends at {min(t.t[-1] for t in traces):.6g} s)")
+        raise ValueError(
+            "t1 must be within every trace (the shortest ends at "
+            f"{min(t.t[-1] for t in traces):.6g} s)"
+        )
     n = len(traces)
-    fig, axes = plt.subplots(2, n, figsize=(4.2 * n, 4.6), gridspec_kw={"height_ratios": [1.5, 1.0]}, squeeze=False,
-                             dpi=dpi)
+    fig, axes = plt.subplots(
+        2,
+        n,
+        figsize=(4.2 * n, 4.6),
+        gridspec_kw={"height_ratios": [1.5, 1.0]},
+        squeeze=False,
+        dpi=dpi,
+    )
     scenes, cursors = [], []
     for j, (tr, lab) in enumerate(zip(traces, labels)):
         scenes.append(draw_scene(axes[0, j], tr, ks[0], xlim, ylim))
@@ -128,19 +152,36 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
                 cur.set_xdata([tr.t[k], tr.t[k]])
             for ax, artist in moving:
                 ax.draw_artist(artist)
-            frames.append(Image.frombuffer("RGBA", canvas.get_width_height(), bytes(canvas.buffer_rgba()),
-                                           "raw", "RGBA", 0, 1))
+            frames.append(
+                Image.frombuffer(
+                    "RGBA",
+                    canvas.get_width_height(),
+                    bytes(canvas.buffer_rgba()),
+                    "raw",
+                    "RGBA",
+                    0,
+                    1,
+                )
+            )
     finally:
         plt.close(fig)
     buffer = io.BytesIO()
     # As matplotlib's PillowWriter saves: every frame, `duration` ms each, looping.
-    frames[0].save(buffer, format="GIF", save_all=True, append_images=frames[1:], duration=int(1000 / fps), loop=0)
+    frames[0].save(
+        buffer,
+        format="GIF",
+        save_all=True,
+        append_images=frames[1:],
+        duration=int(1000 / fps),
+        loop=0,
+    )
     write_if_changed(path, buffer.getvalue())
     return path
 
 
 def plot_traces(traces, labels=None, t0: float = 0.0, t1: float | None = None):
-    """Penetration (mm), actuator force ``F_d`` along x (N) and the energy meter (mJ) of ``traces`` against time.
+    """Penetration (mm), actuator force ``F_d`` along x (N) and the energy meter (mJ) of ``traces``
+    against time.
 
     One column per trace; returns the figure.
     """
@@ -154,8 +195,14 @@ def plot_traces(traces, labels=None, t0: float = 0.0, t1: float | None = None):
         sel = (tr.t >= t0) & (tr.t <= te)
         a = axes[:, j]
         a[0].plot(tr.t[sel], tr.penetration[sel] * MM, color=_DEVICE, lw=0.8, label="device")
-        a[0].plot(tr.t[sel], (tr.x_proxy[sel, 0] - (PUSH_FACE_X - PROXY_RADIUS)) * MM, "--", color=_PROXY, lw=0.8,
-                  label="proxy")
+        a[0].plot(
+            tr.t[sel],
+            (tr.x_proxy[sel, 0] - (PUSH_FACE_X - PROXY_RADIUS)) * MM,
+            "--",
+            color=_PROXY,
+            lw=0.8,
+            label="proxy",
+        )
         a[0].axhline(0.0, color="k", lw=0.8)
         a[0].set_ylim(-2.0, 1.0)
         a[0].set_title(lab, fontsize=9)

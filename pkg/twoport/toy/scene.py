@@ -17,6 +17,7 @@ integrator cannot honour (a grip resonance the substep does not resolve,
 a device damping whose per-second factor underflows) are refused here,
 with the reason, rather than run into NaN.
 """
+
 from __future__ import annotations
 
 import math
@@ -59,8 +60,12 @@ WALLS = {
     "slant": ((-0.085, 0.006), (-0.079, 0.0), (-0.034, 0.045), (-0.040, 0.051)),
 }
 #: The inside of the box (m): ``(x_min, x_max, y_min, y_max)``, the inner faces of its four walls.
-ROOM = (max(x for x, _ in WALLS["box_left"]), min(x for x, _ in WALLS["box_right"]),
-        max(y for _, y in WALLS["box_bottom"]), min(y for _, y in WALLS["box_top"]))
+ROOM = (
+    max(x for x, _ in WALLS["box_left"]),
+    min(x for x, _ in WALLS["box_right"]),
+    max(y for _, y in WALLS["box_bottom"]),
+    min(y for _, y in WALLS["box_top"]),
+)
 #: The block's left face (m): the scripted pushes go along y = 0 in +x into it.
 PUSH_FACE_X = 0.03
 
@@ -71,11 +76,14 @@ GRIPS = dict(_SIM_GRIPS)
 GRIPS["stiff, undamped"] = Human(0.0, 0.0, _SIM_GRIPS["stiff"].k_h)
 #: Most pymunk substeps per period (10**6 would run for minutes per simulated second).
 MAX_SUBSTEPS = 1000
-#: Most sample periods in one scenario (a :class:`~twoport.toy.Trace` holds about 20 floats per period).
+# : Most sample periods in one scenario (a :class:`~twoport.toy.Trace` holds about 20 floats per
+# period).
 MAX_PERIODS = 10**6
-#: pymunk applies the device damping as the per-second factor ``exp(-b/M)``; it underflows beyond this ``b/M`` (1/s).
+# : pymunk applies the device damping as the per-second factor ``exp(-b/M)``; it underflows beyond
+# this ``b/M`` (1/s).
 _MAX_DAMPING_RATE = 700.0
-#: Largest ``omega_h h`` (grip resonance times substep) accepted: semi-implicit Euler is unstable at 2.
+# : Largest ``omega_h h`` (grip resonance times substep) accepted: semi-implicit Euler is unstable
+# at 2.
 _MAX_OMEGA_H = 1.0
 
 _DISPLAYS = ("impedance", "admittance")
@@ -162,8 +170,10 @@ class Scenario:
         b_max = _MAX_DAMPING_RATE * (self.m + self.m_h)
         s("b", v.nonnegative("b", self.b, "N s/m"))
         if self.b > b_max:
-            raise ValueError(f"b must be in [0, {b_max:.6g}] N s/m (700 (m + m_h): pymunk's per-second damping "
-                             f"factor exp(-b/(m + m_h)) underflows beyond), got {self.b:.6g}")
+            raise ValueError(
+                f"b must be in [0, {b_max:.6g}] N s/m (700 (m + m_h): pymunk's per-second damping "
+                f"factor exp(-b/(m + m_h)) underflows beyond), got {self.b:.6g}"
+            )
         s("T", v.positive("T", self.T, "s"))
         s("m_c", v.positive_or_inf("m_c", self.m_c, "kg"))
         s("K_p", v.nonnegative("K_p", self.K_p, "N s/m"))
@@ -171,12 +181,17 @@ class Scenario:
         if self.display == "impedance":
             if self.k_c is None or self.b_c is None:
                 if self.k_c is not None or self.b_c is not None:
-                    raise ValueError("k_c and b_c must be given together (or both None: the library's stiffest coupling of (12))")
+                    raise ValueError(
+                        "k_c and b_c must be given together "
+                        "(or both None: the library's stiffest coupling of (12))"
+                    )
                 from ..design import max_stiffness_coupling
 
                 d = max_stiffness_coupling(self.m, self.b, self.T)
                 if not d.feasible:
-                    raise ValueError(f"k_c and b_c must be given: no coupling satisfies (12) here ({d.reason})")
+                    raise ValueError(
+                        f"k_c and b_c must be given: no coupling satisfies (12) here ({d.reason})"
+                    )
                 s("k_c", float(d.k_c_max))
                 s("b_c", float(d.b_c))
             s("k_c", v.nonnegative("k_c", self.k_c, "N/m"))
@@ -197,43 +212,66 @@ class Scenario:
         s("b_h", v.nonnegative("b_h", self.b_h, "N s/m"))
         s("k_h", v.nonnegative("k_h", self.k_h, "N/m"))
         if self.environment not in _ENVIRONMENTS:
-            raise ValueError(f"environment must be one of {_ENVIRONMENTS}, got {self.environment!r}")
+            raise ValueError(
+                f"environment must be one of {_ENVIRONMENTS}, got {self.environment!r}"
+            )
         s("k_w", v.positive("k_w", self.k_w, "N/m"))
         s("b_w", v.nonnegative("b_w", self.b_w, "N s/m"))
         s("substeps", v.integer("substeps", self.substeps, 1))
         if self.substeps > MAX_SUBSTEPS:
-            raise ValueError(f"substeps must be an integer in [1, {MAX_SUBSTEPS}], got {self.substeps}")
+            raise ValueError(
+                f"substeps must be an integer in [1, {MAX_SUBSTEPS}], got {self.substeps}"
+            )
         h = self.T / self.substeps
         if math.sqrt(self.k_h / self.mass) * h > _MAX_OMEGA_H:
             k_max = _MAX_OMEGA_H**2 * self.mass / h**2
-            raise ValueError(f"k_h must be <= (m + m_h)/h^2 = {k_max:.6g} N/m with h = T/substeps = {h:.6g} s "
-                             f"(pymunk's semi-implicit Euler must resolve the grip's resonance; raise substeps), "
-                             f"got {self.k_h:.6g}")
+            raise ValueError(
+                f"k_h must be <= (m + m_h)/h^2 = {k_max:.6g} N/m with h = T/substeps = {h:.6g} s "
+                "(pymunk's semi-implicit Euler must resolve the grip's resonance; "
+                "raise substeps), "
+                f"got {self.k_h:.6g}"
+            )
         s("F_max", v.positive("F_max", self.F_max, "N"))
         s("duration", v.positive("duration", self.duration, "s"))
         n = self.duration / self.T
         if not n <= MAX_PERIODS:
-            raise ValueError(f"duration must be in (0, {MAX_PERIODS:g} T] = (0, {MAX_PERIODS * self.T:.6g}] s "
-                             f"(at most {MAX_PERIODS:g} periods), got {self.duration:.6g} s")
+            raise ValueError(
+                f"duration must be in (0, {MAX_PERIODS:g} T] = (0, {MAX_PERIODS * self.T:.6g}] s "
+                f"(at most {MAX_PERIODS:g} periods), got {self.duration:.6g} s"
+            )
         if abs(n - round(n)) > 1e-6 * max(1.0, n):
-            raise ValueError(f"duration must be a whole number of periods T = {self.T:.6g} s, got {self.duration:.6g} s")
+            raise ValueError(
+                f"duration must be a whole number of periods T = {self.T:.6g} s, "
+                f"got {self.duration:.6g} s"
+            )
         try:
             pts = [tuple(p) for p in self.hand]
         except TypeError:
-            raise ValueError(f"hand must be a sequence of waypoints (t, x, y), got {self.hand!r}") from None
+            raise ValueError(
+                f"hand must be a sequence of waypoints (t, x, y), got {self.hand!r}"
+            ) from None
         if not pts or any(len(p) != 3 for p in pts):
-            raise ValueError(f"hand must be a non-empty sequence of waypoints (t, x, y), got {self.hand!r}")
-        pts = tuple((v.finite_real("hand t", t), v.finite_real("hand x", x), v.finite_real("hand y", y))
-                    for t, x, y in pts)
+            raise ValueError(
+                f"hand must be a non-empty sequence of waypoints (t, x, y), got {self.hand!r}"
+            )
+        pts = tuple(
+            (v.finite_real("hand t", t), v.finite_real("hand x", x), v.finite_real("hand y", y))
+            for t, x, y in pts
+        )
         if pts[0][0] != 0.0 or any(b[0] <= a[0] for a, b in zip(pts, pts[1:])):
             raise ValueError("hand waypoint times t must start at 0 and increase strictly")
         s("hand", pts)
         x0, y0 = pts[0][1:]
         if not _inside_room(x0, y0, PROXY_RADIUS) or _overlaps_wall(x0, y0, PROXY_RADIUS):
-            raise ValueError(f"hand must start in free space inside the box (the device and proxy start there), "
-                             f"got ({x0:.6g}, {y0:.6g}) m")
+            raise ValueError(
+                f"hand must start in free space inside the box (the device and proxy start there), "
+                f"got ({x0:.6g}, {y0:.6g}) m"
+            )
         if self.duration < self.t_hold - 1e-12:
-            raise ValueError(f"duration must be >= the last waypoint's time {self.t_hold:.6g} s, got {self.duration:.6g} s")
+            raise ValueError(
+                f"duration must be >= the last waypoint's time {self.t_hold:.6g} s, "
+                f"got {self.duration:.6g} s"
+            )
 
     @property
     def n_periods(self) -> int:
@@ -259,8 +297,13 @@ class Scenario:
         """Hand position(s) ``(N, 2)`` (m) at time(s) ``t`` (s): linear between the waypoints."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         tw = np.array([p[0] for p in self.hand])
-        return np.stack([np.interp(t, tw, [p[1] for p in self.hand]), np.interp(t, tw, [p[2] for p in self.hand])],
-                        axis=-1)
+        return np.stack(
+            [
+                np.interp(t, tw, [p[1] for p in self.hand]),
+                np.interp(t, tw, [p[2] for p in self.hand]),
+            ],
+            axis=-1,
+        )
 
     def to_dict(self) -> dict:
         """The scenario as a plain dict (``Scenario(**d)`` rebuilds it)."""
@@ -289,9 +332,16 @@ def _overlaps_wall(x, y, r):
     return _walls_space().point_query_nearest((x, y), r, pymunk.ShapeFilter()) is not None
 
 
-def push_scenario(display: str = "impedance", grip="firm", environment: str = "rigid",
-                  push_force: float = 2.0, speed: float | None = None, gap: float | None = None, hold: float = 2.0,
-                  **params) -> Scenario:
+def push_scenario(
+    display: str = "impedance",
+    grip="firm",
+    environment: str = "rigid",
+    push_force: float = 2.0,
+    speed: float | None = None,
+    gap: float | None = None,
+    hold: float = 2.0,
+    **params,
+) -> Scenario:
     """A scripted push along ``y = 0`` into the block's face :data:`PUSH_FACE_X`.
 
     The hand starts ``gap`` (m) in front of the point where the proxy
@@ -303,7 +353,8 @@ def push_scenario(display: str = "impedance", grip="firm", environment: str = "r
     display renders the damper ``b_c`` in free space, so the hand moves at
     ``2 push_force/b_c`` (at most 0.05)
     from ``gap = 0.001``.  ``grip`` names one of :data:`GRIPS` (not
-    'none': nothing would push) or is a :class:`~twoport.sampled.Human`.  Other keyword arguments are
+    'none': nothing would push) or is a :class:`~twoport.sampled.Human`.  Other keyword arguments
+    are
     :class:`Scenario` fields.
     """
     if isinstance(grip, Human):
@@ -311,8 +362,10 @@ def push_scenario(display: str = "impedance", grip="firm", environment: str = "r
     elif isinstance(grip, str) and grip in GRIPS and grip != "none":
         g = GRIPS[grip]
     else:
-        raise ValueError(f"grip must be one of {[g for g in GRIPS if g != 'none']} or a twoport.sampled.Human, "
-                         f"got {grip!r}")
+        raise ValueError(
+            f"grip must be one of {[g for g in GRIPS if g != 'none']} or a twoport.sampled.Human, "
+            f"got {grip!r}"
+        )
     F0 = v.positive("push_force", push_force, "N")
     hold = v.positive("hold", hold, "s")
     m_h, b_h, k_h = g.m_h, g.b_h, g.k_h
@@ -336,7 +389,8 @@ def push_scenario(display: str = "impedance", grip="firm", environment: str = "r
 
 
 def contact_stiffness(s: Scenario) -> float:
-    """Static stiffness (N/m) from the hand to a wall: the grip, the rendered contact and the wall in series.
+    """Static stiffness (N/m) from the hand to a wall: the grip, the rendered contact and the wall
+    in series.
 
     Impedance display: ``1/k = 1/k_h + 1/k_c (+ 1/k_w)``; admittance display:
     the PI loop holds the device ``F/K_i`` from the proxy, ``1/k = 1/k_h +
@@ -347,8 +401,8 @@ def contact_stiffness(s: Scenario) -> float:
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
     k_r = s.k_c if s.display == "impedance" else s.K_i
     if s.k_h == 0 or k_r == 0:
-        raise ValueError("k_h and the rendered stiffness (k_c or K_i) must be > 0 for a static push")
+        raise ValueError(
+            "k_h and the rendered stiffness (k_c or K_i) must be > 0 for a static push"
+        )
     inv = 1.0 / s.k_h + 1.0 / k_r + (1.0 / s.k_w if s.environment == "penalty" else 0.0)
     return 1.0 / inv
-
-

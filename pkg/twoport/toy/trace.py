@@ -1,4 +1,8 @@
-"""Headless runs of the engine: ``run(scenario) -> Trace``, and a run started in steady contact (:func:`contact_run`)."""
+"""Headless runs of the engine: ``run(scenario) -> Trace``, and a run started in steady contact
+
+(:func:`contact_run`).
+"""
+
 from __future__ import annotations
 
 import math
@@ -64,19 +68,28 @@ class Trace:
 
     @property
     def penetration(self) -> np.ndarray:
-        """How far (m) the device is beyond the point where the proxy touches the block's face, along x."""
+        """How far (m) the device is beyond the point where the proxy touches the block's face,
+
+        along x.
+        """
         return self.x_device[:, 0] - (PUSH_FACE_X - PROXY_RADIUS)
 
     def energy_generated(self, t0: float | None = None) -> float:
-        """Net energy (J) the controller has put into the device since ``t0`` (s; default ``t_hold + 0.1``): ``-(energy[-1] - energy(t0))``."""
+        """Net energy (J) the controller has put into the device since ``t0`` (s; default ``t_hold +
+
+        0.1``): ``-(energy[-1] - energy(t0))``.
+        """
         t0 = self.scenario.t_hold + 0.1 if t0 is None else v.finite_real("t0", t0)
         i = int(np.searchsorted(self.t, t0 - 1e-12))
         if i >= len(self.t):
-            raise ValueError(f"t0 must be within the run (ends at {self.t[-1]:.6g} s), got {t0:.6g}")
+            raise ValueError(
+                f"t0 must be within the run (ends at {self.t[-1]:.6g} s), got {t0:.6g}"
+            )
         return float(self.energy[i] - self.energy[-1])
 
     def rendered_stiffness(self, t0: float, t1: float | None = None) -> float:
-        """Mean actuator force over the mean device penetration beyond the proxy's touching point, on ``[t0, t1]`` (N/m).
+        """Mean actuator force over the mean device penetration beyond the proxy's touching point,
+        on ``[t0, t1]`` (N/m).
 
         For a push into the block's face along x: the stiffness the hand
         feels, the coupling in series with the wall.
@@ -84,7 +97,10 @@ class Trace:
         t1 = self.t[-1] if t1 is None else t1
         sel = (self.t >= t0 - 1e-12) & (self.t <= t1 + 1e-12)
         if not np.any(sel):
-            raise ValueError(f"the window [{t0:.6g}, {t1:.6g}] s contains no samples (run ends at {self.t[-1]:.6g} s)")
+            raise ValueError(
+                f"the window [{t0:.6g}, {t1:.6g}] s contains no samples "
+                f"(run ends at {self.t[-1]:.6g} s)"
+            )
         pen = float(np.mean(self.penetration[sel]))
         if pen <= 0:
             raise ValueError(f"the device is not inside the wall on [{t0:.6g}, {t1:.6g}] s")
@@ -93,8 +109,15 @@ class Trace:
 
 def _trace(s, eng, rec, t0=0.0):
     st = eng.state()
-    rec.append(st["x_device"] + st["v_device"] + st["x_proxy"] + st["x_hand"] + st["F_device"] + st["F_hand"]
-               + (st["energy"], st["contact"], st["saturated"]))
+    rec.append(
+        st["x_device"]
+        + st["v_device"]
+        + st["x_proxy"]
+        + st["x_hand"]
+        + st["F_device"]
+        + st["F_hand"]
+        + (st["energy"], st["contact"], st["saturated"])
+    )
     a = np.array(rec, dtype=float)
     if eng.failed is not None:  # keep the finite samples only
         ok = np.all(np.isfinite(a), axis=1)
@@ -103,12 +126,29 @@ def _trace(s, eng, rec, t0=0.0):
     contact = a[:, 13] != 0
     sat = a[:, 14] != 0
     verdict, growth, reason = judge(s, t, a[:, 2:4], contact, sat, eng.failed)
-    return Trace(s, t, a[:, 0:2], a[:, 2:4], a[:, 4:6], a[:, 6:8], a[:, 8:10], a[:, 10:12], a[:, 12], contact, sat,
-                 verdict, growth, reason)
+    return Trace(
+        s,
+        t,
+        a[:, 0:2],
+        a[:, 2:4],
+        a[:, 4:6],
+        a[:, 6:8],
+        a[:, 8:10],
+        a[:, 10:12],
+        a[:, 12],
+        contact,
+        sat,
+        verdict,
+        growth,
+        reason,
+    )
 
 
 def run(scenario: Scenario) -> Trace:
-    """Run ``scenario`` headless and return its :class:`Trace` (with the verdict).  Deterministic; never raises for an unstable setting."""
+    """Run ``scenario`` headless and return its :class:`Trace` (with the verdict).  Deterministic;
+
+    never raises for an unstable setting.
+    """
     if not isinstance(scenario, Scenario):
         raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
     s = scenario
@@ -120,8 +160,11 @@ def run(scenario: Scenario) -> Trace:
     return _trace(s, eng, rec)
 
 
-def contact_run(scenario: Scenario, push_force: float = 2.0, kick: float = 1e-3, duration: float = 0.5) -> Trace:
-    """A run that starts in steady contact with the block's face, pressed with ``push_force`` (N), kicked by ``kick`` (m/s).
+def contact_run(
+    scenario: Scenario, push_force: float = 2.0, kick: float = 1e-3, duration: float = 0.5
+) -> Trace:
+    """A run that starts in steady contact with the block's face, pressed with ``push_force`` (N),
+    kicked by ``kick`` (m/s).
 
     The impedance display only.  The proxy sits on the face (rigid) or
     ``push_force/k_w`` inside it (penalty), the device ``push_force/k_c``
@@ -141,16 +184,24 @@ def contact_run(scenario: Scenario, push_force: float = 2.0, kick: float = 1e-3,
     F0 = v.positive("push_force", push_force, "N")
     kick = v.finite_real("kick", kick)
     if scenario.display != "impedance":
-        raise ValueError(f"scenario.display must be 'impedance' for a contact run, got {scenario.display!r}")
+        raise ValueError(
+            f"scenario.display must be 'impedance' for a contact run, got {scenario.display!r}"
+        )
     if scenario.k_c == 0 or scenario.k_h == 0:
-        raise ValueError("k_c and k_h must be > 0 for a steady contact (no spring, no static force)")
+        raise ValueError(
+            "k_c and k_h must be > 0 for a steady contact (no spring, no static force)"
+        )
     x_touch = PUSH_FACE_X - PROXY_RADIUS
-    s = replace(scenario, hand=((0.0, x_touch - 0.02, 0.0),), duration=duration)  # Engine starts in free space
+    s = replace(
+        scenario, hand=((0.0, x_touch - 0.02, 0.0),), duration=duration
+    )  # Engine starts in free space
     xp = x_touch - 1e-7 if s.environment == "rigid" else x_touch + F0 / s.k_w
     xd = xp + F0 / s.k_c
     xh = xd + F0 / (s.k_h * math.exp(-s.b * s.T / s.substeps / s.mass))
     eng = Engine(s)
-    eng.set_state((xd, 0.0), (xp, 0.0), (xh, 0.0), v_device=(kick, 0.0), s=(F0 / s.k_c, 0.0), F=(F0, 0.0))
+    eng.set_state(
+        (xd, 0.0), (xp, 0.0), (xh, 0.0), v_device=(kick, 0.0), s=(F0 / s.k_c, 0.0), F=(F0, 0.0)
+    )
     n = s.n_periods
     rec = []
     eng.advance([xh] * (n + 1), [0.0] * (n + 1), rec)

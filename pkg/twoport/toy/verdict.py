@@ -1,4 +1,5 @@
-"""Verdicts on a toy run: what the run did (:func:`judge`), and what the library says of its coupling (:func:`library_verdict`).
+"""Verdicts on a toy run: what the run did (:func:`judge`), and what the library says of its
+coupling (:func:`library_verdict`).
 
 :func:`judge` reads a run after the hand has stopped and gives one of four
 verdicts:
@@ -18,6 +19,7 @@ package) of the device's speed over eight windows from ``t_hold + 0.1 s``.
 sampled-data loop of :mod:`twoport.sampled` for the scenario's own grip and
 wall.
 """
+
 from __future__ import annotations
 
 import math
@@ -55,9 +57,15 @@ def judge(s: Scenario, t, vel, contact, saturated, failed=None):
     sel = t >= t_a - 1e-12
     n = int(np.count_nonzero(sel))
     if n < _N_WINDOWS * _MIN_PER_WINDOW:
-        return "undetermined", math.nan, (
-            f"too short to tell: {n} samples after the hand stopped (+{_SETTLE_DELAY:g} s), the verdict needs "
-            f"{_N_WINDOWS * _MIN_PER_WINDOW} ({_N_WINDOWS} windows of {_MIN_PER_WINDOW})")
+        return (
+            "undetermined",
+            math.nan,
+            (
+                f"too short to tell: {n} samples after the hand stopped (+{_SETTLE_DELAY:g} s), "
+                f"the verdict needs "
+                f"{_N_WINDOWS * _MIN_PER_WINDOW} ({_N_WINDOWS} windows of {_MIN_PER_WINDOW})"
+            ),
+        )
     w = n // _N_WINDOWS
     speed = np.hypot(vel[sel, 0], vel[sel, 1])[: w * _N_WINDOWS]
     tt = t[sel][: w * _N_WINDOWS]
@@ -74,16 +82,39 @@ def judge(s: Scenario, t, vel, contact, saturated, failed=None):
     at_rest = rms[-1] <= SETTLE_SPEED
     if at_rest:
         if np.any(sat[-1]):
-            return "saturated", growth, (f"the device rests (RMS speed {rms[-1]:.3g} m/s) with the actuator at its "
-                                         f"force limit F_max")
-        return "stable", growth, f"the device has come to rest (RMS speed {rms[-1]:.3g} m/s in the last window)"
+            return (
+                "saturated",
+                growth,
+                (
+                    f"the device rests (RMS speed {rms[-1]:.3g} m/s) with the actuator at its "
+                    f"force limit F_max"
+                ),
+            )
+        return (
+            "stable",
+            growth,
+            f"the device has come to rest (RMS speed {rms[-1]:.3g} m/s in the last window)",
+        )
     if late_sat or chatter:
-        what = "a limiter (actuator force F_max or proxy speed)" if late_sat else "the unilateral contact (chatter)"
-        return "saturated", growth, (f"a limit cycle: the device keeps moving (RMS {rms[-1]:.3g} m/s), bounded by "
-                                     f"{what}")
+        what = (
+            "a limiter (actuator force F_max or proxy speed)"
+            if late_sat
+            else "the unilateral contact (chatter)"
+        )
+        return (
+            "saturated",
+            growth,
+            (f"a limit cycle: the device keeps moving (RMS {rms[-1]:.3g} m/s), bounded by {what}"),
+        )
     if growth > 0:
-        return "diverged", growth, (f"the device still moves (RMS {rms[-1]:.3g} m/s) and its motion grows "
-                                    f"({growth:.3g} 1/s) with nothing to bound it")
+        return (
+            "diverged",
+            growth,
+            (
+                f"the device still moves (RMS {rms[-1]:.3g} m/s) and its motion grows "
+                f"({growth:.3g} 1/s) with nothing to bound it"
+            ),
+        )
     return "stable", growth, f"the device's motion decays ({growth:.3g} 1/s)"
 
 
@@ -114,7 +145,8 @@ class LibraryVerdict:
 
 
 def library_verdict(s: Scenario, worst: bool = False) -> LibraryVerdict:
-    """The bound's and the exact sampled-data analysis's verdicts for the coupling, grip and environment of ``s``.
+    """The bound's and the exact sampled-data analysis's verdicts for the coupling, grip and
+    environment of ``s``.
 
     The toy's penalty wall ``(k_w, b_w)`` is the trapezoidal wall of
     :mod:`twoport.sampled` with ``K_e = k_w``, ``B_e = b_w - k_w T/2``; it
@@ -136,8 +168,11 @@ def library_verdict(s: Scenario, worst: bool = False) -> LibraryVerdict:
         env = sim.Environment.rigid()
     else:
         if s.b_w < s.k_w * s.T / 2 * (1 - 1e-12):
-            raise ValueError(f"b_w must be >= k_w T/2 = {s.k_w * s.T / 2:.6g} N s/m (a passive wall) for the exact "
-                             f"analysis, got {s.b_w:.6g}")
+            raise ValueError(
+                f"b_w must be >= k_w T/2 = {s.k_w * s.T / 2:.6g} N s/m (a passive wall) "
+                f"for the exact "
+                f"analysis, got {s.b_w:.6g}"
+            )
         env = sim.Environment.wall(s.k_w, max(0.0, s.b_w - s.k_w * s.T / 2))
     human = s.grip
     r_contact = float(sim.closed_loop_poles(iface, human, env).radius)
@@ -147,4 +182,6 @@ def library_verdict(s: Scenario, worst: bool = False) -> LibraryVerdict:
     r = max(r_contact, r_free)
     rate = math.log(r) / s.T if r > 0 else -math.inf
     wc = sim.worst_termination(iface) if worst else None
-    return LibraryVerdict(bool(chk.unconditionally_stable), chk.reason, bool(r < 1.0), r_contact, r_free, rate, wc)
+    return LibraryVerdict(
+        bool(chk.unconditionally_stable), chk.reason, bool(r < 1.0), r_contact, r_free, rate, wc
+    )

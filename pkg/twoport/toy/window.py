@@ -9,7 +9,8 @@ millisecond) and then draws the walls, the device, the proxy and the hand.
 Keys (a help line is shown on screen)
     ``k`` / ``K``  coupling spring ``k_c`` down / up (x 1.25; impedance display)
     ``c`` / ``C``  coupling damper ``b_c`` down / up (x 1.25)
-    ``m`` / ``M``  coupling mass ``m_c`` down / up (x 2; admittance display; above 64 kg: a pure damper)
+    ``m`` / ``M``  coupling mass ``m_c`` down / up (x 2; admittance display; above 64 kg: a pure
+    damper)
     ``g``          next grip (:data:`twoport.toy.GRIPS`, a light touch to a stiff grip)
     ``d``          impedance / admittance display
     ``e``          rigid / penalty walls
@@ -26,6 +27,7 @@ For tests and benchmarks the loop runs for ``max_frames`` frames with
 scripted events and ``realtime=False``; set ``SDL_VIDEODRIVER=dummy`` for a
 window-less run.
 """
+
 from __future__ import annotations
 
 import math
@@ -53,8 +55,10 @@ _PROXY = (240, 140, 20)
 _HAND = (20, 150, 60)
 _COUPLING = (220, 40, 40)
 _TEXT = (20, 20, 20)
-_HELP = ("mouse: hand | k/K k_c | c/C b_c | m/M m_c | g grip | d display | e walls | b bound's design | "
-         "r reset | Esc quit")
+_HELP = (
+    "mouse: hand | k/K k_c | c/C b_c | m/M m_c | g grip | d display | e walls | b bound's design | "
+    "r reset | Esc quit"
+)
 _DEVICE_PX = 7
 _HAND_PX = 9
 
@@ -76,7 +80,7 @@ def _clamp_to_room(x, y):
 
 
 class _Toy:
-    """State of the window: the scenario being played, the engine, the couplings of both displays."""
+    """State of the window: the scenario played, the engine, the couplings of both displays."""
 
     def __init__(self, scenario):
         self.base = scenario
@@ -93,7 +97,11 @@ class _Toy:
 
     @staticmethod
     def _coupling_of(s):
-        return {"k_c": s.k_c, "b_c": s.b_c} if s.display == "impedance" else {"m_c": s.m_c, "b_c": s.b_c}
+        return (
+            {"k_c": s.k_c, "b_c": s.b_c}
+            if s.display == "impedance"
+            else {"m_c": s.m_c, "b_c": s.b_c}
+        )
 
     def _update_verdict(self):
         s = self.scenario
@@ -120,9 +128,13 @@ class _Toy:
     def reset(self):
         x, y = self.hand
         try:
-            start = replace(self.scenario, hand=((0.0, x, y),), duration=max(self.scenario.duration, 0.5))
+            start = replace(
+                self.scenario, hand=((0.0, x, y),), duration=max(self.scenario.duration, 0.5)
+            )
         except ValueError:  # the hand is over a wall: start again where the scenario started
-            start = replace(self.scenario, hand=(self.base.hand[0],), duration=max(self.scenario.duration, 0.5))
+            start = replace(
+                self.scenario, hand=(self.base.hand[0],), duration=max(self.scenario.duration, 0.5)
+            )
             self.hand = self.target = start.hand[0][1:]
         self.engine = Engine(start)
 
@@ -130,7 +142,11 @@ class _Toy:
         ch = getattr(event, "unicode", "") or ""
         if not ch:
             name = pygame.key.name(event.key) if hasattr(event, "key") else ""
-            ch = name.upper() if (getattr(event, "mod", 0) & pygame.KMOD_SHIFT) and len(name) == 1 else name
+            ch = (
+                name.upper()
+                if (getattr(event, "mod", 0) & pygame.KMOD_SHIFT) and len(name) == 1
+                else name
+            )
         s = self.scenario
         if ch in ("k", "K") and s.display == "impedance":
             self.set(k_c=s.k_c * (1.25 if ch == "K" else 0.8))
@@ -144,7 +160,9 @@ class _Toy:
             self.set(m_c=m_c)
         elif ch == "g":
             names = list(GRIPS)
-            self.grip = names[(names.index(self.grip) + 1) % len(names)] if self.grip in names else names[0]
+            self.grip = (
+                names[(names.index(self.grip) + 1) % len(names)] if self.grip in names else names[0]
+            )
             g = GRIPS[self.grip]
             self.set(m_h=g.m_h, b_h=g.b_h, k_h=g.k_h)
         elif ch == "d":
@@ -165,7 +183,10 @@ class _Toy:
             self.reset()
 
     def frame(self, fps, hand_speed):
-        """Simulate one frame (1/fps s): the hand moves toward the mouse, at most ``hand_speed`` m/s."""
+        """Simulate one frame (1/fps s): the hand moves toward the mouse, at most ``hand_speed``
+
+        m/s.
+        """
         T = self.scenario.T
         self.carry += 1.0 / (fps * T)
         n = int(self.carry + 1e-9)
@@ -198,32 +219,53 @@ def _draw(screen, font, toy, pygame, fps_now):
     pygame.draw.circle(screen, _PROXY, prx, max(2, int(round(PROXY_RADIUS * SCALE))), 3)
     pygame.draw.circle(screen, _DEVICE, dev, _DEVICE_PX)
     pygame.draw.circle(screen, _HAND, hand, _HAND_PX, 2)
-    pygame.draw.line(screen, _HAND, (hand[0] - _HAND_PX - 4, hand[1]), (hand[0] + _HAND_PX + 4, hand[1]), 1)
-    pygame.draw.line(screen, _HAND, (hand[0], hand[1] - _HAND_PX - 4), (hand[0], hand[1] + _HAND_PX + 4), 1)
+    pygame.draw.line(
+        screen, _HAND, (hand[0] - _HAND_PX - 4, hand[1]), (hand[0] + _HAND_PX + 4, hand[1]), 1
+    )
+    pygame.draw.line(
+        screen, _HAND, (hand[0], hand[1] - _HAND_PX - 4), (hand[0], hand[1] + _HAND_PX + 4), 1
+    )
     s = toy.scenario
     if s.display == "impedance":
-        coupling = f"impedance display, spring-damper (8): k_c = {s.k_c:.4g} N/m, b_c = {s.b_c:.4g} N s/m"
+        coupling = (
+            f"impedance display, spring-damper (8): k_c = {s.k_c:.4g} N/m, b_c = {s.b_c:.4g} N s/m"
+        )
         bound = "(12)"
     else:
         mc = "inf (pure damper)" if math.isinf(s.m_c) else f"{s.m_c:.3g} kg"
-        coupling = f"admittance display, PI (13) + mass-damper (17): m_c = {mc}, b_c = {s.b_c:.4g} N s/m"
+        coupling = (
+            f"admittance display, PI (13) + mass-damper (17): m_c = {mc}, b_c = {s.b_c:.4g} N s/m"
+        )
         bound = "(21)"
-    walls = "rigid walls" if s.environment == "rigid" else f"penalty walls k_w = {s.k_w:.3g} N/m, b_w = {s.b_w:.3g} N s/m"
+    walls = (
+        "rigid walls"
+        if s.environment == "rigid"
+        else f"penalty walls k_w = {s.k_w:.3g} N/m, b_w = {s.b_w:.3g} N s/m"
+    )
     grip = f"grip '{toy.grip}': m_h = {s.m_h:g} kg, b_h = {s.b_h:g} N s/m, k_h = {s.k_h:g} N/m"
     lv = toy.verdict
     if isinstance(lv, str):
         lib = lv
     else:
-        lib = (f"bound {bound}: {'unconditionally stable' if lv.bound else 'NOT unconditionally stable'} | exact loop, "
-               f"this grip and walls: {'stable' if lv.exact else 'UNSTABLE'} (|z| = {max(lv.contact_radius, lv.free_radius):.5f})")
+        lib = (
+            f"bound {bound}: "
+            f"{'unconditionally stable' if lv.bound else 'NOT unconditionally stable'}"
+            " | exact loop, "
+            f"this grip and walls: {'stable' if lv.exact else 'UNSTABLE'} "
+            f"(|z| = {max(lv.contact_radius, lv.free_radius):.5f})"
+        )
     E = st["energy"]
-    meter = (f"energy into the controller {E * 1e3:+8.3f} mJ | |F_d| = {math.hypot(*st['F_device']):5.2f} N"
-             f"{' SATURATED' if st['saturated'] else ''} | t = {st['t']:6.2f} s"
-             + (f" | {fps_now:4.0f} fps" if fps_now is not None else ""))
+    meter = (
+        f"energy into the controller {E * 1e3:+8.3f} mJ | "
+        f"|F_d| = {math.hypot(*st['F_device']):5.2f} N"
+        f"{' SATURATED' if st['saturated'] else ''} | t = {st['t']:6.2f} s"
+        + (f" | {fps_now:4.0f} fps" if fps_now is not None else "")
+    )
     for i, line in enumerate((coupling + " | " + walls, grip, lib, meter)):
         screen.blit(font.render(line, True, _TEXT), (10, 4 + 18 * i))
     screen.blit(font.render(_HELP, True, _TEXT), (10, SIZE[1] - 22))
-    # the energy meter as a bar: green while the controller has absorbed energy, red once it has generated some
+    # the energy meter as a bar: green while the controller has absorbed energy, red once it has
+    # generated some
     x0, y0 = SIZE[0] - 210, SIZE[1] - 48
     pygame.draw.rect(screen, (200, 200, 200), (x0, y0, 200, 12), 1)
     frac = max(-1.0, min(1.0, math.copysign(math.log10(1.0 + abs(E) * 1e4) / 3.0, E)))
@@ -233,8 +275,15 @@ def _draw(screen, font, toy, pygame, fps_now):
     pygame.draw.line(screen, _TEXT, (x0 + 100, y0 - 2), (x0 + 100, y0 + 13), 1)
 
 
-def run_window(scenario: Scenario | None = None, max_frames: int | None = None, events=(), screenshot=None,
-               fps: int = 60, realtime: bool = True, hand_speed: float = 0.5) -> dict:
+def run_window(
+    scenario: Scenario | None = None,
+    max_frames: int | None = None,
+    events=(),
+    screenshot=None,
+    fps: int = 60,
+    realtime: bool = True,
+    hand_speed: float = 0.5,
+) -> dict:
     """Open the toy's window and run its loop (needs pygame).
 
     Parameters
@@ -261,18 +310,23 @@ def run_window(scenario: Scenario | None = None, max_frames: int | None = None, 
     -------
     dict
         ``frames``, ``seconds`` (wall-clock), ``fps`` (frames per wall-clock second),
-        ``sim_time`` (s simulated), ``scenario`` (the final parameters), ``state`` (the engine's last sample).
+        ``sim_time`` (s simulated), ``scenario`` (the final parameters), ``state`` (the engine's
+        last sample).
     """
     os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
     try:
         import pygame
     except ImportError as exc:  # pragma: no cover
-        raise RuntimeError("the desktop toy needs pygame (pip install pygame); twoport.toy.run runs without it") from exc
+        raise RuntimeError(
+            "the desktop toy needs pygame (pip install pygame); twoport.toy.run runs without it"
+        ) from exc
     if scenario is None:
         scenario = Scenario(hand=((0.0, -0.02, 0.0),), duration=0.5)
     if not isinstance(scenario, Scenario):
         raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
-    if max_frames is not None and (isinstance(max_frames, bool) or not isinstance(max_frames, int) or max_frames < 1):
+    if max_frames is not None and (
+        isinstance(max_frames, bool) or not isinstance(max_frames, int) or max_frames < 1
+    ):
         raise ValueError(f"max_frames must be an integer >= 1 or None, got {max_frames!r}")
     if isinstance(fps, bool) or not isinstance(fps, int) or not 1 <= fps <= 1000:
         raise ValueError(f"fps must be an integer in [1, 1000], got {fps!r}")
@@ -283,7 +337,9 @@ def run_window(scenario: Scenario | None = None, max_frames: int | None = None, 
         try:
             frame, ev = item
         except (TypeError, ValueError):
-            raise ValueError(f"events must be (frame, pygame.event.Event) pairs, got {item!r}") from None
+            raise ValueError(
+                f"events must be (frame, pygame.event.Event) pairs, got {item!r}"
+            ) from None
         scheduled.setdefault(int(frame), []).append(ev)
     toy = _Toy(scenario)
     try:
@@ -292,8 +348,10 @@ def run_window(scenario: Scenario | None = None, max_frames: int | None = None, 
             pygame.font.init()
             screen = pygame.display.set_mode(SIZE)
         except pygame.error as exc:  # pragma: no cover - depends on the machine
-            raise RuntimeError(f"no window can be opened here ({exc}); for a window-less run set "
-                               "SDL_VIDEODRIVER=dummy") from exc
+            raise RuntimeError(
+                f"no window can be opened here ({exc}); for a window-less run set "
+                "SDL_VIDEODRIVER=dummy"
+            ) from exc
         pygame.display.set_caption("twoport toy: push the device against the walls (Esc quits)")
         font = pygame.font.Font(None, 20)
         clock = pygame.time.Clock()
@@ -304,7 +362,9 @@ def run_window(scenario: Scenario | None = None, max_frames: int | None = None, 
             for ev in scheduled.get(frames, ()):
                 pygame.event.post(ev)
             for ev in pygame.event.get():
-                if ev.type == pygame.QUIT or (ev.type == pygame.KEYDOWN and ev.key == pygame.K_ESCAPE):
+                if ev.type == pygame.QUIT or (
+                    ev.type == pygame.KEYDOWN and ev.key == pygame.K_ESCAPE
+                ):
                     running = False
                 elif ev.type == pygame.MOUSEMOTION:
                     toy.target = _clamp_to_room(*to_metres(*ev.pos))
@@ -322,18 +382,29 @@ def run_window(scenario: Scenario | None = None, max_frames: int | None = None, 
         seconds = time.perf_counter() - t_start
         if screenshot is not None:
             pygame.image.save(screen, os.fspath(screenshot))
-        return {"frames": frames, "seconds": seconds, "fps": frames / seconds if seconds > 0 else math.inf,
-                "sim_time": toy.engine.t, "scenario": toy.scenario, "state": toy.engine.state()}
+        return {
+            "frames": frames,
+            "seconds": seconds,
+            "fps": frames / seconds if seconds > 0 else math.inf,
+            "sim_time": toy.engine.t,
+            "scenario": toy.scenario,
+            "state": toy.engine.state(),
+        }
     finally:
         pygame.display.quit()
         pygame.font.quit()
 
 
 def main(argv=None) -> int:  # pragma: no cover - interactive
-    """Entry point of ``python -m twoport.toy``: open the window (needs a display, or ``SDL_VIDEODRIVER=dummy``)."""
+    """Entry point of ``python -m twoport.toy``: open the window (needs a display, or
+
+    ``SDL_VIDEODRIVER=dummy``).
+    """
     import argparse
 
-    p = argparse.ArgumentParser(prog="python -m twoport.toy", description="Push a haptic device against virtual walls.")
+    p = argparse.ArgumentParser(
+        prog="python -m twoport.toy", description="Push a haptic device against virtual walls."
+    )
     p.add_argument("--display", choices=("impedance", "admittance"), default="impedance")
     p.add_argument("--environment", choices=("rigid", "penalty"), default="rigid")
     p.add_argument("--grip", choices=list(GRIPS), default="firm")
@@ -341,8 +412,15 @@ def main(argv=None) -> int:  # pragma: no cover - interactive
     p.add_argument("--screenshot", default=None, help="save the window to this PNG at the end")
     a = p.parse_args(argv)
     g = GRIPS[a.grip]
-    s = Scenario(display=a.display, environment=a.environment, m_h=g.m_h, b_h=g.b_h, k_h=g.k_h,
-                 hand=((0.0, -0.02, 0.0),), duration=0.5)
+    s = Scenario(
+        display=a.display,
+        environment=a.environment,
+        m_h=g.m_h,
+        b_h=g.b_h,
+        k_h=g.k_h,
+        hand=((0.0, -0.02, 0.0),),
+        duration=0.5,
+    )
     out = run_window(s, max_frames=a.frames, screenshot=a.screenshot)
     print(f"{out['frames']} frames, {out['sim_time']:.2f} s simulated, {out['fps']:.1f} fps")
     return 0
