@@ -4,16 +4,18 @@
 (an animated GIF: it embeds in a static page, no kernel and no network);
 :func:`plot_traces` draws penetration, actuator force and the energy meter
 against time.  Metres are drawn as millimetres; the geometry is
-:data:`twoport.toy_sim.WALLS`.
+:data:`twoport.toy.WALLS`.
 """
+
 from __future__ import annotations
 
 import io
 
 import numpy as np
 
-from . import _validate as v
-from .toy_sim import PROXY_RADIUS, PUSH_FACE_X, WALLS, Trace
+from .. import _validate as v
+from .scene import PROXY_RADIUS, PUSH_FACE_X, WALLS
+from .trace import Trace
 
 __all__ = ["draw_scene", "push_animation", "plot_traces"]
 
@@ -24,7 +26,7 @@ _WALL, _DEVICE, _PROXY, _HAND, _COUPLING = "0.45", "C0", "C1", "C2", "C3"
 def _check_traces(traces, labels):
     traces = list(traces)
     if not traces or not all(isinstance(t, Trace) for t in traces):
-        raise ValueError("traces must be a non-empty sequence of toy_sim.Trace")
+        raise ValueError("traces must be a non-empty sequence of twoport.toy.Trace")
     labels = [str(x) for x in labels] if labels is not None else [t.verdict for t in traces]
     if len(labels) != len(traces):
         raise ValueError(f"labels must have one entry per trace ({len(traces)}), got {len(labels)}")
@@ -32,7 +34,8 @@ def _check_traces(traces, labels):
 
 
 def draw_scene(ax, trace: Trace, k: int, xlim=(-12.0, 4.0), ylim=(-5.0, 5.0)):
-    """Draw sample ``k`` of ``trace`` on ``ax``: walls, proxy (ring), device (dot), hand (cross), in mm from the block's face.
+    """Draw sample ``k`` of ``trace`` on ``ax``: walls, proxy (ring), device (dot), hand (cross), in
+    mm from the block's face.
 
     Returns the artists that change from frame to frame (for animation).
     """
@@ -40,7 +43,9 @@ def draw_scene(ax, trace: Trace, k: int, xlim=(-12.0, 4.0), ylim=(-5.0, 5.0)):
 
     x0 = PUSH_FACE_X
     for verts in WALLS.values():
-        ax.add_patch(Polygon([((x - x0) * MM, y * MM) for x, y in verts], closed=True, color=_WALL, zorder=1))
+        ax.add_patch(
+            Polygon([((x - x0) * MM, y * MM) for x, y in verts], closed=True, color=_WALL, zorder=1)
+        )
     ax.set_xlim(*xlim)
     ax.set_ylim(*ylim)
     ax.set_aspect("equal")
@@ -68,9 +73,20 @@ def _update_scene(arts, tr, k):
     arts["hand"].set_data([xh], [yh])
 
 
-def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, frame_dt: float = 0.01,
-                   fps: int = 20, dpi: int = 60, xlim=(-7.5, 1.0), ylim=(-2.5, 2.5)):
-    """Write an animated GIF of ``traces`` side by side: the scene above, the penetration below with a moving cursor.
+def push_animation(
+    traces,
+    path,
+    labels=None,
+    t0: float = 0.3,
+    t1: float = 1.3,
+    frame_dt: float = 0.01,
+    fps: int = 20,
+    dpi: int = 60,
+    xlim=(-7.5, 1.0),
+    ylim=(-2.5, 2.5),
+):
+    """Write an animated GIF of ``traces`` side by side: the scene above, the penetration below with
+    a moving cursor.
 
     Frames every ``frame_dt`` s of simulated time from ``t0`` to ``t1``,
     played at ``fps`` frames per second; the scene shows ``xlim``, ``ylim``
@@ -81,7 +97,7 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
     import matplotlib.pyplot as plt
     from PIL import Image
 
-    from .figures.output import write_if_changed
+    from ..figures.output import write_if_changed
 
     traces, labels = _check_traces(traces, labels)
     fps = v.integer("fps", fps, 1)
@@ -89,10 +105,19 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
     T = traces[0].scenario.T
     ks = np.arange(int(round(t0 / T)), int(round(t1 / T)) + 1, max(1, int(round(frame_dt / T))))
     if ks[-1] >= min(len(t.t) for t in traces):
-        raise ValueError(f"t1 must be within every trace (the shortest ends at {min(t.t[-1] for t in traces):.6g} s)")
+        raise ValueError(
+            "t1 must be within every trace (the shortest ends at "
+            f"{min(t.t[-1] for t in traces):.6g} s)"
+        )
     n = len(traces)
-    fig, axes = plt.subplots(2, n, figsize=(4.2 * n, 4.6), gridspec_kw={"height_ratios": [1.5, 1.0]}, squeeze=False,
-                             dpi=dpi)
+    fig, axes = plt.subplots(
+        2,
+        n,
+        figsize=(4.2 * n, 4.6),
+        gridspec_kw={"height_ratios": [1.5, 1.0]},
+        squeeze=False,
+        dpi=dpi,
+    )
     scenes, cursors = [], []
     for j, (tr, lab) in enumerate(zip(traces, labels)):
         scenes.append(draw_scene(axes[0, j], tr, ks[0], xlim, ylim))
@@ -127,19 +152,36 @@ def push_animation(traces, path, labels=None, t0: float = 0.3, t1: float = 1.3, 
                 cur.set_xdata([tr.t[k], tr.t[k]])
             for ax, artist in moving:
                 ax.draw_artist(artist)
-            frames.append(Image.frombuffer("RGBA", canvas.get_width_height(), bytes(canvas.buffer_rgba()),
-                                           "raw", "RGBA", 0, 1))
+            frames.append(
+                Image.frombuffer(
+                    "RGBA",
+                    canvas.get_width_height(),
+                    bytes(canvas.buffer_rgba()),
+                    "raw",
+                    "RGBA",
+                    0,
+                    1,
+                )
+            )
     finally:
         plt.close(fig)
     buffer = io.BytesIO()
     # As matplotlib's PillowWriter saves: every frame, `duration` ms each, looping.
-    frames[0].save(buffer, format="GIF", save_all=True, append_images=frames[1:], duration=int(1000 / fps), loop=0)
+    frames[0].save(
+        buffer,
+        format="GIF",
+        save_all=True,
+        append_images=frames[1:],
+        duration=int(1000 / fps),
+        loop=0,
+    )
     write_if_changed(path, buffer.getvalue())
     return path
 
 
 def plot_traces(traces, labels=None, t0: float = 0.0, t1: float | None = None):
-    """Penetration (mm), actuator force ``F_d`` along x (N) and the energy meter (mJ) of ``traces`` against time.
+    """Penetration (mm), actuator force ``F_d`` along x (N) and the energy meter (mJ) of ``traces``
+    against time.
 
     One column per trace; returns the figure.
     """
@@ -153,8 +195,14 @@ def plot_traces(traces, labels=None, t0: float = 0.0, t1: float | None = None):
         sel = (tr.t >= t0) & (tr.t <= te)
         a = axes[:, j]
         a[0].plot(tr.t[sel], tr.penetration[sel] * MM, color=_DEVICE, lw=0.8, label="device")
-        a[0].plot(tr.t[sel], (tr.x_proxy[sel, 0] - (PUSH_FACE_X - PROXY_RADIUS)) * MM, "--", color=_PROXY, lw=0.8,
-                  label="proxy")
+        a[0].plot(
+            tr.t[sel],
+            (tr.x_proxy[sel, 0] - (PUSH_FACE_X - PROXY_RADIUS)) * MM,
+            "--",
+            color=_PROXY,
+            lw=0.8,
+            label="proxy",
+        )
         a[0].axhline(0.0, color="k", lw=0.8)
         a[0].set_ylim(-2.0, 1.0)
         a[0].set_title(lab, fontsize=9)
