@@ -1,7 +1,7 @@
 """The in-page virtual wall (book/push) in headless Chromium, offline.
 
 * ``window.twoportToy.simulate`` (the page's JavaScript engine) equals
-  :func:`twoport.line_trace.line_trace` computed here, to 1e-6 of the
+  :func:`twoport.toy.line_trace` computed here, to 1e-6 of the
   largest value, on scenarios inside, on and past the bound (12), in free
   space, against a spring wall and with waypoints off the sample grid.
 * A scripted drag (Playwright's mouse) pushes the device into the wall: the
@@ -207,7 +207,7 @@ SCENARIOS = _scenarios()
 
 @pytest.mark.parametrize("name", list(SCENARIOS))
 def test_js_simulate_equals_line_trace(desktop, name):
-    from twoport.line_trace import line_trace
+    from twoport.toy import line_trace
 
     page, _ = desktop
     params = SCENARIOS[name]

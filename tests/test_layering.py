@@ -43,8 +43,6 @@ ORDER = [
     "sampled.timeseries",
     "sampled.search",
     "sampled",
-    # the in-page toy's reference trace (moves into the toy package)
-    "line_trace",
     # figures
     "figures.style",
     "figures.schematics",
@@ -58,6 +56,7 @@ ORDER = [
     "toy.verdict",
     "toy.trace",
     "toy.line",
+    "toy.exact_line",
     "toy.plots",
     "toy.window",
     "toy.__main__",

@@ -23,7 +23,7 @@ import pytest
 
 from twoport import max_stiffness_coupling
 from twoport import sampled as sim
-from twoport.line_trace import line_trace, stability_map
+from twoport.toy import line_trace, stability_map
 
 M_, B_, T_ = 0.1, 1.0, 1e-3
 BEST = max_stiffness_coupling(M_, B_, T_)

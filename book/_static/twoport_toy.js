@@ -1,6 +1,6 @@
 /* twoport_toy.js: the in-page virtual wall of the book (page book/push).
  *
- * The engine is the twin of twoport.line_trace.line_trace (Python): the same
+ * The engine is the twin of twoport.toy.line_trace (Python): the same
  * loop, the same arithmetic in the same order, held equal to it by
  * tests/test_browser_toy.py.  Read the Python module's docstring for the
  * semantics; in short, every T the controller samples the device velocity,

@@ -21,6 +21,11 @@ One folder, one step per file (each imports only from those before it):
     the push along one line: the bound's couplings, the exact contact poles
     (from :func:`twoport.sampled.closed_loop_poles`), thresholds, the
     rendered stiffness;
+``exact_line``
+    :func:`line_trace`, the same push computed on the exact sampled-data loop
+    (no pymunk: matrix exponentials), the engine of the book's in-page toy,
+    whose JavaScript twin (``book/_static/twoport_toy.js``) the browser test
+    holds equal to it; :func:`stability_map` for its design map;
 ``plots``
     matplotlib figures and the chapter's animation;
 ``window``
@@ -31,6 +36,7 @@ only by ``plots``, pygame only by ``window``.
 """
 
 from .engine import Engine, grip_force
+from .exact_line import MAX_SAMPLES, line_trace, stability_map
 from .line import (
     BoundCoupling,
     contact_growth_rate,
@@ -85,4 +91,8 @@ __all__ = [
     "expected_contact_stiffness",
     "contact_growth_rate",
     "instability_threshold",
+    # the in-page toy's engine: the exact loop of a push along a line
+    "line_trace",
+    "stability_map",
+    "MAX_SAMPLES",
 ]

@@ -74,15 +74,15 @@ import math
 
 import numpy as np
 
-from . import _validate as v
+from .. import _validate as v
 
 # The library's exact discretisation and closed loop: the one place this module
 # reaches into the sampled-data loop (helper R is moving it to twoport.sampled).
-from .sampled import Environment, ImpedanceInterface
-from .sampled.loop import assemble as _assemble
-from .sampled.loop import metrics as _metrics
-from .sampled.plant import loop_plant as _plant
-from .sampled.plant import zoh_plant as _plant_batch
+from ..sampled import Environment, ImpedanceInterface
+from ..sampled.loop import assemble as _assemble
+from ..sampled.loop import metrics as _metrics
+from ..sampled.plant import loop_plant as _plant
+from ..sampled.plant import zoh_plant as _plant_batch
 
 __all__ = ["line_trace", "stability_map", "MAX_SAMPLES"]
 
