@@ -168,13 +168,19 @@ def test_non_finite_state_stops_the_run_and_is_never_stable():
 
 
 def test_issue_cases_never_stable():
-    """The issue's NaN cases: k_h = 1e9 is refused up front (the substep cannot resolve it); b_c =
-    1e308 runs
-    finite and is not called stable."""
+    """The issue's NaN cases are never called stable.
+
+    k_h = 1e9 is refused up front (the substep cannot resolve it); b_c = 1e308 is outside
+    the library's domain and refused up front, naming b_c; b_c at the top of the domain
+    (1e20 N s/m) runs finite and is a bounded limit cycle, not 'stable'.
+    """
+    hand = ((0, 0, 0), (0.1, 0.02, 0))
     with pytest.raises(ValueError, match="k_h"):
-        toy.Scenario(k_h=1e9, hand=((0, 0, 0), (0.1, 0.02, 0)), duration=1.0)
-    tr = toy.run(toy.Scenario(k_c=K, b_c=1e308, hand=((0, 0, 0), (0.1, 0.02, 0)), duration=1.0))
-    assert tr.verdict != "stable"
+        toy.Scenario(k_h=1e9, hand=hand, duration=1.0)
+    with pytest.raises(ValueError, match=r"b_c .*domain"):
+        toy.Scenario(k_c=K, b_c=1e308, hand=hand, duration=1.0)
+    tr = toy.run(toy.Scenario(k_c=K, b_c=1e20, hand=hand, duration=1.0))
+    assert tr.verdict == "saturated"
     assert np.all(np.isfinite(tr.x_device))
 
 

@@ -131,3 +131,22 @@ def test_function_validation():
         toy.expected_contact_stiffness(0.0)
     with pytest.raises(ValueError, match="push_force"):
         toy.contact_run(s, push_force=0.0)
+
+
+def test_exact_environment_is_the_walls_model_in_the_exact_loop():
+    """Rigid -> Environment.rigid; penalty (k_w, b_w) -> the trapezoidal wall with
+    B_e = b_w - k_w T/2, whose impedance at z equals the toy's rectangular-rule wall
+    b_w + k_w T/(z - 1); a wall below b_w = k_w T/2 is refused by the contact poles and
+    by the library verdict alike (one check)."""
+    rigid = toy.exact_environment(toy.Scenario(environment="rigid"))
+    assert rigid.kind == "rigid"
+    s = toy.Scenario(environment="penalty", k_w=8000.0, b_w=9.0)
+    env = toy.exact_environment(s)
+    z = np.exp(1j * np.linspace(0.1, 3.0, 7))
+    trapezoid = env.B_e + env.K_e * (s.T / 2) * (z + 1) / (z - 1)
+    rectangular = s.b_w + s.k_w * s.T / (z - 1)
+    np.testing.assert_allclose(trapezoid, rectangular, rtol=1e-12)
+    soft = toy.Scenario(environment="penalty", k_w=8000.0, b_w=1.0)
+    for call in (toy.exact_environment, toy.contact_poles, toy.library_verdict):
+        with pytest.raises(ValueError, match="b_w must be >= k_w T/2"):
+            call(soft)

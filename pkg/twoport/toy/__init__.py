@@ -35,64 +35,20 @@ pymunk is imported at call time (``pip install 'twoport[toy]'``); matplotlib
 only by ``plots``, pygame only by ``window``.
 """
 
-from .engine import Engine, grip_force
-from .exact_line import MAX_SAMPLES, line_trace, stability_map
-from .line import (
-    BoundCoupling,
-    contact_growth_rate,
-    contact_poles,
-    couplings_at_fractions,
-    expected_contact_stiffness,
-    instability_threshold,
-    released_hand_rigid_limit,
-)
-from .scene import (
-    GRIPS,
-    MAX_PERIODS,
-    MAX_SUBSTEPS,
-    PROXY_RADIUS,
-    PUSH_FACE_X,
-    ROOM,
-    V_MAX,
-    WALLS,
-    Scenario,
-    contact_stiffness,
-    push_scenario,
-)
-from .trace import Trace, contact_run, run
-from .verdict import SETTLE_SPEED, VERDICTS, LibraryVerdict, judge, library_verdict
+# plots (matplotlib) and window (pygame) are imported by name, not here.
+from . import engine, exact_line, line, scene, trace, verdict
+from .scene import *  # noqa: F401,F403
+from .engine import *  # noqa: F401,F403
+from .verdict import *  # noqa: F401,F403
+from .trace import *  # noqa: F401,F403
+from .line import *  # noqa: F401,F403
+from .exact_line import *  # noqa: F401,F403
 
-__all__ = [
-    "GRIPS",
-    "MAX_PERIODS",
-    "MAX_SUBSTEPS",
-    "PROXY_RADIUS",
-    "PUSH_FACE_X",
-    "ROOM",
-    "V_MAX",
-    "WALLS",
-    "Scenario",
-    "push_scenario",
-    "contact_stiffness",
-    "Engine",
-    "grip_force",
-    "VERDICTS",
-    "SETTLE_SPEED",
-    "judge",
-    "LibraryVerdict",
-    "library_verdict",
-    "Trace",
-    "run",
-    "contact_run",
-    "BoundCoupling",
-    "couplings_at_fractions",
-    "contact_poles",
-    "released_hand_rigid_limit",
-    "expected_contact_stiffness",
-    "contact_growth_rate",
-    "instability_threshold",
-    # the in-page toy's engine: the exact loop of a push along a line
-    "line_trace",
-    "stability_map",
-    "MAX_SAMPLES",
-]
+__all__ = (
+    scene.__all__
+    + engine.__all__
+    + verdict.__all__
+    + trace.__all__
+    + line.__all__
+    + exact_line.__all__
+)

@@ -20,7 +20,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..sampled.timeseries import growth_rate
-from .scene import Scenario
+from .scene import Scenario, exact_environment
 from .trace import contact_run
 
 __all__ = [
@@ -94,15 +94,7 @@ def contact_poles(s: Scenario):
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
     if s.display != "impedance":
         raise ValueError(f"s.display must be 'impedance' for the contact poles, got {s.display!r}")
-    if s.environment == "rigid":
-        env = sim.Environment.rigid()
-    else:
-        if s.b_w < s.k_w * s.T / 2 * (1 - 1e-12):
-            raise ValueError(
-                f"b_w must be >= k_w T/2 = {s.k_w * s.T / 2:.6g} N s/m (a passive wall), "
-                f"got {s.b_w:.6g}"
-            )
-        env = sim.Environment.wall(s.k_w, max(0.0, s.b_w - s.k_w * s.T / 2))
+    env = exact_environment(s)
     return sim.closed_loop_poles(sim.ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c), s.grip, env)
 
 

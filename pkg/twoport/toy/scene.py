@@ -29,7 +29,7 @@ from .. import _validate as v
 from ..defaults import ADMITTANCE as _ADM
 from ..defaults import IMPEDANCE as _DEV
 from ..sampled import GRIPS as _SIM_GRIPS
-from ..sampled import Human
+from ..sampled import Environment, Human
 
 __all__ = [
     "PROXY_RADIUS",
@@ -43,6 +43,7 @@ __all__ = [
     "Scenario",
     "push_scenario",
     "contact_stiffness",
+    "exact_environment",
 ]
 
 #: Radius of the proxy disc (m).
@@ -386,6 +387,28 @@ def push_scenario(
     t_end = math.ceil((x_end - x_start) / speed / T) * T
     duration = round((t_end + hold) / T) * T
     return replace(base, hand=((0.0, x_start, 0.0), (t_end, x_end, 0.0)), duration=duration)
+
+
+def exact_environment(s: Scenario) -> Environment:
+    """The exact sampled-data loop's environment for the toy's wall in steady contact.
+
+    ``'rigid'``: :meth:`twoport.sampled.Environment.rigid`.  ``'penalty'``:
+    the toy's penalty wall ``(k_w, b_w)`` integrates its penetration by the
+    rectangular rule, which is the trapezoidal wall
+    :meth:`twoport.sampled.Environment.wall` with ``K_e = k_w`` and
+    ``B_e = b_w - k_w T/2``; that wall is passive only for ``b_w >= k_w T/2``,
+    so a wall below it is refused (ValueError naming ``b_w``).
+    """
+    if not isinstance(s, Scenario):
+        raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
+    if s.environment == "rigid":
+        return Environment.rigid()
+    if s.b_w < s.k_w * s.T / 2 * (1 - 1e-12):
+        raise ValueError(
+            f"b_w must be >= k_w T/2 = {s.k_w * s.T / 2:.6g} N s/m (a passive wall) "
+            f"for the exact analysis, got {s.b_w:.6g}"
+        )
+    return Environment.wall(s.k_w, max(0.0, s.b_w - s.k_w * s.T / 2))
 
 
 def contact_stiffness(s: Scenario) -> float:

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..sampled.timeseries import growth_rate
-from .scene import Scenario
+from .scene import Scenario, exact_environment
 
 __all__ = ["VERDICTS", "SETTLE_SPEED", "judge", "LibraryVerdict", "library_verdict"]
 
@@ -164,16 +164,7 @@ def library_verdict(s: Scenario, worst: bool = False) -> LibraryVerdict:
     else:
         chk = check_admittance(s.m, s.b, s.T, s.K_p, s.K_i, s.m_c, s.b_c)
         iface = sim.AdmittanceInterface(s.m, s.b, s.T, s.K_p, s.K_i, s.m_c, s.b_c)
-    if s.environment == "rigid":
-        env = sim.Environment.rigid()
-    else:
-        if s.b_w < s.k_w * s.T / 2 * (1 - 1e-12):
-            raise ValueError(
-                f"b_w must be >= k_w T/2 = {s.k_w * s.T / 2:.6g} N s/m (a passive wall) "
-                f"for the exact "
-                f"analysis, got {s.b_w:.6g}"
-            )
-        env = sim.Environment.wall(s.k_w, max(0.0, s.b_w - s.k_w * s.T / 2))
+    env = exact_environment(s)
     human = s.grip
     r_contact = float(sim.closed_loop_poles(iface, human, env).radius)
     r_free = float(sim.closed_loop_poles(iface, human, sim.Environment.free()).radius)
