@@ -53,6 +53,10 @@ sphinx:
     html_show_copyright: false
     html_static_path: ["book/_static"]
     html_css_files: ["custom.css"]
+    # One search: the header's search button (Ctrl+K).  The theme also puts a
+    # search field at the top of the sidebar; two boxes for one index.
+    html_sidebars:
+      "**": ["navbar-logo.html", "icon-links.html", "sbt-sidebar-nav.html"]
 
 # Where the book lives online: the launch buttons (Binder, Colab) and the
 # notebooks' guarded install cell point here.  The one place to change it.

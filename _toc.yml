@@ -2,6 +2,7 @@ format: jb-book
 root: book/intro
 parts:
   - caption: The paper, chapter by chapter
+    numbered: true
     chapters:
       - file: book/twoports
       - file: book/device
@@ -10,6 +11,7 @@ parts:
       - file: book/duality
       - file: book/zwidth
   - caption: Beyond the paper
+    numbered: true
     chapters:
       - file: book/sampled_data
       - file: book/toy

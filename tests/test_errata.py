@@ -97,7 +97,13 @@ def test_E9_bound_12_does_not_depend_on_the_mass():
         assert_allclose(tp.bound_12(w, m, b, T), ref, rtol=1e-10)
 
 
-def test_E10_eta_tends_to_one_at_dc_for_every_coupling():
+def test_E10_eta_tends_to_one_at_dc_when_a_port_loses_its_real_part():
+    """eta -> 1 at DC for a coupling with a spring (9), or with integral action or a finite mass (18).
+
+    Not for every coupling: a pure damper on the impedance display tends to
+    1 + 2 b/b_c, and with K_i = 0 on the admittance display to 1 + 2 b_c/K_p
+    (tests/test_claims.py derives both limits with sympy).
+    """
     m, b, T, K_p, K_i = (A[k] for k in ("m", "b", "T", "K_p", "K_i"))
     w = np.array([1e-7, 1e-6]) * math.pi / T
     interfaces = [tp.impedance_interface_hybrid(w, m, b, T, k_c, b_c)
@@ -109,6 +115,11 @@ def test_E10_eta_tends_to_one_at_dc_for_every_coupling():
         assert excess[0] < 1e-6
         # eta - 1 = O(w^2): a tenfold lower frequency gives a hundredfold smaller excess
         assert excess[0] <= 0.02 * excess[1] + 1e-13
+    # the exceptions: no spring, or no integrator with a pure damper
+    eta = tp.llewellyn_eta(tp.impedance_interface_hybrid(w, m, b, T, 0.0, 4.0 * b).p)
+    np.testing.assert_allclose(eta, 1.5, rtol=1e-9)
+    eta = tp.llewellyn_eta(tp.admittance_interface_alt_hybrid(w, m, b, T, K_p, 0.0, math.inf, 4000.0).p)
+    np.testing.assert_allclose(eta, 1 + 2 * 4000.0 / K_p, rtol=1e-6)
 
 
 @pytest.mark.parametrize("k_c,b_c", [(1000.0, 1.0), (1000.0, 0.4), (3000.0, 2.0)])

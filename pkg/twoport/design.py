@@ -63,6 +63,7 @@ __all__ = [
     "check_impedance",
     "check_admittance",
     "impedance_margin_u",
+    "verdict_boundary",
 ]
 
 #: Where the stiffest coupling's bound is tight: ``u* = cos(w* T/2) = (sqrt(17) - 1)/4``.
@@ -440,3 +441,57 @@ def check_admittance(m, b, T, K_p, K_i, m_c, b_c, n: int = _N_GRID) -> CheckResu
                            "a finite coupling mass violates (21) as w -> 0 (Re Z_cA -> 0, bound -> "
                            f"{bound_21_dc_limit(b, T, K_p, K_i):.6g} N s/m)")
     return res
+
+
+def verdict_boundary(holds, good: float, bad: float, n: int = 60, log: bool = False) -> tuple[float, float]:
+    """Where a yes/no verdict turns: bisection between a parameter where it holds and one where it fails.
+
+    Parameters
+    ----------
+    holds : callable float -> bool
+        The verdict, e.g. ``lambda b_c: design_impedance(m, b, T, b_c).feasible``.
+    good : float
+        A parameter value where ``holds`` is True.
+    bad : float
+        A parameter value where ``holds`` is False (on either side of ``good``).
+    n : int >= 1
+        Number of halvings: the bracket shrinks by ``2**n`` (linear) or its ratio
+        by ``2**n`` in the exponent (``log``).
+    log : bool
+        Bisect in ``log(x)`` (both ends must then be > 0): for parameters that
+        span decades, such as a grip stiffness.
+
+    Returns
+    -------
+    (good, bad) : tuple of float
+        The final bracket: ``holds(good)`` is True, ``holds(bad)`` is False.
+
+    Why a helper: the book's chapters asked the same question (where does an
+    interval close, where does a design become infeasible) with hand-written
+    loops; one helper checks both ends before it starts, so a bracket that does
+    not bracket raises instead of silently returning one of its ends.  The
+    verdict is assumed to turn once between the ends; if it turns several
+    times, the bracket returned encloses one of the turns.
+    """
+    if not callable(holds):
+        raise TypeError(f"holds must be callable, got {type(holds).__name__}")
+    good = v.finite_real("good", good)
+    bad = v.finite_real("bad", bad)
+    n = v.integer("n", n, 1)
+    if good == bad:
+        raise ValueError(f"good and bad must differ, got {good} twice")
+    if log and not (good > 0 and bad > 0):
+        raise ValueError(f"log=True needs good > 0 and bad > 0, got {good} and {bad}")
+    if not holds(good):
+        raise ValueError(f"the verdict must hold at good = {good:.6g}, but it does not")
+    if holds(bad):
+        raise ValueError(f"the verdict must fail at bad = {bad:.6g}, but it holds")
+    for _ in range(n):
+        mid = math.sqrt(good * bad) if log else 0.5 * (good + bad)
+        if mid in (good, bad):  # the bracket is down to adjacent floats
+            break
+        if holds(mid):
+            good = mid
+        else:
+            bad = mid
+    return good, bad
