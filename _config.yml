@@ -46,6 +46,8 @@ sphinx:
     bibtex_reference_style: author_year
     bibtex_default_style: plain
     nb_execution_show_tb: true
+    # Markdown outputs (glued tables) are parsed as MyST, so that their tables are tables.
+    nb_render_markdown_format: myst
     # One output block per cell and stream: a loop that prints row by row is one table.
     nb_merge_streams: true
     nb_execution_raise_on_error: true

@@ -16,7 +16,21 @@ reader's offline laptop.  For every page it asserts:
 * no Python traceback, error or stderr output is shown;
 * every internal link resolves: the target file exists and, when the link has
   a ``#fragment``, the target page has an element with that id;
-* one full-page screenshot per page is saved in ``_build/screenshots/``.
+* one full-page screenshot per page is saved in ``_build/screenshots/``
+  (and one at a phone's width, 390 px, in ``_build/screenshots/390/``).
+
+And, as a reader sees the page (issue 16):
+
+* at 1280 px no code input, cell output, table or display equation is wider
+  than its box (nothing scrolls sideways);
+* at 390 px no display equation loses its left side (one that is too wide
+  scrolls in its own box, starting at its left edge);
+* no figure is shown below 70 % of the size it was drawn at;
+* no test machinery is visible (``NBVAL``, ``assert``, lines ending ``: True``);
+* every mention of an erratum (``E1`` ... ``E13``) is a link;
+* no raw Markdown table text (``| --- |``) is shown as a paragraph.
+
+The counts of each kind, per page, are written to ``_build/layout-report.json``.
 
 The whole walk happens once (a module fixture); the tests then report each
 check for each page.  Without a build, or without Chromium, the module is
@@ -58,6 +72,13 @@ CHROMIUM_ARGS = [
 #: How long MathJax may take to typeset one page (ms).
 MATHJAX_TIMEOUT = 60_000
 
+#: The two widths a reader uses: a laptop and a phone (CSS px).
+WIDE, NARROW = 1280, 390
+#: Smallest scale at which a figure may be shown, relative to its drawn size.
+MIN_FIGURE_SCALE = 0.70
+#: Figures the library draws (figures/*.png); their size is fixed in pkg/twoport/figures.
+LIBRARY_FIGURES = frozenset(p.name for p in (ROOT / "figures").glob("*.png"))
+
 
 def _missing_reason():
     if not (HTML / "book" / "intro.html").exists():
@@ -91,6 +112,75 @@ class _QuietHandler(http.server.SimpleHTTPRequestHandler):
         pass
 
 
+# In-page script: what a reader sees at the current width.  Installed on every page
+# (add_init_script) as window.__twoportLayout; returns lists of short descriptions.
+_LAYOUT = """
+window.__twoportLayout = async () => {
+  const mj = window.MathJax;
+  if (mj && mj.startup && mj.startup.promise) { await mj.startup.promise; }
+  const article = document.querySelector("article.bd-article") || document.querySelector("main") || document.body;
+  const shown = e => e.offsetParent !== null && e.getClientRects().length > 0;
+  const snippet = e => (e.textContent || "").replace(/\\s+/g, " ").trim().slice(0, 70);
+  const where = e => {
+    const s = e.closest("section[id]");
+    return s ? "#" + s.id : "";
+  };
+  const wide = [];
+  const boxes = [
+    ["code", "div.cell_input pre, div.highlight pre"],
+    ["output", "div.cell_output pre, div.cell_output div.output, div.cell_output table"],
+    ["table", "article table"],
+  ];
+  for (const [kind, sel] of boxes) {
+    for (const e of article.querySelectorAll(sel)) {
+      if (!shown(e)) continue;
+      if (e.scrollWidth > e.clientWidth + 1)
+        wide.push(`${kind} ${where(e)} (${e.scrollWidth} > ${e.clientWidth} px): ${snippet(e)}`);
+    }
+  }
+  const cutLeft = [];
+  for (const c of article.querySelectorAll('mjx-container[display="true"]')) {
+    if (!shown(c)) continue;
+    const box = c.getBoundingClientRect();
+    const math = c.querySelector("mjx-math") || c;
+    const r = math.getBoundingClientRect();
+    const tex = (c.closest(".math") || c).getAttribute("id") || snippet(c.closest(".math") || c);
+    if (c.scrollWidth > c.clientWidth + 1 || r.right > box.right + 1 || r.left < box.left - 1)
+      wide.push(`equation ${where(c)} (${Math.round(r.width)} px in ${Math.round(box.width)} px): ${tex}`);
+    if (r.left < box.left - 1 && c.scrollLeft === 0)
+      cutLeft.push(`equation ${where(c)} starts ${Math.round(box.left - r.left)} px left of its box: ${tex}`);
+  }
+  const small = [];
+  for (const img of article.querySelectorAll("img")) {
+    if (!shown(img) || !(img.naturalWidth > 0)) continue;
+    const scale = img.getBoundingClientRect().width / img.naturalWidth;
+    if (scale < __MIN_SCALE__ - 1e-3) {
+      const name = (img.getAttribute("src") || "").split("/").pop();
+      small.push({name, scale: Math.round(scale * 1000) / 1000, natural: img.naturalWidth,
+                  shown: Math.round(img.getBoundingClientRect().width), where: where(img)});
+    }
+  }
+  // visible text only (innerText skips collapsed <details> and display: none)
+  const text = article.innerText;
+  const markers = text.split("\\n").filter(l => /NBVAL|^\\s*assert\\b|:\\s*(True|False)\\s*$/.test(l))
+      .map(l => l.trim().slice(0, 90));
+  // erratum mentions (E1 ... E19) in prose that are not links
+  const unlinked = [];
+  const walker = document.createTreeWalker(article, NodeFilter.SHOW_TEXT);
+  for (let n = walker.nextNode(); n; n = walker.nextNode()) {
+    const p = n.parentElement;
+    if (!p || !shown(p) || p.closest("a, code, pre, h1, h2, h3, h4, h5, h6, mjx-container, .math, script, style"))
+      continue;
+    const m = n.textContent.match(/\\bE1?\\d\\b/g);
+    if (m) unlinked.push(`${m.join(", ")} ${where(p)}: ${n.textContent.trim().slice(0, 70)}`);
+  }
+  const rawTables = Array.from(article.querySelectorAll("p"))
+      .filter(p => shown(p) && /\\|\\s*:?-{3,}:?\\s*\\|/.test(p.textContent)).map(snippet);
+  return {wide, cutLeft, small, markers, unlinked, rawTables, width: window.innerWidth};
+};
+""".replace("__MIN_SCALE__", repr(MIN_FIGURE_SCALE))
+
+
 # In-page script: wait for MathJax, then report what the page shows.
 _INSPECT = """
 async () => {
@@ -114,11 +204,12 @@ async () => {
       ".output.traceback, .output.error, .output.stderr, .cell_output .stderr, .cell_output .traceback"))
       .map(e => e.className);
   const links = Array.from(document.querySelectorAll("a[href]")).map(a => a.href);
+  const layout = await window.__twoportLayout();
   const ids = Array.from(document.querySelectorAll("[id]")).map(e => e.id)
       .concat(Array.from(document.querySelectorAll("a[name]")).map(e => e.getAttribute("name")));
   return {mathjax, n_math: maths.length, n_typeset: document.querySelectorAll("mjx-container").length,
           untypeset, errors, n_img: imgs.length, broken, outputs, links, ids,
-          text: document.body.innerText};
+          text: document.body.innerText, layout};
 }
 """
 
@@ -142,7 +233,9 @@ def walk():
         with sync_playwright() as pw:
             context = pw.chromium.launch_persistent_context(
                 str(profile), executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS,
-                viewport={"width": 1280, "height": 900}, service_workers="block")
+                viewport={"width": WIDE, "height": 900}, service_workers="block")
+            context.add_init_script(_LAYOUT)
+            (SHOTS / str(NARROW)).mkdir()
             for name in PAGES:
                 page = context.new_page()
                 failed, outside, bad_status = [], [], []
@@ -161,6 +254,11 @@ def walk():
                     page.goto(base + name, wait_until="load")
                 report = page.evaluate(_INSPECT)
                 page.screenshot(path=str(SHOTS / (name.replace("/", "__")[:-5] + ".png")), full_page=True)
+                page.set_viewport_size({"width": NARROW, "height": 844})
+                page.wait_for_timeout(100)
+                report["narrow"] = page.evaluate("window.__twoportLayout()")
+                page.screenshot(path=str(SHOTS / str(NARROW) / (name.replace("/", "__")[:-5] + ".png")),
+                                full_page=True)
                 report.update(failed=failed, outside=outside, bad_status=bad_status, url=page.url)
                 reports[name] = report
                 page.close()
@@ -168,7 +266,22 @@ def walk():
     finally:
         server.shutdown()
         shutil.rmtree(profile, ignore_errors=True)
+    _write_layout_report(reports)
     return {"base": base, "pages": reports}
+
+
+def _write_layout_report(reports):
+    """Counts per page and kind (what the layout tests assert on), for people comparing builds."""
+    import json
+
+    out = {}
+    for name, r in reports.items():
+        lay, nar = r["layout"], r["narrow"]
+        out[name] = {"wide_at_1280": lay["wide"], "cut_left_at_390": nar["cutLeft"], "small_figures": lay["small"],
+                     "test_markers": lay["markers"], "unlinked_errata": lay["unlinked"],
+                     "raw_tables": lay["rawTables"]}
+    totals = {k: sum(len(v[k]) for v in out.values()) for k in next(iter(out.values()), {})}
+    (ROOT / "_build" / "layout-report.json").write_text(json.dumps({"totals": totals, "pages": out}, indent=1))
 
 
 def test_every_page_was_visited(walk):
@@ -234,3 +347,47 @@ def test_one_screenshot_per_page(walk):
     shots = sorted(SHOTS.glob("*.png"))
     assert len(shots) == len(PAGES)
     assert all(p.stat().st_size > 5_000 for p in shots)  # a rendered page, not a blank
+
+
+# ------------------------------------------------------------------ what a reader sees
+
+
+@pytest.mark.parametrize("name", PAGES)
+def test_nothing_wider_than_its_box_at_1280(walk, name):
+    wide = walk["pages"][name]["layout"]["wide"]
+    assert not wide, f"{len(wide)} boxes scroll sideways at {WIDE} px:\n" + "\n".join(wide)
+
+
+@pytest.mark.parametrize("name", PAGES)
+def test_no_equation_cut_at_the_left_at_390(walk, name):
+    cut = walk["pages"][name]["narrow"]["cutLeft"]
+    assert not cut, f"{len(cut)} equations lose their left side at {NARROW} px:\n" + "\n".join(cut)
+
+
+@pytest.mark.parametrize("name", PAGES)
+def test_figures_shown_at_70_percent_of_their_drawn_size(walk, name):
+    small = walk["pages"][name]["layout"]["small"]
+    ours = [s for s in small if s["name"] not in LIBRARY_FIGURES]
+    lines = [f"{s['name']} {s['where']}: {s['shown']} of {s['natural']} px ({s['scale']:.0%})" for s in small]
+    assert not ours, f"{len(ours)} figures below {MIN_FIGURE_SCALE:.0%}:\n" + "\n".join(lines)
+    if small:  # only figures drawn by pkg/twoport/figures (being moved into twoport.figures: issue 11)
+        pytest.xfail("library figures drawn wider than the column, to be redrawn at the column's width "
+                     "after the figures package lands: " + "; ".join(lines))
+
+
+@pytest.mark.parametrize("name", PAGES)
+def test_no_test_machinery_is_visible(walk, name):
+    markers = walk["pages"][name]["layout"]["markers"]
+    assert not markers, f"{len(markers)} visible test lines:\n" + "\n".join(markers)
+
+
+@pytest.mark.parametrize("name", PAGES)
+def test_erratum_mentions_are_links(walk, name):
+    unlinked = walk["pages"][name]["layout"]["unlinked"]
+    assert not unlinked, f"{len(unlinked)} erratum mentions without a link:\n" + "\n".join(unlinked)
+
+
+@pytest.mark.parametrize("name", PAGES)
+def test_no_raw_markdown_table_text(walk, name):
+    raw = walk["pages"][name]["layout"]["rawTables"]
+    assert not raw, f"raw Markdown tables shown as text: {raw}"

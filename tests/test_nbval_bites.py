@@ -1,6 +1,7 @@
 """The notebook checks bite, and the committed notebooks are clean.
 
-Every chapter prints its key numbers in cells marked ``# NBVAL_CHECK_OUTPUT``
+Every chapter prints its key numbers in cells tagged ``nbval-check-output``
+(or marked ``# NBVAL_CHECK_OUTPUT``; the tag keeps the marker out of the book)
 and ``pytest --nbval-lax`` re-executes the notebook and compares those
 outputs with the stored ones.  That comparison is only worth something if
 it fails when a number changes, so here a copy of a chapter with one
@@ -37,8 +38,12 @@ def _read(path: Path):
     return nbformat.read(path, as_version=4)
 
 
+TAG = "nbval-check-output"  # nbval's cell tag: the same as MARK, but invisible in the book
+
+
 def _is_checked(cell) -> bool:
-    return cell.cell_type == "code" and cell.source.lstrip().splitlines()[:1] == [MARK]
+    return cell.cell_type == "code" and (TAG in cell.metadata.get("tags", [])
+                                         or cell.source.lstrip().splitlines()[:1] == [MARK])
 
 
 def _change_one_digit(nb) -> str:
@@ -61,7 +66,7 @@ def _change_one_digit(nb) -> str:
                 out["text"] = text[: m.start()] + new_digit + text[m.end():]
                 line = out["text"].splitlines()[text.count("\n", 0, m.start())]
                 return f"cell {index}: {m.group()} -> {new_digit} in line {line!r}"
-    raise AssertionError("no digit found in the stdout of any # NBVAL_CHECK_OUTPUT cell")
+    raise AssertionError("no digit found in the stdout of any checked cell")
 
 
 def _run_nbval(notebook: Path, workdir: Path) -> subprocess.CompletedProcess:
