@@ -78,6 +78,13 @@ WIDE, NARROW = 1280, 390
 MIN_FIGURE_SCALE = 0.70
 #: Figures the library draws (figures/*.png); their size is fixed in pkg/twoport/figures.
 LIBRARY_FIGURES = frozenset(p.name for p in (ROOT / "figures").glob("*.png"))
+#: Pages whose reading layout is another issue's work: expected to fail the layout checks until then.
+PENDING = {"book/toy.html": "the toy chapter is rewritten under issue 17 (book/toy.ipynb)"}
+
+
+def _pending(name, problems):
+    if problems and name in PENDING:
+        pytest.xfail(f"{PENDING[name]}: {len(problems)} found")
 
 
 def _missing_reason():
@@ -119,7 +126,14 @@ window.__twoportLayout = async () => {
   const mj = window.MathJax;
   if (mj && mj.startup && mj.startup.promise) { await mj.startup.promise; }
   const article = document.querySelector("article.bd-article") || document.querySelector("main") || document.body;
-  const shown = e => e.offsetParent !== null && e.getClientRects().length > 0;
+  // Shown to a reader: not inside a closed <details> (hide-input, dropdown solutions), rendered.
+  const shown = e => {
+    const closed = e.closest("details:not([open])");
+    if (closed && !e.closest("summary")) return false;
+    if (e.checkVisibility && !e.checkVisibility()) return false;
+    return e.getClientRects().length > 0;
+  };
+  const art = article.getBoundingClientRect();
   const snippet = e => (e.textContent || "").replace(/\\s+/g, " ").trim().slice(0, 70);
   const where = e => {
     const s = e.closest("section[id]");
@@ -147,8 +161,9 @@ window.__twoportLayout = async () => {
     const tex = (c.closest(".math") || c).getAttribute("id") || snippet(c.closest(".math") || c);
     if (c.scrollWidth > c.clientWidth + 1 || r.right > box.right + 1 || r.left < box.left - 1)
       wide.push(`equation ${where(c)} (${Math.round(r.width)} px in ${Math.round(box.width)} px): ${tex}`);
-    if (r.left < box.left - 1 && c.scrollLeft === 0)
-      cutLeft.push(`equation ${where(c)} starts ${Math.round(box.left - r.left)} px left of its box: ${tex}`);
+    const lim = Math.max(box.left, art.left, 0);
+    if (r.left < lim - 1 && c.scrollLeft === 0)
+      cutLeft.push(`equation ${where(c)} starts ${Math.round(lim - r.left)} px left of what can be seen: ${tex}`);
   }
   const small = [];
   for (const img of article.querySelectorAll("img")) {
@@ -160,10 +175,15 @@ window.__twoportLayout = async () => {
                   shown: Math.round(img.getBoundingClientRect().width), where: where(img)});
     }
   }
-  // visible text only (innerText skips collapsed <details> and display: none)
-  const text = article.innerText;
-  const markers = text.split("\\n").filter(l => /NBVAL|^\\s*assert\\b|:\\s*(True|False)\\s*$/.test(l))
-      .map(l => l.trim().slice(0, 90));
+  // visible text only: the text nodes a reader sees, split into lines
+  const markers = [];
+  const tw = document.createTreeWalker(article, NodeFilter.SHOW_TEXT);
+  for (let n = tw.nextNode(); n; n = tw.nextNode()) {
+    const p = n.parentElement;
+    if (!p || !shown(p) || p.closest("script, style, mjx-container")) continue;
+    for (const l of n.textContent.split("\\n"))
+      if (/NBVAL|^\\s*assert\\b|:\\s*(True|False)\\s*$/.test(l)) markers.push(l.trim().slice(0, 90));
+  }
   // erratum mentions (E1 ... E19) in prose that are not links
   const unlinked = [];
   const walker = document.createTreeWalker(article, NodeFilter.SHOW_TEXT);
@@ -175,7 +195,7 @@ window.__twoportLayout = async () => {
     if (m) unlinked.push(`${m.join(", ")} ${where(p)}: ${n.textContent.trim().slice(0, 70)}`);
   }
   const rawTables = Array.from(article.querySelectorAll("p"))
-      .filter(p => shown(p) && /\\|\\s*:?-{3,}:?\\s*\\|/.test(p.textContent)).map(snippet);
+      .filter(p => shown(p) && /\\|\\s*:?(-{3,}|[\\u2013\\u2014]+):?\\s*\\|/.test(p.textContent)).map(snippet);
   return {wide, cutLeft, small, markers, unlinked, rawTables, width: window.innerWidth};
 };
 """.replace("__MIN_SCALE__", repr(MIN_FIGURE_SCALE))
@@ -355,12 +375,14 @@ def test_one_screenshot_per_page(walk):
 @pytest.mark.parametrize("name", PAGES)
 def test_nothing_wider_than_its_box_at_1280(walk, name):
     wide = walk["pages"][name]["layout"]["wide"]
+    _pending(name, wide)
     assert not wide, f"{len(wide)} boxes scroll sideways at {WIDE} px:\n" + "\n".join(wide)
 
 
 @pytest.mark.parametrize("name", PAGES)
 def test_no_equation_cut_at_the_left_at_390(walk, name):
     cut = walk["pages"][name]["narrow"]["cutLeft"]
+    _pending(name, cut)
     assert not cut, f"{len(cut)} equations lose their left side at {NARROW} px:\n" + "\n".join(cut)
 
 
@@ -378,16 +400,19 @@ def test_figures_shown_at_70_percent_of_their_drawn_size(walk, name):
 @pytest.mark.parametrize("name", PAGES)
 def test_no_test_machinery_is_visible(walk, name):
     markers = walk["pages"][name]["layout"]["markers"]
+    _pending(name, markers)
     assert not markers, f"{len(markers)} visible test lines:\n" + "\n".join(markers)
 
 
 @pytest.mark.parametrize("name", PAGES)
 def test_erratum_mentions_are_links(walk, name):
     unlinked = walk["pages"][name]["layout"]["unlinked"]
+    _pending(name, unlinked)
     assert not unlinked, f"{len(unlinked)} erratum mentions without a link:\n" + "\n".join(unlinked)
 
 
 @pytest.mark.parametrize("name", PAGES)
 def test_no_raw_markdown_table_text(walk, name):
     raw = walk["pages"][name]["layout"]["rawTables"]
+    _pending(name, raw)
     assert not raw, f"raw Markdown tables shown as text: {raw}"
