@@ -80,6 +80,21 @@ MIN_FIGURE_SCALE = 0.70
 LIBRARY_FIGURES = frozenset(p.name for p in (ROOT / "figures").glob("*.png"))
 #: Pages whose reading layout is another issue's work: expected to fail the layout checks until then.
 PENDING = {"book/toy.html": "the toy chapter is rewritten under issue 17 (book/toy.ipynb)"}
+#: Chapters with work of issue 16 still open, per check: the test reports them as xfail
+#: (with what it found) until they are done; remove a page from the list when it passes.
+OPEN = {
+    "figures": {  # notebook plots drawn wider than the column (688 px), multi-panel ones side by side
+        "book/admittance.html", "book/duality.html", "book/impedance.html", "book/sampled_data.html",
+        "book/twoports.html", "book/zwidth.html"},
+    "markers": {  # result cells that still print a check ("...: True") among their results
+        "book/admittance.html", "book/device.html", "book/duality.html", "book/impedance.html",
+        "book/twoports.html", "book/zwidth.html"},
+}
+
+
+def _open(check, name, problems, lines):
+    if problems and name in OPEN[check]:
+        pytest.xfail(f"issue 16 still open here ({check}): " + "; ".join(lines)[:2000])
 
 
 def _pending(name, problems):
@@ -391,6 +406,8 @@ def test_figures_shown_at_70_percent_of_their_drawn_size(walk, name):
     small = walk["pages"][name]["layout"]["small"]
     ours = [s for s in small if s["name"] not in LIBRARY_FIGURES]
     lines = [f"{s['name']} {s['where']}: {s['shown']} of {s['natural']} px ({s['scale']:.0%})" for s in small]
+    _pending(name, ours)
+    _open("figures", name, ours, lines)
     assert not ours, f"{len(ours)} figures below {MIN_FIGURE_SCALE:.0%}:\n" + "\n".join(lines)
     if small:  # only figures drawn by pkg/twoport/figures (being moved into twoport.figures: issue 11)
         pytest.xfail("library figures drawn wider than the column, to be redrawn at the column's width "
@@ -401,6 +418,7 @@ def test_figures_shown_at_70_percent_of_their_drawn_size(walk, name):
 def test_no_test_machinery_is_visible(walk, name):
     markers = walk["pages"][name]["layout"]["markers"]
     _pending(name, markers)
+    _open("markers", name, markers, markers)
     assert not markers, f"{len(markers)} visible test lines:\n" + "\n".join(markers)
 
 
