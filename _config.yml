@@ -49,6 +49,8 @@ sphinx:
     bibtex_reference_style: author_year
     bibtex_default_style: plain
     nb_execution_show_tb: true
+    # Markdown outputs (glued tables) are parsed as MyST, so that their tables are tables.
+    nb_render_markdown_format: myst
     # One output block per cell and stream: a loop that prints row by row is one table.
     nb_merge_streams: true
     nb_execution_raise_on_error: true
@@ -56,6 +58,10 @@ sphinx:
     html_show_copyright: false
     html_static_path: ["book/_static"]
     html_css_files: ["custom.css"]
+    # One search: the header's search button (Ctrl+K).  The theme also puts a
+    # search field at the top of the sidebar; two boxes for one index.
+    html_sidebars:
+      "**": ["navbar-logo.html", "icon-links.html", "sbt-sidebar-nav.html"]
 
 # Where the book lives online: the launch buttons (Binder, Colab) and the
 # notebooks' guarded install cell point here.  The one place to change it.
