@@ -37,6 +37,7 @@ check for each page.  Without a build, or without Chromium, the module is
 skipped -- unless ``TWOPORT_REQUIRE_BOOK=1`` (set by ``.ci/run``), which
 turns the skip into a failure so CI cannot pass without looking.
 """
+
 from __future__ import annotations
 
 import functools
@@ -78,17 +79,29 @@ WIDE, NARROW = 1280, 390
 MIN_FIGURE_SCALE = 0.70
 #: Figures the library draws (figures/*.png); their size is fixed in pkg/twoport/figures.
 LIBRARY_FIGURES = frozenset(p.name for p in (ROOT / "figures").glob("*.png"))
-#: Pages whose reading layout is another issue's work: expected to fail the layout checks until then.
+#: Pages whose reading layout is another issue's work: expected to fail the layout checks until
+#: then.
 PENDING = {"book/toy.html": "the toy chapter is rewritten under issue 17 (book/toy.ipynb)"}
 #: Chapters with work of issue 16 still open, per check: the test reports them as xfail
 #: (with what it found) until they are done; remove a page from the list when it passes.
 OPEN = {
-    "figures": {  # notebook plots drawn wider than the column (688 px), multi-panel ones side by side
-        "book/admittance.html", "book/duality.html", "book/impedance.html", "book/sampled_data.html",
-        "book/twoports.html", "book/zwidth.html"},
+    # notebook plots drawn wider than the column (688 px), multi-panel ones side by side
+    "figures": {
+        "book/admittance.html",
+        "book/duality.html",
+        "book/impedance.html",
+        "book/sampled_data.html",
+        "book/twoports.html",
+        "book/zwidth.html",
+    },
     "markers": {  # result cells that still print a check ("...: True") among their results
-        "book/admittance.html", "book/device.html", "book/duality.html", "book/impedance.html",
-        "book/twoports.html", "book/zwidth.html"},
+        "book/admittance.html",
+        "book/device.html",
+        "book/duality.html",
+        "book/impedance.html",
+        "book/twoports.html",
+        "book/zwidth.html",
+    },
 }
 
 
@@ -122,8 +135,11 @@ if _REASON is not None:
         raise RuntimeError(f"TWOPORT_REQUIRE_BOOK=1 but {_REASON}")
     pytest.skip(_REASON, allow_module_level=True)
 
-PAGES = sorted(p.relative_to(HTML).as_posix() for p in HTML.rglob("*.html")
-               if not p.relative_to(HTML).parts[0].startswith("_"))
+PAGES = sorted(
+    p.relative_to(HTML).as_posix()
+    for p in HTML.rglob("*.html")
+    if not p.relative_to(HTML).parts[0].startswith("_")
+)
 
 
 _REFRESH = re.compile(r'<meta http-equiv="Refresh" content="0; url=([^"]+)"', re.IGNORECASE)
@@ -140,7 +156,8 @@ _LAYOUT = """
 window.__twoportLayout = async () => {
   const mj = window.MathJax;
   if (mj && mj.startup && mj.startup.promise) { await mj.startup.promise; }
-  const article = document.querySelector("article.bd-article") || document.querySelector("main") || document.body;
+  const article = document.querySelector("article.bd-article")
+      || document.querySelector("main") || document.body;
   // Shown to a reader: not inside a closed <details> (hide-input, dropdown solutions), rendered.
   const shown = e => {
     const closed = e.closest("details:not([open])");
@@ -175,10 +192,12 @@ window.__twoportLayout = async () => {
     const r = math.getBoundingClientRect();
     const tex = (c.closest(".math") || c).getAttribute("id") || snippet(c.closest(".math") || c);
     if (c.scrollWidth > c.clientWidth + 1 || r.right > box.right + 1 || r.left < box.left - 1)
-      wide.push(`equation ${where(c)} (${Math.round(r.width)} px in ${Math.round(box.width)} px): ${tex}`);
+      wide.push(`equation ${where(c)} (${Math.round(r.width)} px in `
+                + `${Math.round(box.width)} px): ${tex}`);
     const lim = Math.max(box.left, art.left, 0);
     if (r.left < lim - 1 && c.scrollLeft === 0)
-      cutLeft.push(`equation ${where(c)} starts ${Math.round(lim - r.left)} px left of what can be seen: ${tex}`);
+      cutLeft.push(`equation ${where(c)} starts ${Math.round(lim - r.left)} px `
+                   + `left of what can be seen: ${tex}`);
   }
   const small = [];
   for (const img of article.querySelectorAll("img")) {
@@ -197,20 +216,23 @@ window.__twoportLayout = async () => {
     const p = n.parentElement;
     if (!p || !shown(p) || p.closest("script, style, mjx-container")) continue;
     for (const l of n.textContent.split("\\n"))
-      if (/NBVAL|^\\s*assert\\b|:\\s*(True|False)\\s*$/.test(l)) markers.push(l.trim().slice(0, 90));
+      if (/NBVAL|^\\s*assert\\b|:\\s*(True|False)\\s*$/.test(l))
+        markers.push(l.trim().slice(0, 90));
   }
   // erratum mentions (E1 ... E19) in prose that are not links
   const unlinked = [];
   const walker = document.createTreeWalker(article, NodeFilter.SHOW_TEXT);
   for (let n = walker.nextNode(); n; n = walker.nextNode()) {
     const p = n.parentElement;
-    if (!p || !shown(p) || p.closest("a, code, pre, h1, h2, h3, h4, h5, h6, mjx-container, .math, script, style"))
+    if (!p || !shown(p)
+        || p.closest("a, code, pre, h1, h2, h3, h4, h5, h6, mjx-container, .math, script, style"))
       continue;
     const m = n.textContent.match(/\\bE1?\\d\\b/g);
     if (m) unlinked.push(`${m.join(", ")} ${where(p)}: ${n.textContent.trim().slice(0, 70)}`);
   }
   const rawTables = Array.from(article.querySelectorAll("p"))
-      .filter(p => shown(p) && /\\|\\s*:?(-{3,}|[\\u2013\\u2014]+):?\\s*\\|/.test(p.textContent)).map(snippet);
+      .filter(p => shown(p) && /\\|\\s*:?(-{3,}|[\\u2013\\u2014]+):?\\s*\\|/.test(p.textContent))
+      .map(snippet);
   return {wide, cutLeft, small, markers, unlinked, rawTables, width: window.innerWidth};
 };
 """.replace("__MIN_SCALE__", repr(MIN_FIGURE_SCALE))
@@ -221,28 +243,36 @@ _INSPECT = """
 async () => {
   const mj = window.MathJax;
   let mathjax = "absent";
-  if (mj && mj.startup && mj.startup.promise) { await mj.startup.promise; mathjax = mj.version || "?"; }
+  if (mj && mj.startup && mj.startup.promise) {
+    await mj.startup.promise;
+    mathjax = mj.version || "?";
+  }
   const maths = Array.from(document.querySelectorAll("span.math, div.math"));
-  const untypeset = maths.filter(e => !e.querySelector("mjx-container")).map(e => e.textContent.slice(0, 80));
+  const untypeset = maths.filter(e => !e.querySelector("mjx-container"))
+      .map(e => e.textContent.slice(0, 80));
   const errors = [];
   if (mj && mj.startup && mj.startup.document) {
     for (const item of mj.startup.document.math) {
       const node = item.typesetRoot;
       const err = node && node.querySelector && node.querySelector("mjx-merror");
-      if (err) errors.push((err.getAttribute("data-mjx-error") || "error") + " in: " + String(item.math).slice(0, 120));
+      if (err) errors.push((err.getAttribute("data-mjx-error") || "error") + " in: "
+                           + String(item.math).slice(0, 120));
     }
   }
   const imgs = Array.from(document.images);
-  await Promise.all(imgs.map(i => i.complete ? null : new Promise(r => { i.onload = i.onerror = r; })));
+  await Promise.all(imgs.map(
+      i => i.complete ? null : new Promise(r => { i.onload = i.onerror = r; })));
   const broken = imgs.filter(i => !(i.naturalWidth > 0)).map(i => i.getAttribute("src"));
   const outputs = Array.from(document.querySelectorAll(
-      ".output.traceback, .output.error, .output.stderr, .cell_output .stderr, .cell_output .traceback"))
+      ".output.traceback, .output.error, .output.stderr, "
+      + ".cell_output .stderr, .cell_output .traceback"))
       .map(e => e.className);
   const links = Array.from(document.querySelectorAll("a[href]")).map(a => a.href);
   const layout = await window.__twoportLayout();
   const ids = Array.from(document.querySelectorAll("[id]")).map(e => e.id)
       .concat(Array.from(document.querySelectorAll("a[name]")).map(e => e.getAttribute("name")));
-  return {mathjax, n_math: maths.length, n_typeset: document.querySelectorAll("mjx-container").length,
+  return {mathjax, n_math: maths.length,
+          n_typeset: document.querySelectorAll("mjx-container").length,
           untypeset, errors, n_img: imgs.length, broken, outputs, links, ids,
           text: document.body.innerText, layout};
 }
@@ -267,19 +297,36 @@ def walk():
     try:
         with sync_playwright() as pw:
             context = pw.chromium.launch_persistent_context(
-                str(profile), executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS,
-                viewport={"width": WIDE, "height": 900}, service_workers="block")
+                str(profile),
+                executable_path=CHROMIUM,
+                headless=True,
+                args=CHROMIUM_ARGS,
+                viewport={"width": WIDE, "height": 900},
+                service_workers="block",
+            )
             context.add_init_script(_LAYOUT)
             (SHOTS / str(NARROW)).mkdir()
             for name in PAGES:
                 page = context.new_page()
                 failed, outside, bad_status = [], [], []
                 page.on("requestfailed", lambda r, f=failed: f.append(f"{r.url} ({r.failure})"))
-                page.on("request", lambda r, o=outside: o.append(r.url)
-                        if not (r.url.startswith(base) or r.url.split(":", 1)[0] in ("data", "blob", "about"))
-                        else None)
-                page.on("response", lambda r, s=bad_status: s.append(f"{r.url} -> {r.status}")
-                        if r.status >= 400 else None)
+                page.on(
+                    "request",
+                    lambda r, o=outside: (
+                        o.append(r.url)
+                        if not (
+                            r.url.startswith(base)
+                            or r.url.split(":", 1)[0] in ("data", "blob", "about")
+                        )
+                        else None
+                    ),
+                )
+                page.on(
+                    "response",
+                    lambda r, s=bad_status: (
+                        s.append(f"{r.url} -> {r.status}") if r.status >= 400 else None
+                    ),
+                )
                 refresh = _REFRESH.search((HTML / name).read_text(encoding="utf-8"))
                 if refresh:  # a redirect page (index.html): follow it, then inspect the target
                     target = urljoin(base + name, refresh.group(1))
@@ -288,12 +335,16 @@ def walk():
                 else:
                     page.goto(base + name, wait_until="load")
                 report = page.evaluate(_INSPECT)
-                page.screenshot(path=str(SHOTS / (name.replace("/", "__")[:-5] + ".png")), full_page=True)
+                page.screenshot(
+                    path=str(SHOTS / (name.replace("/", "__")[:-5] + ".png")), full_page=True
+                )
                 page.set_viewport_size({"width": NARROW, "height": 844})
                 page.wait_for_timeout(100)
                 report["narrow"] = page.evaluate("window.__twoportLayout()")
-                page.screenshot(path=str(SHOTS / str(NARROW) / (name.replace("/", "__")[:-5] + ".png")),
-                                full_page=True)
+                page.screenshot(
+                    path=str(SHOTS / str(NARROW) / (name.replace("/", "__")[:-5] + ".png")),
+                    full_page=True,
+                )
                 report.update(failed=failed, outside=outside, bad_status=bad_status, url=page.url)
                 reports[name] = report
                 page.close()
@@ -312,11 +363,18 @@ def _write_layout_report(reports):
     out = {}
     for name, r in reports.items():
         lay, nar = r["layout"], r["narrow"]
-        out[name] = {"wide_at_1280": lay["wide"], "cut_left_at_390": nar["cutLeft"], "small_figures": lay["small"],
-                     "test_markers": lay["markers"], "unlinked_errata": lay["unlinked"],
-                     "raw_tables": lay["rawTables"]}
+        out[name] = {
+            "wide_at_1280": lay["wide"],
+            "cut_left_at_390": nar["cutLeft"],
+            "small_figures": lay["small"],
+            "test_markers": lay["markers"],
+            "unlinked_errata": lay["unlinked"],
+            "raw_tables": lay["rawTables"],
+        }
     totals = {k: sum(len(v[k]) for v in out.values()) for k in next(iter(out.values()), {})}
-    (ROOT / "_build" / "layout-report.json").write_text(json.dumps({"totals": totals, "pages": out}, indent=1))
+    (ROOT / "_build" / "layout-report.json").write_text(
+        json.dumps({"totals": totals, "pages": out}, indent=1)
+    )
 
 
 def test_every_page_was_visited(walk):
@@ -337,7 +395,9 @@ def test_every_equation_is_typeset(walk, name):
     if r["n_math"]:
         assert r["mathjax"] != "absent", "MathJax did not load"
         assert r["mathjax"].startswith("3."), f"MathJax {r['mathjax']}"
-    assert not r["untypeset"], f"{len(r['untypeset'])} of {r['n_math']} untypeset: {r['untypeset'][:5]}"
+    assert not r["untypeset"], (
+        f"{len(r['untypeset'])} of {r['n_math']} untypeset: {r['untypeset'][:5]}"
+    )
     assert r["n_typeset"] >= r["n_math"]
     assert not r["errors"], f"TeX errors: {r['errors']}"
 
@@ -405,13 +465,20 @@ def test_no_equation_cut_at_the_left_at_390(walk, name):
 def test_figures_shown_at_70_percent_of_their_drawn_size(walk, name):
     small = walk["pages"][name]["layout"]["small"]
     ours = [s for s in small if s["name"] not in LIBRARY_FIGURES]
-    lines = [f"{s['name']} {s['where']}: {s['shown']} of {s['natural']} px ({s['scale']:.0%})" for s in small]
+    lines = [
+        f"{s['name']} {s['where']}: {s['shown']} of {s['natural']} px ({s['scale']:.0%})"
+        for s in small
+    ]
     _pending(name, ours)
     _open("figures", name, ours, lines)
     assert not ours, f"{len(ours)} figures below {MIN_FIGURE_SCALE:.0%}:\n" + "\n".join(lines)
-    if small:  # only figures drawn by pkg/twoport/figures (being moved into twoport.figures: issue 11)
-        pytest.xfail("library figures drawn wider than the column, to be redrawn at the column's width "
-                     "after the figures package lands: " + "; ".join(lines))
+    if (
+        small
+    ):  # only figures drawn by pkg/twoport/figures (being moved into twoport.figures: issue 11)
+        pytest.xfail(
+            "library figures drawn wider than the column, to be redrawn at the column's width "
+            "after the figures package lands: " + "; ".join(lines)
+        )
 
 
 @pytest.mark.parametrize("name", PAGES)

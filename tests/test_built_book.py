@@ -3,6 +3,7 @@
 Skipped, with the reason, when the book has not been built, unless
 ``TWOPORT_REQUIRE_BOOK=1`` (set by `make check-book`): then a missing build fails.
 """
+
 import functools
 import os
 import re
@@ -12,20 +13,36 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 HTML = ROOT / "_build" / "html"
-CHAPTERS = ["intro", "twoports", "device", "impedance", "admittance", "duality", "zwidth",
-            "sampled_data", "toy", "errata", "equation_index", "bibliography", "reproducing"]
+CHAPTERS = [
+    "intro",
+    "twoports",
+    "device",
+    "impedance",
+    "admittance",
+    "duality",
+    "zwidth",
+    "sampled_data",
+    "toy",
+    "errata",
+    "equation_index",
+    "bibliography",
+    "reproducing",
+]
 NOTEBOOKS = sorted(p.stem for p in (ROOT / "book").glob("*.ipynb"))
 
 _BUILT = (HTML / "book" / "intro.html").exists()
 if not _BUILT and os.environ.get("TWOPORT_REQUIRE_BOOK") == "1":
     raise RuntimeError("TWOPORT_REQUIRE_BOOK=1 but the book is not built in _build/html")
-pytestmark = [pytest.mark.built_book,
-              pytest.mark.skipif(not _BUILT, reason="book not built: run `make book` first")]
+pytestmark = [
+    pytest.mark.built_book,
+    pytest.mark.skipif(not _BUILT, reason="book not built: run `make book` first"),
+]
 
 
 @functools.lru_cache(maxsize=1)
 def _pages():
-    """``{page: html}`` of the built chapters, read once for the whole module (the tests only read it)."""
+    """``{page: html}`` of the built chapters, read once for the whole module (the tests only read
+    it)."""
     return {p.stem: p.read_text(encoding="utf-8") for p in (HTML / "book").glob("*.html")}
 
 
@@ -44,7 +61,9 @@ def test_every_equation_and_figure_has_exactly_one_target():
     for n in range(1, 22):
         assert len(ids.get(f"eq-{n}", [])) == 1, f"eq-{n}: {ids.get(f'eq-{n}')}"
     for n in range(1, 7):
-        assert len(ids.get(f"fig-paper-{n}", [])) == 1, f"fig-paper-{n}: {ids.get(f'fig-paper-{n}')}"
+        assert len(ids.get(f"fig-paper-{n}", [])) == 1, (
+            f"fig-paper-{n}: {ids.get(f'fig-paper-{n}')}"
+        )
 
 
 def test_equation_index_links_every_equation_and_figure():
@@ -52,7 +71,9 @@ def test_equation_index_links_every_equation_and_figure():
     for n in range(1, 22):
         assert re.search(rf'href="[a-z_]+\.html#eq-{n}"', text), f"index does not link eq-{n}"
     for n in range(1, 7):
-        assert re.search(rf'href="[a-z_]+\.html#fig-paper-{n}"', text), f"index does not link fig-paper-{n}"
+        assert re.search(rf'href="[a-z_]+\.html#fig-paper-{n}"', text), (
+            f"index does not link fig-paper-{n}"
+        )
 
 
 def test_no_error_output_in_pages():
@@ -70,11 +91,16 @@ def test_figures_are_png_not_svg():
 def test_reproducing_page_has_the_execution_table():
     """One row per notebook, each executed without error, with a run time."""
     text = _pages()["reproducing"]
-    rows = re.findall(r'<tr class="row-(?:odd|even)"><td><p><a [^>]*><span class="doc">book/(\w+)</span></a></p></td>\s*'
-                      r'<td><p>[^<]*</p></td>\s*<td><p>(\w+)</p></td>\s*<td><p>([0-9.]+)</p></td>\s*<td><p>([^<]*)</p></td>',
-                      text)
+    rows = re.findall(
+        r'<tr class="row-(?:odd|even)"><td><p><a [^>]*>'
+        r'<span class="doc">book/(\w+)</span></a></p></td>\s*'
+        r"<td><p>[^<]*</p></td>\s*<td><p>(\w+)</p></td>\s*<td><p>([0-9.]+)</p></td>\s*<td><p>([^<]*)</p></td>",
+        text,
+    )
     assert sorted(r[0] for r in rows) == NOTEBOOKS
-    assert all(r[1] in ("cache", "force", "auto") and float(r[2]) > 0 and r[3] == "\u2705" for r in rows), rows
+    assert all(
+        r[1] in ("cache", "force", "auto") and float(r[2]) > 0 and r[3] == "\u2705" for r in rows
+    ), rows
     assert re.search(r"all \d+ pins of requirements.txt match the installed versions", text)
 
 
@@ -86,12 +112,19 @@ def test_launch_buttons_point_at_the_repository_notebooks():
     pages = _pages()
     for name in NOTEBOOKS:
         text = pages[name]
-        assert f'href="https://mybinder.org/v2/gh/{slug}/main?urlpath=tree/book/{name}.ipynb"' in text, name
-        assert f'href="https://colab.research.google.com/github/{slug}/blob/main/book/{name}.ipynb"' in text, name
+        assert (
+            f'href="https://mybinder.org/v2/gh/{slug}/main?urlpath=tree/book/{name}.ipynb"' in text
+        ), name
+        assert (
+            f'href="https://colab.research.google.com/github/{slug}/blob/main/book/{name}.ipynb"'
+            in text
+        ), name
 
 
-_ASSET = re.compile(r'<(script|link|img|iframe|source|embed|object|video|audio)\b[^>]*?\b(src|href|data|srcset)="([^"]*)"',
-                    re.IGNORECASE)
+_ASSET = re.compile(
+    r'<(script|link|img|iframe|source|embed|object|video|audio)\b[^>]*?\b(src|href|data|srcset)="([^"]*)"',
+    re.IGNORECASE,
+)
 _EXTERNAL = re.compile(r"^(?:[a-z][a-z0-9+.-]*:)?//", re.IGNORECASE)
 
 
@@ -108,7 +141,10 @@ def test_no_page_loads_an_asset_from_outside_the_book():
             if _EXTERNAL.match(url) or url.lower().startswith(("http:", "https:")):
                 bad.append(f"{page.relative_to(HTML)}: <{tag} {attr}={url}>")
     for css in (HTML / "_static").rglob("*.css"):
-        for url in re.findall(r"url\(\s*['\"]?((?:https?:)?//[^'\")]+)", css.read_text(encoding="utf-8", errors="replace")):
+        for url in re.findall(
+            r"url\(\s*['\"]?((?:https?:)?//[^'\")]+)",
+            css.read_text(encoding="utf-8", errors="replace"),
+        ):
             bad.append(f"{css.relative_to(HTML)}: url({url})")
     assert not bad, "\n".join(bad)
 
@@ -116,13 +152,16 @@ def test_no_page_loads_an_asset_from_outside_the_book():
 def test_mathjax_is_served_by_the_book():
     for name, text in _pages().items():
         if 'class="math' in text:
-            assert re.search(r'<script[^>]*src="(\.\./)?_static/mathjax/tex-chtml\.js(\?v=\w+)?"', text), name
+            assert re.search(
+                r'<script[^>]*src="(\.\./)?_static/mathjax/tex-chtml\.js(\?v=\w+)?"', text
+            ), name
     assert (HTML / "_static" / "mathjax" / "tex-chtml.js").is_file()
     assert any((HTML / "_static" / "mathjax" / "output" / "chtml" / "fonts").rglob("*.woff*"))
 
 
 def test_each_cell_prints_one_block_per_stream():
-    """A cell that prints row by row shows one output block, not one per flush (nb_merge_streams)."""
+    """A cell that prints row by row shows one output block, not one per flush
+    (nb_merge_streams)."""
     from bs4 import BeautifulSoup
 
     bad = []
@@ -135,13 +174,20 @@ def test_each_cell_prints_one_block_per_stream():
 
 
 def test_every_page_with_its_images_is_under_2_MB():
-    """What a reader downloads for one page (the HTML and the images it shows; the theme's shared assets and
+    """What a reader downloads for one page (the HTML and the images it shows; the theme's shared
+    assets and
     MathJax are cached across pages) stays under 2 MB: the toy's animation included."""
     sizes = {}
     for page in (HTML / "book").glob("*.html"):
         text = page.read_text(encoding="utf-8")
-        images = {src for src in re.findall(r'<img[^>]*\bsrc="([^"]+)"', text) if not src.startswith("data:")}
-        sizes[page.stem] = page.stat().st_size + sum((page.parent / src).resolve().stat().st_size for src in images)
+        images = {
+            src
+            for src in re.findall(r'<img[^>]*\bsrc="([^"]+)"', text)
+            if not src.startswith("data:")
+        }
+        sizes[page.stem] = page.stat().st_size + sum(
+            (page.parent / src).resolve().stat().st_size for src in images
+        )
     assert "toy" in sizes
     too_big = {name: f"{size / 1e6:.2f} MB" for name, size in sizes.items() if size >= 2e6}
     assert not too_big, too_big

@@ -102,7 +102,8 @@ def test_E9_bound_12_does_not_depend_on_the_mass():
 
 
 def test_E10_eta_tends_to_one_at_dc_when_a_port_loses_its_real_part():
-    """eta -> 1 at DC for a coupling with a spring (9), or with integral action or a finite mass (18).
+    """eta -> 1 at DC for a coupling with a spring (9), or with integral action or a finite mass
+    (18).
 
     Not for every coupling: a pure damper on the impedance display tends to
     1 + 2 b/b_c, and with K_i = 0 on the admittance display to 1 + 2 b_c/K_p
@@ -124,7 +125,9 @@ def test_E10_eta_tends_to_one_at_dc_when_a_port_loses_its_real_part():
     # the exceptions: no spring, or no integrator with a pure damper
     eta = tp.llewellyn_eta(tp.impedance_interface_hybrid(w, m, b, T, 0.0, 4.0 * b).p)
     np.testing.assert_allclose(eta, 1.5, rtol=1e-9)
-    eta = tp.llewellyn_eta(tp.admittance_interface_alt_hybrid(w, m, b, T, K_p, 0.0, math.inf, 4000.0).p)
+    eta = tp.llewellyn_eta(
+        tp.admittance_interface_alt_hybrid(w, m, b, T, K_p, 0.0, math.inf, 4000.0).p
+    )
     np.testing.assert_allclose(eta, 1 + 2 * 4000.0 / K_p, rtol=1e-6)
 
 

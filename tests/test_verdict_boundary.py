@@ -1,4 +1,5 @@
 """tp.verdict_boundary: the one bisection the book uses where a verdict turns."""
+
 from __future__ import annotations
 
 import math
@@ -24,12 +25,19 @@ def test_matches_the_impedance_interval_closing_point():
     """The hand-written bisection of the impedance chapter, now a call."""
     m, b, T = tp.defaults.IMPEDANCE.values()
     best = tp.max_stiffness_coupling(m, b, T)
-    good, bad = tp.verdict_boundary(lambda bc: tp.design_impedance(m, b, T, bc).feasible, best.b_c, 12.0 * b)
-    assert tp.design_impedance(m, b, T, good).feasible and not tp.design_impedance(m, b, T, bad).feasible
+    good, bad = tp.verdict_boundary(
+        lambda bc: tp.design_impedance(m, b, T, bc).feasible, best.b_c, 12.0 * b
+    )
+    assert (
+        tp.design_impedance(m, b, T, good).feasible
+        and not tp.design_impedance(m, b, T, bad).feasible
+    )
     assert 10.0 * b < good < 12.0 * b
 
 
-@pytest.mark.parametrize("good, bad, msg", [(5.0, 1.0, "must hold at good"), (0.0, 0.5, "must fail at bad")])
+@pytest.mark.parametrize(
+    "good, bad, msg", [(5.0, 1.0, "must hold at good"), (0.0, 0.5, "must fail at bad")]
+)
 def test_a_bracket_that_does_not_bracket_raises(good, bad, msg):
     with pytest.raises(ValueError, match=msg):
         tp.verdict_boundary(lambda x: 1.0 < x < 2.0 or x == 0.5 or x == 0.0, good, bad)

@@ -579,8 +579,11 @@ def check_admittance(m, b, T, K_p, K_i, m_c, b_c, n: int = _N_GRID) -> CheckResu
     return res
 
 
-def verdict_boundary(holds, good: float, bad: float, n: int = 60, log: bool = False) -> tuple[float, float]:
-    """Where a yes/no verdict turns: bisection between a parameter where it holds and one where it fails.
+def verdict_boundary(
+    holds, good: float, bad: float, n: int = 60, log: bool = False
+) -> tuple[float, float]:
+    """Where a yes/no verdict turns: bisection between a parameter where it holds and one where it
+    fails.
 
     Parameters
     ----------
