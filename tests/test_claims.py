@@ -251,9 +251,8 @@ def test_claim3_two_conditions_are_exact_at_the_extremes():
 def test_claim3_library_poles_agree_with_the_hand_written_polynomial():
     m, b, T = 0.05, 20.0, 5e-3
     d = tp.max_stiffness_coupling(m, b, T)
-    cfg = toy.ToyConfig(k_c=d.k_c_max, b_c=d.b_c, m=m, b=b, T=T, k_h=0.0, b_h=0.0, m_h=0.0)
-    poles = toy.contact_loop_poles(cfg)
-    assert np.max(np.abs(poles)) == pytest.approx(
+    s = toy.Scenario(k_c=d.k_c_max, b_c=d.b_c, m=m, b=b, T=T, k_h=0.0, b_h=0.0, m_h=0.0)
+    assert toy.contact_poles(s).radius == pytest.approx(
         _jury_stable(m, b, T, d.k_c_max, d.b_c)[1], rel=1e-9
     )
 
