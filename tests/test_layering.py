@@ -34,6 +34,10 @@ ORDER = [
     "design",
     "zwidth",
     "passivity",
+    # general devices (issue 18): device models, delay and encoder, design
+    "general.device",
+    "general.sensing",
+    "general.design",
     # the true sampled-data loop
     "sampled.terminations",
     "sampled.interfaces",
@@ -43,6 +47,9 @@ ORDER = [
     "sampled.timeseries",
     "sampled.search",
     "sampled",
+    # the true loop of a general device, then the subpackage
+    "general.loop",
+    "general",
     # the in-page toy's reference trace (moves into the toy package)
     "line_trace",
     # figures

@@ -12,7 +12,9 @@ for the algebra: :mod:`~twoport.immittance` and :mod:`~twoport.llewellyn`
 :mod:`~twoport.passivity` (one function per equation), :mod:`~twoport.defaults`
 and :mod:`~twoport.cli`.  The wings are subpackages: :mod:`twoport.sampled`
 (the true sampled-data loop: terminations, plant, controllers, closed loop,
-time series, worst-case search; needs scipy), :mod:`twoport.figures`
+time series, worst-case search; needs scipy), :mod:`twoport.general`
+(the design for any linear device, measured data, delay and encoder),
+:mod:`twoport.figures`
 (style, schematics of Figs. 1-6, design plots, file output; needs the
 ``figures`` extra) and the toy (pymunk; the ``toy`` extra).  The order in
 which the modules may import each other is written once, in
@@ -31,6 +33,7 @@ from .zwidth import *  # noqa: F401,F403
 from .passivity import *  # noqa: F401,F403
 from . import defaults  # noqa: F401
 from . import sampled  # noqa: F401  (a subpackage: not star-imported)
+from . import general  # noqa: F401  (general devices, a subpackage: not star-imported)
 from . import (
     immittance,
     llewellyn,
@@ -57,5 +60,5 @@ __all__ = (
     + design.__all__
     + zwidth.__all__
     + passivity.__all__
-    + ["defaults", "sampled"]
+    + ["defaults", "sampled", "general"]
 )

@@ -1,0 +1,577 @@
+"""General impedance-display devices: eq. (4) and (6) for any linear one-port device.
+
+The paper's benchmark device (3) is the admittance ``Y(s) = 1/(m s + b)``.
+Here the device is any linear, time-invariant, *collocated* one-port: the
+operator's force ``F_h`` and the actuator's force ``F_d`` act at the handle,
+whose velocity ``v_d = v_h`` is what the controller senses, and
+``v = Y(s) (F_h - F_d)``.  It is given in one of three forms:
+
+``admittance_tf(num, den)``
+    ``Y(s) = num(s)/den(s)``, coefficients in descending powers of ``s``
+    (the benchmark is ``num = [1]``, ``den = [m, b]``).
+``admittance_ss(A, B, C, D)``
+    ``dx/dt = A x + B F``, ``v = C x + D F`` (input force, output velocity).
+``admittance_frd(f_hz, Y)``
+    Measured frequency-response data: frequencies in Hz and the complex
+    admittance (m/s per N); :func:`read_frd_csv` reads it from a CSV file.
+
+A non-collocated device (the operator on one body, the actuator and encoder
+on another) is a two-port, not a one-port admittance, and is not covered.
+
+Under Tustin's rule (4) the device's discrete admittance on the unit circle
+is its continuous response at the *warped* frequency
+``Omega = (2/T) tan(w T/2)``: ``Y_dI(exp(j w T)) = Y(j Omega)``.  So
+``Re Z_dI(w) = Re(1/Y(j Omega))``, which for the benchmark is exactly ``b``.
+For measured data the same map sends each measured frequency to one point of
+the unit circle, ``w = (2/T) arctan(Omega T/2)``; between measured points the
+admittance is interpolated linearly in log frequency, and nothing is known
+outside the measured band (evaluating there is an error).
+
+The exact zero-order hold (the true sampled-data loop) needs a state-space
+model: :func:`twoport.general.loop.Y_zoh` is ``C (zI - Ad)^-1 Bd`` with ``Ad, Bd`` from
+:func:`twoport.sampled.plant.exact_zoh`; a transfer function is first
+realised in controllable canonical form (:func:`state_space`).
+python-control objects are accepted by :func:`as_device` (imported lazily:
+the library never imports python-control at import time).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import _validate as v
+
+__all__ = [
+    "Device",
+    "admittance_tf",
+    "admittance_ss",
+    "admittance_frd",
+    "benchmark_device",
+    "two_mass_device",
+    "as_device",
+    "read_frd_csv",
+    "write_frd_csv",
+    "state_space",
+    "warped_frequency",
+    "unwarped_frequency",
+    "Y_continuous",
+    "Z_continuous",
+    "Y_dI",
+    "Z_dI",
+    "re_Z_dI",
+    "resonances",
+]
+
+_KINDS = ("tf", "ss", "frd")
+
+
+@dataclass(frozen=True, eq=False)
+class Device:
+    """A collocated one-port device, ``v = Y(s) (F_h - F_d)``; build it with the constructors.
+
+    Exactly one group of fields is set, the others are ``None``.
+    """
+
+    #: 'tf' (transfer function), 'ss' (state space) or 'frd' (measured data).
+    kind: str
+    #: Numerator of Y(s), descending powers of s (kind 'tf'); leading zeros trimmed.
+    num: np.ndarray | None = None
+    #: Denominator of Y(s), descending powers of s, leading coefficient nonzero (kind 'tf').
+    den: np.ndarray | None = None
+    #: State matrix (n, n) (kind 'ss').
+    A: np.ndarray | None = None
+    #: Input matrix (n, 1): the force enters here (kind 'ss').
+    B: np.ndarray | None = None
+    #: Output matrix (1, n): the velocity (kind 'ss').
+    C: np.ndarray | None = None
+    #: Feedthrough (1, 1) (kind 'ss').
+    D: np.ndarray | None = None
+    #: Measured frequencies in Hz, increasing, > 0 (kind 'frd').
+    f_hz: np.ndarray | None = None
+    #: Measured admittance (m/s per N) at f_hz (kind 'frd').
+    Y: np.ndarray | None = None
+    #: A label for tables and error messages.
+    name: str = ""
+
+    @property
+    def rational(self) -> bool:
+        """True for a transfer function or state space (a model known at every frequency)."""
+        return self.kind in ("tf", "ss")
+
+
+def _coefficients(name, c):
+    a = v.real_array(name, c)
+    if a.ndim != 1:
+        raise ValueError(f"{name} must be a flat list of coefficients, got shape {a.shape}")
+    if np.any((a != 0) & ((np.abs(a) < v.MAG_MIN) | (np.abs(a) > v.MAG_MAX))):
+        raise ValueError(
+            f"{name} coefficients must be 0 or of magnitude in [{v.MAG_MIN:g}, {v.MAG_MAX:g}]"
+        )
+    nz = np.flatnonzero(a)
+    if nz.size == 0:
+        raise ValueError(f"{name} must have a nonzero coefficient, got all zeros")
+    return a[nz[0] :]
+
+
+def admittance_tf(num, den, name: str = "") -> Device:
+    """A device given by its admittance ``Y(s) = num(s)/den(s)`` (velocity per force).
+
+    Parameters
+    ----------
+    num, den : sequence of float, finite, not all zero, ``len(num) <= len(den)``
+        Coefficients in descending powers of ``s`` (m/s per N); ``Y`` must be
+        proper (a device cannot respond to force with infinite velocity at high
+        frequency).  The benchmark device (3) is ``num = [1]``, ``den = [m, b]``.
+    name : str
+        A label.
+
+    Examples
+    --------
+    >>> from twoport.general import admittance_tf, re_Z_dI
+    >>> dev = admittance_tf([1.0], [0.1, 1.0])   # m = 0.1 kg, b = 1 N s/m
+    >>> [round(float(r), 12) for r in re_Z_dI(dev, [10.0, 1000.0], 1e-3)]
+    [1.0, 1.0]
+    """
+    n = _coefficients("num", num)
+    d = _coefficients("den", den)
+    if len(n) > len(d):
+        raise ValueError(
+            f"num has degree {len(n) - 1} > den degree {len(d) - 1}: the admittance must be proper"
+        )
+    return Device("tf", num=n, den=d, name=name)
+
+
+def _matrix(name, a, shape):
+    a = v.real_array(name, a)
+    a = a.reshape(shape) if a.size == math.prod(shape) and a.ndim <= 2 else a
+    if a.shape != shape:
+        raise ValueError(f"{name} must have shape {shape}, got {a.shape}")
+    if np.any(np.abs(a) > v.MAG_MAX):
+        raise ValueError(f"{name} entries must have magnitude <= {v.MAG_MAX:g}")
+    return a
+
+
+def admittance_ss(A, B, C, D=0.0, name: str = "") -> Device:
+    """A device in state space: ``dx/dt = A x + B F``, ``v = C x + D F``.
+
+    Parameters
+    ----------
+    A : array (n, n) of float, 1 <= n <= 50
+        State matrix.
+    B : array (n,) or (n, 1) of float
+        Force input.
+    C : array (n,) or (1, n) of float
+        Velocity output.
+    D : float or array (1, 1), optional
+        Feedthrough (0 for every device with mass at the handle; the true
+        sampled-data loop requires 0).
+    name : str
+        A label.
+    """
+    A = v.real_array("A", A)
+    if A.ndim == 0:
+        A = A.reshape(1, 1)
+    if A.ndim != 2 or A.shape[0] != A.shape[1] or not 1 <= A.shape[0] <= 50:
+        raise ValueError(f"A must be a square matrix of size 1 to 50, got shape {A.shape}")
+    n = A.shape[0]
+    A = _matrix("A", A, (n, n))
+    return Device(
+        "ss",
+        A=A,
+        B=_matrix("B", B, (n, 1)),
+        C=_matrix("C", C, (1, n)),
+        D=_matrix("D", D, (1, 1)),
+        name=name,
+    )
+
+
+def admittance_frd(f_hz, Y, name: str = "") -> Device:
+    """A device given by measured frequency-response data.
+
+    Parameters
+    ----------
+    f_hz : array of float, strictly increasing, each in [1e-20, 1e20] Hz, at least 2 points
+        Measured frequencies (Hz).
+    Y : array of complex, same length, finite, nonzero
+        Admittance (velocity per force, m/s per N) at ``f_hz``.
+    name : str
+        A label.
+    """
+    f = v.real_array("f_hz", f_hz).reshape(-1)
+    Y = v.complex_array("Y", Y).reshape(-1)
+    if f.size < 2:
+        raise ValueError(f"f_hz must contain at least 2 frequencies, got {f.size}")
+    if Y.shape != f.shape:
+        raise ValueError(f"Y must have one value per frequency: {Y.size} values, {f.size} Hz")
+    if np.any(f < v.MAG_MIN) or np.any(f > v.MAG_MAX) or np.any(np.diff(f) <= 0):
+        raise ValueError(
+            f"f_hz must be strictly increasing frequencies in [{v.MAG_MIN:g}, {v.MAG_MAX:g}] Hz"
+        )
+    if np.any(Y == 0):
+        raise ValueError("Y must be nonzero at every frequency (Z_dI = 1/Y)")
+    return Device("frd", f_hz=f, Y=Y, name=name)
+
+
+def benchmark_device(m: float, b: float) -> Device:
+    """The paper's device (3) as a transfer function, ``Y(s) = 1/(m s + b)``.
+
+    ``m`` : float in [1e-20, 1e20] kg; ``b`` : float, 0 or in [1e-20, 1e20] N s/m.
+    """
+    m = v.positive("m", m, "kg")
+    b = v.nonnegative("b", b, "N s/m")
+    return admittance_tf([1.0], [m, b], name=f"benchmark m={m:g}, b={b:g}")
+
+
+def two_mass_device(
+    m_1: float, b_1: float, m_2: float, b_2: float, k_t: float, b_t: float
+) -> Device:
+    """Two masses joined by a transmission (a cable's stiffness and damping), gripped at mass 1.
+
+    The operator, the actuator and the encoder act on mass ``m_1`` (damping
+    ``b_1`` to ground); a second mass ``m_2`` (damping ``b_2``) hangs on it
+    through the transmission ``k_t`` (N/m), ``b_t`` (N s/m)::
+
+        m_1 dv_1/dt = F - b_1 v_1 - k_t d - b_t (v_1 - v_2)
+        m_2 dv_2/dt =   - b_2 v_2 + k_t d + b_t (v_1 - v_2),   dd/dt = v_1 - v_2
+
+    State ``[v_1, v_2, d]`` (``d`` the transmission's stretch), output ``v_1``.
+    Below the resonance ``sqrt(k_t (m_1 + m_2)/(m_1 m_2))`` it is the rigid
+    device ``m = m_1 + m_2``, ``b = b_1 + b_2``; far above it mass 2 is
+    decoupled and the handle feels ``m_1`` and ``b_1 + b_t``.
+
+    ``m_1, m_2, k_t`` : float in [1e-20, 1e20]; ``b_1, b_2, b_t`` : float, 0 or in [1e-20, 1e20].
+    """
+    m_1, m_2 = v.positive("m_1", m_1, "kg"), v.positive("m_2", m_2, "kg")
+    b_1, b_2 = v.nonnegative("b_1", b_1, "N s/m"), v.nonnegative("b_2", b_2, "N s/m")
+    k_t, b_t = v.positive("k_t", k_t, "N/m"), v.nonnegative("b_t", b_t, "N s/m")
+    A = [
+        [-(b_1 + b_t) / m_1, b_t / m_1, -k_t / m_1],
+        [b_t / m_2, -(b_2 + b_t) / m_2, k_t / m_2],
+        [1.0, -1.0, 0.0],
+    ]
+    return admittance_ss(A, [1.0 / m_1, 0.0, 0.0], [1.0, 0.0, 0.0], 0.0, name="two-mass")
+
+
+# ------------------------------------------------------------- conversions
+
+
+def as_device(obj: Any, name: str = "") -> Device:
+    """A :class:`Device` from a Device, a python-control ``TransferFunction`` or ``StateSpace``
+    (continuous time, SISO), or a dict of the CLI's JSON form.
+
+    The dict forms: ``{"admittance": {"num": [...], "den": [...]}}``,
+    ``{"state_space": {"A": ..., "B": ..., "C": ..., "D": ...}}`` (``D``
+    optional) and ``{"frd": {"f_hz": [...], "re": [...], "im": [...]}}``.
+    (The CLI's ``{"frd": "PATH.csv"}`` is read by the CLI.)
+    """
+    if isinstance(obj, Device):
+        return obj
+    if isinstance(obj, dict):
+        return _from_dict(obj, name)
+    mod = type(obj).__module__ or ""
+    if mod.split(".")[0] == "control":
+        return _from_control(obj, name)
+    raise v.ParameterTypeError(
+        "device must be a twoport.general.Device, a python-control TransferFunction or "
+        f"StateSpace, or a dict, got {type(obj).__name__}"
+    )
+
+
+def _from_control(sys, name):
+    from .._optional import require
+
+    control = require("control", "twoport.general", "control")
+    dt = getattr(sys, "dt", 0)
+    if dt not in (0, None):
+        raise ValueError(f"the device must be a continuous-time model (dt = 0), got dt = {dt}")
+    if sys.ninputs != 1 or sys.noutputs != 1:
+        raise ValueError(
+            f"the device must be SISO (force in, velocity out), got {sys.ninputs} inputs "
+            f"and {sys.noutputs} outputs"
+        )
+    if isinstance(sys, control.StateSpace):
+        A, B, C, D = control.ssdata(sys)
+        return admittance_ss(A, B, C, D, name=name)
+    num, den = control.tfdata(sys)
+    return admittance_tf(np.ravel(num[0][0]), np.ravel(den[0][0]), name=name)
+
+
+def _field(spec, key, where):
+    if not isinstance(spec, dict) or key not in spec:
+        raise ValueError(f"{where}.{key} is missing")
+    return spec[key]
+
+
+def _from_dict(d, name):
+    keys = [k for k in ("admittance", "state_space", "frd") if k in d]
+    if len(keys) != 1:
+        raise ValueError(
+            "device: exactly one of 'admittance', 'state_space', 'frd' must be given, "
+            f"got keys {sorted(d)}"
+        )
+    key = keys[0]
+    spec = d[key]
+    try:
+        if key == "admittance":
+            return admittance_tf(
+                _field(spec, "num", key), _field(spec, "den", key), name=name or "admittance"
+            )
+        if key == "state_space":
+            D = spec.get("D", 0.0) if isinstance(spec, dict) else 0.0
+            return admittance_ss(
+                _field(spec, "A", key),
+                _field(spec, "B", key),
+                _field(spec, "C", key),
+                D,
+                name=name or "state space",
+            )
+        f = np.asarray(_field(spec, "f_hz", key), dtype=float)
+        Y = np.asarray(_field(spec, "re", key), dtype=float) + 1j * np.asarray(
+            _field(spec, "im", key), dtype=float
+        )
+        return admittance_frd(f, Y, name=name or "frd")
+    except (TypeError, ValueError) as e:
+        msg = str(e)
+        raise type(e)(msg if msg.startswith(key) else f"{key}: {msg}") from None
+
+
+def read_frd_csv(path: str | Path, name: str = "") -> Device:
+    """Read measured data from a CSV file: columns frequency (Hz), Re Y, Im Y (m/s per N).
+
+    A first line that is not numeric is a header and is skipped; lines
+    starting with ``#`` are comments.  Errors name the file and the line.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as e:
+        raise ValueError(f"frd file {str(path)!r} cannot be read: {e.strerror}") from None
+    rows = []
+    header_allowed = True
+    for i, row in enumerate(csv.reader(text.splitlines()), start=1):
+        if not row or row[0].lstrip().startswith("#"):
+            continue
+        try:
+            vals = [float(c) for c in row]
+        except ValueError:
+            if header_allowed:  # the first non-comment line may be a header
+                header_allowed = False
+                continue
+            raise ValueError(f"frd file {path.name!r} line {i}: not three numbers: {row}") from None
+        if len(vals) != 3:
+            raise ValueError(
+                f"frd file {path.name!r} line {i}: expected 3 columns (f_hz, re, im), "
+                f"got {len(vals)}"
+            )
+        header_allowed = False
+        rows.append(vals)
+    if len(rows) < 2:
+        raise ValueError(f"frd file {path.name!r}: at least 2 data lines are needed")
+    a = np.array(rows)
+    try:
+        return admittance_frd(a[:, 0], a[:, 1] + 1j * a[:, 2], name=name or path.stem)
+    except ValueError as e:
+        raise ValueError(f"frd file {path.name!r}: {e}") from None
+
+
+def write_frd_csv(path: str | Path, f_hz, Y, header: str = "") -> Path:
+    """Write ``f_hz, Re Y, Im Y`` as CSV (17 significant digits: read back exactly)."""
+    dev = admittance_frd(f_hz, Y)
+    path = Path(path)
+    lines = [f"# {ln}" for ln in header.splitlines()] + ["f_hz,re,im"]
+    lines += [f"{f:.17g},{y.real:.17g},{y.imag:.17g}" for f, y in zip(dev.f_hz, dev.Y)]
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def state_space(device: Device):
+    """``(A, B, C, D)`` of a rational device (a transfer function in controllable canonical form).
+
+    Raises ValueError for measured data, which has no state space.
+    """
+    if device.kind == "ss":
+        return device.A, device.B, device.C, device.D
+    if device.kind != "tf":
+        raise ValueError(f"device {device.name!r}: measured data (frd) has no state space")
+    den = device.den / device.den[0]
+    num = np.zeros(len(den))
+    num[len(den) - len(device.num) :] = device.num / device.den[0]
+    n = len(den) - 1
+    D = np.array([[num[0]]])
+    if n == 0:
+        return np.zeros((0, 0)), np.zeros((0, 1)), np.zeros((1, 0)), D
+    rest = num[1:] - num[0] * den[1:]  # strictly proper part, descending
+    A = np.zeros((n, n))
+    A[0, :] = -den[1:]
+    A[1:, :-1] = np.eye(n - 1)
+    B = np.zeros((n, 1))
+    B[0, 0] = 1.0
+    C = rest.reshape(1, n)
+    return A, B, C, D
+
+
+# --------------------------------------------------------- frequency maps
+
+
+def warped_frequency(w, T: float) -> np.ndarray:
+    """Tustin's frequency map: ``Omega = (2/T) tan(w T/2)`` (rad/s) for ``w`` in (0, pi/T)."""
+    T = v.positive("T", T, "s")
+    return (2.0 / T) * np.tan(0.5 * v.frequencies(w, T) * T)
+
+
+def unwarped_frequency(Omega, T: float) -> np.ndarray:
+    """The inverse map, ``w = (2/T) arctan(Omega T/2)``: where a continuous frequency lands."""
+    T = v.positive("T", T, "s")
+    Om = v.real_array("Omega", Omega)
+    if np.any(Om <= 0):
+        raise ValueError("Omega must contain positive angular frequencies (rad/s)")
+    return (2.0 / T) * np.arctan(0.5 * Om * T)
+
+
+# --------------------------------------------------------------- evaluation
+
+
+def _resolvent(device, s):
+    """``(s I - A)^-1 B`` for each ``s`` (shape (N, n))."""
+    A, B = device.A, device.B[:, 0]
+    n = A.shape[0]
+    M = s[:, None, None] * np.eye(n) - A
+    return np.linalg.solve(M, np.broadcast_to(B, (len(s), n))[..., None])[..., 0]
+
+
+def _rational(device, s, what):
+    """``Y(s)`` (``what='Y'``), ``Z(s)`` or their derivatives ``dY/ds``, ``dZ/ds``."""
+    s = np.asarray(s, dtype=complex).reshape(-1)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        if device.kind == "tf":
+            n, d = np.polyval(device.num, s), np.polyval(device.den, s)
+            if what == "Y":
+                return n / d
+            if what == "Z":
+                return d / n
+            dn, dd = np.polyval(np.polyder(device.num), s), np.polyval(np.polyder(device.den), s)
+            if what == "dY":
+                return (dn * d - n * dd) / (d * d)
+            return (dd * n - d * dn) / (n * n)
+        x = _resolvent(device, s)
+        Y = x @ device.C[0] + device.D[0, 0]
+        if what == "Y":
+            return Y
+        if what == "Z":
+            return 1.0 / Y
+        # dY/ds = -C (sI - A)^-2 B
+        n = device.A.shape[0]
+        M = s[:, None, None] * np.eye(n) - device.A
+        dY = -(np.linalg.solve(M, x[..., None])[..., 0] @ device.C[0])
+        return dY if what == "dY" else -dY / (Y * Y)
+
+
+def _finite(what, x, device):
+    if not np.all(np.isfinite(x)):
+        raise ValueError(
+            f"{what} of device {device.name!r} is not finite at some frequency "
+            "(a pole of Y or of 1/Y on the frequency axis)"
+        )
+    return x
+
+
+def Y_continuous(device: Device, s) -> np.ndarray:
+    """The continuous admittance ``Y(s)`` (m/s per N) of a rational device at complex ``s``."""
+    device = as_device(device)
+    if not device.rational:
+        raise ValueError("Y_continuous needs a rational device (tf or ss), got measured data")
+    return _finite("Y(s)", _rational(device, v.complex_array("s", s), "Y"), device)
+
+
+def Z_continuous(device: Device, s) -> np.ndarray:
+    """The continuous impedance ``Z(s) = 1/Y(s)`` (N s/m) of a rational device."""
+    device = as_device(device)
+    if not device.rational:
+        raise ValueError("Z_continuous needs a rational device (tf or ss), got measured data")
+    return _finite("Z(s)", _rational(device, v.complex_array("s", s), "Z"), device)
+
+
+def _frd_interp(device, w, T):
+    """Measured ``Y`` at the unit-circle frequencies ``w``: linear in log(Omega) between points."""
+    Om = (2.0 / T) * np.tan(0.5 * w * T)
+    lo, hi = 2 * math.pi * device.f_hz[0], 2 * math.pi * device.f_hz[-1]
+    if np.any(Om < lo * (1 - 1e-12)) or np.any(Om > hi * (1 + 1e-12)):
+        raise ValueError(
+            f"w must lie in the measured band of device {device.name!r}: the data cover "
+            f"{device.f_hz[0]:.6g} to {device.f_hz[-1]:.6g} Hz, i.e. w in "
+            f"[{unwarped_frequency([lo], T)[0]:.6g}, {unwarped_frequency([hi], T)[0]:.6g}] rad/s "
+            "under Tustin's map"
+        )
+    lx = np.log(2 * math.pi * device.f_hz)
+    lw = np.log(np.clip(Om, lo, hi))
+    return np.interp(lw, lx, device.Y.real) + 1j * np.interp(lw, lx, device.Y.imag)
+
+
+def Y_dI(device: Device, w, T: float) -> np.ndarray:
+    """The device under Tustin's rule, eq. (4) generalised, on the unit circle.
+
+    ``Y_dI(exp(j w T)) = Y(j Omega)``, ``Omega = (2/T) tan(w T/2)``.
+
+    Parameters
+    ----------
+    device : Device (or anything :func:`as_device` accepts)
+    w : array of float in (0, pi/T) rad/s
+        For measured data: inside the measured band (mapped by Tustin's rule).
+    T : float in [1e-20, 1e20]
+        Sample period (s).
+    """
+    device = as_device(device)
+    T = v.positive("T", T, "s")
+    w = v.frequencies(w, T)
+    if device.kind == "frd":
+        return _frd_interp(device, w, T)
+    return _finite("Y_dI", _rational(device, 1j * warped_frequency(w, T), "Y"), device)
+
+
+def Z_dI(device: Device, w, T: float) -> np.ndarray:
+    """The open-loop device impedance, eq. (6) generalised: ``1/Y_dI`` on the unit circle.
+
+    For a transfer function it is computed as ``den/num`` (no rounding from a
+    reciprocal: the benchmark's real part is exactly ``b``).
+    """
+    device = as_device(device)
+    T = v.positive("T", T, "s")
+    w = v.frequencies(w, T)
+    if device.kind == "frd":
+        return 1.0 / _frd_interp(device, w, T)
+    return _finite("Z_dI", _rational(device, 1j * warped_frequency(w, T), "Z"), device)
+
+
+def re_Z_dI(device: Device, w, T: float) -> np.ndarray:
+    """``Re Z_dI`` on the grid ``w``: the display's physical damping (first condition of (10))."""
+    return Z_dI(device, w, T).real
+
+
+def resonances(device: Device) -> np.ndarray:
+    """``(Omega, zeta)`` rows of the complex poles and zeros of ``Y(s)`` (upper half plane).
+
+    Used to place grid points where ``Re Z_dI`` varies fast.  Empty for
+    measured data and for devices with real poles and zeros only.
+    """
+    device = as_device(device)
+    if device.kind == "frd":
+        return np.zeros((0, 2))
+    if device.kind == "tf":
+        roots = np.concatenate([np.roots(device.num), np.roots(device.den)])
+    else:
+        A, B, C, D = device.A, device.B, device.C, device.D
+        # SISO: C (sI - A)^-1 B = (det(sI - A + B C) - det(sI - A))/det(sI - A)
+        den = np.poly(A)
+        num = np.poly(A - B @ C) - den + D[0, 0] * den
+        nz = np.flatnonzero(np.abs(num) > 1e-12 * np.max(np.abs(num)))
+        zeros = np.roots(num[nz[0] :]) if nz.size else np.zeros(0)
+        roots = np.concatenate([np.linalg.eigvals(A), zeros])
+    roots = roots[(roots.imag > 0) & np.isfinite(roots)]
+    mag = np.abs(roots)
+    return np.column_stack([mag, -roots.real / mag]) if roots.size else np.zeros((0, 2))
