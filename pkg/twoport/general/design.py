@@ -185,6 +185,10 @@ class _Model:
             self.rho0 = z0.real if np.isfinite(z0) else math.inf
         else:
             self.rho0 = math.nan  # no DC point for measured data
+            # the measured points themselves, in increasing u (no arccos round trip near u = 1)
+            u = _u_of_Omega(2 * math.pi * device.f_hz, T)
+            order = np.argsort(u)
+            self.u_data, self.rho_data = u[order], (1.0 / device.Y[order]).real
 
     def rho(self, u):
         u = np.atleast_1d(np.asarray(u, dtype=float))
@@ -197,9 +201,7 @@ class _Model:
             if self.device.rational:
                 out[~dc] = _rational(self.device, s, "Z").real
             else:
-                from .device import _frd_interp
-
-                out[~dc] = (1.0 / _frd_interp(self.device, 2.0 * x / self.T, self.T)).real
+                out[~dc] = np.interp(u[~dc], self.u_data, self.rho_data)
         return out
 
     def coefficients(self, u, b_c):
@@ -399,8 +401,10 @@ def max_stiffness_coupling(
         b_c = a1 + K1
         interval = design_impedance(device, T, b_c, delay, velocity, n)
         return ImpedanceDesign(True, b_c, interval.k_c_min, 2.0 * K1 / T, 2.0 * x1 / T)
-    return _max_over_b_c(device, T, delay, velocity, n, a_max=float(np.min(2 * rho / np.maximum(
-        phase_loss(np.arccos(np.minimum(u_all, 1)), delay, velocity), 1e-300))) + K1)
+    # two frequencies are tight: every admissible a satisfies q a <= 2 rho, so b_c <= a_max + K_1
+    q_all = phase_loss(np.arccos(np.minimum(u_all, 1.0)), delay, velocity)
+    a_max = float(np.min(2.0 * rho[q_all > 0] / q_all[q_all > 0]))
+    return _max_over_b_c(device, T, delay, velocity, n, a_max + K1)
 
 
 def _max_over_b_c(device, T, delay, velocity, n, a_max):
@@ -416,8 +420,9 @@ def _max_over_b_c(device, T, delay, velocity, n, a_max):
     if vals[j] <= 0:
         return ImpedanceDesign(False, 0.0, reason="no b_c admits a spring: (12) fails everywhere")
     lo, hi = grid[max(j - 1, 0)], grid[min(j + 1, len(grid) - 1)]
-    res = minimize_scalar(lambda g: -kmax(g), bounds=(lo, hi), method="bounded",
-                          options={"xatol": 1e-10})
+    res = minimize_scalar(
+        lambda g: -kmax(g), bounds=(lo, hi), method="bounded", options={"xatol": 1e-10}
+    )
     lb = float(res.x) if -res.fun > vals[j] else float(grid[j])
     return design_impedance(device, T, math.exp(lb), delay, velocity, n)
 

@@ -501,7 +501,7 @@ def _frd_interp(device, w, T):
     """Measured ``Y`` at the unit-circle frequencies ``w``: linear in log(Omega) between points."""
     Om = (2.0 / T) * np.tan(0.5 * w * T)
     lo, hi = 2 * math.pi * device.f_hz[0], 2 * math.pi * device.f_hz[-1]
-    if np.any(Om < lo * (1 - 1e-12)) or np.any(Om > hi * (1 + 1e-12)):
+    if np.any(Om < lo * (1 - 1e-9)) or np.any(Om > hi * (1 + 1e-9)):
         raise ValueError(
             f"w must lie in the measured band of device {device.name!r}: the data cover "
             f"{device.f_hz[0]:.6g} to {device.f_hz[-1]:.6g} Hz, i.e. w in "

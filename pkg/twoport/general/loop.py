@@ -354,9 +354,7 @@ def simulate_quantised(
     only nonlinearity, entering as the bounded error
     ``round(x counts_per_m)/counts_per_m - x``.
     """
-    device, T, k_c, b_c, delay, velocity = _args(
-        device, T, k_c, b_c, delay, "backward_difference"
-    )
+    device, T, k_c, b_c, delay, velocity = _args(device, T, k_c, b_c, delay, "backward_difference")
     q = v.positive("counts_per_m", counts_per_m, "1/m")
     n_steps = v.integer("n_steps", n_steps, 1, v.N_MAX)
     x0 = v.finite_real("x0", x0)
