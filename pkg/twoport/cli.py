@@ -3,10 +3,22 @@
 Prints one JSON object on stdout, SI units, frequencies in Hz::
 
     python -m twoport design impedance --m M --b B --T T [--b-c BC]
+    python -m twoport design impedance --device FILE --T T [--b-c BC]
     python -m twoport design admittance --m M --b B --T T --k-p KP --k-i KI --m-c MC
     python -m twoport check impedance --m M --b B --T T --k-c KC --b-c BC
+    python -m twoport check impedance --device FILE --T T --k-c KC --b-c BC
     python -m twoport check admittance --m M --b B --T T --k-p KP --k-i KI --m-c MC --b-c BC
     python -m twoport figures [--out DIR]
+
+``--device FILE`` replaces ``--m`` and ``--b`` by a general device
+(:mod:`twoport.general`), a JSON file holding one of
+``{"admittance": {"num": [...], "den": [...]}}`` (velocity/force, descending
+powers of s; the benchmark is ``{"num": [1], "den": [m, b]}``),
+``{"state_space": {"A": ..., "B": ..., "C": ..., "D": ...}}`` (input force,
+output velocity; ``D`` optional) or ``{"frd": "PATH.csv"}`` (columns
+frequency in Hz, Re and Im of the admittance; the path relative to the JSON
+file).  Same output keys and exit codes; a bad file exits 2 with one line
+naming the field.
 
 ``worst_frequency_hz`` is where the bound is tight (0 when only as w -> 0).
 An unbounded value (``b_c_max``, ``m_c = inf``, the ``eta_min`` of a unilateral
@@ -117,6 +129,45 @@ def _value(ns, name, required=True):
         raise UsageError(str(e)) from None
 
 
+_DEVICE_HELP = (
+    "a general device (JSON: admittance num/den, state_space A/B/C/D, or frd CSV path) "
+    "instead of --m and --b"
+)
+
+
+def _device(ns):
+    """The device of ``--device FILE`` (UsageError naming the file and the field)."""
+    from pathlib import Path
+
+    from .general import as_device, read_frd_csv
+
+    for name in ("m", "b"):
+        if getattr(ns, name) is not None:
+            raise UsageError(
+                f"--device replaces --m and --b: give either, not both ({_FLAG[name]})"
+            )
+    path = Path(ns.device)
+    where = f"--device {ns.device}"
+    try:
+        spec = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as e:
+        raise UsageError(f"{where}: cannot be read: {e.strerror}") from None
+    except (UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise UsageError(f"{where}: not valid JSON: {str(e).splitlines()[0]}") from None
+    if not isinstance(spec, dict):
+        raise UsageError(
+            f"{where}: the JSON must be an object with one of admittance, state_space, frd"
+        )
+    try:
+        if "frd" in spec and len(spec) == 1:
+            if not isinstance(spec["frd"], str) or not spec["frd"].strip():
+                raise ValueError("frd must be the path of a CSV file (f_hz, re, im)")
+            return read_frd_csv(path.parent / spec["frd"])
+        return as_device(spec, name=path.stem)
+    except ValueError as e:  # ParameterTypeError is a ValueError too
+        raise UsageError(f"{where}: {str(e).splitlines()[0]}") from None
+
+
 def _hz(w):
     return float(w) / (2.0 * math.pi)
 
@@ -142,17 +193,18 @@ def _build_parser():
 
     d = sub.add_parser("design", help="design a virtual coupling")
     dsub = d.add_subparsers(dest="display")
-    opts(
-        dsub.add_parser("impedance", help="spring-damper coupling, bound (12)"),
-        ["m", "b", "T", "b_c"],
-    )
+    di = dsub.add_parser("impedance", help="spring-damper coupling, bound (12)")
+    opts(di, ["m", "b", "T", "b_c"])
+    di.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
     opts(
         dsub.add_parser("admittance", help="mass-damper coupling, bound (21)"),
         ["m", "b", "T", "k_p", "k_i", "m_c"],
     )
     c = sub.add_parser("check", help="Llewellyn's test (1) for a given coupling")
     csub = c.add_subparsers(dest="display")
-    opts(csub.add_parser("impedance"), ["m", "b", "T", "k_c", "b_c"])
+    ci = csub.add_parser("impedance")
+    opts(ci, ["m", "b", "T", "k_c", "b_c"])
+    ci.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
     opts(csub.add_parser("admittance"), ["m", "b", "T", "k_p", "k_i", "m_c", "b_c"])
     f = sub.add_parser("figures", help="regenerate every figure as PNG")
     f.add_argument("--out", default=None, action=_Once, help="output directory (default: figures)")
@@ -170,14 +222,26 @@ def run(argv):
         return {"written": _figures("figures" if ns.out is None else ns.out)}
     if getattr(ns, "display", None) is None:
         raise UsageError(f"missing display type after '{ns.command}': impedance or admittance")
-    m, b, T = (_value(ns, k) for k in ("m", "b", "T"))
+    dev = _device(ns) if getattr(ns, "device", None) is not None else None
+    if dev is None:
+        m, b, T = (_value(ns, k) for k in ("m", "b", "T"))
+    else:
+        T = _value(ns, "T")
+        from . import general
     if ns.command == "design" and ns.display == "impedance":
         b_c = _value(ns, "b_c", required=False)
-        r = (
-            design.max_stiffness_coupling(m, b, T)
-            if b_c is None
-            else design.design_impedance(m, b, T, b_c)
-        )
+        if dev is not None:
+            r = (
+                general.max_stiffness_coupling(dev, T)
+                if b_c is None
+                else general.design_impedance(dev, T, b_c)
+            )
+        else:
+            r = (
+                design.max_stiffness_coupling(m, b, T)
+                if b_c is None
+                else design.design_impedance(m, b, T, b_c)
+            )
         if not r.feasible:
             return {"feasible": False, "reason": r.reason}
         if b_c is None:
@@ -205,7 +269,10 @@ def run(argv):
             raise UsageError(
                 "--k-c and --b-c cannot both be 0 (no coupling); each must be in [0, inf)"
             )
-        r = design.check_impedance(m, b, T, k_c, b_c)
+        if dev is not None:
+            r = general.check_impedance(dev, T, k_c, b_c)
+        else:
+            r = design.check_impedance(m, b, T, k_c, b_c)
     else:
         K_p, K_i, m_c, b_c = (_value(ns, k) for k in ("k_p", "k_i", "m_c", "b_c"))
         if b_c == 0:

@@ -1,0 +1,113 @@
+"""The CLI with ``--device FILE`` (issue 18): same keys, same numbers, same contract."""
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from twoport import general as g
+from twoport.cli import main
+
+M, B, T = 0.1, 1.0, 1e-3
+
+
+def run(capsys, argv):
+    code = main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def write(tmp_path, spec, name="dev.json"):
+    p = tmp_path / name
+    p.write_text(spec if isinstance(spec, str) else json.dumps(spec))
+    return str(p)
+
+
+@pytest.mark.parametrize("b_c", [None, "2.5", "10", "10.517609886515148"])
+def test_design_with_a_transfer_function_equals_m_b(tmp_path, capsys, b_c):
+    dev = write(tmp_path, {"admittance": {"num": [1], "den": [M, B]}})
+    extra = [] if b_c is None else ["--b-c", b_c]
+    c1, o1, e1 = run(capsys, ["design", "impedance", "--device", dev, "--T", str(T)] + extra)
+    c2, o2, e2 = run(
+        capsys, ["design", "impedance", "--m", str(M), "--b", str(B), "--T", str(T)] + extra
+    )
+    assert c1 == c2 == 0 and e1 == e2 == ""
+    a, b = json.loads(o1), json.loads(o2)
+    assert a.keys() == b.keys()
+    for k in a:
+        assert abs(a[k] - b[k]) <= 1e-9 * abs(b[k]), k
+
+
+def test_check_with_a_state_space_equals_m_b(tmp_path, capsys):
+    dev = write(tmp_path, {"state_space": {"A": [[-B / M]], "B": [[1 / M]], "C": [[1]]}})
+    for k_c in ("3000", "9400"):
+        args = ["--T", str(T), "--k-c", k_c, "--b-c", "10.5"]
+        c1, o1, _ = run(capsys, ["check", "impedance", "--device", dev] + args)
+        c2, o2, _ = run(capsys, ["check", "impedance", "--m", str(M), "--b", str(B)] + args)
+        a, b = json.loads(o1), json.loads(o2)
+        assert c1 == c2 == 0 and a.keys() == b.keys()
+        assert a["unconditionally_stable"] == b["unconditionally_stable"]
+        assert abs(a["eta_min"] - b["eta_min"]) <= 1e-9 * abs(b["eta_min"])
+
+
+def test_frd_path_is_relative_to_the_json_file(tmp_path, capsys):
+    f = np.geomspace(0.01, 1e5, 3000)
+    dev = g.benchmark_device(M, B)
+    (tmp_path / "data").mkdir()
+    g.write_frd_csv(tmp_path / "data" / "m.csv", f, g.Y_continuous(dev, 2j * np.pi * f))
+    js = write(tmp_path, {"frd": "data/m.csv"})
+    code, out, err = run(capsys, ["design", "impedance", "--device", js, "--T", str(T)])
+    assert code == 0, err
+    r = json.loads(out)
+    assert abs(r["k_c_max"] / 9350.5613346038 - 1) < 1e-3
+
+
+@pytest.mark.parametrize(
+    "spec,field",
+    [
+        ({"admittance": {"num": [1]}}, "admittance.den"),
+        ({"admittance": {"num": [1], "den": ["x", 1]}}, "den"),
+        ({"admittance": {"num": [1, 2, 3], "den": [1, 1]}}, "proper"),
+        ({"state_space": {"A": [[1, 2]], "B": [1], "C": [1]}}, "A must"),
+        ({"state_space": {"A": [[-1]], "C": [1]}}, "state_space.B"),
+        ({"frd": "missing.csv"}, "cannot be read"),
+        ({"frd": 3}, "frd must be the path"),
+        ({"shape": 1}, "exactly one of"),
+        ([1, 2], "must be an object"),
+        ("{not json", "not valid JSON"),
+    ],
+)
+def test_bad_device_files_exit_2_with_one_line(tmp_path, capsys, spec, field):
+    js = write(tmp_path, spec)
+    code, out, err = run(capsys, ["design", "impedance", "--device", js, "--T", "1e-3"])
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and field in err, err
+
+
+def test_device_excludes_m_and_b_and_bad_csv(tmp_path, capsys):
+    js = write(tmp_path, {"admittance": {"num": [1], "den": [M, B]}})
+    code, out, err = run(capsys, ["design", "impedance", "--device", js, "--m", "1", "--T", "1"])
+    assert code == 2 and out == "" and "--m" in err and err.count("\n") == 1
+    (tmp_path / "bad.csv").write_text("f_hz,re,im\n1,2\n")
+    js = write(tmp_path, {"frd": "bad.csv"}, "f.json")
+    code, out, err = run(
+        capsys, ["check", "impedance", "--device", js, "--T", "1e-3", "--k-c", "1", "--b-c", "1"]
+    )
+    assert code == 2 and out == "" and "line 2" in err and err.count("\n") == 1
+    code, out, err = run(
+        capsys, ["design", "impedance", "--device", str(tmp_path / "no.json"), "--T", "1e-3"]
+    )
+    assert code == 2 and out == "" and "cannot be read" in err
+
+
+def test_subprocess_contract(tmp_path):
+    js = write(tmp_path, {"admittance": {"num": [1]}})
+    p = subprocess.run(
+        [sys.executable, "-m", "twoport", "design", "impedance", "--device", js, "--T", "1e-3"],
+        capture_output=True,
+        text=True,
+    )
+    assert p.returncode == 2 and p.stdout == "" and p.stderr.count("\n") == 1
+    assert "admittance.den" in p.stderr
