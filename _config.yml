@@ -36,8 +36,14 @@ sphinx:
   # Changed notebooks are executed in parallel before Sphinx reads them (book/_ext).
   local_extensions:
     parallel_execution: book/_ext
+    # the API page's re-exported constants (book/api.md)
+    api_data: book/_ext
   extra_extensions:
     - sphinx_exercise
+    # the API reference (book/api.md) from the docstrings, numpy style
+    - sphinx.ext.autodoc
+    - sphinx.ext.autosummary
+    - sphinx.ext.napoleon
     # MathJax 3 served from the book itself (copied to _build/html/_static/mathjax),
     # so that pages typeset their equations with no network.
     - sphinx-mathjax-offline
@@ -54,6 +60,15 @@ sphinx:
     nb_execution_raise_on_error: true
     suppress_warnings: []
     html_show_copyright: false
+    # API reference (book/api.md): numpy-style docstrings; the type lines state ranges
+    # ("T : float in [1e-20, 1e20]"), which are not class names, so unresolved py-domain
+    # references are not warnings (every documented name still gets its anchor).
+    napoleon_google_docstring: false
+    napoleon_numpy_docstring: true
+    napoleon_use_ivar: true
+    autodoc_member_order: bysource
+    autodoc_typehints: none
+    nitpick_ignore_regex: [["py:.*", ".*"]]
     html_static_path: ["book/_static"]
     html_css_files: ["custom.css"]
 

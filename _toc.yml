@@ -14,9 +14,11 @@ parts:
       - file: book/sampled_data
       - file: book/toy
       - file: book/push
+      - file: book/own_device
   - caption: Reference
     chapters:
       - file: book/errata
       - file: book/equation_index
+      - file: book/api
       - file: book/bibliography
       - file: book/reproducing

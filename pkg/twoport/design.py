@@ -224,6 +224,16 @@ def design_impedance(m: float, b: float, T: float, b_c: float) -> ImpedanceDesig
     ImpedanceDesign
         Accurate to about 1e-9 relative (grid of 4001 points in ``u``
         refined by Brent's method; the ``w -> 0`` end is the exact limit).
+
+    Examples
+    --------
+    The benchmark device (``m = 0.1`` kg, ``b = 1`` N s/m) at 1 kHz with
+    ``b_c = 10`` N s/m; ``b_c > 8 b``, so the interval does not reach ``k_c = 0``:
+
+    >>> import twoport as tp
+    >>> d = tp.design_impedance(0.1, 1.0, 1e-3, 10.0)
+    >>> d.feasible, round(d.k_c_min), round(d.k_c_max)
+    (True, 4445, 9224)
     """
     v.positive("m", m, "kg")
     b = v.nonnegative("b", b, "N s/m")

@@ -97,6 +97,18 @@ def bound_12(w, m, b, T):
     The coupling conductance ``Re(1/Z_cI)`` must exceed this at every
     frequency.  ``+inf`` where ``Re Z_dI = 0`` (``b = 0``): unconditional
     stability is then impossible.
+
+    Examples
+    --------
+    At a quarter of the sampling rate (``w T/2 = pi/4``) the bound is
+    ``(1 - cos(pi/4)) cos(pi/4)/(2 b)``:
+
+    >>> import math
+    >>> import twoport as tp
+    >>> T = 1e-3
+    >>> r = tp.bound_12([math.pi / (2 * T)], 0.1, 1.0, T)[0]
+    >>> round(float(r), 12) == round((1 - math.cos(math.pi / 4)) * math.cos(math.pi / 4) / 2, 12)
+    True
     """
     T = v.positive("T", T, "s")
     z = unit_circle(w, T)

@@ -184,6 +184,21 @@ def llewellyn_test(p, w, tol: float = 1e-12) -> LlewellynResult:
     w : array of float
         Finite frequencies, one per entry of ``p.shape[2:]`` (only reported, as ``worst_w``).
     tol : float, 0 <= tol < 1
+
+    Examples
+    --------
+    The paper's stiffest coupling for the benchmark device passes (1), a
+    stiffer spring with the same damping does not:
+
+    >>> import twoport as tp
+    >>> w = tp.w_grid(1e-3, 2000)
+    >>> best = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
+    >>> p = tp.impedance_interface_hybrid(w, 0.1, 1.0, 1e-3, best.k_c_max, best.b_c).p
+    >>> tp.llewellyn_test(p, w).unconditionally_stable
+    True
+    >>> p = tp.impedance_interface_hybrid(w, 0.1, 1.0, 1e-3, 1.05 * best.k_c_max, best.b_c).p
+    >>> tp.llewellyn_test(p, w).unconditionally_stable
+    False
     """
     p = _check(p)
     tol = v.tolerance("tol", tol)
