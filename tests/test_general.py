@@ -378,3 +378,18 @@ def test_bad_sensing_arguments():
         g.design_impedance(dev, T0, 1.0, delay=-1)
     with pytest.raises(ValueError, match="velocity"):
         g.design_impedance(dev, T0, 1.0, velocity="forward")
+
+
+def test_shipped_measurement_is_what_its_script_writes(tmp_path):
+    import importlib.util
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1] / "book" / "data"
+    spec = importlib.util.spec_from_file_location("make_two_mass", root / "make_two_mass.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    out = mod.write(tmp_path / "two_mass.csv")
+    assert out.read_bytes() == (root / "two_mass.csv").read_bytes()
+    dev = g.read_frd_csv(root / "two_mass.csv")
+    ref = g.max_stiffness_coupling(g.two_mass_device(**mod.PARAMS), T0)
+    assert rel(g.max_stiffness_coupling(dev, T0).k_c_max, ref.k_c_max) < 1e-2
