@@ -69,6 +69,9 @@ sphinx:
     autodoc_member_order: bysource
     autodoc_typehints: none
     nitpick_ignore_regex: [["py:.*", ".*"]]
+    # Markdown links [text](target) resolve to pages and labels only: with the API page,
+    # a target such as `toy` would also match the module twoport.toy.
+    myst_ref_domains: ["std", "citation"]
     html_static_path: ["book/_static"]
     html_css_files: ["custom.css"]
 
