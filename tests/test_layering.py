@@ -19,7 +19,7 @@ PKG = Path(__file__).resolve().parents[1] / "pkg" / "twoport"
 #: Import order, lowest layer first, as dotted names below ``twoport`` (a subpackage's
 #: ``__init__`` is the subpackage's name and comes after its modules):
 #: two-port algebra and Llewellyn -> discretisation -> device, displays, couplings ->
-#: design, Z-width -> the sampled-data loop -> figures, CLI, toy.
+#: design, Z-width -> the sampled-data loop -> atlas -> figures, CLI, toy.
 ORDER = [
     "_optional",
     "_validate",
@@ -45,6 +45,12 @@ ORDER = [
     "sampled",
     # the in-page toy's reference trace (moves into the toy package)
     "line_trace",
+    # the true loop's stability atlas (Dask only inside atlas.run's parallel path)
+    "atlas.grid",
+    "atlas.compute",
+    "atlas.store",
+    "atlas.run",
+    "atlas",
     # figures
     "figures.style",
     "figures.schematics",
