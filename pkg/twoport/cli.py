@@ -7,6 +7,17 @@ Prints one JSON object on stdout, SI units, frequencies in Hz::
     python -m twoport check impedance --m M --b B --T T --k-c KC --b-c BC
     python -m twoport check admittance --m M --b B --T T --k-p KP --k-i KI --m-c MC --b-c BC
     python -m twoport figures [--out DIR]
+    python -m twoport atlas impedance --m M --b B --T T --k-c GRID --b-c GRID --out FILE.npz
+    python -m twoport atlas admittance --m M --b B --T T --k-p KP --k-i KI --m-c GRID --b-c GRID
+        --out FILE.npz      [--delay 0|1|0,1] [--chunk N] [--serial | --scheduler ADDRESS]
+        [--workers N] [--model exact|paper] [--quiet]
+
+``atlas`` computes the true loop's worst case over a grid (:mod:`twoport.atlas`):
+a GRID is a number, a list ``a,b,c`` or ``START:STOP:N`` (N >= 2 evenly spaced
+values, both ends included), for the coupling axes and for the device
+parameters (a list or a range sweeps them).  It draws a progress bar on
+stderr, resumes from ``FILE.npz.parts/`` when rerun with the same parameters,
+refuses (exit 2) an ``--out`` that holds another atlas, and prints a summary.
 
 ``worst_frequency_hz`` is where the bound is tight (0 when only as w -> 0).
 An unbounded value (``b_c_max``, ``m_c = inf``, the ``eta_min`` of a unilateral
@@ -33,6 +44,8 @@ import math
 import os
 import re
 import sys
+
+import numpy as np
 
 from . import _validate as v
 
@@ -156,6 +169,23 @@ def _build_parser():
     opts(csub.add_parser("admittance"), ["m", "b", "T", "k_p", "k_i", "m_c", "b_c"])
     f = sub.add_parser("figures", help="regenerate every figure as PNG")
     f.add_argument("--out", default=None, action=_Once, help="output directory (default: figures)")
+    a = sub.add_parser("atlas", help="the true loop's worst-case stability over a grid (Dask)")
+    asub = a.add_subparsers(dest="display")
+    for display, names in _ATLAS_AXES.items():
+        sp = asub.add_parser(display)
+        for n in names:
+            sp.add_argument(_FLAG[n], dest=n, default=None, metavar="GRID", action=_Once)
+        for flag, metavar in [
+            ("--out", "FILE"),
+            ("--delay", "D"),
+            ("--chunk", "N"),
+            ("--scheduler", "ADDRESS"),
+            ("--workers", "N"),
+            ("--model", "MODEL"),
+        ]:
+            sp.add_argument(flag, dest=flag[2:], default=None, metavar=metavar, action=_Once)
+        sp.add_argument("--serial", action="store_true", help="compute in this process, no Dask")
+        sp.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
     return p
 
 
@@ -165,11 +195,13 @@ def run(argv):
 
     ns = _build_parser().parse_args(argv)
     if ns.command is None:
-        raise UsageError("missing command: one of design, check, figures")
+        raise UsageError("missing command: one of design, check, figures, atlas")
     if ns.command == "figures":
         return {"written": _figures("figures" if ns.out is None else ns.out)}
     if getattr(ns, "display", None) is None:
         raise UsageError(f"missing display type after '{ns.command}': impedance or admittance")
+    if ns.command == "atlas":
+        return _atlas(ns)
     m, b, T = (_value(ns, k) for k in ("m", "b", "T"))
     if ns.command == "design" and ns.display == "impedance":
         b_c = _value(ns, "b_c", required=False)
@@ -219,6 +251,109 @@ def run(argv):
     if r.reason:
         out["reason"] = r.reason
     return out
+
+
+#: The grid options of ``atlas``, per display (the library's axis names; K_p, K_i as k_p, k_i).
+_ATLAS_AXES = {
+    "impedance": ["m", "b", "T", "k_c", "b_c"],
+    "admittance": ["m", "b", "T", "k_p", "k_i", "m_c", "b_c"],
+}
+_GRID_HELP = "a number, a list a,b,c or START:STOP:N (N an integer >= 2)"
+
+
+def _grid(ns, name):
+    """The values of the grid option ``name`` (see the module docstring), checked against the
+    library's domain of that axis."""
+    from .atlas import axis_values
+
+    flag, raw = _FLAG[name], getattr(ns, name)
+    if raw is None:
+        raise UsageError(f"missing option {flag}, {_GRID_HELP}")
+    parts = raw.split(":")
+    if len(parts) == 3:
+        start, stop, n = parts
+        if not re.fullmatch(r"[0-9]+", n, re.ASCII) or int(n) < 2 or int(n) > v.N_MAX:
+            raise UsageError(f"{flag} START:STOP:N needs N an integer in [2, {v.N_MAX}], got {n!r}")
+        if not (NUMBER.fullmatch(start) and NUMBER.fullmatch(stop)):
+            raise UsageError(f"{flag} must be {_GRID_HELP}, got {raw!r}")
+        a, c = float(start), float(stop)
+        if not (math.isfinite(a) and math.isfinite(c)) or a >= c:
+            raise UsageError(f"{flag} START:STOP:N needs finite START < STOP, got {raw!r}")
+        values = np.linspace(a, c, int(n)).tolist()
+    elif len(parts) == 1:
+        items = raw.split(",")
+        if not all(NUMBER.fullmatch(x) for x in items):
+            raise UsageError(f"{flag} must be {_GRID_HELP}, got {raw!r}")
+        values = [float(x) for x in items]
+    else:
+        raise UsageError(f"{flag} must be {_GRID_HELP}, got {raw!r}")
+    axis = {"k_p": "K_p", "k_i": "K_i"}.get(name, name)
+    try:
+        return axis_values(axis, values, label=flag)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+
+
+def _atlas(ns):
+    """``python -m twoport atlas ...``: run the atlas, return its JSON summary."""
+    from . import atlas
+
+    grids = {n: _grid(ns, n) for n in _ATLAS_AXES[ns.display]}
+    if ns.out is None or not ns.out.strip():
+        raise UsageError("missing option --out, the atlas file to write (FILE.npz)")
+    delay = {None: (0,), "0": (0,), "1": (1,), "0,1": (0, 1), "1,0": (1, 0)}.get(ns.delay)
+    if delay is None:
+        raise UsageError(f"--delay must be 0, 1 or 0,1 (samples of delay), got {ns.delay!r}")
+    chunk = _count(ns.chunk, "--chunk", 64)
+    workers = _count(ns.workers, "--workers", None)
+    model = "exact" if ns.model is None else ns.model
+    if model not in ("exact", "paper"):
+        raise UsageError(f"--model must be 'exact' or 'paper', got {model!r}")
+    if ns.serial and (ns.scheduler is not None or workers is not None):
+        raise UsageError("--serial excludes --scheduler and --workers")
+    if ns.scheduler is not None and workers is not None:
+        raise UsageError("--workers applies to the embedded cluster, not to --scheduler")
+    common = dict(delay=delay, model=model, chunk=chunk)
+    if ns.display == "impedance":
+        g = grids
+        spec = atlas.impedance_atlas(g["m"], g["b"], g["T"], g["k_c"], g["b_c"], **common)
+    else:
+        g = grids
+        spec = atlas.admittance_atlas(
+            g["m"], g["b"], g["T"], g["k_p"], g["k_i"], g["m_c"], g["b_c"], **common
+        )
+    try:
+        r = atlas.run_atlas(
+            spec,
+            ns.out,
+            serial=ns.serial,
+            scheduler=ns.scheduler,
+            n_workers=workers,
+            progress=not ns.quiet,
+        )
+    except ImportError as e:
+        raise UsageError(f"{e} (or run with --serial)") from None
+    return {
+        "out": ns.out,
+        "display": ns.display,
+        "axes": list(spec.names),
+        "shape": list(spec.shape),
+        "cells": spec.n_cells,
+        "chunks": spec.n_chunks,
+        "computed": len(r.computed),
+        "skipped": len(r.skipped),
+        "stable_cells": int(r.atlas.stable.sum()),
+        "hash": spec.hash,
+        "seconds": round(r.seconds, 3),
+    }
+
+
+def _count(raw, flag, default):
+    if raw is None:
+        return default
+    if not re.fullmatch(r"[0-9]+", raw, re.ASCII) or not 1 <= int(raw) <= v.N_MAX:
+        raise UsageError(f"{flag} must be an integer in [1, {v.N_MAX}], got {raw!r}")
+    return int(raw)
 
 
 def _figures(out):

@@ -19,6 +19,7 @@ __all__ = [
     "AtlasSpec",
     "impedance_atlas",
     "admittance_atlas",
+    "axis_values",
 ]
 
 #: Version of the cell computation and of the store layout; part of the hash, so that a store
@@ -51,21 +52,22 @@ AXES = {
 }
 
 
-def _values(name, values, sensing="velocity"):
-    """``values`` (a number or a sequence of numbers) as a tuple of floats in the domain of
-    ``name``."""
+def axis_values(name, values, sensing="velocity", label=None):
+    """``values`` (a number or a sequence of numbers) as a tuple of distinct floats in the domain
+    of the axis ``name``; errors name ``label`` (default ``name``), with the index of a bad
+    value."""
+    label = name if label is None else label
     seq = np.atleast_1d(np.asarray(values, dtype=object))
     if seq.ndim != 1 or seq.size == 0:
-        raise ValueError(f"{name} must be a number or a non-empty 1-d sequence of numbers")
+        raise ValueError(f"{label} must be a number or a non-empty 1-d sequence of numbers")
     fn, unit = _CHECKS[name]
     if name == "b_c" and sensing == "position":
         fn = check.nonnegative
     out = []
     for i, x in enumerate(seq):
-        label = name if seq.size == 1 else f"{name}[{i}]"
-        out.append(fn(label, x, unit))
+        out.append(fn(label if seq.size == 1 else f"{label}[{i}]", x, unit))
     if len(set(out)) != len(out):
-        raise ValueError(f"{name} must not repeat a value, got {tuple(out)}")
+        raise ValueError(f"{label} must not repeat a value, got {tuple(out)}")
     return tuple(out)
 
 
@@ -248,7 +250,7 @@ def impedance_atlas(
     sensing = check.choice("sensing", sensing, ("velocity", "position"))
     fams, delays, model, chunk = _common(family, delay, model, chunk)
     named = {
-        n: _values(n, x, sensing)
+        n: axis_values(n, x, sensing)
         for n, x in zip(("m", "b", "T", "k_c", "b_c"), (m, b, T, k_c, b_c))
     }
     return _spec("impedance", named, fams, delays, model, sensing, chunk)
@@ -276,7 +278,7 @@ def admittance_atlas(
     """
     fams, delays, model, chunk = _common(family, delay, model, chunk)
     named = {
-        n: _values(n, x)
+        n: axis_values(n, x)
         for n, x in zip(("m", "b", "T", "K_p", "K_i", "m_c", "b_c"), (m, b, T, K_p, K_i, m_c, b_c))
     }
     return _spec("admittance", named, fams, delays, model, "velocity", chunk)
