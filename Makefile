@@ -9,8 +9,10 @@ STAMP  := $(VENV)/.installed
 # make Sphinx re-read every page that shows one (a no-change rebuild must be fast).
 FIGSTAMP := _build/.figures-made
 LIBRARY  := $(shell find pkg/twoport -name '*.py')
+# The stored atlas of the true sampled-data loop (twoport.atlas), drawn by `make figures`.
+ATLAS    := figures/atlas_impedance.npz
 
-.PHONY: book book-clean check-book test figures benchmarks benchmarks-book clean venv
+.PHONY: book book-clean check-book test figures atlas benchmarks benchmarks-book clean venv
 
 venv: $(STAMP)
 
@@ -31,9 +33,18 @@ figures: $(STAMP)
 	rm -f $(FIGSTAMP)
 	$(MAKE) $(FIGSTAMP)
 
-$(FIGSTAMP): $(STAMP) $(LIBRARY)
+$(FIGSTAMP): $(STAMP) $(LIBRARY) $(wildcard $(ATLAS))
 	MPLBACKEND=Agg $(BIN)/python -m twoport figures --out figures
 	mkdir -p _build && touch $(FIGSTAMP)
+
+# Recompute the stored atlas (984 worst-case searches of twoport.sampled, about 1-2 min on a
+# LocalCluster of 2 cores), then redraw its figure.  Not part of `make book` or `make test`;
+# rerun after a change of the sampled-data loop's results (tests/test_atlas.py recomputes a few
+# cells and fails when they differ).  An interrupted run resumes from $(ATLAS).parts/.
+atlas: $(STAMP)
+	rm -f $(ATLAS)
+	$(BIN)/python -m twoport atlas impedance --m 0.1 --b 1 --T 0.001 --k-c 0:20000:41 --b-c 0.5:12:24 --chunk 24 --out $(ATLAS)
+	$(MAKE) figures
 
 # Build the book (HTML in _build/html), warnings as errors.  Incremental: Sphinx
 # re-reads only changed pages and jupyter-cache re-executes only changed notebooks;
@@ -62,6 +73,7 @@ benchmarks: $(STAMP)
 	$(BIN)/python benchmarks/bench_llewellyn.py
 	$(BIN)/python benchmarks/bench_design.py
 	$(BIN)/python benchmarks/bench_toy.py
+	$(BIN)/python benchmarks/bench_atlas.py
 
 # Times make book-clean, a no-change make book, the browser checks and make test
 # (several minutes; removes and rebuilds _build).

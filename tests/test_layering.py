@@ -55,6 +55,7 @@ ORDER = [
     "figures.style",
     "figures.schematics",
     "figures.plots",
+    "figures.atlas_map",
     "figures.output",
     "figures",
     "cli",

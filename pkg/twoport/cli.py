@@ -10,14 +10,16 @@ Prints one JSON object on stdout, SI units, frequencies in Hz::
     python -m twoport atlas impedance --m M --b B --T T --k-c GRID --b-c GRID --out FILE.npz
     python -m twoport atlas admittance --m M --b B --T T --k-p KP --k-i KI --m-c GRID --b-c GRID
         --out FILE.npz      [--delay 0|1|0,1] [--chunk N] [--serial | --scheduler ADDRESS]
-        [--workers N] [--model exact|paper] [--quiet]
+        [--workers N] [--model exact|paper] [--quiet] [--plan]
 
 ``atlas`` computes the true loop's worst case over a grid (:mod:`twoport.atlas`):
 a GRID is a number, a list ``a,b,c`` or ``START:STOP:N`` (N >= 2 evenly spaced
 values, both ends included), for the coupling axes and for the device
 parameters (a list or a range sweeps them).  It draws a progress bar on
 stderr, resumes from ``FILE.npz.parts/`` when rerun with the same parameters,
-refuses (exit 2) an ``--out`` that holds another atlas, and prints a summary.
+refuses (exit 2) an ``--out`` that holds another atlas, and prints a summary
+(``--plan``: the summary and the chunks left to compute, nothing computed).
+``b_c = 0`` is outside the velocity-sensed coupling's domain: start its grid above 0.
 
 ``worst_frequency_hz`` is where the bound is tight (0 when only as w -> 0).
 An unbounded value (``b_c_max``, ``m_c = inf``, the ``eta_min`` of a unilateral
@@ -186,6 +188,11 @@ def _build_parser():
             sp.add_argument(flag, dest=flag[2:], default=None, metavar=metavar, action=_Once)
         sp.add_argument("--serial", action="store_true", help="compute in this process, no Dask")
         sp.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
+        sp.add_argument(
+            "--plan",
+            action="store_true",
+            help="print the summary of what would run; compute nothing",
+        )
     return p
 
 
@@ -322,6 +329,18 @@ def _atlas(ns):
         spec = atlas.admittance_atlas(
             g["m"], g["b"], g["T"], g["k_p"], g["k_i"], g["m_c"], g["b_c"], **common
         )
+    summary = {
+        "out": ns.out,
+        "display": ns.display,
+        "axes": list(spec.names),
+        "shape": list(spec.shape),
+        "cells": spec.n_cells,
+        "chunks": spec.n_chunks,
+        "hash": spec.hash,
+    }
+    if ns.plan:
+        done = atlas.finished_chunks(spec, ns.out)
+        return {**summary, "finished": len(done), "to_compute": spec.n_chunks - len(done)}
     try:
         r = atlas.run_atlas(
             spec,
@@ -334,16 +353,10 @@ def _atlas(ns):
     except ImportError as e:
         raise UsageError(f"{e} (or run with --serial)") from None
     return {
-        "out": ns.out,
-        "display": ns.display,
-        "axes": list(spec.names),
-        "shape": list(spec.shape),
-        "cells": spec.n_cells,
-        "chunks": spec.n_chunks,
+        **summary,
         "computed": len(r.computed),
         "skipped": len(r.skipped),
         "stable_cells": int(r.atlas.stable.sum()),
-        "hash": spec.hash,
         "seconds": round(r.seconds, 3),
     }
 

@@ -15,7 +15,7 @@ from .compute import FIELDS, compute_chunk
 from .grid import AtlasSpec
 from .store import Atlas, ChunkStore, StoreMismatch, load_atlas, parts_dir, save_atlas
 
-__all__ = ["ChunkFailed", "AtlasRun", "Progress", "run_atlas"]
+__all__ = ["ChunkFailed", "AtlasRun", "Progress", "finished_chunks", "run_atlas"]
 
 
 class ChunkFailed(RuntimeError):
@@ -109,7 +109,7 @@ def _dask(spec, todo, sink, scheduler, n_workers):
             n_workers=n_workers or os.cpu_count() or 1,
             threads_per_worker=1,  # the cells are numpy/scipy bound: one process a core
             processes=True,
-            dashboard_address=None,
+            dashboard_address=":0",  # a free port: never a clash with a running cluster
         )
         client = distributed.Client(cluster)
     else:
@@ -133,6 +133,31 @@ def _dask(spec, todo, sink, scheduler, n_workers):
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+def _check_final(spec, out):
+    """The atlas in the final file ``out`` (None if there is none); StoreMismatch if another."""
+    if out is None or not Path(out).exists():
+        return None
+    atlas = load_atlas(out)
+    if atlas.spec.hash != spec.hash:
+        raise StoreMismatch(
+            f"{str(out)!r} holds an atlas of other parameters (hash "
+            f"{atlas.spec.hash[:12]}, these are {spec.hash[:12]}): "
+            "choose another output or delete it"
+        )
+    return atlas
+
+
+def finished_chunks(spec: AtlasSpec, out) -> set:
+    """The chunks of ``spec`` already on disk for the output ``out`` (the final file or its store),
+    without writing anything; StoreMismatch if either holds another atlas."""
+    if _check_final(spec, out) is not None:
+        return set(range(spec.n_chunks))
+    store = parts_dir(out)
+    if not (store / "spec.json").exists():
+        return set()
+    return ChunkStore(store, spec).done()
 
 
 def run_atlas(
@@ -186,14 +211,8 @@ def run_atlas(
         raise ValueError(f"n_workers must be an integer >= 1, got {n_workers!r}")
     t0 = time.monotonic()
     all_chunks = tuple(range(spec.n_chunks))
-    if out is not None and Path(out).exists():
-        atlas = load_atlas(out)
-        if atlas.spec.hash != spec.hash:
-            raise StoreMismatch(
-                f"{str(out)!r} holds an atlas of other parameters (hash "
-                f"{atlas.spec.hash[:12]}, these are {spec.hash[:12]}): "
-                "choose another output or delete it"
-            )
+    atlas = _check_final(spec, out)
+    if atlas is not None:
         return AtlasRun(atlas, (), all_chunks, time.monotonic() - t0)
 
     results = {}

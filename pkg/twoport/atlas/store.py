@@ -76,6 +76,7 @@ class Atlas:
 def _atomic_write(path: Path, data: bytes):
     fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
     try:
+        os.chmod(tmp, 0o644)  # mkstemp's 0o600 is for secrets; an atlas is for reading
         with os.fdopen(fd, "wb") as f:
             f.write(data)
             f.flush()

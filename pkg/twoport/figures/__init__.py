@@ -14,7 +14,9 @@ library:
 * :func:`bound12_plot`: the bound (12) and two spring-damper couplings;
 * :func:`bound21_plot`: the bound (21), its limits and the pure-damper coupling;
 * :func:`zwidth_plot`: free and rigid impedances of both interfaces;
-* :func:`zoh_comparison_plot`: the hold model (5) against a true zero-order hold.
+* :func:`zoh_comparison_plot`: the hold model (5) against a true zero-order hold;
+* :func:`atlas_plot`: the true loop's stable couplings (an atlas of :mod:`twoport.atlas`)
+  beside the bound's region and Colgate and Schenkel's line.
 
 Every function returns a :class:`matplotlib.figure.Figure` that is not
 registered with pyplot (nothing to close, no double display in Jupyter).
@@ -23,7 +25,8 @@ All of them build their figure inside one fixed matplotlib style
 metadata, so the PNG files are byte-for-byte reproducible.
 
 Modules: ``style`` (the one matplotlib style, :data:`DPI`), ``schematics``
-(Figs. 1-6), ``plots`` (the design plots) and ``output`` (:func:`write_all`,
+(Figs. 1-6), ``plots`` (the design plots), ``atlas_map`` (the atlas figure) and
+``output`` (:func:`write_all`,
 :func:`write_if_changed`: a file is written only when its bytes change).
 """
 
@@ -31,10 +34,11 @@ from .._optional import require
 
 require("matplotlib", "twoport.figures", "figures")  # before the modules below import it
 
-from . import output, plots, schematics, style as _style  # noqa: E402
+from . import atlas_map, output, plots, schematics, style as _style  # noqa: E402
 from .style import *  # noqa: E402,F401,F403
 from .schematics import *  # noqa: E402,F401,F403
 from .plots import *  # noqa: E402,F401,F403
+from .atlas_map import *  # noqa: E402,F401,F403
 from .output import *  # noqa: E402,F401,F403
 
-__all__ = _style.__all__ + schematics.__all__ + plots.__all__ + output.__all__
+__all__ = _style.__all__ + schematics.__all__ + plots.__all__ + atlas_map.__all__ + output.__all__

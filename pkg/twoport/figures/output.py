@@ -7,6 +7,8 @@ import io
 from pathlib import Path
 
 from .. import defaults
+from ..atlas import load_atlas
+from .atlas_map import ATLAS_FILE, ATLAS_PNG, atlas_plot
 from .plots import bound12_plot, bound21_plot, zoh_comparison_plot, zwidth_plot
 from .schematics import (
     fig1_haptic_simulation,
@@ -85,18 +87,25 @@ def write_all(out_dir) -> list[Path]:
     Returns
     -------
     list of pathlib.Path
-        The ten files, in the order of :data:`FILENAMES`.
+        The ten files, in the order of :data:`FILENAMES`; then the atlas figure
+        :data:`~twoport.figures.atlas_map.ATLAS_PNG` when ``out_dir`` holds the
+        stored atlas :data:`~twoport.figures.atlas_map.ATLAS_FILE`.
 
     Notes
     -----
     A file whose bytes would not change is left untouched
     (:func:`write_if_changed`).  The output is deterministic: same library,
-    same bytes.
+    same bytes.  The atlas figure is drawn from the atlas stored beside it
+    (computing one takes minutes: ``make atlas``), so ``--out figures``
+    redraws it and a fresh directory gets the ten figures only.
     """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
-    for name, build in _all_figures():
+    figures = _all_figures()
+    if (out / ATLAS_FILE).is_file():
+        figures.append((ATLAS_PNG, lambda: atlas_plot(load_atlas(out / ATLAS_FILE))))
+    for name, build in figures:
         with style():
             fig = build()
             buffer = io.BytesIO()
