@@ -125,10 +125,10 @@ def test_keys_change_the_parameters():
     s = tw.run_window(
         max_frames=4, events=[(0, _key("K")), (1, _key("b")), (2, _key("d"))], realtime=False
     )["scenario"]
+    # (not the bound's 3950 N s/m: 1.25 x the true loop's smallest b_c for every termination)
     assert s.display == "admittance" and math.isinf(s.m_c)
-    assert s.b_c == pytest.approx(
-        tp.design_admittance(0.1, 1.0, 1e-3, 20.0, 500.0, math.inf).b_c_min
-    )
+    assert s.b_c == pytest.approx(1.25 * tp.sampled.min_stable_b_c(0.1, 1.0, 1e-3, 20.0, 500.0).value)
+    assert s.b_c < 0.05 * tp.design_admittance(0.1, 1.0, 1e-3, 20.0, 500.0, math.inf).b_c_min
     s = tw.run_window(
         max_frames=4, events=[(0, _key("d")), (1, _key("m")), (2, _key("d"))], realtime=False
     )["scenario"]

@@ -28,8 +28,21 @@ One folder, one step per file (each imports only from those before it):
     holds equal to it; :func:`stability_map` for its design map;
 ``plots``
     matplotlib figures and the chapter's animation;
+``coupling_map``
+    the window's map of couplings: the true loop's stable region for the
+    grip and wall, the bound's region, Colgate and Schenkel's limit;
+``recording``
+    a window session as a JSON file (scenario, frame rate, actions per frame);
+``panels``, ``sound``
+    the window's panels (strip chart, force-penetration, contact inset, map)
+    and its optional sound of the force;
 ``window``
-    the pygame window (``python -m twoport.toy``).
+    the pygame window (``python -m twoport.toy``);
+``replay``
+    a recording replayed headless (``python -m twoport.toy --replay FILE``);
+``figure_files``
+    the chapter's figures (the push animation, the window screenshot),
+    written by ``python -m twoport figures``.
 
 pymunk is imported at call time (``pip install 'twoport[toy]'``); matplotlib
 only by ``plots``, pygame only by ``window``.

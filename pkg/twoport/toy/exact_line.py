@@ -221,13 +221,13 @@ def line_trace(m, b, T, k_c, b_c, m_h, b_h, k_h, wall, hand, duration, k_w=None)
     return {"t": t, "x_device": xd, "force": force, "x_proxy": proxy, "x_hand": a}
 
 
-def stability_map(m, b, T, k_c, b_c, m_h, b_h, k_h, k_w=None):
+def stability_map(m, b, T, k_c, b_c, m_h, b_h, k_h, k_w=None, B_e=0.0):
     """Growth rate (1/s) of the true loop in contact on a grid of couplings: the page's design map.
 
     ``rate[i, j] = log(radius)/T`` of :func:`twoport.sampled.closed_loop_poles`
     for the coupling ``(k_c[j], b_c[i])``, the grip ``(m_h, b_h, k_h)`` and
     the environment in contact (``k_w`` None or inf: ``Environment.rigid()``;
-    finite: ``Environment.wall(k_w)``); negative is stable.  The same matrices
+    finite: ``Environment.wall(k_w, B_e)``); negative is stable.  The same matrices
     and pole metrics as ``closed_loop_poles``, with the plant discretised
     once for the whole grid and the eigenvalues computed in one batch.
 
@@ -243,6 +243,9 @@ def stability_map(m, b, T, k_c, b_c, m_h, b_h, k_h, k_w=None):
     m_h, b_h, k_h : float >= 0
         The grip.
     k_w : float in (0, inf] or None
+    B_e : float >= 0
+        The wall's damper beyond the trapezoidal spring's own (N s/m; the
+        toy's penalty wall ``b_w`` is ``B_e = b_w - k_w T/2``).
 
     Returns
     -------
@@ -255,7 +258,7 @@ def stability_map(m, b, T, k_c, b_c, m_h, b_h, k_h, k_w=None):
     env = (
         Environment.rigid()
         if k_w is None or math.isinf(v.positive_or_inf("k_w", k_w, "N/m"))
-        else Environment.wall(k_w)
+        else Environment.wall(k_w, v.nonnegative("B_e", B_e, "N s/m"))
     )
     ifaces = [
         ImpedanceInterface(m, b, T, float(kc), float(bc)) for bc in b_c for kc in k_c

@@ -1,35 +1,40 @@
 """The desktop toy: ``python -m twoport.toy`` opens a pygame window; the mouse is the hand.
 
 The physics and the controller are :class:`twoport.toy.Engine`, the same
-code :func:`twoport.toy.run` runs headless; this module only moves the
-hand, handles the keys and draws (pixels exist only here).  Each frame
-simulates ``1/fps`` s of the 1 kHz loop (about 17 periods, a fraction of a
-millisecond) and then draws the walls, the device, the proxy and the hand.
+code :func:`twoport.toy.run` runs headless; this module moves the hand,
+handles the keys and draws (pixels exist only here and in
+:mod:`twoport.toy.panels`).  Each frame simulates ``1/fps`` s of the 1 kHz
+loop (about 17 periods) and then draws the scene and the panels.  A frame
+always simulates ``1/fps`` s, however long it took to draw, so a session is
+a deterministic function of its actions per frame: it can be recorded
+(``--record FILE``) and replayed headless (``--replay FILE``,
+:func:`twoport.toy.replay.replay`).
 
-Keys (a help line is shown on screen)
-    ``k`` / ``K``  coupling spring ``k_c`` down / up (x 1.25; impedance display)
-    ``c`` / ``C``  coupling damper ``b_c`` down / up (x 1.25)
-    ``m`` / ``M``  coupling mass ``m_c`` down / up (x 2; admittance display; above 64 kg: a pure
-    damper)
-    ``g``          next grip (:data:`twoport.toy.GRIPS`, a light touch to a stiff grip)
-    ``d``          impedance / admittance display
-    ``e``          rigid / penalty walls
-    ``b``          the library's design coupling for this display (the bound's)
-    ``r``          reset (device and proxy to the hand, controller state cleared)
-    ``Esc``        quit
+Keys (the help lines at the bottom list them)
+    ``k``/``K`` ``k_c``, ``c``/``C`` ``b_c``, ``p``/``P`` ``K_p``, ``i``/``I`` ``K_i``,
+    ``w``/``W`` ``k_w``, ``q``/``Q`` ``b_w``, ``t``/``T`` the period ``T``, ``f``/``F``
+    ``F_max``: down / up by 1.25; ``m``/``M`` ``m_c`` down / up by 2 (above 64 kg: a pure
+    damper); ``g`` next grip; ``e`` rigid / penalty walls; ``d`` impedance / admittance
+    display; ``b`` the bound's coupling ((12) or (21)); ``n`` the window's default coupling
+    (the bound's for the impedance display; for the admittance display 1.25 times the
+    smallest ``b_c`` the true loop holds for every grip and wall of the default family,
+    :func:`twoport.sampled.min_stable_b_c`: the bound's 3950 N s/m makes every motion
+    saturate); ``r`` reset; ``1``-``6`` toggle the panels (strip chart, force-penetration,
+    inset, map, force arrow, buzz band); ``s`` sound; a click on the map sets the coupling;
+    ``Esc`` quits.
 
-The readout shows the parameters, whether the library says the coupling is
-unconditionally stable (the bound (12) or (21)), the exact sampled-data
-verdict for the current grip and walls, and the energy meter (the
-passivity observer at the controller port).
+Sound (off by default) plays the actuator force, held over each period as
+the device feels it, through pygame's mixer, so a 50-170 Hz buzz is heard
+as one; without a mixer (no audio device) the key says so and nothing fails.
 
-For tests and benchmarks the loop runs for ``max_frames`` frames with
-scripted events and ``realtime=False``; set ``SDL_VIDEODRIVER=dummy`` for a
+For tests and benchmarks the loop runs ``max_frames`` frames with scripted
+events and ``realtime=False``; set ``SDL_VIDEODRIVER=dummy`` for a
 window-less run.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import time
@@ -37,40 +42,58 @@ from dataclasses import replace
 
 import numpy as np
 
+from . import panels as P
+from .coupling_map import MapWorker
 from .engine import Engine
+from .line import expected_contact_stiffness
+from .recording import save_recording
 from .scene import GRIPS, PROXY_RADIUS, ROOM, WALLS, Scenario
+from .sound import Sound
 from .verdict import library_verdict
 
-__all__ = ["SIZE", "SCALE", "BACKGROUND", "to_pixels", "to_metres", "run_window", "main"]
+__all__ = [
+    "SIZE",
+    "SCALE",
+    "BACKGROUND",
+    "to_pixels",
+    "to_metres",
+    "default_coupling",
+    "run_window",
+]
 
-#: Window size (pixels).
-SIZE = (960, 640)
-#: Pixels per metre.
-SCALE = 4000.0
+SIZE, SCALE = P.SIZE, P.SCALE
 #: Background colour (RGB).
 BACKGROUND = (250, 250, 250)
-_WALL = (165, 165, 175)
-_DEVICE = (30, 100, 220)
-_PROXY = (240, 140, 20)
-_HAND = (20, 150, 60)
-_COUPLING = (220, 40, 40)
-_TEXT = (20, 20, 20)
+_WALL, _DEVICE, _PROXY, _HAND = (165, 165, 175), (30, 100, 220), (240, 140, 20), (20, 150, 60)
+_COUPLING, _TEXT = (220, 40, 40), (20, 20, 20)
 _HELP = (
-    "mouse: hand | k/K k_c | c/C b_c | m/M m_c | g grip | d display | e walls | b bound's design | "
-    "r reset | Esc quit"
+    "mouse: hand | k/K k_c | c/C b_c | m/M m_c | p/P K_p | i/I K_i | w/W k_w | q/Q b_w | "
+    "t/T T | f/F F_max | g grip | e walls | d display",
+    "b bound's coupling | n default | r reset | 1 strip | 2 F-x | 3 inset | 4 map | 5 arrow | "
+    "6 band | s sound | click map: coupling | Esc quit",
 )
-_DEVICE_PX = 7
-_HAND_PX = 9
+_DEVICE_PX, _HAND_PX = 7, 9
+_UP = 1.25
+_SCALED = {
+    "k": "k_c",
+    "c": "b_c",
+    "p": "K_p",
+    "i": "K_i",
+    "w": "k_w",
+    "q": "b_w",
+    "t": "T",
+    "f": "F_max",
+}
 
 
 def to_pixels(x: float, y: float) -> tuple[int, int]:
     """Window pixel of the point ``(x, y)`` (m; pymunk coordinates, y up)."""
-    return int(round(SIZE[0] / 2 + SCALE * x)), int(round(SIZE[1] / 2 - SCALE * y))
+    return int(round(P.SCENE[2] / 2 + SCALE * x)), int(round(P.SCENE[3] / 2 - SCALE * y))
 
 
 def to_metres(px: float, py: float) -> tuple[float, float]:
     """The point (m) under window pixel ``(px, py)``."""
-    return (px - SIZE[0] / 2) / SCALE, (SIZE[1] / 2 - py) / SCALE
+    return (px - P.SCENE[2] / 2) / SCALE, (P.SCENE[3] / 2 - py) / SCALE
 
 
 def _clamp_to_room(x, y):
@@ -79,29 +102,48 @@ def _clamp_to_room(x, y):
     return min(max(x, x0 + m), x1 - m), min(max(y, y0 + m), y1 - m)
 
 
-class _Toy:
-    """State of the window: the scenario played, the engine, the couplings of both displays."""
+@functools.lru_cache(maxsize=16)
+def _true_loop_b_c(m, b, T, K_p, K_i, m_c):
+    from ..sampled import min_stable_b_c
 
-    def __init__(self, scenario):
+    return 1.25 * min_stable_b_c(m, b, T, K_p, K_i, m_c).value
+
+
+def default_coupling(s: Scenario) -> dict:
+    """The window's default coupling for the display of ``s`` (see the module docstring)."""
+    if s.display == "impedance":
+        return {"k_c": None, "b_c": None}
+    return {"b_c": _true_loop_b_c(s.m, s.b, s.T, s.K_p, s.K_i, s.m_c), "m_c": s.m_c}
+
+
+class _Toy:
+    """State of the window: the scenario, the engine, both displays' couplings, the panels."""
+
+    def __init__(self, scenario, pygame, map_wait=False):
         self.base = scenario
         self.couplings = {"impedance": None, "admittance": None}
         self.scenario = scenario
         self.couplings[scenario.display] = self._coupling_of(scenario)
         self.engine = Engine(scenario)
-        self.hand = scenario.hand[0][1:]
-        self.target = self.hand
+        self.hand = self.target = scenario.hand[0][1:]
         self.carry = 0.0
         self.grip = next((n for n, g in GRIPS.items() if g == scenario.grip), "custom")
-        self.verdict = None
+        self.panels = dict.fromkeys(P.PANELS, True)
+        self.hist = P.History()
+        self.maps = MapWorker()
+        self.maps_small = MapWorker(20, 20)
+        self.map_wait, self.map_cache = map_wait, None
+        self.sound = Sound(pygame)
+        self.status = ""
+        self.last = None  # the last frame's periods (engine records)
+        self.running = True
         self._update_verdict()
 
     @staticmethod
     def _coupling_of(s):
-        return (
-            {"k_c": s.k_c, "b_c": s.b_c}
-            if s.display == "impedance"
-            else {"m_c": s.m_c, "b_c": s.b_c}
-        )
+        if s.display == "impedance":
+            return {"k_c": s.k_c, "b_c": s.b_c}
+        return {"m_c": s.m_c, "b_c": s.b_c}
 
     def _update_verdict(self):
         s = self.scenario
@@ -110,13 +152,21 @@ class _Toy:
         except ValueError as exc:  # pragma: no cover - a parameter the analysis does not take
             self.verdict = str(exc)
 
+    def coupling_map(self):
+        s = self.scenario
+        worker = self.maps if s.display == "impedance" else self.maps_small
+        return worker.get(replace(s, b_w=max(s.b_w, s.k_w * s.T / 2)), wait=self.map_wait)
+
     def set(self, reset=False, **kw):
         """Change scenario parameters (validated by Scenario); keep the motion unless ``reset``."""
+        if "T" in kw:
+            kw["duration"] = kw["T"] * max(1, round(0.5 / kw["T"]))
         try:
             s = replace(self.scenario, **kw)
-        except ValueError:
+        except ValueError as exc:
+            self.status = f"refused: {exc}"
             return False
-        self.scenario = s
+        self.scenario, self.status = s, ""
         self.couplings[s.display] = self._coupling_of(s)
         if reset:
             self.reset()
@@ -127,31 +177,48 @@ class _Toy:
 
     def reset(self):
         x, y = self.hand
+        d = max(self.scenario.duration, 0.5)
         try:
-            start = replace(
-                self.scenario, hand=((0.0, x, y),), duration=max(self.scenario.duration, 0.5)
-            )
+            start = replace(self.scenario, hand=((0.0, x, y),), duration=d)
         except ValueError:  # the hand is over a wall: start again where the scenario started
-            start = replace(
-                self.scenario, hand=(self.base.hand[0],), duration=max(self.scenario.duration, 0.5)
-            )
+            start = replace(self.scenario, hand=(self.base.hand[0],), duration=d)
             self.hand = self.target = start.hand[0][1:]
         self.engine = Engine(start)
 
-    def key(self, event, pygame):
-        ch = getattr(event, "unicode", "") or ""
-        if not ch:
-            name = pygame.key.name(event.key) if hasattr(event, "key") else ""
-            ch = (
-                name.upper()
-                if (getattr(event, "mod", 0) & pygame.KMOD_SHIFT) and len(name) == 1
-                else name
-            )
+    def act(self, action):
+        """Apply one action: ``('motion', px, py)``, ``('click', px, py)``, ``('key', ch)``."""
+        kind = action[0]
+        if kind == "quit" or action == ("key", "escape"):
+            self.running = False
+        elif kind == "motion":
+            px, py = action[1:]
+            if px < P.SCENE[2] and py < P.SCENE[3]:  # over a panel the hand stays where it is
+                self.target = _clamp_to_room(*to_metres(px, py))
+        elif kind == "click":
+            self.click(action[1:])
+        elif kind == "key":
+            self.key(action[1])
+
+    def click(self, pos):
+        if not self.panels["map"]:
+            return
+        c = P.map_coupling_at(self.coupling_map(), pos)
+        if c is None:
+            return
+        if self.scenario.display == "impedance":
+            self.set(k_c=c[0], b_c=c[1])
+        else:
+            self.set(m_c=c[0], b_c=c[1])
+
+    def key(self, ch):
         s = self.scenario
-        if ch in ("k", "K") and s.display == "impedance":
-            self.set(k_c=s.k_c * (1.25 if ch == "K" else 0.8))
-        elif ch in ("c", "C"):
-            self.set(b_c=s.b_c * (1.25 if ch == "C" else 0.8))
+        low = ch.lower()
+        if low in _SCALED and len(ch) == 1:
+            name = _SCALED[low]
+            if name == "k_c" and s.display != "impedance":
+                return
+            f = _UP if ch.isupper() else 1 / _UP
+            self.set(**{name: getattr(s, name) * f})
         elif ch in ("m", "M") and s.display == "admittance":
             if ch == "m":
                 m_c = 64.0 if math.isinf(s.m_c) else s.m_c / 2
@@ -167,7 +234,11 @@ class _Toy:
             self.set(m_h=g.m_h, b_h=g.b_h, k_h=g.k_h)
         elif ch == "d":
             new = "admittance" if s.display == "impedance" else "impedance"
-            c = self.couplings[new] or {}
+            c = self.couplings[new] or (
+                {"k_c": None, "b_c": None}
+                if new == "impedance"
+                else default_coupling(replace(s, display=new, b_c=1.0))
+            )
             if new == "impedance":
                 self.set(display=new, k_c=c.get("k_c"), b_c=c.get("b_c"))
             else:
@@ -179,14 +250,19 @@ class _Toy:
                 self.set(k_c=None, b_c=None)
             else:
                 self.set(b_c=None, m_c=math.inf)
+        elif ch == "n":
+            self.set(**default_coupling(s))
         elif ch == "r":
             self.reset()
+        elif ch in "123456" and len(ch) == 1:
+            name = P.PANELS[int(ch) - 1]
+            self.panels[name] = not self.panels[name]
+        elif ch == "s":
+            self.status = self.sound.toggle()
 
-    def frame(self, fps, hand_speed):
+    def frame(self, fps, hand_speed, trace=None):
         """Simulate one frame (1/fps s): the hand moves toward the mouse, at most ``hand_speed``
-
-        m/s.
-        """
+        m/s; the frame's periods go to the panels (and to ``trace``, a list, if given)."""
         T = self.scenario.T
         self.carry += 1.0 / (fps * T)
         n = int(self.carry + 1e-9)
@@ -194,16 +270,43 @@ class _Toy:
         if n == 0:
             return
         x0, y0 = self.hand
-        tx, ty = self.target
-        dx, dy = tx - x0, ty - y0
+        dx, dy = self.target[0] - x0, self.target[1] - y0
         d = math.hypot(dx, dy)
         lim = hand_speed * n * T
         if d > lim:
             dx, dy = dx * lim / d, dy * lim / d
-        x1, y1 = x0 + dx, y0 + dy
         f = np.linspace(0.0, 1.0, n + 1)
-        self.engine.advance((x0 + f * dx).tolist(), (y0 + f * dy).tolist())
-        self.hand = (x1, y1)
+        rec = []
+        t0 = self.engine.t
+        self.engine.advance((x0 + f * dx).tolist(), (y0 + f * dy).tolist(), record=rec)
+        self.hand = (x0 + dx, y0 + dy)
+        if not rec:
+            return
+        if trace is not None:
+            trace.extend((t0 + k * T,) + r for k, r in enumerate(rec))
+        a = np.array(rec, dtype=float)
+        walls, flt = self.engine.walls, self.engine.filter
+        pen = np.empty(len(a))
+        for k, (xd, yd) in enumerate(a[:, 0:2]):
+            q = walls.point_query_nearest((xd, yd), 2 * PROXY_RADIUS, flt)
+            pen[k] = PROXY_RADIUS - q.distance if q is not None else -PROXY_RADIUS
+        F = np.hypot(a[:, 8], a[:, 9])
+        self.hist.add(np.maximum(pen, 0.0), F, a[:, 12], a[:, 13] > 0)
+        self.last = a
+        self.sound.feed(a[:, 8], T)
+
+
+def _inset_geometry(toy):
+    st = toy.engine.state()
+    xp, xd = st["x_proxy"], st["x_device"]
+    q = toy.engine.walls.point_query_nearest(xp, 0.03, toy.engine.filter)
+    if q is not None and q.distance > -PROXY_RADIUS:
+        focus, n = (q.point.x, q.point.y), (-q.gradient.x, -q.gradient.y)
+    else:
+        focus, n = xd, (1.0, 0.0)
+    pos = toy.last[:, 0:2] if toy.last is not None else np.array([xd])
+    along = pos @ np.array(n)
+    return focus, n, xp, xd, tuple(pos[np.argmin(along)]), tuple(pos[np.argmax(along)])
 
 
 def _draw(screen, font, toy, pygame, fps_now):
@@ -211,30 +314,66 @@ def _draw(screen, font, toy, pygame, fps_now):
     for verts in WALLS.values():
         pygame.draw.polygon(screen, _WALL, [to_pixels(x, y) for x, y in verts])
     st = toy.engine.state()
-    dev = to_pixels(*st["x_device"])
-    prx = to_pixels(*st["x_proxy"])
-    hand = to_pixels(*st["x_hand"])
+    dev, prx, hand = (to_pixels(*st[k]) for k in ("x_device", "x_proxy", "x_hand"))
+    if toy.panels["band"] and toy.last is not None:  # the device's positions over the frame
+        pts = [to_pixels(x, y) for x, y in toy.last[:, 0:2]]
+        if len(pts) >= 2:
+            pygame.draw.lines(screen, (150, 185, 245), False, pts, 5)
     pygame.draw.line(screen, _HAND, hand, dev, 2)
     pygame.draw.line(screen, _COUPLING, dev, prx, 2)
     pygame.draw.circle(screen, _PROXY, prx, max(2, int(round(PROXY_RADIUS * SCALE))), 3)
     pygame.draw.circle(screen, _DEVICE, dev, _DEVICE_PX)
     pygame.draw.circle(screen, _HAND, hand, _HAND_PX, 2)
-    pygame.draw.line(
-        screen, _HAND, (hand[0] - _HAND_PX - 4, hand[1]), (hand[0] + _HAND_PX + 4, hand[1]), 1
-    )
-    pygame.draw.line(
-        screen, _HAND, (hand[0], hand[1] - _HAND_PX - 4), (hand[0], hand[1] + _HAND_PX + 4), 1
-    )
+    for a, b in (((-1, 0), (1, 0)), ((0, -1), (0, 1))):
+        r = _HAND_PX + 4
+        pygame.draw.line(
+            screen,
+            _HAND,
+            (hand[0] + a[0] * r, hand[1] + a[1] * r),
+            (hand[0] + b[0] * r, hand[1] + b[1] * r),
+            1,
+        )
+    F = st["F_device"]
+    if toy.panels["arrow"]:  # the actuator's force on the device is -F_d
+        P.draw_arrow(screen, pygame, dev, (-F[0], -F[1]))
+        screen.blit(
+            font.render(f"arrow: force on the device, {P.ARROW_PX_PER_N:g} px/N", True, _TEXT),
+            (10, 4 + 18 * 5),
+        )
+    _readout(screen, font, toy, st, fps_now)
+    if toy.panels["strip"]:
+        P.draw_strip(screen, pygame, font, toy.hist, toy.scenario.F_max)
+    s = toy.scenario
+    if toy.panels["fx"]:
+        k_name, k = ("k_c", s.k_c) if s.display == "impedance" else ("K_i", s.K_i)
+        k_w = math.inf if s.environment == "rigid" else s.k_w
+        P.draw_fx(
+            screen,
+            pygame,
+            font,
+            toy.hist,
+            expected_contact_stiffness(k, k_w) if k > 0 else 0.0,
+            k_name,
+        )
+    if toy.panels["inset"]:
+        P.draw_inset(screen, pygame, font, *_inset_geometry(toy), band=toy.panels["band"])
+    if toy.panels["map"]:
+        point = (s.k_c, s.b_c) if s.display == "impedance" else (s.m_c, s.b_c)
+        toy.map_cache = P.draw_map(screen, pygame, font, toy.coupling_map(), point, toy.map_cache)
+    for i, line in enumerate(_HELP):
+        screen.blit(font.render(line, True, _TEXT), (10, SIZE[1] - 38 + 18 * i))
+
+
+def _readout(screen, font, toy, st, fps_now):
     s = toy.scenario
     if s.display == "impedance":
-        coupling = (
-            f"impedance display, spring-damper (8): k_c = {s.k_c:.4g} N/m, b_c = {s.b_c:.4g} N s/m"
-        )
+        coupling = f"impedance display (8): k_c = {s.k_c:.4g} N/m, b_c = {s.b_c:.4g} N s/m"
         bound = "(12)"
     else:
         mc = "inf (pure damper)" if math.isinf(s.m_c) else f"{s.m_c:.3g} kg"
         coupling = (
-            f"admittance display, PI (13) + mass-damper (17): m_c = {mc}, b_c = {s.b_c:.4g} N s/m"
+            f"admittance display, PI K_p = {s.K_p:.3g} N s/m, K_i = {s.K_i:.3g} N/m (13) "
+            f"+ (17): m_c = {mc}, b_c = {s.b_c:.4g} N s/m"
         )
         bound = "(21)"
     walls = (
@@ -242,37 +381,49 @@ def _draw(screen, font, toy, pygame, fps_now):
         if s.environment == "rigid"
         else f"penalty walls k_w = {s.k_w:.3g} N/m, b_w = {s.b_w:.3g} N s/m"
     )
-    grip = f"grip '{toy.grip}': m_h = {s.m_h:g} kg, b_h = {s.b_h:g} N s/m, k_h = {s.k_h:g} N/m"
+    grip = (
+        f"grip '{toy.grip}': m_h = {s.m_h:g} kg, b_h = {s.b_h:g} N s/m, k_h = {s.k_h:g} N/m"
+        f" | T = {s.T * 1e3:.4g} ms, F_max = {s.F_max:.3g} N"
+    )
     lv = toy.verdict
     if isinstance(lv, str):
         lib = lv
     else:
         lib = (
-            f"bound {bound}: "
-            f"{'unconditionally stable' if lv.bound else 'NOT unconditionally stable'}"
-            " | exact loop, "
-            f"this grip and walls: {'stable' if lv.exact else 'UNSTABLE'} "
+            f"bound {bound}: {'unconditionally stable' if lv.bound else 'NOT uncond. stable'}"
+            f" | exact loop, this grip and walls: {'stable' if lv.exact else 'UNSTABLE'} "
             f"(|z| = {max(lv.contact_radius, lv.free_radius):.5f})"
         )
     E = st["energy"]
     meter = (
-        f"energy into the controller {E * 1e3:+8.3f} mJ | "
-        f"|F_d| = {math.hypot(*st['F_device']):5.2f} N"
-        f"{' SATURATED' if st['saturated'] else ''} | t = {st['t']:6.2f} s"
-        + (f" | {fps_now:4.0f} fps" if fps_now is not None else "")
+        f"energy into the controller {E * 1e3:+8.3f} mJ | |F_d| = "
+        f"{math.hypot(*st['F_device']):5.2f} N{' SATURATED' if st['saturated'] else ''} | "
+        f"t = {st['t']:6.2f} s" + (f" | {fps_now:4.0f} fps" if fps_now is not None else "")
     )
-    for i, line in enumerate((coupling + " | " + walls, grip, lib, meter)):
-        screen.blit(font.render(line, True, _TEXT), (10, 4 + 18 * i))
-    screen.blit(font.render(_HELP, True, _TEXT), (10, SIZE[1] - 22))
-    # the energy meter as a bar: green while the controller has absorbed energy, red once it has
-    # generated some
-    x0, y0 = SIZE[0] - 210, SIZE[1] - 48
-    pygame.draw.rect(screen, (200, 200, 200), (x0, y0, 200, 12), 1)
-    frac = max(-1.0, min(1.0, math.copysign(math.log10(1.0 + abs(E) * 1e4) / 3.0, E)))
-    w = int(round(100 * abs(frac)))
-    col = (40, 170, 60) if E >= 0 else (220, 40, 40)
-    pygame.draw.rect(screen, col, (x0 + 100, y0, w, 12) if E >= 0 else (x0 + 100 - w, y0, w, 12))
-    pygame.draw.line(screen, _TEXT, (x0 + 100, y0 - 2), (x0 + 100, y0 + 13), 1)
+    lines = (coupling + " | " + walls, grip, lib, meter, toy.status)
+    for i, line in enumerate(lines):
+        if line:
+            screen.blit(font.render(line, True, _TEXT), (10, 4 + 18 * i))
+
+
+def _action(ev, pygame):
+    """The action a pygame event asks for, or None."""
+    if ev.type == pygame.QUIT:
+        return ("quit",)
+    if ev.type == pygame.MOUSEMOTION:
+        return ("motion", int(ev.pos[0]), int(ev.pos[1]))
+    if ev.type == pygame.MOUSEBUTTONDOWN and getattr(ev, "button", 1) == 1:
+        return ("click", int(ev.pos[0]), int(ev.pos[1]))
+    if ev.type == pygame.KEYDOWN:
+        if ev.key == pygame.K_ESCAPE:
+            return ("key", "escape")
+        ch = getattr(ev, "unicode", "") or ""
+        if not ch:
+            name = pygame.key.name(ev.key)
+            shift = getattr(ev, "mod", 0) & pygame.KMOD_SHIFT
+            ch = name.upper() if shift and len(name) == 1 else name
+        return ("key", ch) if ch else None
+    return None
 
 
 def run_window(
@@ -283,6 +434,9 @@ def run_window(
     fps: int = 60,
     realtime: bool = True,
     hand_speed: float = 0.5,
+    actions=(),
+    record=None,
+    trace=None,
 ) -> dict:
     """Open the toy's window and run its loop (needs pygame).
 
@@ -293,25 +447,34 @@ def run_window(
         stiffest coupling (12), a firm grip, rigid walls, the hand at the
         box's centre-left).  Its waypoints after the first are not used: the
         mouse is the hand.
-    max_frames : int, optional
+    max_frames : int >= 1, optional
         Stop after this many frames (default: run until the window is closed or Esc).
     events : iterable of (frame, pygame.event.Event)
         Events posted at the start of the given frame (tests drive the window with them).
     screenshot : path, optional
         Save the window to this PNG file when the loop ends.
-    fps : int
+    fps : int in [1, 1000]
         Frames per second; each frame simulates ``1/fps`` s.
     realtime : bool
-        Wait for the frame clock (``False``: run as fast as possible, for tests and benchmarks).
-    hand_speed : float
+        Wait for the frame clock and compute the coupling map in the
+        background (``False``: as fast as possible, each map computed when
+        asked for; for tests, replays and benchmarks).
+    hand_speed : float > 0
         Largest speed (m/s) at which the hand follows the mouse.
+    actions : iterable of (frame, kind, *args)
+        Actions applied at the start of their frame (a recording's,
+        :func:`twoport.toy.replay.replay`).
+    record : path, optional
+        Write the session to this JSON file at the end (:mod:`twoport.toy.recording`).
+    trace : path, optional
+        Write every period's engine sample to this CSV file at the end.
 
     Returns
     -------
     dict
         ``frames``, ``seconds`` (wall-clock), ``fps`` (frames per wall-clock second),
         ``sim_time`` (s simulated), ``scenario`` (the final parameters), ``state`` (the engine's
-        last sample).
+        last sample), ``panels`` (which are on).
     """
     os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
     try:
@@ -332,7 +495,7 @@ def run_window(
         raise ValueError(f"fps must be an integer in [1, 1000], got {fps!r}")
     if not (isinstance(hand_speed, (int, float)) and 0 < hand_speed < math.inf):
         raise ValueError(f"hand_speed must be in (0, inf) m/s, got {hand_speed!r}")
-    scheduled = {}
+    scheduled, planned = {}, {}
     for item in events:
         try:
             frame, ev = item
@@ -341,7 +504,10 @@ def run_window(
                 f"events must be (frame, pygame.event.Event) pairs, got {item!r}"
             ) from None
         scheduled.setdefault(int(frame), []).append(ev)
-    toy = _Toy(scenario)
+    for a in actions:
+        planned.setdefault(int(a[0]), []).append(tuple(a[1:]))
+    toy = _Toy(scenario, pygame, map_wait=not realtime)
+    log, periods = [], ([] if trace is not None else None)
     try:
         try:
             pygame.display.init()
@@ -353,24 +519,19 @@ def run_window(
                 "SDL_VIDEODRIVER=dummy"
             ) from exc
         pygame.display.set_caption("twoport toy: push the device against the walls (Esc quits)")
-        font = pygame.font.Font(None, 20)
+        font = pygame.font.Font(None, 18)
         clock = pygame.time.Clock()
         frames, t_start = 0, time.perf_counter()
         fps_now = float(fps) if realtime else None
-        running = True
-        while running and (max_frames is None or frames < max_frames):
+        while toy.running and (max_frames is None or frames < max_frames):
             for ev in scheduled.get(frames, ()):
                 pygame.event.post(ev)
-            for ev in pygame.event.get():
-                if ev.type == pygame.QUIT or (
-                    ev.type == pygame.KEYDOWN and ev.key == pygame.K_ESCAPE
-                ):
-                    running = False
-                elif ev.type == pygame.MOUSEMOTION:
-                    toy.target = _clamp_to_room(*to_metres(*ev.pos))
-                elif ev.type == pygame.KEYDOWN:
-                    toy.key(ev, pygame)
-            toy.frame(fps, hand_speed)
+            todo = list(planned.get(frames, ()))
+            todo += [a for a in (_action(ev, pygame) for ev in pygame.event.get()) if a]
+            for a in todo:
+                log.append((frames,) + a)
+                toy.act(a)
+            toy.frame(fps, hand_speed, periods)
             _draw(screen, font, toy, pygame, fps_now)
             pygame.display.flip()
             frames += 1
@@ -382,45 +543,34 @@ def run_window(
         seconds = time.perf_counter() - t_start
         if screenshot is not None:
             pygame.image.save(screen, os.fspath(screenshot))
+        st = toy.engine.state()
+        if record is not None:
+            final = {k: st[k] for k in ("t", "x_device", "v_device", "x_proxy", "energy")}
+            save_recording(record, scenario, fps, hand_speed, frames, log, final)
+        if trace is not None:
+            _write_trace(trace, periods)
         return {
             "frames": frames,
             "seconds": seconds,
             "fps": frames / seconds if seconds > 0 else math.inf,
             "sim_time": toy.engine.t,
             "scenario": toy.scenario,
-            "state": toy.engine.state(),
+            "state": st,
+            "panels": dict(toy.panels),
         }
     finally:
+        if toy.sound.ok:
+            pygame.mixer.quit()
         pygame.display.quit()
         pygame.font.quit()
 
 
-def main(argv=None) -> int:  # pragma: no cover - interactive
-    """Entry point of ``python -m twoport.toy``: open the window (needs a display, or
+_COLUMNS = "t,x_d,y_d,v_x,v_y,x_e,y_e,r_x,r_y,F_x,F_y,Fh_x,Fh_y,energy,contact,saturated"
 
-    ``SDL_VIDEODRIVER=dummy``).
-    """
-    import argparse
 
-    p = argparse.ArgumentParser(
-        prog="python -m twoport.toy", description="Push a haptic device against virtual walls."
-    )
-    p.add_argument("--display", choices=("impedance", "admittance"), default="impedance")
-    p.add_argument("--environment", choices=("rigid", "penalty"), default="rigid")
-    p.add_argument("--grip", choices=list(GRIPS), default="firm")
-    p.add_argument("--frames", type=int, default=None, help="stop after this many frames")
-    p.add_argument("--screenshot", default=None, help="save the window to this PNG at the end")
-    a = p.parse_args(argv)
-    g = GRIPS[a.grip]
-    s = Scenario(
-        display=a.display,
-        environment=a.environment,
-        m_h=g.m_h,
-        b_h=g.b_h,
-        k_h=g.k_h,
-        hand=((0.0, -0.02, 0.0),),
-        duration=0.5,
-    )
-    out = run_window(s, max_frames=a.frames, screenshot=a.screenshot)
-    print(f"{out['frames']} frames, {out['sim_time']:.2f} s simulated, {out['fps']:.1f} fps")
-    return 0
+def _write_trace(path, periods):
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(_COLUMNS + "\n")
+        for row in periods:
+            f.write(",".join(repr(float(c)) if i < 14 else str(int(c)) for i, c in enumerate(row)))
+            f.write("\n")
