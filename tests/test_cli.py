@@ -414,5 +414,6 @@ def test_figures_subcommand(tmp_path):
     assert set(r) == {"written"} and r["written"]
     for p in r["written"]:
         assert os.path.dirname(os.path.abspath(p)) == str(tmp_path)
-        with open(p, "rb") as f:
-            assert f.read(8) == b"\x89PNG\r\n\x1a\n"
+        with open(p, "rb") as f:  # the PNGs, and the toy chapter's animated GIF
+            head = f.read(8)
+        assert head == b"\x89PNG\r\n\x1a\n" or (p.endswith(".gif") and head[:6] == b"GIF89a")

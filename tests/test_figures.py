@@ -150,7 +150,8 @@ def test_regenerating_gives_identical_bytes(generated, tmp_path):
     _, first = generated
     result = run(["figures", "--out", str(tmp_path / "again")])
     second = [Path(p) for p in result["written"]]
-    assert [p.name for p in second] == EXPECTED_NAMES
+    # the CLI also writes the toy chapter's figures (twoport.toy.figure_files), after these
+    assert [p.name for p in second] == EXPECTED_NAMES + ["toy_push.gif", "toy_window.png"]
     for a, b in zip(first, second):
         assert Path(a).read_bytes() == b.read_bytes(), b.name
 

@@ -19,7 +19,7 @@ PKG = Path(__file__).resolve().parents[1] / "pkg" / "twoport"
 #: Import order, lowest layer first, as dotted names below ``twoport`` (a subpackage's
 #: ``__init__`` is the subpackage's name and comes after its modules):
 #: two-port algebra and Llewellyn -> discretisation -> device, displays, couplings ->
-#: design, Z-width -> the sampled-data loop -> figures, CLI, toy.
+#: design, Z-width -> the sampled-data loop -> figures, toy, CLI.
 ORDER = [
     "_optional",
     "_validate",
@@ -49,7 +49,6 @@ ORDER = [
     "figures.plots",
     "figures.output",
     "figures",
-    "cli",
     # the toy: scene -> the one engine -> verdicts -> runs -> the 1-D analysis -> plots, window
     "toy.scene",
     "toy.engine",
@@ -58,14 +57,18 @@ ORDER = [
     "toy.line",
     "toy.exact_line",
     "toy.plots",
+    "toy.pop_through",
     "toy.coupling_map",
     "toy.recording",
     "toy.panels",
     "toy.sound",
     "toy.window",
     "toy.replay",
+    "toy.figure_files",
     "toy.__main__",
     "toy",
+    # the command line reaches every layer (``figures`` writes the toy chapter's figures too)
+    "cli",
     "__main__",
 ]
 

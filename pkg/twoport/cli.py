@@ -6,7 +6,7 @@ Prints one JSON object on stdout, SI units, frequencies in Hz::
     python -m twoport design admittance --m M --b B --T T --k-p KP --k-i KI --m-c MC
     python -m twoport check impedance --m M --b B --T T --k-c KC --b-c BC
     python -m twoport check admittance --m M --b B --T T --k-p KP --k-i KI --m-c MC --b-c BC
-    python -m twoport figures [--out DIR]
+    python -m twoport figures [--out DIR]   (with the toy extra: also the toy chapter's figures)
 
 ``worst_frequency_hz`` is where the bound is tight (0 when only as w -> 0).
 An unbounded value (``b_c_max``, ``m_c = inf``, the ``eta_min`` of a unilateral
@@ -28,6 +28,7 @@ A closed stdout (``| head -c0``) ends the program quietly with exit code 1
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import math
 import os
@@ -238,7 +239,12 @@ def _figures(out):
     from .figures import write_all
 
     try:
-        return [str(p) for p in write_all(path)]
+        written = write_all(path)
+        if importlib.util.find_spec("pymunk") and importlib.util.find_spec("pygame"):
+            from .toy.figure_files import write_toy_figures  # the toy chapter's GIF and screenshot
+
+            written += write_toy_figures(path)
+        return [str(p) for p in written]
     except OSError as e:
         raise UsageError(f"--out {out!r}: writing a figure failed: {e.strerror}") from None
 

@@ -28,6 +28,9 @@ One folder, one step per file (each imports only from those before it):
     holds equal to it; :func:`stability_map` for its design map;
 ``plots``
     matplotlib figures and the chapter's animation;
+``pop_through``
+    :func:`pop_through_scenario`: a penalty wall lets the proxy pop through
+    the thin slanted wall, the god-object does not;
 ``coupling_map``
     the window's map of couplings: the true loop's stable region for the
     grip and wall, the bound's region, Colgate and Schenkel's limit;
@@ -72,6 +75,7 @@ from .scene import (
     contact_stiffness,
     push_scenario,
 )
+from .pop_through import pop_through_scenario, slant_side
 from .trace import Trace, contact_run, run
 from .verdict import SETTLE_SPEED, VERDICTS, LibraryVerdict, judge, library_verdict
 
@@ -97,6 +101,8 @@ __all__ = [
     "Trace",
     "run",
     "contact_run",
+    "pop_through_scenario",
+    "slant_side",
     "BoundCoupling",
     "couplings_at_fractions",
     "contact_poles",
