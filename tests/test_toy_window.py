@@ -5,6 +5,7 @@ events; the screenshot must show the walls, the device, the proxy and the
 hand where the geometry (twoport.toy.WALLS, to_pixels) puts them.
 """
 
+import dataclasses
 import math
 import os
 import subprocess
@@ -127,7 +128,9 @@ def test_keys_change_the_parameters():
     )["scenario"]
     # (not the bound's 3950 N s/m: 1.25 x the true loop's smallest b_c for every termination)
     assert s.display == "admittance" and math.isinf(s.m_c)
-    assert s.b_c == pytest.approx(1.25 * tp.sampled.min_stable_b_c(0.1, 1.0, 1e-3, 20.0, 500.0).value)
+    assert s.b_c == pytest.approx(
+        1.25 * tp.sampled.min_stable_b_c(0.1, 1.0, 1e-3, 20.0, 500.0).value
+    )
     assert s.b_c < 0.05 * tp.design_admittance(0.1, 1.0, 1e-3, 20.0, 500.0, math.inf).b_c_min
     s = tw.run_window(
         max_frames=4, events=[(0, _key("d")), (1, _key("m")), (2, _key("d"))], realtime=False
@@ -193,3 +196,172 @@ def test_python_m_twoport_toy_opens_the_window(tmp_path):
     )
     assert r.returncode == 0, r.stderr
     assert "5 frames" in r.stdout and shot.exists()
+
+
+# ------------------------------------------------------------------ panels, controls, replay
+from twoport.toy import panels as tpn  # noqa: E402
+from twoport.toy.coupling_map import coupling_map  # noqa: E402
+from twoport.toy.figure_files import TOUR  # noqa: E402
+from twoport.toy.recording import load_recording  # noqa: E402
+from twoport.toy.replay import replay  # noqa: E402
+
+
+def _region(img, name):
+    x, y, w, h = tpn.LAYOUT[name]
+    return img[y + 1 : y + h - 1, x + 1 : x + w - 1].astype(int)
+
+
+def _shot(tmp_path, name, **kw):
+    path = tmp_path / f"{name}.png"
+    out = tw.run_window(realtime=False, screenshot=path, **kw)
+    return out, _load(path)
+
+
+PUSH = [(0, _motion(ts.PUSH_FACE_X - 0.01, 0.0)), (25, _motion(ts.PUSH_FACE_X + 0.0003, 0.0))]
+
+
+def test_every_panel_is_drawn_and_a_key_hides_it(tmp_path):
+    out, on = _shot(tmp_path, "on", max_frames=70, events=PUSH)
+    assert all(out["panels"].values())
+    keys = [(0, _key(c)) for c in "1234"]
+    out, off = _shot(tmp_path, "off", max_frames=70, events=PUSH + keys)
+    assert not any(out["panels"][p] for p in ("strip", "fx", "inset", "map"))
+    for name in ("strip", "fx", "inset", "map"):
+        shown, hidden = _region(on, name), _region(off, name)
+        # drawn: more than a few hundred pixels of ink; hidden: background only
+        ink = np.abs(shown - np.array(tw.BACKGROUND)).sum(axis=-1) > 60
+        assert np.count_nonzero(ink) > 300, name
+        assert np.all(np.abs(hidden - np.array(tw.BACKGROUND)).sum(axis=-1) == 0), name
+
+
+def test_panels_change_with_the_state(tmp_path):
+    """Free space against a push into the block: the strip chart, the force-penetration plot and
+    the inset differ; raising k_c moves the operating point on the map."""
+    _, free = _shot(tmp_path, "free", max_frames=70, events=[(0, _motion(-0.01, 0.02))])
+    _, push = _shot(tmp_path, "push", max_frames=70, events=PUSH)
+    for name in ("strip", "fx", "inset"):
+        assert np.count_nonzero(np.any(_region(free, name) != _region(push, name), axis=-1)) > 200
+    # the force-penetration trace (red) exists only with contact
+    red = np.array(tpn._FORCE)
+    assert not np.any(np.abs(_region(free, "fx") - red).sum(axis=-1) < 30)
+    assert np.count_nonzero(np.abs(_region(push, "fx") - red).sum(axis=-1) < 30) > 20
+    # the inset: the device's rim (blue) is drawn inside the wall's grey when pressed
+    _, stiffer = _shot(tmp_path, "K", max_frames=70, events=PUSH + [(60, _key("K"))] * 4)
+    diff = np.any(_region(push, "map") != _region(stiffer, "map"), axis=-1)
+    assert 50 < np.count_nonzero(diff) < 5000  # the operating point moved, the map stayed
+
+
+def test_map_agrees_with_the_library_verdict():
+    """The map's stable cells are where twoport.toy.library_verdict finds the exact loop stable."""
+    for s in (
+        ts.Scenario(m_h=0.05, b_h=1.0, k_h=100.0),
+        ts.Scenario(environment="penalty", k_w=8366.0, b_w=8366.0e-3 / 2, m_h=0, b_h=0, k_h=1e5),
+    ):
+        cmap = coupling_map(s)
+        rng = np.random.default_rng(3)
+        for i, j in zip(rng.integers(0, len(cmap.b_c), 12), rng.integers(0, len(cmap.x), 12)):
+            lv = ts.library_verdict(
+                dataclasses.replace(s, k_c=float(cmap.x[j]), b_c=float(cmap.b_c[i]))
+            )
+            assert (cmap.rate[i, j] < 0) == lv.exact, (cmap.x[j], cmap.b_c[i])
+        # the bound's design point lies on the bound's region's edge, and (12) holds inside it
+        k, b = cmap.bound_point
+        assert tp.check_impedance(s.m, s.b, s.T, 0.99 * k, b).unconditionally_stable
+    s = ts.Scenario(display="admittance", b_c=80.0, m_h=0.3, b_h=10.0, k_h=2000.0)
+    cmap = coupling_map(s, 8, 8)
+    for i, j in [(0, 7), (4, 7), (7, 7), (5, 2), (2, 5)]:
+        lv = ts.library_verdict(
+            dataclasses.replace(s, m_c=float(cmap.x[j]), b_c=float(cmap.b_c[i]))
+        )
+        assert (cmap.rate[i, j] < 0) == lv.exact
+    assert cmap.bound_point == (math.inf, pytest.approx(3950.0, rel=1e-6))
+
+
+def test_a_click_on_the_map_sets_the_coupling():
+    s = ts.Scenario(hand=((0.0, -0.02, 0.0),), duration=0.5)
+    cmap = coupling_map(s)
+    ax, ay, aw, ah = tpn._map_axes()
+    pos = (ax + aw // 3, ay + ah // 2)
+    want = tpn.map_coupling_at(cmap, pos)
+    click = pygame.event.Event(pygame.MOUSEBUTTONDOWN, pos=pos, button=1)
+    got = tw.run_window(s, max_frames=3, events=[(1, click)], realtime=False)["scenario"]
+    assert (got.k_c, got.b_c) == pytest.approx(want)
+    # the click's coupling is drawn where it was clicked (to a pixel)
+    assert float(tpn._frac(cmap.x, got.k_c)) * aw + ax == pytest.approx(pos[0], abs=1.0)
+    assert ay + ah - float(tpn._frac(cmap.b_c, got.b_c)) * ah == pytest.approx(pos[1], abs=1.0)
+    # the admittance map's last column is the pure damper
+    sa = ts.Scenario(display="admittance", b_c=80.0)
+    ca = coupling_map(sa, 20, 20)
+    assert tpn.map_coupling_at(ca, (ax + aw - 2, ay + ah // 2))[0] == math.inf
+    assert tpn.map_coupling_at(ca, (ax - 5, ay)) is None
+
+
+@pytest.mark.parametrize(
+    "ch, name", [("p", "K_p"), ("i", "K_i"), ("w", "k_w"), ("q", "b_w"), ("t", "T"), ("f", "F_max")]
+)
+def test_every_parameter_has_a_key(ch, name):
+    s0 = ts.Scenario(display="admittance", b_c=80.0, hand=((0.0, -0.02, 0.0),), duration=0.5)
+    up = tw.run_window(s0, max_frames=2, events=[(0, _key(ch.upper()))], realtime=False)
+    down = tw.run_window(s0, max_frames=2, events=[(0, _key(ch))], realtime=False)
+    assert getattr(up["scenario"], name) == pytest.approx(1.25 * getattr(s0, name))
+    assert getattr(down["scenario"], name) == pytest.approx(getattr(s0, name) / 1.25)
+
+
+def test_a_refused_parameter_keeps_the_scenario():
+    """T up with the stiff grip: the substep no longer resolves the grip; the window says so."""
+    g = ts.GRIPS["stiff"]
+    s0 = ts.Scenario(hand=((0.0, -0.02, 0.0),), duration=0.5, m_h=g.m_h, b_h=g.b_h, k_h=g.k_h)
+    out = tw.run_window(s0, max_frames=2, events=[(0, _key("T"))] * 20, realtime=False)
+    T_max = 8 * math.sqrt(s0.mass / s0.k_h)  # substeps * h with omega_h h = 1
+    assert T_max / 1.25 < out["scenario"].T <= T_max  # the steps beyond were refused
+    assert out["status"].startswith("refused: k_h must be <=")
+
+
+def test_replay_is_identical_to_its_recording(tmp_path):
+    rec, csv1, png1 = tmp_path / "s.json", tmp_path / "a.csv", tmp_path / "a.png"
+    events = PUSH + [(40, _key("K")), (41, _key("g")), (45, _key("e")), (50, _key("5"))]
+    tw.run_window(
+        max_frames=80, events=events, realtime=False, record=rec, trace=csv1, screenshot=png1
+    )
+    data = load_recording(rec)
+    assert [a[1] for a in data["actions"]] == ["motion", "motion", "key", "key", "key", "key"]
+    out = replay(rec, trace=tmp_path / "b.csv", screenshot=tmp_path / "b.png")
+    assert out["identical"] and out["frames"] == 80
+    assert (tmp_path / "b.csv").read_bytes() == csv1.read_bytes()
+    assert (tmp_path / "b.png").read_bytes() == png1.read_bytes()
+    rows = csv1.read_text().splitlines()
+    assert rows[0].startswith("t,x_d") and len(rows) == 1 + round(80 / 60 / 1e-3)
+    # a changed recording is caught
+    bad = rec.read_text().replace('"K"', '"k"')
+    (tmp_path / "bad.json").write_text(bad)
+    assert not replay(tmp_path / "bad.json")["identical"]
+
+
+def test_the_committed_tour_replays_and_the_cli_writes_csv_and_png(tmp_path):
+    env = dict(os.environ, SDL_VIDEODRIVER="dummy", SDL_AUDIODRIVER="dummy")
+    r = subprocess.run(
+        [sys.executable, "-m", "twoport.toy", "--replay", str(TOUR), "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=120,
+    )
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "identical to the recording" in r.stdout
+    assert (tmp_path / "window_tour.csv").stat().st_size > 10_000
+    assert _load(tmp_path / "window_tour.png").shape[:2] == (tw.SIZE[1], tw.SIZE[0])
+
+
+def test_sound_toggles_under_the_dummy_driver_and_without_a_mixer(monkeypatch):
+    out = tw.run_window(max_frames=30, events=PUSH[:1] + [(1, _key("s"))], realtime=False)
+    assert out["frames"] == 30
+
+    def broken(*a, **k):
+        raise pygame.error("no audio device")
+
+    monkeypatch.setattr(pygame.mixer, "init", broken)
+    from twoport.toy.sound import Sound
+
+    snd = Sound(pygame)
+    assert snd.toggle() == "no sound: no mixer here" and not snd.on
+    snd.feed([1.0, -1.0], 1e-3)  # a no-op, not an error

@@ -474,7 +474,8 @@ def run_window(
     dict
         ``frames``, ``seconds`` (wall-clock), ``fps`` (frames per wall-clock second),
         ``sim_time`` (s simulated), ``scenario`` (the final parameters), ``state`` (the engine's
-        last sample), ``panels`` (which are on).
+        last sample), ``panels`` (which are on), ``status`` (the last message: a refused
+        parameter, the sound).
     """
     os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
     try:
@@ -557,6 +558,7 @@ def run_window(
             "scenario": toy.scenario,
             "state": st,
             "panels": dict(toy.panels),
+            "status": toy.status,
         }
     finally:
         if toy.sound.ok:
