@@ -3,9 +3,10 @@
 1. Headless: 10 simulated seconds at T = 1 ms with the default substeps
    (a scripted push into the block, then holding it): wall-clock time and
    the real-time factor (target: at least 50x, i.e. under 0.2 s).
-2. The window (SDL_VIDEODRIVER=dummy): frames drawn per wall-clock second
-   when not waiting for the frame clock (each frame simulates 1/60 s of
-   the 1 kHz loop and draws it), and the achieved rate at 60 fps in real time.
+2. The window (SDL_VIDEODRIVER=dummy) with every panel on: frames drawn per
+   wall-clock second when not waiting for the frame clock (each frame
+   simulates 1/60 s of the 1 kHz loop and draws the scene and the panels),
+   and the achieved rate at 60 fps paced (target: 60, printed as a ratio).
 
 Run: .venv/bin/python benchmarks/bench_toy.py
 """
@@ -51,10 +52,36 @@ def headless(repeats=7):
     return rows
 
 
-def window(frames=600):
-    from twoport.toy import window as tw
+def window(repeats=7, frames=120):
+    """The window with every panel on (the default), pushed into the block.
+
+    Two settings: the bound's coupling with the firm grip (a steady contact) and twice the bound's
+    spring with the light grip (a buzzing contact: the force-penetration plot and the bands are
+    full).  The coupling maps are computed once before timing (the window computes a map in a
+    background thread when the grip or the wall changes; here they stay).  Returns, per setting,
+    the unthrottled frames per second and the achieved rate at 60 fps paced, median of
+    ``repeats`` runs of ``frames`` frames each.
+    """
     import pygame
 
+    from twoport import max_stiffness_coupling
+    from twoport.toy import window as tw
+    from twoport.toy.coupling_map import coupling_map
+
+    best = max_stiffness_coupling(0.1, 1.0, 1e-3)
+    light = ts.GRIPS["light"]
+    settings = {
+        "k_c,max, firm grip": ts.Scenario(hand=((0.0, -0.02, 0.0),), duration=0.5),
+        "2 k_c,max, light grip (buzz)": ts.Scenario(
+            hand=((0.0, -0.02, 0.0),),
+            duration=0.5,
+            k_c=2 * best.k_c_max,
+            b_c=best.b_c,
+            m_h=light.m_h,
+            b_h=light.b_h,
+            k_h=light.k_h,
+        ),
+    }
     ev = [
         (
             0,
@@ -66,9 +93,24 @@ def window(frames=600):
             ),
         )
     ]
-    fast = tw.run_window(max_frames=frames, events=ev, realtime=False)
-    real = tw.run_window(max_frames=180, events=ev, realtime=True)
-    return fast, real
+    rows = []
+    for name, s in settings.items():
+        coupling_map(s)  # the map the window shows, cached
+        fast = [
+            tw.run_window(s, max_frames=frames, events=ev, realtime=False) for _ in range(repeats)
+        ]
+        paced = [
+            tw.run_window(s, max_frames=frames, events=ev, realtime=True) for _ in range(repeats)
+        ]
+        assert all(all(r["panels"].values()) for r in fast + paced)
+        rows.append(
+            (
+                name,
+                statistics.median(r["fps"] for r in fast),
+                statistics.median(r["fps"] for r in paced),
+            )
+        )
+    return rows
 
 
 def main():
@@ -82,16 +124,12 @@ def main():
             f"  {name:40s} best {best:6.3f} s, median {med:6.3f} s, CPU {cpu:6.3f} s "
             f"-> {factor:5.0f}x real time (median)"
         )
-    fast, real = window()
-    print(
-        f"window (dummy driver), unthrottled: {fast['frames']} frames in "
-        f"{fast['seconds']:.2f} s = {fast['fps']:.0f} fps "
-        f"({fast['sim_time'] / fast['seconds']:.1f} simulated s per wall-clock s)"
-    )
-    print(
-        f"window at 60 fps in real time: {real['frames']} frames in "
-        f"{real['seconds']:.2f} s = {real['fps']:.1f} fps"
-    )
+    print("window (dummy driver), every panel on, median of 7 runs of 120 frames:")
+    for name, fast, paced in window():
+        print(
+            f"  {name:30s} unthrottled {fast:6.1f} fps | paced at 60: {paced:5.1f} fps "
+            f"= {paced / 60:.3f} x 60"
+        )
 
 
 if __name__ == "__main__":
