@@ -96,9 +96,11 @@ def window(repeats=7, frames=120):
     rows = []
     for name, s in settings.items():
         coupling_map(s)  # the map the window shows, cached
-        fast = [
-            tw.run_window(s, max_frames=frames, events=ev, realtime=False) for _ in range(repeats)
-        ]
+        fast, cpu = [], []
+        for _ in range(repeats):
+            c0 = time.process_time()
+            fast.append(tw.run_window(s, max_frames=frames, events=ev, realtime=False))
+            cpu.append(frames / (time.process_time() - c0))
         paced = [
             tw.run_window(s, max_frames=frames, events=ev, realtime=True) for _ in range(repeats)
         ]
@@ -107,6 +109,7 @@ def window(repeats=7, frames=120):
             (
                 name,
                 statistics.median(r["fps"] for r in fast),
+                statistics.median(cpu),
                 statistics.median(r["fps"] for r in paced),
             )
         )
@@ -125,10 +128,12 @@ def main():
             f"-> {factor:5.0f}x real time (median)"
         )
     print("window (dummy driver), every panel on, median of 7 runs of 120 frames:")
-    for name, fast, paced in window():
+    print("  (unthrottled: frames per wall-clock second and per CPU second of this process;")
+    print("   on a shared machine the CPU rate is the headroom, the paced rate what a user sees)")
+    for name, fast, cpu, paced in window():
         print(
-            f"  {name:30s} unthrottled {fast:6.1f} fps | paced at 60: {paced:5.1f} fps "
-            f"= {paced / 60:.3f} x 60"
+            f"  {name:30s} unthrottled {fast:6.1f} fps ({cpu:6.1f} per CPU s) | "
+            f"paced at 60: {paced:5.1f} fps = {paced / 60:.3f} x 60"
         )
 
 

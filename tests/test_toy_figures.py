@@ -2,6 +2,7 @@
 byte-stable (written twice, same bytes; an identical file is not rewritten) and equal to the
 committed figures/toy_push.gif and figures/toy_window.png."""
 
+import json
 import os
 from pathlib import Path
 
@@ -39,10 +40,11 @@ def test_written_twice_gives_identical_bytes_and_keeps_the_file(written, tmp_pat
 def test_the_gif_is_the_push_at_a_fifth_of_real_time(written):
     _, (gif, _) = written
     img = Image.open(gif)
-    # 0.35..1.35 s in steps of round(12.5) = 12 periods of 1 ms, shown 62 ms each (16 fps):
-    # 12/62 = 0.19 x real time, the chapter's caption ("about 0.2x")
+    # 0.35..1.35 s in steps of round(12.5) = 12 periods of 1 ms, each shown int(1000/16) = 62 ms,
+    # which GIF stores in hundredths of a second: 60 ms.  12/60 = 0.2 x real time, as the
+    # chapter's caption says
     assert img.format == "GIF" and img.n_frames == len(range(350, 1351, 12)) == 84
-    assert img.info["duration"] == 62
+    assert img.info["duration"] == 60
 
 
 @pytest.mark.parametrize("name", ff.FILENAMES)
@@ -62,6 +64,7 @@ def test_equal_to_the_committed_figure(written, name):
 
 
 def test_the_notebook_writes_no_figure():
-    text = (ROOT / "book" / "toy.ipynb").read_text(encoding="utf-8")
-    assert "push_animation(" not in text and "image.save" not in text
-    assert "run_window(" not in text
+    cells = json.loads((ROOT / "book" / "toy.ipynb").read_text(encoding="utf-8"))["cells"]
+    code = "".join("".join(c["source"]) for c in cells if c["cell_type"] == "code")
+    assert "push_animation(" not in code and "image.save" not in code
+    assert "run_window(" not in code and "replay(" not in code

@@ -2,7 +2,8 @@
 
 * ``toy_push.gif``: :func:`twoport.toy.plots.push_animation` of the
   scripted push with the light grip at ``k_c,max`` and ``2 k_c,max`` of (12)
-  (the bound's ``b_c``), 1 s of simulated time in 80 frames at 16 fps: 0.2x
+  (the bound's ``b_c``), 1 s of simulated time in 84 frames of 12 periods,
+  each shown 60 ms (16 fps; GIF delays are hundredths of a second): 0.2x
   real time;
 * ``toy_window.png``: the window's screenshot at the end of the committed
   recording :data:`TOUR` (:func:`twoport.toy.replay.replay`, headless).

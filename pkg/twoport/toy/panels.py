@@ -167,10 +167,14 @@ def draw_strip(screen, pygame, font, hist: History, F_max: float):
         if name == "|F_d|":
             yl = y(F_max)
             pygame.draw.line(screen, _GRID, (x0 + left, yl), (x0 + w - 8, yl), 1)
-        ya, yb = y(data[:, 0]), y(data[:, 1])
-        for k in np.flatnonzero(np.isfinite(data[:, 0])):
-            xk = x0 + left + k * dx
-            pygame.draw.line(screen, colour, (xk, ya[k]), (xk, min(yb[k], ya[k] - 1)), 2)
+        # the envelope as one polygon: the maxima left to right, the minima back (C, not a loop)
+        ks = np.flatnonzero(np.isfinite(data[:, 0]))
+        if ks.size:
+            xk = x0 + left + ks * dx
+            ya, yb = y(data[ks, 0]), np.minimum(y(data[ks, 1]), y(data[ks, 0]) - 1)
+            pts = np.concatenate([np.stack([xk, yb], 1), np.stack([xk, ya], 1)[::-1]])
+            if len(pts) >= 3:
+                pygame.draw.polygon(screen, colour, pts.tolist())
 
 
 def draw_fx(screen, pygame, font, hist: History, k_line: float, k_name: str):
@@ -290,7 +294,7 @@ def draw_arrow(screen, pygame, start, F, px_per_n=ARROW_PX_PER_N, colour=_FORCE)
 
 def _map_axes():
     x0, y0, w, h = LAYOUT["map"]
-    return x0 + 44, y0 + 22, w - 56, h - 60
+    return x0 + 44, y0 + 22, w - 56, h - 70
 
 
 def _frac(grid, v):
@@ -330,17 +334,6 @@ def draw_map(screen, pygame, font, cmap, point, cache=None):
         screen.blit(font.render("computing the true loop...", True, _INK), (ax + 10, ay + ah / 2))
         return cache
     cache = {} if cache is None else cache
-    if cache.get("key") != cmap.key:
-        surf = pygame.Surface((aw, ah))
-        nb, nx = cmap.rate.shape
-        for i in range(nb):
-            for j in range(nx):
-                colour = _STABLE if cmap.rate[i, j] < 0 else _UNSTABLE
-                xa, xb = int(j * aw / nx), int((j + 1) * aw / nx)
-                ya, yb = int(ah - (i + 1) * ah / nb), int(ah - i * ah / nb)
-                surf.fill(colour, (xa, ya, xb - xa + 1, yb - ya + 1))
-        cache = {"key": cmap.key, "surf": surf}
-    screen.blit(cache["surf"], (ax, ay))
 
     def X(v):
         return ax + _frac(cmap.x, v) * aw
@@ -348,20 +341,43 @@ def draw_map(screen, pygame, font, cmap, point, cache=None):
     def Y(v):
         return ay + ah - _frac(cmap.b_c, v) * ah
 
+    if cache.get("key") == cmap.key:
+        screen.blit(cache["panel"], rect[:2])
+    else:
+        _draw_map_panel(screen, pygame, font, cmap, X, Y, imp)
+        cache = {"key": cmap.key, "panel": screen.subsurface(rect).copy()}
+    op = (float(np.clip(X(point[0]), ax, ax + aw)), float(np.clip(Y(point[1]), ay, ay + ah)))
+    pygame.draw.circle(screen, _INK, op, 6, 2)
+    pygame.draw.line(screen, _INK, (op[0] - 9, op[1]), (op[0] + 9, op[1]), 1)
+    pygame.draw.line(screen, _INK, (op[0], op[1] - 9), (op[0], op[1] + 9), 1)
+    return cache
+
+
+def _draw_map_panel(screen, pygame, font, cmap, X, Y, imp):
+    """Everything of the map but the operating point (drawn once per map, then cached)."""
+    ax, ay, aw, ah = _map_axes()
+    surf = pygame.Surface((aw, ah))
+    nb, nx = cmap.rate.shape
+    for i in range(nb):
+        for j in range(nx):
+            colour = _STABLE if cmap.rate[i, j] < 0 else _UNSTABLE
+            xa, xb = int(j * aw / nx), int((j + 1) * aw / nx)
+            ya, yb = int(ah - (i + 1) * ah / nb), int(ah - i * ah / nb)
+            surf.fill(colour, (xa, ya, xb - xa + 1, yb - ya + 1))
+    screen.blit(surf, (ax, ay))
     if imp:
         ok = np.isfinite(cmap.bound_hi)
         if np.any(ok):
             lo = np.maximum(cmap.bound_lo[ok], cmap.x[0])
-            left = [(float(X(a)), float(Y(b))) for a, b in zip(lo, cmap.b_c[ok])]
-            right = [(float(X(a)), float(Y(b))) for a, b in zip(cmap.bound_hi[ok], cmap.b_c[ok])]
-            pygame.draw.lines(screen, _BOUND, True, left + right[::-1], 2)
+            left = np.stack([X(lo), Y(cmap.b_c[ok])], 1)
+            right = np.stack([X(cmap.bound_hi[ok]), Y(cmap.b_c[ok])], 1)
+            pygame.draw.lines(screen, _BOUND, True, np.concatenate([left, right[::-1]]).tolist(), 2)
         okc = np.isfinite(cmap.colgate) & (cmap.colgate >= cmap.x[0])
         if np.count_nonzero(okc) >= 2:
-            pts = [(float(X(a)), float(Y(b))) for a, b in zip(cmap.colgate[okc], cmap.b_c[okc])]
-            pygame.draw.lines(screen, _COLGATE, False, pts, 2)
+            pts = np.stack([X(cmap.colgate[okc]), Y(cmap.b_c[okc])], 1)
+            pygame.draw.lines(screen, _COLGATE, False, pts.tolist(), 2)
     else:
-        ok = np.isfinite(cmap.bound_lo)
-        for j in np.flatnonzero(ok):
+        for j in np.flatnonzero(np.isfinite(cmap.bound_lo)):
             xj = float(X(cmap.x[j]))
             yl = float(Y(cmap.bound_lo[j]))
             yh = float(Y(min(cmap.bound_hi[j], cmap.b_c[-1])))
@@ -374,24 +390,17 @@ def draw_map(screen, pygame, font, cmap, point, cache=None):
         )
         label = f"bound: {by:.4g} N s/m" if not imp else f"bound: {bx:.4g} N/m"
         screen.blit(font.render(label, True, _BOUND), (min(p[0] + 6, ax + aw - 110), p[1] - 20))
-    op = (float(np.clip(X(point[0]), ax, ax + aw)), float(np.clip(Y(point[1]), ay, ay + ah)))
-    pygame.draw.circle(screen, _INK, op, 6, 2)
-    pygame.draw.line(screen, _INK, (op[0] - 9, op[1]), (op[0] + 9, op[1]), 1)
-    pygame.draw.line(screen, _INK, (op[0], op[1] - 9), (op[0], op[1] + 9), 1)
     xs = cmap.x[np.isfinite(cmap.x)]
     xl = f"k_c {xs[0]:.3g}..{xs[-1]:.3g} N/m" if imp else f"m_c {xs[0]:.3g}..{xs[-1]:.3g} kg | inf"
     screen.blit(font.render(xl, True, _INK), (ax, ay + ah + 2))
-    screen.blit(
-        font.render(f"b_c {cmap.b_c[0]:.3g}..{cmap.b_c[-1]:.3g} N s/m", True, _INK),
-        (ax, ay + ah + 16),
-    )
+    bl = f"b_c {cmap.b_c[0]:.3g}..{cmap.b_c[-1]:.3g} N s/m"
+    screen.blit(font.render(bl, True, _INK), (ax, ay + ah + 16))
     legend = (
         "red: unstable | green: bound | purple: Colgate"
         if imp
-        else "red: unstable | green: bound (21) | o: now"
+        else ("red: unstable | green: bound (21) | o: now")
     )
     screen.blit(font.render(legend, True, _INK), (ax, ay + ah + 30))
-    return cache
 
 
 def map_coupling_at(cmap, pos):
