@@ -521,7 +521,10 @@ def run_window(
             ) from exc
         pygame.display.set_caption("twoport toy: push the device against the walls (Esc quits)")
         font = pygame.font.Font(None, 18)
-        clock = pygame.time.Clock()
+        # Pacing by deadlines, not pygame's Clock.tick: tick waits 1/fps after the previous tick,
+        # so every late wake-up of a busy machine's scheduler is lost for good and the rate
+        # drifts below fps; a deadline schedule makes up a late frame with a shorter wait.
+        deadline, stamps = time.perf_counter(), []
         frames, t_start = 0, time.perf_counter()
         fps_now = float(fps) if realtime else None
         while toy.running and (max_frames is None or frames < max_frames):
@@ -537,8 +540,15 @@ def run_window(
             pygame.display.flip()
             frames += 1
             if realtime:
-                clock.tick(fps)
-                fps_now = clock.get_fps() or float(fps)
+                deadline += 1.0 / fps
+                now = time.perf_counter()
+                if deadline > now:
+                    time.sleep(deadline - now)
+                elif now - deadline > 0.1:  # far behind (a pause, a slow frame): do not race
+                    deadline = now
+                stamps = (stamps + [time.perf_counter()])[-31:]
+                if len(stamps) > 1:
+                    fps_now = (len(stamps) - 1) / (stamps[-1] - stamps[0])
             else:
                 fps_now = None  # not paced: the drawing is the same whatever the machine
         seconds = time.perf_counter() - t_start
