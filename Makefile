@@ -5,10 +5,10 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
-# figures/ is regenerated only when the library changes: rewriting the PNGs would
+# figures/ is regenerated only when the library (or the toy's recording) changes: rewriting them would
 # make Sphinx re-read every page that shows one (a no-change rebuild must be fast).
 FIGSTAMP := _build/.figures-made
-LIBRARY  := $(shell find pkg/twoport -name '*.py')
+LIBRARY  := $(shell find pkg/twoport -name '*.py' -o -name '*.json')
 
 .PHONY: book book-clean check-book test figures benchmarks benchmarks-book clean venv
 
