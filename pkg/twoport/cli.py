@@ -8,7 +8,7 @@ Prints one JSON object on stdout, SI units, frequencies in Hz::
     python -m twoport check impedance --m M --b B --T T --k-c KC --b-c BC
     python -m twoport check impedance --device FILE --T T --k-c KC --b-c BC
     python -m twoport check admittance --m M --b B --T T --k-p KP --k-i KI --m-c MC --b-c BC
-    python -m twoport figures [--out DIR]
+    python -m twoport figures [--out DIR]   (with the toy extra: also the toy chapter's figures)
     python -m twoport atlas impedance --m M --b B --T T --k-c GRID --b-c GRID --out FILE.npz
     python -m twoport atlas admittance --m M --b B --T T --k-p KP --k-i KI --m-c GRID --b-c GRID
         --out FILE.npz      [--delay 0|1|0,1] [--chunk N] [--serial | --scheduler ADDRESS]
@@ -53,6 +53,7 @@ A closed stdout (``| head -c0``) ends the program quietly with exit code 1
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import math
 import os
@@ -453,7 +454,12 @@ def _figures(out):
     from .figures import write_all
 
     try:
-        return [str(p) for p in write_all(path)]
+        written = write_all(path)
+        if importlib.util.find_spec("pymunk") and importlib.util.find_spec("pygame"):
+            from .toy.figure_files import write_toy_figures  # the toy chapter's GIF and screenshot
+
+            written += write_toy_figures(path)
+        return [str(p) for p in written]
     except OSError as e:
         raise UsageError(f"--out {out!r}: writing a figure failed: {e.strerror}") from None
 

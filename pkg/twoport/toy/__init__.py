@@ -28,21 +28,38 @@ One folder, one step per file (each imports only from those before it):
     holds equal to it; :func:`stability_map` for its design map;
 ``plots``
     matplotlib figures and the chapter's animation;
+``pop_through``
+    :func:`pop_through_scenario`: a penalty wall lets the proxy pop through
+    the thin slanted wall, the god-object does not;
+``coupling_map``
+    the window's map of couplings: the true loop's stable region for the
+    grip and wall, the bound's region, Colgate and Schenkel's limit;
+``recording``
+    a window session as a JSON file (scenario, frame rate, actions per frame);
+``panels``, ``sound``
+    the window's panels (strip chart, force-penetration, contact inset, map)
+    and its optional sound of the force;
 ``window``
-    the pygame window (``python -m twoport.toy``).
+    the pygame window (``python -m twoport.toy``);
+``replay``
+    a recording replayed headless (``python -m twoport.toy --replay FILE``);
+``figure_files``
+    the chapter's figures (the push animation, the window screenshot),
+    written by ``python -m twoport figures``.
 
 pymunk is imported at call time (``pip install 'twoport[toy]'``); matplotlib
 only by ``plots``, pygame only by ``window``.
 """
 
 # plots (matplotlib) and window (pygame) are imported by name, not here.
-from . import engine, exact_line, line, scene, trace, verdict
+from . import engine, exact_line, line, pop_through, scene, trace, verdict
 from .scene import *  # noqa: F401,F403
 from .engine import *  # noqa: F401,F403
 from .verdict import *  # noqa: F401,F403
 from .trace import *  # noqa: F401,F403
 from .line import *  # noqa: F401,F403
 from .exact_line import *  # noqa: F401,F403
+from .pop_through import *  # noqa: F401,F403
 
 __all__ = (
     scene.__all__
@@ -51,4 +68,5 @@ __all__ = (
     + trace.__all__
     + line.__all__
     + exact_line.__all__
+    + pop_through.__all__
 )
