@@ -114,3 +114,22 @@ def test_extras_named_by_the_install_cell_exist():
     meta = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     assert {"figures", "control", "toy"} <= set(meta["optional-dependencies"])
     assert meta["name"] == "twoport"
+
+
+_CITED_TEST = re.compile(r"tests/(test_\w+\.py)::(\w+)")
+
+
+def _cited_tests():
+    for path in sorted(BOOK.glob("*.md")) + NOTEBOOKS:
+        for file, name in _CITED_TEST.findall(path.read_text(encoding="utf-8")):
+            yield path.name, file, name
+
+
+@pytest.mark.parametrize("page,file,name", sorted(set(_cited_tests())))
+def test_every_test_the_book_cites_exists(page, file, name):
+    """A page that says "pinned by tests/test_x.py::test_y" names a test that exists."""
+    source = ROOT / "tests" / file
+    assert source.exists(), f"{page} cites {file}, which does not exist"
+    assert re.search(rf"^def {name}\(", source.read_text(encoding="utf-8"), re.M), (
+        f"{page} cites {file}::{name}, which is not a test function there"
+    )
