@@ -239,6 +239,38 @@ def test_bound12_plot_data():
     assert g_stiff[0] < g_soft[0]
 
 
+def test_bound12_plot_draws_the_b_c_4b_design_and_a_violating_spring():
+    """The two couplings of the impedance chapter's plot: the largest k_c with b_c = 4b is
+    tight only as w -> 0 (its ratio to the bound falls towards 1 at the low end and stays
+    above 1), and 1.2 times the stiffest k_c with its b_c falls below the bound."""
+    m, b, T = IMP["m"], IMP["b"], IMP["T"]
+    fig = figures.bound12_plot(m, b, T)
+    f, rhs = _line(fig, "bound_12")
+    x = math.pi * f * T
+    z = np.exp(2j * x)
+
+    def conductance(k_c, b_c):  # Re(1/Z_cI), (8): damper b_c plus the sampled spring k_c T/(z - 1)
+        return (1 / (b_c + k_c * T / (z - 1))).real
+
+    # b_c = 4b: (12) at w -> 0 reads (b_c - k_c T/2)/k_c^2 >= T^2/(16 b), tight at
+    # k_c = 4 (sqrt 5 - 1) b/T
+    _, g4 = _line(fig, "conductance_b_c_4b")
+    np.testing.assert_allclose(g4, conductance(4 * (math.sqrt(5) - 1) * b / T, 4 * b), rtol=1e-9)
+    _, r4 = _line(fig, "ratio_b_c_4b")
+    np.testing.assert_allclose(r4, g4 / rhs, rtol=1e-12)
+    assert r4.min() >= 1.0 - 1e-9 and r4[0] == pytest.approx(1.0, abs=1e-3)
+    _, g12 = _line(fig, "conductance_too_stiff")
+    u = (math.sqrt(17.0) - 1.0) / 4.0  # the stiffest coupling in closed form (as below)
+    alpha = 1 / (u * (1 - u))
+    kappa = math.sqrt(alpha * (1 + u) / u**3)
+    np.testing.assert_allclose(
+        g12, conductance(1.2 * 2 * kappa * b / T, (alpha + kappa) * b), rtol=1e-9
+    )
+    _, r12 = _line(fig, "ratio_too_stiff")
+    np.testing.assert_allclose(r12, g12 / rhs, rtol=1e-12)
+    assert r12.min() < 0.9
+
+
 def _bound21_direct(w, m, b, T, K_p, K_i):
     """(21) from the definitions (14), (15) with K_PI = K_p + K_i T/(z-1), direct formulas."""
     z = np.exp(1j * w * T)
@@ -276,10 +308,32 @@ def test_bound21_plot_data():
     assert np.all(re_zc >= rhs * (1 - 1e-9))
     # a finite mass with the same b_c: Re of 1/(1/b_c + T/(m_c (z - 1))) drops below the bound near
     # DC
-    _, re_m = _line(fig, "re_Z_cA_finite_mass")
-    z = np.exp(1j * w * T)
-    np.testing.assert_allclose(re_m, (1 / (1 / nyq + T / (m_c * (z - 1)))).real, rtol=1e-6)
+    _, re_m = _line(fig, "re_Z_cA_m_c_10")
+    zm1 = np.expm1(1j * w * T)  # z - 1 without cancellation (the grid reaches 1e-6 pi/T)
+    np.testing.assert_allclose(re_m, (1 / (1 / nyq + T / (m_c * zm1))).real, rtol=1e-6)
     assert re_m[0] < rhs[0]
+
+
+def test_bound21_plot_draws_each_finite_mass_below_the_bound_near_dc():
+    """The default figure (the one in figures/) draws m_c = 10, 100 and 1000 kg, as the
+    admittance chapter's plot did; each is below the bound at the lowest frequency and above it
+    somewhere (a heavier mass merely moves the violation to lower frequencies)."""
+    m, b, T, K_p, K_i = ADM["m"], ADM["b"], ADM["T"], ADM["K_p"], ADM["K_i"]
+    fig = figures.bound21_plot(m, b, T, K_p, K_i)
+    f, rhs = _line(fig, "bound_21")
+    zm1 = np.expm1(2j * math.pi * f * T)  # z - 1 without cancellation at low frequency
+    b_c = 2 * m * (K_p - K_i * T / 2) / (b * T)  # the Nyquist limit, the pure damper's b_c
+    crossings = []
+    for m_c in (10.0, 100.0, 1000.0):
+        _, re_m = _line(fig, f"re_Z_cA_m_c_{m_c:g}")
+        np.testing.assert_allclose(re_m, (1 / (1 / b_c + T / (m_c * zm1))).real, rtol=1e-6)
+        below = re_m < rhs
+        assert below[0] and not below.all()
+        crossings.append(f[np.argmin(below)])
+    assert crossings[0] > crossings[1] > crossings[2]
+    assert figures.bound21_plot(m, b, T, K_p, K_i, m_c_example=None).axes[0].get_lines()
+    with pytest.raises(ValueError, match=r"^m_c must be in \(0, inf\]"):
+        figures.bound21_plot(m, b, T, K_p, K_i, m_c_example=(10.0, -1.0))
 
 
 def test_zwidth_plot_data():
@@ -327,3 +381,66 @@ def test_zoh_comparison_plot_data():
     np.testing.assert_allclose(magx, np.sin(x) / x, rtol=1e-9)
     np.testing.assert_allclose(ph5, -np.degrees(x), rtol=1e-9)
     np.testing.assert_allclose(phx, -np.degrees(x), rtol=1e-9)
+
+
+# ------------------------------------------------ readable at the column width
+
+
+def _builders():
+    from twoport.figures.output import _all_figures
+
+    return _all_figures()
+
+
+@pytest.mark.parametrize("name, build", _builders(), ids=[n for n, _ in _builders()])
+def test_figure_fits_the_column_with_readable_text(name, build):
+    """Drawn at most COLUMN_PX wide (the book's column at 1280 px: shown at its natural size),
+    every text at least MIN_TEXT_PX on screen (points x DPI/72), and nothing cut at the edge.
+
+    Walks every Text artist of the Figure (for the schematics, the Figure schemdraw draws on):
+    titles, axis and tick labels, legends, annotations, schematic labels.
+    """
+    from twoport.figures.style import COLUMN_PX, MIN_TEXT_PX, style, text_sizes_px
+
+    with style():
+        fig = build()
+        width, height = fig.get_size_inches() * fig.dpi
+        assert fig.dpi == figures.DPI
+        assert round(width) <= COLUMN_PX, f"{name}: {width:.0f} px wide > {COLUMN_PX}"
+        sizes = text_sizes_px(fig)
+        assert len(sizes) >= 5, f"{name}: only {len(sizes)} texts"
+        small = [(round(s, 1), t) for s, t in sizes if s < MIN_TEXT_PX - 1e-9]
+        assert not small, f"{name}: text below {MIN_TEXT_PX} px: {small}"
+        # everything drawn lies inside the canvas (a label cut at the edge is lost)
+        tight = fig.get_tightbbox(fig.canvas.get_renderer())
+        x0, y0, x1, y1 = (v * fig.dpi for v in tight.extents)
+        assert x0 >= -1 and y0 >= -1 and x1 <= width + 1 and y1 <= height + 1, (
+            name,
+            (x0, y0, x1, y1),
+        )
+
+
+def test_committed_pngs_fit_the_column():
+    """The files the chapters show are no wider than the column (so shown at 100 %)."""
+    from PIL import Image
+
+    from twoport.figures.style import COLUMN_PX
+
+    for name in EXPECTED_NAMES:
+        with Image.open(COMMITTED / name) as img:
+            assert img.width <= COLUMN_PX, (name, img.size)
+
+
+def test_text_sizes_px_sees_a_too_small_label():
+    """The size check bites: a 9 pt label at 100 dpi is 12.5 px, reported as such."""
+    from twoport.figures.style import MIN_TEXT_PX, plot_figure, style, text_sizes_px
+
+    with style():
+        fig = plot_figure(height_px=200)
+        ax = fig.add_subplot()
+        ax.set_xlabel("tiny", fontsize=9.0)
+        sizes = dict((t, s) for s, t in text_sizes_px(fig))
+    assert sizes["tiny"] == pytest.approx(9.0 * figures.DPI / 72.0)
+    assert sizes["tiny"] < MIN_TEXT_PX
+    with pytest.raises(ValueError, match=r"^width_px must be in \(0, 660\]"):
+        plot_figure(height_px=200, width_px=661)

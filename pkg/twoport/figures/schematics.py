@@ -6,7 +6,7 @@ from __future__ import annotations
 from matplotlib.figure import Figure
 
 from .._optional import require
-from .style import DPI, styled
+from .style import COLUMN_PX, DPI, TEXT_PX, TICK_PX, pt, styled
 
 __all__ = [
     "fig1_haptic_simulation",
@@ -68,16 +68,22 @@ def _spring_class():
 
 
 class _Sketch:
-    """Thin helper over a :class:`schemdraw.Drawing` with absolute coordinates (drawing units)."""
+    """Thin helper over a :class:`schemdraw.Drawing` with absolute coordinates (drawing units).
 
-    inches_per_unit = 0.5
+    The drawing spans ``xlim`` x ``ylim`` and is scaled to the column's width
+    (:data:`COLUMN_PX`), so that one drawing unit is ``COLUMN_PX / (xlim span)`` pixels; text
+    sizes are given in pixels (``size``), as a reader sees them, and do not scale with the
+    drawing: a layout must leave each label its room at that size.
+    """
 
-    def __init__(self, fontsize=12.0):
+    def __init__(self, xlim, ylim, size=TEXT_PX):
         schemdraw, elm = _schemdraw()
         self.elm = elm
+        self.xlim, self.ylim = xlim, ylim
+        self.px_per_unit = COLUMN_PX / (xlim[1] - xlim[0])
+        self.size = size
         self.d = schemdraw.Drawing(show=False)
-        self.d.config(fontsize=fontsize, font="DejaVu Sans", lw=1.6, margin=0.1, unit=3.0)
-        self.fontsize = fontsize
+        self.d.config(fontsize=pt(size), font="DejaVu Sans", lw=1.8, margin=0.1, unit=3.0)
 
     def line(self, p0, p1, **style):
         return self.d.add(
@@ -91,7 +97,7 @@ class _Sketch:
         label=None,
         loc="top",
         ofst=None,
-        fontsize=None,
+        size=None,
         lw=None,
         width=0.18,
         length=0.3,
@@ -100,17 +106,18 @@ class _Sketch:
         if lw is not None:
             a.linewidth(lw)
         if label is not None:
-            a.label(label, loc=loc, ofst=ofst, fontsize=fontsize)
+            a.label(label, loc=loc, ofst=ofst, fontsize=pt(size or self.size))
         return self.d.add(a)
 
-    def text(self, xy, s, fontsize=None, halign="center", valign="center", color=None, spacing=1.3):
-        """Text at ``xy`` (drawing units); lines of a multi-line ``s`` are spaced ``spacing`` x font
-        size."""
+    def text(self, xy, s, size=None, halign="center", valign="center", color=None, spacing=1.25):
+        """Text of ``size`` pixels at ``xy`` (drawing units); lines of a multi-line ``s`` are
+        spaced ``spacing`` x the size."""
         from schemdraw.segments import SegmentText
 
-        fs = fontsize or self.fontsize
+        size = size or self.size
+        fs = pt(size)
         lines = s.split("\n")
-        lh = spacing * fs / 72.0 / self.inches_per_unit
+        lh = spacing * size / self.px_per_unit
         y0 = xy[1] + 0.5 * (len(lines) - 1) * lh
         e = self.elm.Element().at((0, 0)).theta(0)
         for i, line in enumerate(lines):
@@ -138,22 +145,22 @@ class _Sketch:
             r.zorder(zorder)
         return self.d.add(r)
 
-    def box(self, x0, y0, x1, y1, s, ls="-", fontsize=None, fill=None, dy=0.0):
+    def box(self, x0, y0, x1, y1, s, ls="-", size=None, fill=None, dy=0.0):
         self.rect(x0, y0, x1, y1, ls=ls, fill=fill)
         if s:
-            self.text((0.5 * (x0 + x1), 0.5 * (y0 + y1) + dy), s, fontsize=fontsize)
+            self.text((0.5 * (x0 + x1), 0.5 * (y0 + y1) + dy), s, size=size)
 
     def terminal(self, xy):
-        return self.d.add(self.elm.Dot(open=True, radius=0.09).at(xy).theta(0))
+        return self.d.add(self.elm.Dot(open=True, radius=self.dot_radius).at(xy).theta(0))
 
     def dot(self, xy):
         return self.d.add(self.elm.Dot(radius=0.07).at(xy).theta(0))
 
-    def effort(self, x, y_top, y_bot, s, fontsize=None):
+    def effort(self, x, y_top, y_bot, s, size=None):
         """Effort (force) across a pair of terminals: + at the top, - at the bottom, the name
         between."""
         g = self.elm.Gap().at((x, y_top)).to((x, y_bot))
-        g.label(["+", s, "\u2212"], fontsize=fontsize or self.fontsize, rotate=False)
+        g.label(["+", s, "\u2212"], fontsize=pt(size or self.size), rotate=False)
         return self.d.add(g)
 
     def element(self, cls, p0, p1, label=None, loc="top", ofst=None, scale=1.0):
@@ -182,15 +189,21 @@ class _Sketch:
             ya = y0 + (i + 0.5) * (y1 - y0) / n
             self.line((x, ya), (x + s * h, ya - 0.22), lw=1.0)
 
-    def figure(self, xlim, ylim):
-        """Draw on a new Figure whose axes span exactly ``xlim`` x ``ylim`` (equal aspect)."""
-        w = (xlim[1] - xlim[0]) * self.inches_per_unit
-        h = (ylim[1] - ylim[0]) * self.inches_per_unit
-        fig = Figure(figsize=(round(w, 2), round(h, 2)), dpi=DPI)
+    @property
+    def dot_radius(self):
+        """Radius of a terminal (drawing units): 4 pixels."""
+        return 4.0 / self.px_per_unit
+
+    def figure(self):
+        """Draw on a new Figure whose axes span exactly ``xlim`` x ``ylim`` (equal aspect),
+        :data:`COLUMN_PX` pixels wide."""
+        (x0, x1), (y0, y1) = self.xlim, self.ylim
+        h = round((y1 - y0) * self.px_per_unit / DPI, 2)
+        fig = Figure(figsize=(COLUMN_PX / DPI, h), dpi=DPI)
         ax = fig.add_axes((0.0, 0.0, 1.0, 1.0))
         self.d.draw(canvas=ax, show=False)
-        ax.set_xlim(*xlim)
-        ax.set_ylim(*ylim)
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y0, y1)
         ax.set_aspect("equal", adjustable="box")
         ax.set_axis_off()
         return fig
@@ -202,11 +215,12 @@ def _port_pair(s, x0, x1, y_top, y_bot, effort, flow, flow_into_right, dots=(), 
     s.line((x0, y_bot), (x1, y_bot))
     xm = 0.5 * (x0 + x1) if effort_x is None else effort_x
     s.effort(xm, y_top - 0.12, y_bot + 0.12, effort)
-    half = 0.42
+    half = 18.0 / s.px_per_unit  # a 36 px arrow; its head 10 x 14 px
+    head = dict(width=10.0 / s.px_per_unit, length=14.0 / s.px_per_unit)
     if flow_into_right:
-        s.arrow((xm - half, y_top), (xm + half, y_top), flow, loc="top", ofst=0.05)
+        s.arrow((xm - half, y_top), (xm + half, y_top), flow, loc="top", ofst=0.05, **head)
     else:
-        s.arrow((xm + half, y_top), (xm - half, y_top), flow, loc="top", ofst=0.05)
+        s.arrow((xm + half, y_top), (xm - half, y_top), flow, loc="top", ofst=0.05, **head)
     for xy in dots:
         s.terminal(xy)
 
@@ -228,23 +242,24 @@ def fig1_haptic_simulation() -> Figure:
     -------
     matplotlib.figure.Figure
     """
-    s = _Sketch()
-    yt, yb = 0.7, -0.7
-    s.box(0.0, -1.15, 3.0, 1.15, "Human\noperator")
-    _port_pair(s, 3.0, 5.6, yt, yb, "$F_h$", "$v_h$", True, dots=[(5.6, yt), (5.6, yb)])
+    # 20 drawing units over the column: 33 px a unit, room for 16 px labels in every box
+    s = _Sketch((-0.1, 19.9), (-2.75, 2.75))
+    yt, yb = 1.15, -1.15
+    s.box(0.0, -1.6, 2.5, 1.6, "Human\noperator")
+    _port_pair(s, 2.5, 4.6, yt, yb, "$F_h$", "$v_h$", True, dots=[(4.6, yt), (4.6, yb)])
     # the interface two-port
-    s.rect(5.6, -1.75, 13.6, 1.75, lw=2.0)
-    s.text((9.6, 1.38), "Haptic interface", fontsize=12)
-    s.box(6.2, -0.95, 9.0, 0.95, "Haptic\ndisplay")
-    s.box(10.2, -0.95, 13.0, 0.95, "Virtual\ncoupling", ls="--")
+    s.rect(4.6, -2.6, 14.0, 2.6, lw=2.2)
+    s.text((9.3, 2.05), "Haptic interface", size=TEXT_PX + 1.0)
+    s.box(5.1, -1.5, 8.1, 1.5, "Haptic\ndisplay")
+    s.box(10.5, -1.5, 13.5, 1.5, "Virtual\ncoupling", ls="--")
     for y in (yt, yb):
-        s.line((5.6, y), (6.2, y))
-        s.line((9.0, y), (10.2, y))
-        s.line((13.0, y), (13.6, y))
-    s.text((9.6, -1.38), "(coupling optional)", fontsize=9.5)
-    _port_pair(s, 13.6, 16.2, yt, yb, "$F_e$", "$-v_e$", False, dots=[(13.6, yt), (13.6, yb)])
-    s.box(16.2, -1.15, 19.2, 1.15, "Virtual\nenvironment")
-    return s.figure((-0.25, 19.45), (-2.0, 2.0))
+        s.line((4.6, y), (5.1, y))
+        s.line((8.1, y), (10.5, y))
+        s.line((13.5, y), (14.0, y))
+    s.text((9.3, -2.05), "(coupling optional)", size=TICK_PX)
+    _port_pair(s, 14.0, 16.1, yt, yb, "$F_e$", "$-v_e$", False, dots=[(14.0, yt), (14.0, yb)])
+    s.box(16.1, -1.6, 19.8, 1.6, "Virtual\nenvironment")
+    return s.figure()
 
 
 @styled
@@ -261,10 +276,10 @@ def fig2_benchmark_device() -> Figure:
     -------
     matplotlib.figure.Figure
     """
-    s = _Sketch()
+    s = _Sketch((0.2, 10.8), (-0.6, 4.3), size=20.0)
     x0, x1, y0, y1 = 3.0, 6.6, 0.45, 2.85  # the mass
     s.rect(x0, y0, x1, y1, fill="#e8eef7", lw=2.0)
-    s.text((0.5 * (x0 + x1), 0.5 * (y0 + y1) + 0.25), "$m$", fontsize=18)
+    s.text((0.5 * (x0 + x1), 0.5 * (y0 + y1) + 0.25), "$m$", size=30.0)
     # rollers and ground
     for xc in (x0 + 0.75, x1 - 0.75):
         s.d.add(s.elm.Dot(radius=0.2, open=True).at((xc, 0.2)).theta(0))
@@ -276,44 +291,45 @@ def fig2_benchmark_device() -> Figure:
     # human force at the contact point, actuator force at the actuation point
     yh = 1.65
     s.arrow((0.6, yh), (x0, yh), "$F_h$", loc="top", ofst=0.05, lw=2.2, width=0.25, length=0.38)
-    s.text((x0 - 0.3, yh - 0.4), "contact", fontsize=9.5, halign="right")
+    s.text((x0 - 0.3, yh - 0.4), "contact", size=TEXT_PX, halign="right")
     ya = 2.5
     s.arrow((9.0, ya), (x1, ya), "$F_d$", loc="top", ofst=0.05, lw=2.2, width=0.25, length=0.38)
-    s.text((x1 + 0.3, ya - 0.4), "actuator", fontsize=9.5, halign="left")
+    s.text((x1 + 0.3, ya - 0.4), "actuator", size=TEXT_PX, halign="left")
     # velocities
     yv = 3.45
     s.arrow((x0, yv), (x0 + 1.1, yv), "$v_h$", loc="top", ofst=0.02)
     s.arrow((x1 - 1.1, yv), (x1, yv), "$v_d$", loc="top", ofst=0.02)
     s.line((x0, y1 + 0.08), (x0, yv + 0.2), ls=":", lw=1.0)
     s.line((x1, y1 + 0.08), (x1, yv + 0.2), ls=":", lw=1.0)
-    s.text((0.5 * (x0 + x1), yv + 0.05), "$v_h = v_d$", fontsize=11)
-    return s.figure((0.2, 10.8), (-0.6, 4.3))
+    s.text((0.5 * (x0 + x1), yv + 0.05), "$v_h = v_d$", size=18.0)
+    return s.figure()
 
 
 def _interface_chain(display_lines, coupling_lines, mid_effort, mid_flow, mid_flow_into_right):
     """Human -- display two-port -- coupling two-port -- environment, shared by Figs. 3 and 5."""
-    s = _Sketch(fontsize=12)
-    yt, yb = 0.7, -0.7
-    s.box(0.0, -1.15, 2.8, 1.15, "Human\noperator")
-    _port_pair(s, 2.8, 5.2, yt, yb, "$F_h$", "$v_h$", True, dots=[(5.2, yt), (5.2, yb)])
-    s.box(5.2, -1.15, 8.6, 1.15, display_lines)
+    # the layout of Fig. 1 (33 px a unit): each box is wider than its longest 16 px line
+    s = _Sketch((-0.1, 19.9), (-2.65, 2.5))
+    yt, yb = 1.15, -1.15
+    s.box(0.0, -1.6, 2.5, 1.6, "Human\noperator")
+    _port_pair(s, 2.5, 4.6, yt, yb, "$F_h$", "$v_h$", True, dots=[(4.6, yt), (4.6, yb)])
+    s.box(4.6, -1.6, 8.5, 1.6, display_lines)
     _port_pair(
         s,
-        8.6,
-        11.0,
+        8.5,
+        10.5,
         yt,
         yb,
         mid_effort,
         mid_flow,
         mid_flow_into_right,
-        dots=[(8.6, yt), (8.6, yb), (11.0, yt), (11.0, yb)],
+        dots=[(8.5, yt), (8.5, yb), (10.5, yt), (10.5, yb)],
     )
-    s.box(11.0, -1.15, 14.4, 1.15, coupling_lines)
-    _port_pair(s, 14.4, 16.8, yt, yb, "$F_e$", "$-v_e$", False, dots=[(14.4, yt), (14.4, yb)])
-    s.box(16.8, -1.15, 19.6, 1.15, "Virtual\nenvironment")
-    s.rect(4.75, -1.7, 14.85, 1.85, ls="--", lw=1.2)
-    s.text((9.8, -1.42), "haptic interface", fontsize=10.5)
-    return s.figure((-0.25, 19.85), (-1.95, 2.1))
+    s.box(10.5, -1.6, 14.0, 1.6, coupling_lines)
+    _port_pair(s, 14.0, 16.1, yt, yb, "$F_e$", "$-v_e$", False, dots=[(14.0, yt), (14.0, yb)])
+    s.box(16.1, -1.6, 19.8, 1.6, "Virtual\nenvironment")
+    s.rect(4.15, -2.5, 14.45, 2.25, ls="--", lw=1.4)
+    s.text((9.3, -2.05), "haptic interface", size=TEXT_PX)
+    return s.figure()
 
 
 @styled
@@ -372,7 +388,7 @@ def fig4_spring_damper_coupling() -> Figure:
     -------
     matplotlib.figure.Figure
     """
-    s = _Sketch()
+    s = _Sketch((-0.1, 10.5), (-2.4, 2.9), size=20.0)
     xl, xr = 2.4, 8.0
     ytop, ybot = 1.0, -1.0
     # rigid end bars
@@ -389,9 +405,9 @@ def fig4_spring_damper_coupling() -> Figure:
     s.arrow((xr, 0.0), (10.2, 0.0), "$F_e$", loc="top", ofst=0.05)
     s.arrow((xl - 0.9, 2.05), (xl + 0.2, 2.05), "$v_d$", loc="top", ofst=0.02)
     s.arrow((xr - 0.2, 2.05), (xr + 0.9, 2.05), "$v_e$", loc="top", ofst=0.02)
-    s.text((xl, -1.95), "device side", fontsize=9.5)
-    s.text((xr, -1.95), "environment side", fontsize=9.5)
-    return s.figure((-0.1, 10.5), (-2.4, 2.9))
+    s.text((xl, -1.95), "device side", size=TEXT_PX)
+    s.text((xr, -1.95), "environment side", size=TEXT_PX)
+    return s.figure()
 
 
 @styled
@@ -408,16 +424,16 @@ def fig6_mass_damper_coupling() -> Figure:
     -------
     matplotlib.figure.Figure
     """
-    s = _Sketch()
+    s = _Sketch((-0.3, 10.3), (-2.1, 2.8), size=20.0)
     xn = 4.2  # the coupling point (a massless bar)
     s.line((xn, -1.6), (xn, 1.5), lw=3.0)
     s.arrow((1.2, 0.9), (xn, 0.9), "$F_{meas}$", loc="top", ofst=0.05)
     s.arrow((xn, 0.9), (7.2, 0.9), "$F_e$", loc="top", ofst=0.05)
-    s.text((7.35, 0.9), "to the virtual\nenvironment", fontsize=9.5, halign="left")
-    s.text((1.05, 0.9), "from the\ndisplay", fontsize=9.5, halign="right")
+    s.text((7.35, 0.9), "to the virtual\nenvironment", size=TEXT_PX, halign="left")
+    s.text((1.05, 0.9), "from the\ndisplay", size=TEXT_PX, halign="right")
     # velocity of the coupling point
     s.arrow((xn - 0.55, 2.1), (xn + 0.75, 2.1), None)
-    s.text((xn + 0.95, 2.1), "$v_{com} = v_e$", fontsize=12, halign="left")
+    s.text((xn + 0.95, 2.1), "$v_{com} = v_e$", size=20.0, halign="left")
     s.line((xn, 1.55), (xn, 2.3), ls=":", lw=1.0)
     # damper in series with the free mass
     yb = -0.9
@@ -426,5 +442,5 @@ def fig6_mass_damper_coupling() -> Figure:
         _damper_class(), (xn, yb), (xm0, yb), label="$b_c$", loc="bottom", ofst=0.1, scale=1.6
     )
     s.rect(xm0, yb - 0.75, xm1, yb + 0.75, fill="#e8eef7", lw=2.0)
-    s.text((0.5 * (xm0 + xm1), yb), "$m_c$", fontsize=15)
-    return s.figure((-0.3, 10.3), (-2.1, 2.8))
+    s.text((0.5 * (xm0 + xm1), yb), "$m_c$", size=26.0)
+    return s.figure()

@@ -1,5 +1,5 @@
 """The one fixed matplotlib style of every figure, so the same figure renders to the same bytes on
-every run."""
+every run, and every figure is drawn at the width of the book's column, to be read there."""
 
 from __future__ import annotations
 
@@ -12,22 +12,54 @@ import matplotlib.style
 import numpy as np
 from matplotlib.figure import Figure
 
-__all__ = ["DPI", "style"]
+__all__ = ["COLUMN_PX", "DPI", "MIN_TEXT_PX", "TEXT_PX", "TICK_PX", "style", "text_sizes_px"]
 
-#: Resolution of every figure (dots per inch), on screen and in the PNG files.
-DPI = 150
+#: Width of every figure in pixels: at most the book's content column.  Measured in headless
+#: Chromium at a 1280 px viewport (sphinx-book-theme): a ``{figure}`` sits in a 672 px box, a
+#: cell's output in 688 px; 660 leaves a margin.  A PNG no wider than its box is shown at its
+#: natural size (100 %), so the pixel sizes below are the sizes a reader sees.
+COLUMN_PX = 660
+
+#: Resolution of every figure (dots per inch), on screen and in the PNG files.  100 dpi makes
+#: matplotlib's point-sized defaults (line widths, markers, ticks) look as they do on screen;
+#: the figures are sized in pixels (:func:`px`), so the number only converts points.
+DPI = 100
+
+#: Text size (pixels on screen) of titles, axis labels, legends and schematic labels: the body
+#: text of the book is 16 px.
+TEXT_PX = 16.0
+
+#: Text size (pixels) of tick labels and small annotations.
+TICK_PX = 15.0
+
+#: The smallest text any figure may carry (pixels); tests/test_figures.py holds every figure to it.
+MIN_TEXT_PX = 14.0
+
+
+def pt(size_px: float) -> float:
+    """A size in pixels on screen (at :data:`DPI`) as matplotlib points."""
+    return size_px * 72.0 / DPI
+
+
+def px(size_pt: float) -> float:
+    """A size in matplotlib points as pixels on screen (at :data:`DPI`)."""
+    return size_pt * DPI / 72.0
 
 
 _RC = {
     "font.family": "sans-serif",
     "font.sans-serif": ["DejaVu Sans"],
     "mathtext.fontset": "dejavusans",
-    "font.size": 10.0,
-    "axes.titlesize": 11.0,
-    "axes.labelsize": 10.0,
-    "legend.fontsize": 8.5,
-    "xtick.labelsize": 9.0,
-    "ytick.labelsize": 9.0,
+    "font.size": pt(TEXT_PX),
+    "axes.titlesize": pt(TEXT_PX),
+    "axes.labelsize": pt(TEXT_PX),
+    "legend.fontsize": pt(TEXT_PX),
+    "figure.titlesize": pt(TEXT_PX + 1.0),
+    "xtick.labelsize": pt(TICK_PX),
+    "ytick.labelsize": pt(TICK_PX),
+    "legend.handlelength": 2.6,
+    "legend.borderaxespad": 0.3,
+    "legend.labelspacing": 0.35,
     "axes.grid": True,
     "grid.alpha": 0.35,
     "grid.linewidth": 0.6,
@@ -94,7 +126,7 @@ def styled(func):
     return wrapper
 
 
-# ============================================================ schematic parts
+# ============================================================ plot helpers
 
 
 def hz(w):
@@ -102,7 +134,53 @@ def hz(w):
     return np.asarray(w, dtype=float) / (2.0 * math.pi)
 
 
-def plot_figure(size=(7.0, 4.2)):
-    """A new Figure of ``size`` inches at :data:`DPI`, not registered with pyplot."""
-    fig = Figure(figsize=size, dpi=DPI)
-    return fig
+def plot_figure(height_px: float, width_px: float = COLUMN_PX) -> Figure:
+    """A new Figure ``width_px`` x ``height_px`` pixels at :data:`DPI`, not registered with pyplot.
+
+    The width defaults to the column (:data:`COLUMN_PX`) and may not exceed it: a wider PNG is
+    shrunk by the browser, and its text with it.  The layout is matplotlib's constrained
+    layout, which also makes room for a legend outside the axes (:func:`legend_above`).
+    """
+    if not 0 < width_px <= COLUMN_PX:
+        raise ValueError(f"width_px must be in (0, {COLUMN_PX}], got {width_px!r}")
+    return Figure(figsize=(width_px / DPI, height_px / DPI), dpi=DPI, layout="constrained")
+
+
+def legend_above(fig, handles, labels, title=None, ncol=1, **kwargs):
+    """One frameless legend for ``fig``, above its axes (``loc="outside upper left"``).
+
+    Labels that carry parameter values are long: at the column's width and a readable size
+    they would cover the curves inside the axes.  ``title`` is the figure's title, written as
+    the legend's (a ``suptitle`` would overlap an outside legend).  Returns the Legend.
+    """
+    return fig.legend(
+        handles,
+        labels,
+        loc="outside upper left",
+        ncol=ncol,
+        frameon=False,
+        title=title,
+        title_fontsize=pt(TEXT_PX + 1.0),
+        alignment="left",
+        **kwargs,
+    )
+
+
+def text_sizes_px(fig) -> list[tuple[float, str]]:
+    """(size in pixels at :data:`DPI`, text) of every visible, non-empty text of ``fig``.
+
+    Draws the figure first (tick labels exist only after a draw).  Used by the tests to hold
+    every figure to :data:`MIN_TEXT_PX`; mathtext sub- and superscripts are drawn smaller
+    than their text's size and are not counted.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.text import Text
+
+    if fig.canvas is None or not hasattr(fig.canvas, "get_renderer"):
+        FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    return [
+        (px(t.get_fontsize()), t.get_text())
+        for t in fig.findobj(Text)
+        if t.get_visible() and t.get_text().strip()
+    ]
