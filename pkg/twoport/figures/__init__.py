@@ -11,18 +11,25 @@ library:
 * :func:`fig4_spring_damper_coupling`: spring ``k_c`` in parallel with damper ``b_c``;
 * :func:`fig5_admittance_interface`: admittance display (16) + coupling (17);
 * :func:`fig6_mass_damper_coupling`: mass ``m_c`` in series with damper ``b_c``;
-* :func:`bound12_plot`: the bound (12) and two spring-damper couplings;
-* :func:`bound21_plot`: the bound (21), its limits and the pure-damper coupling;
+* :func:`bound12_plot`: the bound (12) and four spring-damper couplings;
+* :func:`bound21_plot`: the bound (21), its limits, the pure damper and three coupling masses;
 * :func:`zwidth_plot`: free and rigid impedances of both interfaces;
 * :func:`zoh_comparison_plot`: the hold model (5) against a true zero-order hold.
 
 Every function returns a :class:`matplotlib.figure.Figure` that is not
-registered with pyplot (nothing to close, no double display in Jupyter).
+registered with pyplot (nothing to close, no double display in Jupyter),
+:data:`COLUMN_PX` pixels wide: no wider than the book's column, so a chapter
+shows it at its natural size, and every text in it is at least
+:data:`MIN_TEXT_PX` pixels (titles, labels and legends :data:`TEXT_PX`, the
+size of the book's body text).  Multi-panel figures stack their panels, one
+per row.
 All of them build their figure inside one fixed matplotlib style
 (:func:`style`), and :func:`write_all` saves inside it too, without
 metadata, so the PNG files are byte-for-byte reproducible.
 
-Modules: ``style`` (the one matplotlib style, :data:`DPI`), ``schematics``
+Modules: ``style`` (the one matplotlib style, :data:`DPI`, the sizes in
+pixels and the helpers a new figure module reuses: ``plot_figure``,
+``legend_above``, ``pt``, :func:`text_sizes_px`), ``schematics``
 (Figs. 1-6), ``plots`` (the design plots) and ``output`` (:func:`write_all`,
 :func:`write_if_changed`: a file is written only when its bytes change).
 """
