@@ -466,10 +466,10 @@ def zoh_comparison_plot(T: float, n: int = 600) -> Figure:
     ax1.annotate(
         "$2/\\pi$ at Nyquist",
         (0.5 / T, 2.0 / math.pi),
-        xytext=(-6, 8),
+        xytext=(-8, -10),
         textcoords="offset points",
         ha="right",
-        va="bottom",
+        va="top",
     )
     ax1.set_ylabel("magnitude")
     ax1.set_ylim(0.0, 1.05)
