@@ -12,7 +12,17 @@ import matplotlib.style
 import numpy as np
 from matplotlib.figure import Figure
 
-__all__ = ["COLUMN_PX", "DPI", "MIN_TEXT_PX", "TEXT_PX", "TICK_PX", "style", "text_sizes_px"]
+__all__ = [
+    "COLUMN_PX",
+    "DPI",
+    "MIN_TEXT_PX",
+    "TEXT_PX",
+    "TICK_PX",
+    "legend_above",
+    "plot_figure",
+    "style",
+    "text_sizes_px",
+]
 
 #: Width of every figure in pixels: at most the book's content column.  Measured in headless
 #: Chromium at a 1280 px viewport (sphinx-book-theme): a ``{figure}`` sits in a 672 px box, a
