@@ -12,7 +12,7 @@ from matplotlib.patches import Patch
 from ..atlas import Atlas
 from ..design import design_admittance, design_impedance, max_stiffness_coupling
 from ..passivity import colgate_schenkel_max_stiffness
-from .style import C_BOUND, C_MARK, plot_figure, styled
+from .style import C_BOUND, C_MARK, legend_above, plot_figure, styled
 
 __all__ = ["ATLAS_FILE", "ATLAS_PNG", "atlas_slice", "atlas_plot"]
 
@@ -99,15 +99,15 @@ def atlas_plot(atlas: Atlas, index: dict | None = None, n: int = 300) -> Figure:
         rendered from the sampled *position*, passive below the line).
         Admittance display: the plane (``m_c``, ``b_c``) with the bound
         (21)'s interval of :func:`twoport.design_admittance` for each ``m_c``.
-        About 780 px wide at the figures' 150 dpi (the book's column).
+        The column's width (:data:`twoport.figures.COLUMN_PX`), legend above the axes.
     """
     s = atlas_slice(atlas, index)
     p, x, y = s["params"], s["x"], s["y"]
     if len(x) < 2 or len(y) < 2:
         raise ValueError("the atlas's coupling plane needs at least 2 values on each axis")
     imp = atlas.spec.display == "impedance"
-    fig = plot_figure(size=(5.2, 5.0))
-    ax = fig.add_axes((0.14, 0.37, 0.82, 0.58))
+    fig = plot_figure(height_px=720)
+    ax = fig.add_subplot()
     # the true loop: cells on (x, y); drawn with b_c horizontal for the impedance display
     radius = s["radius"]
     if imp:
@@ -203,15 +203,7 @@ def atlas_plot(atlas: Atlas, index: dict | None = None, n: int = 300) -> Figure:
     extra = ""
     if p.get("delay"):
         extra = f", delay {p['delay']}"
-    ax.set_title(head + extra, fontsize=10)
-    fig.legend(
-        handles=handles,
-        loc="lower center",
-        bbox_to_anchor=(0.5, 0.0),
-        ncol=1,
-        frameon=False,
-        fontsize=9.5,
-    )
+    legend_above(fig, handles, [h.get_label() for h in handles], title=head + extra)
     if not math.isfinite(float(np.nanmax(radius))):
         raise ValueError("the atlas holds a non-finite radius")
     return fig
