@@ -75,9 +75,9 @@ class Trace:
         return self.x_device[:, 0] - (PUSH_FACE_X - PROXY_RADIUS)
 
     def energy_generated(self, t0: float | None = None) -> float:
-        """Net energy (J) the controller has put into the device since ``t0`` (s; default ``t_hold +
+        """Net energy (J) the controller has put into the device since ``t0``.
 
-        0.1``): ``-(energy[-1] - energy(t0))``.
+        ``t0`` in s, by default ``t_hold + 0.1``; the energy is ``-(energy[-1] - energy(t0))``.
         """
         t0 = self.scenario.t_hold + 0.1 if t0 is None else v.finite_real("t0", t0)
         i = int(np.searchsorted(self.t, t0 - 1e-12))
