@@ -66,7 +66,7 @@ check-book: book
 # library, CLI, figures, notebooks (nbval),
 # on every core (pytest-xdist; each file stays on one worker, so a notebook keeps its kernel).
 test: $(STAMP)
-	$(BIN)/ruff check pkg tests benchmarks
+	$(BIN)/ruff check pkg tests benchmarks book/_ext
 	MPLBACKEND=Agg $(BIN)/python -m pytest -m "not built_book" -n auto --dist loadfile
 
 benchmarks: $(STAMP)

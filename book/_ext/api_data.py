@@ -11,6 +11,7 @@ modules of the same package).
 
 import importlib
 import inspect
+import re
 import sys
 
 from docutils import nodes
@@ -50,13 +51,37 @@ class AutodataAll(SphinxDirective):
             if len(text) <= 80:
                 lines.append(f"   :value: {text}")
             lines.append("")
-            lines += [f"   {ln}" for ln in _doc(name, attr, obj)]
+            lines += [f"   {_erratum_links(ln)}" for ln in _doc(name, attr, obj)]
             lines.append("")
         container = nodes.container()
         self.state.nested_parse(StringList(lines, source=f"autodata-all {name}"), 0, container)
         return container.children
 
 
+#: An erratum's name in a docstring ("E7", "erratum E13"), outside inline literals.
+_ERRATUM = re.compile(r"(?<![\w`<-])E(1[0-3]|[1-9])(?![\w`>])")
+
+
+def _link_errata(app, what, name, obj, options, lines):
+    """Each erratum mentioned in a docstring becomes a link to its entry on the errata page.
+
+    The docstrings say "erratum E7" in plain text, so that ``help()`` reads well; on the API
+    page the same words link to ``erratum-e7`` (the label the errata page gives each entry),
+    as every other page of the book does.
+    """
+    lines[:] = [_erratum_links(line) for line in lines]
+
+
+def _erratum_links(line):
+    parts = re.split(r"(``[^`]*``)", line)  # leave inline literals alone
+    parts[::2] = [
+        _ERRATUM.sub(lambda m: f":ref:`E{m.group(1)} <erratum-e{m.group(1)}>`", p)
+        for p in parts[::2]
+    ]
+    return "".join(parts)
+
+
 def setup(app):
+    app.connect("autodoc-process-docstring", _link_errata)
     app.add_directive("autodata-all", AutodataAll)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -44,9 +44,10 @@ def _pre_execute(app, env, docnames):
     start = time.perf_counter()
     result = executor.run_and_cache(filter_pks=pks, timeout=cfg.execution_timeout,
                                     allow_errors=cfg.execution_allow_errors)
-    ran = len(result.succeeded) + len(result.excepted) + len(result.errored)
+    failed = len(result.excepted) + len(result.errored)
+    ran = len(result.succeeded) + failed
     LOGGER.info(f"parallel execution: {ran} of {len(notebooks)} notebooks executed in "
-                f"{time.perf_counter() - start:.1f} s ({len(result.excepted) + len(result.errored)} failed)")
+                f"{time.perf_counter() - start:.1f} s ({failed} failed)")
     # A failed notebook is left out of the cache: myst-nb executes it again while
     # reading it and reports the error with its traceback (and -W fails the build).
 
