@@ -411,7 +411,9 @@ def test_figure_from_the_stored_atlas(tmp_path):
     at = A.load_atlas(STORED)
     fig = figures.atlas_plot(at, n=40)
     w, h = fig.get_size_inches() * fig.dpi
-    assert 700 <= w <= 800  # the book's column, fonts at their size
+    assert w == figures.COLUMN_PX  # the book's column: shown at its natural size
+    sizes = [px for px, _ in figures.text_sizes_px(fig)]
+    assert min(sizes) >= figures.MIN_TEXT_PX  # every label at least the body text's size
     ax = fig.axes[0]
     lines = {ln.get_gid(): ln for ln in ax.get_lines()}
     b_c, k_hi = (np.asarray(a, float) for a in lines["bound_k_c_max"].get_data())
