@@ -751,3 +751,59 @@ def test_check_admittance_unilateral():
     m, b, T = ADM["m"], ADM["b"], ADM["T"]
     c = tp.check_admittance(m, b, T, 0.0, 0.0, math.inf, 100.0)
     assert c.unconditionally_stable
+
+
+# --------------------------------------------------------------------------
+# the core's bounded scalar minimiser (design._bounded_minimum) is scipy's 'bounded' method
+# --------------------------------------------------------------------------
+
+
+def _step_function(x):
+    return math.floor(8.0 * x) / 8.0
+
+
+_MINIMISER_CASES = [
+    (lambda x: (x - 0.3) ** 2, 0.0, 1.0, 1e-13),  # smooth, interior minimum
+    (lambda x: abs(x - 0.7123), 0.0, 1.0, 1e-13),  # a kink
+    (lambda x: x**3, -1.0, 2.0, 1e-13),  # at the lower end
+    (lambda x: -x, 0.0, 5.0, 1e-9),  # at the upper end
+    (lambda x: 1.0, 0.0, 1.0, 1e-13),  # flat
+    (_step_function, 0.0, 1.0, 1e-13),  # piecewise constant
+    (lambda x: math.cos(7.0 * x) + 0.1 * x, -3.0, 3.0, 1e-13),  # several local minima
+    (lambda x: math.exp(x) - 3.0 * x, 1e-7, 1e-6, 1e-20),  # a tiny bracket
+    (lambda x: (x - 2e5) ** 2, 1e5, 3e5, 1e-13 * 2e5),  # large x: the sqrt(eps) |x| term
+]
+
+
+@pytest.mark.parametrize("case", range(len(_MINIMISER_CASES)))
+def test_bounded_minimum_is_scipys_bounded_brent_to_the_bit(case):
+    from twoport.design import _bounded_minimum
+
+    f, a, b, xatol = _MINIMISER_CASES[case]
+    x, fx = _bounded_minimum(f, a, b, xatol)
+    ref = minimize_scalar(f, bounds=(a, b), method="bounded", options={"xatol": xatol})
+    assert (x, fx) == (float(ref.x), float(ref.fun))
+
+
+def test_bounded_minimum_stops_at_maxfun_like_scipy():
+    from twoport.design import _bounded_minimum
+
+    calls = []
+
+    def f(x):
+        calls.append(x)
+        return math.sin(40.0 * x)
+
+    x, fx = _bounded_minimum(f, 0.0, 1.0, 0.0, maxfun=7)
+    ref = minimize_scalar(
+        f, bounds=(0.0, 1.0), method="bounded", options={"xatol": 0.0, "maxiter": 7}
+    )
+    assert len(calls) == 7 + ref.nfev and (x, fx) == (float(ref.x), float(ref.fun))
+
+
+def test_design_refinement_finds_the_closed_form_optimum():
+    # the refinement's own accuracy, against the closed form u* of the stiffest coupling: the
+    # bound of k_c at b_c* is tight at u*, so the minimiser must land on it
+    d = tp.design_impedance(M0, B0, T0, (tp.ALPHA_STAR + tp.KAPPA_STAR) * B0)
+    assert d.k_c_max == pytest.approx(2.0 * tp.KAPPA_STAR * B0 / T0, rel=1e-12)
+    assert math.cos(d.worst_w * T0 / 2.0) == pytest.approx(tp.U_STAR, abs=1e-6)

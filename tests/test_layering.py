@@ -3,13 +3,14 @@
 Each module imports only from modules before it in ORDER (so there is no
 import circle and no import from a lower layer to a higher one), every
 module of the package and of its subpackages is placed in ORDER, and the
-core never imports matplotlib, pymunk, pygame or python-control at import
-time.
+core (``import twoport``) and the CLI's design and check load neither scipy
+nor matplotlib, pymunk, pygame or python-control.
 """
 
 import ast
 import subprocess
 import sys
+import textwrap
 from pathlib import Path
 
 import pytest
@@ -136,13 +137,60 @@ def test_the_walk_sees_subpackage_imports():
     assert "sampled" in _imports("toy_sim")
 
 
-def test_core_import_pulls_in_no_plotting_physics_or_control():
-    code = (
-        "import sys, twoport, twoport.cli; "
-        "print(sorted(m for m in ('matplotlib', 'pymunk', 'pygame', 'control', 'schemdraw') "
-        "if m in sys.modules))"
-    )
+_HEAVY = "('scipy', 'matplotlib', 'pymunk', 'pygame', 'control', 'schemdraw')"
+
+
+def _loaded_after(code):
+    """Which heavy packages a fresh interpreter has imported after running ``code``."""
+    code += f"\nimport sys; print(sorted(m for m in {_HEAVY} if m in sys.modules))"
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
     ).stdout
-    assert out.strip() == "[]", out
+    return out.strip().splitlines()[-1]
+
+
+def test_core_import_pulls_in_no_scipy_plotting_physics_or_control():
+    # numpy only: the sampled subpackage is imported too, and it imports scipy only to search
+    assert _loaded_after("import twoport, twoport.cli") == "[]"
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        "design impedance --m 0.1 --b 1 --T 0.001",
+        "design impedance --m 0.1 --b 1 --T 0.001 --b-c 9.5",
+        "check impedance --m 0.1 --b 1 --T 0.001 --k-c 8000 --b-c 10",
+        "design admittance --m 0.1 --b 1 --T 0.001 --k-p 20 --k-i 500 --m-c inf",
+        "check admittance --m 0.1 --b 1 --T 0.001 --k-p 20 --k-i 500 --m-c inf --b-c 4000",
+    ],
+)
+def test_the_cli_designs_and_checks_with_numpy_only(args):
+    # the refinement of the designs is the core's own bounded Brent minimiser, not scipy's
+    code = f"import twoport.cli; assert twoport.cli.main({args.split()!r}) in (0, None)"
+    assert _loaded_after(code) == "[]"
+
+
+def test_the_sampled_loop_runs_without_scipy_and_its_search_says_what_is_missing():
+    blocked = textwrap.dedent("""
+        import importlib.abc, sys
+        class Block(importlib.abc.MetaPathFinder):
+            def find_spec(self, name, path=None, target=None):
+                if name.split(".")[0] == "scipy":
+                    raise ModuleNotFoundError(f"No module named {name!r}", name=name)
+        sys.meta_path.insert(0, Block())
+        from twoport import sampled as sim
+        iface = sim.ImpedanceInterface(0.1, 1.0, 1e-3, 5000.0, 10.0)
+        r = sim.simulate_loop(iface, sim.Human(0.1, 5.0, 100.0), sim.Environment("rigid"), 0.1,
+                              x0=-0.01)
+        print(sim.closed_loop_poles(iface, sim.Human(), sim.Environment("rigid")).stable)
+        try:
+            sim.worst_termination(iface)
+        except ImportError as e:
+            print(e)
+    """)
+    out = subprocess.run([sys.executable, "-c", blocked], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.split("\n")[:2] == [
+        "True",
+        "twoport.sampled needs scipy: pip install scipy",
+    ]

@@ -41,7 +41,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from . import _validate as v
 from .admittance import (
@@ -153,15 +152,87 @@ def _refine(f, grid, values, mode):
             y = sgn * f(x)
             return y if math.isfinite(y) else worse
 
-        res = minimize_scalar(
-            g,
-            bounds=(grid[i - 1], grid[i + 1]),
-            method="bounded",
-            options={"xatol": 1e-13 * max(1.0, abs(x0))},
-        )
-        if res.fun < sgn * f0:  # res.fun is the minimum of sgn * f
-            return float(res.x), float(sgn * res.fun)
+        x, fx = _bounded_minimum(g, grid[i - 1], grid[i + 1], 1e-13 * max(1.0, abs(x0)))
+        if fx < sgn * f0:  # fx is the minimum of sgn * f
+            return float(x), float(sgn * fx)
     return float(x0), float(f0)
+
+
+_SQRT_EPS = math.sqrt(2.2e-16)
+_GOLDEN = 0.5 * (3.0 - math.sqrt(5.0))
+
+
+def _bounded_minimum(f, a, b, xatol, maxfun=500):
+    """Minimum ``(x, f(x))`` of the scalar function ``f`` on ``[a, b]`` by Brent's method.
+
+    Golden-section steps safeguarding parabolic interpolation (Brent 1973,
+    ch. 5; Forsythe, Malcolm & Moler's ``fmin``), stopped when the bracket
+    around the best point is within ``2 (sqrt(eps) |x| + xatol/3)``.  Why
+    here and not :func:`scipy.optimize.minimize_scalar`: the core imports
+    numpy only (importing :mod:`scipy.optimize` costs more than the whole
+    design), and this is the only scalar minimiser the core needs.  It is
+    step for step the algorithm of ``minimize_scalar(method='bounded')``
+    (same constants, same acceptance tests, same ``maxfun`` of 500), so the
+    designs are those computed before to the last bit; the tests hold the
+    two equal on smooth, kinked and flat functions.
+    """
+    fulc = nfc = xf = a + _GOLDEN * (b - a)
+    rat = e = 0.0
+    fx = f(xf)
+    num = 1
+    ffulc = fnfc = fx
+    xm = 0.5 * (a + b)
+    tol1 = _SQRT_EPS * abs(xf) + xatol / 3.0
+    tol2 = 2.0 * tol1
+    while abs(xf - xm) > tol2 - 0.5 * (b - a):
+        golden = True
+        if abs(e) > tol1:  # try a parabola through the three best points
+            golden = False
+            r = (xf - nfc) * (fx - ffulc)
+            q = (xf - fulc) * (fx - fnfc)
+            p = (xf - fulc) * q - (xf - nfc) * r
+            q = 2.0 * (q - r)
+            if q > 0.0:
+                p = -p
+            q = abs(q)
+            r, e = e, rat
+            if abs(p) < abs(0.5 * q * r) and q * (a - xf) < p < q * (b - xf):
+                rat = (p + 0.0) / q
+                x = xf + rat
+                if (x - a) < tol2 or (b - x) < tol2:
+                    rat = tol1 if xm - xf >= 0 else -tol1
+            else:
+                golden = True
+        if golden:
+            e = (a - xf) if xf >= xm else (b - xf)
+            rat = _GOLDEN * e
+        x = xf + (1.0 if rat >= 0 else -1.0) * max(abs(rat), tol1)
+        fu = f(x)
+        num += 1
+        if fu <= fx:
+            if x >= xf:
+                a = xf
+            else:
+                b = xf
+            fulc, ffulc = nfc, fnfc
+            nfc, fnfc = xf, fx
+            xf, fx = x, fu
+        else:
+            if x < xf:
+                a = x
+            else:
+                b = x
+            if fu <= fnfc or nfc == xf:
+                fulc, ffulc = nfc, fnfc
+                nfc, fnfc = x, fu
+            elif fu <= ffulc or fulc == xf or fulc == nfc:
+                fulc, ffulc = x, fu
+        xm = 0.5 * (a + b)
+        tol1 = _SQRT_EPS * abs(xf) + xatol / 3.0
+        tol2 = 2.0 * tol1
+        if num >= maxfun:
+            break
+    return xf, fx
 
 
 def _quadratic_roots(A, B, C):

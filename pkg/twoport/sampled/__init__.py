@@ -117,18 +117,14 @@ difference equations), ``loop`` (the closed-loop matrix and its poles),
 ``search`` (worst termination, stability limits).
 """
 
-from .._optional import require
-
-require("scipy", "twoport.sampled")  # before the modules below import it
-
-from . import controllers, interfaces, loop, plant, search, terminations, timeseries  # noqa: E402
-from .terminations import *  # noqa: E402,F401,F403
-from .interfaces import *  # noqa: E402,F401,F403
-from .plant import *  # noqa: E402,F401,F403
-from .controllers import *  # noqa: E402,F401,F403
-from .loop import *  # noqa: E402,F401,F403
-from .timeseries import *  # noqa: E402,F401,F403
-from .search import *  # noqa: E402,F401,F403
+from . import controllers, interfaces, loop, plant, search, terminations, timeseries
+from .terminations import *  # noqa: F401,F403
+from .interfaces import *  # noqa: F401,F403
+from .plant import *  # noqa: F401,F403
+from .controllers import *  # noqa: F401,F403
+from .loop import *  # noqa: F401,F403
+from .timeseries import *  # noqa: F401,F403
+from .search import *  # noqa: F401,F403
 
 __all__ = (
     terminations.__all__

@@ -6,9 +6,9 @@ import math
 from dataclasses import dataclass, replace
 
 import numpy as np
-from scipy.optimize import minimize
 
 from .. import _validate as check
+from .._optional import require
 from ..design import design_admittance, design_impedance
 from .interfaces import (
     AdmittanceInterface,
@@ -146,6 +146,12 @@ class WorstCase:
         return self.radius < 1.0
 
 
+def _optimize():
+    """:mod:`scipy.optimize`, imported when a search first runs: ``import twoport`` (and with it
+    this package) loads numpy only, and the simulation and the poles need nothing else."""
+    return require("scipy.optimize", "twoport.sampled")
+
+
 def _family_for(iface, family):
     if isinstance(iface, ImpedanceInterface) and iface.sensing == "position":
         kinds = tuple(k for k in family.environments if k in ("free", "rigid"))
@@ -221,7 +227,7 @@ def worst_termination(
                 np.clip(x0 + 0.08 * np.eye(d)[i] * (1 if x0[i] < 0.5 else -1), 0, 1)
                 for i in range(d)
             ]
-            res = minimize(
+            res = _optimize().minimize(
                 f,
                 x0,
                 method="Nelder-Mead",
