@@ -390,6 +390,76 @@ def test_simulation_equals_repeated_multiplication(iface, env, delay):
     assert np.all(r.fine["F_d"][:-1].reshape(-1, 4) == r.fine["F_d"][:-1].reshape(-1, 4)[:, :1])
 
 
+_ENERGIES = ("W", "D", "E_act", "E_port", "po")
+
+
+@pytest.mark.parametrize(
+    "iface, human, env, kw",
+    [
+        (_imp(STIFF.k_c_max, STIFF.b_c), sim.Human(0.05, 3.0, 2e4), sim.Environment.rigid(), {}),
+        (_imp(6000.0, 9.0), sim.Human(), sim.Environment.rigid(), {"substeps": 3}),
+        (_imp(6000.0, 9.0), sim.Human(0.2, 0.0, 0.0), sim.Environment.wall(8e3, 0.5), {}),
+        (_imp(6000.0, 9.0), sim.Human(0.05, 3.0, 2e4), sim.Environment.mass(0.2), {"delay": 1}),
+        (_imp(6000.0, 9.0), sim.Human(0.05, 3.0, 2e4), sim.Environment.free(), {"substeps": 2}),
+        (
+            _imp(1800.0, 0.2, sensing="position"),
+            sim.Human(0.1, 1.0, 1e3),
+            sim.Environment.rigid(),
+            {"delay": 1},
+        ),
+        (_adm(math.inf, 120.0), sim.Human(0.05, 3.0, 2e4), sim.Environment.mass(0.03), {}),
+        (_adm(0.5, 300.0), sim.Human(0.3, 1.0, 0.0), sim.Environment.free(), {"substeps": 4}),
+        (
+            _adm(0.5, 300.0),
+            sim.Human(0.05, 3.0, 2e4),
+            sim.Environment.wall(3e4, 1.0),
+            {"delay": 1, "substeps": 2},
+        ),
+        (
+            _adm(0.5, 300.0),
+            sim.Human(0.05, 3.0, 2e4),
+            sim.Environment.rigid(),
+            {"xc0": [1e-3, -0.02]},
+        ),
+        # unstable: a stiff grip near Nyquist, growth by ten decades over the record
+        (_imp(467.5, STIFF.b_c), sim.Human(0.0039, 0.0, 1e6), sim.Environment.rigid(), {}),
+    ],
+)
+def test_fast_path_equals_the_per_sample_reference(iface, human, env, kw):
+    # simulate_loop propagates Phi^k in blocks; the reference runs the controller's difference
+    # equations one sample at a time: every output equal to 1e-11 of its own scale (energies:
+    # of the largest energy, since E_port is a rounding-level zero without an operator)
+    from twoport.sampled.timeseries import simulate_loop_per_sample
+
+    args = (iface, human, env, 2.0)
+    kw = {"x0": -0.004, "v0": 0.05, "F_prev0": 0.7, **kw}
+    fast, ref = sim.simulate_loop(*args, **kw), simulate_loop_per_sample(*args, **kw)
+    e_scale = max(np.max(np.abs(getattr(ref, k))) for k in _ENERGIES)
+    for name in ("t", "x", "v", "F_d", "F_h", "v_e", "xc") + _ENERGIES:
+        a, b = getattr(fast, name), getattr(ref, name)
+        assert a.shape == b.shape, name
+        scale = e_scale if name in _ENERGIES else np.max(np.abs(b), initial=0.0)
+        assert np.max(np.abs(a - b), initial=0.0) <= 1e-11 * scale, name
+    assert fast.fine.keys() == ref.fine.keys()
+    for name in fast.fine:
+        a, b = fast.fine[name], ref.fine[name]
+        assert a.shape == b.shape
+        assert np.max(np.abs(a - b)) <= 1e-11 * np.max(np.abs(b)), name
+
+
+def test_fast_path_over_ten_seconds_and_one_sample():
+    from twoport.sampled.timeseries import simulate_loop_per_sample
+
+    iface, h, env = _imp(6000.0, 9.0), sim.Human(0.1, 5.0, 1e3), sim.Environment.rigid()
+    for duration in (T, 2 * T, 10.0):  # n + 1 = 2, 3 and 10001 samples (not a square)
+        fast = sim.simulate_loop(iface, h, env, duration, x0=-0.01)
+        ref = simulate_loop_per_sample(iface, h, env, duration, x0=-0.01)
+        assert fast.x.shape == ref.x.shape == (int(round(duration / T)) + 1,)
+        for name in ("x", "v", "F_d", "F_h", "xc", "W", "D", "E_act"):
+            a, b = getattr(fast, name), getattr(ref, name)
+            assert np.max(np.abs(a - b)) <= 1e-11 * np.max(np.abs(b)), name
+
+
 def _brute_force(human, k_c, b_c, duration, x0):
     """solve_ivp between samples; the coupling (8) to a rigid point written out by hand."""
     Mt, Bt = M + human.m_h, B + human.b_h

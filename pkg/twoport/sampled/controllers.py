@@ -140,21 +140,33 @@ def controller_ss(iface, env: Environment):
     """
     check_iface(iface)
     check_env(iface, env)
-    layout = controller_layout(iface, env)
-    n = len(layout)
+    Ac, Bc, Cc, Dc, _, _ = linear_step(iface, env)
+    return {
+        "Ac": Ac,
+        "Bc": Bc,
+        "Cc": Cc,
+        "Dc": Dc,
+        "states": [nm for nm, _ in controller_layout(iface, env)],
+    }
+
+
+def linear_step(iface, env):
+    """:func:`step` as matrices, read off by linearity (arguments already checked).
+
+    ``xc[k+1] = Ac xc + Bc y``, ``F_d = Cc xc + Dc y``, ``v_e = Ec xc + Fe y``:
+    the rows of :func:`controller_ss` and the row of the environment-side
+    velocity, which the simulation's fast path records.
+    """
+    n = len(controller_layout(iface, env))
     Ac = np.zeros((n, n))
     Bc = np.zeros((n, 3))
-    Cc = np.zeros(n)
-    Dc = np.zeros(3)
+    Cc, Ec = np.zeros(n), np.zeros(n)
+    Dc, Fe = np.zeros(3), np.zeros(3)
     for j in range(n):
-        xn, u, _ = step(iface, env, np.eye(n)[j], np.zeros(3))
-        Ac[:, j] = xn
-        Cc[j] = u
+        Ac[:, j], Cc[j], Ec[j] = step(iface, env, np.eye(n)[j], np.zeros(3))
     for j in range(3):
-        xn, u, _ = step(iface, env, np.zeros(n), np.eye(3)[j])
-        Bc[:, j] = xn
-        Dc[j] = u
-    return {"Ac": Ac, "Bc": Bc, "Cc": Cc, "Dc": Dc, "states": [nm for nm, _ in layout]}
+        Bc[:, j], Dc[j], Fe[j] = step(iface, env, np.zeros(n), np.eye(3)[j])
+    return Ac, Bc, Cc, Dc, Ec, Fe
 
 
 def controller_frequency_response(iface, env: Environment, w, signal: str = "v"):

@@ -4,13 +4,15 @@ and the one growth-rate fit of the library."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from .. import _validate as check
-from .controllers import controller_layout, step
+from .controllers import controller_layout, linear_step, step
 from .interfaces import ImpedanceInterface, check_loop
+from .loop import assemble
 from .plant import continuous_plant, expm, zoh_plant
 from .terminations import Environment, Human
 
@@ -104,6 +106,26 @@ def passivity_observer(F, vel, T: float):
     return T * np.cumsum(F * vel)
 
 
+def _setup(iface, human, env, duration, x0, v0, delay, substeps, xc0, F_prev0):
+    """Checked arguments and the one-substep plant shared by both simulation paths."""
+    delay, _ = check_loop(iface, human, env, delay)
+    duration = check.positive("duration", duration, "s")
+    x0, v0, F_prev0 = (
+        check.finite_real(n, a) for n, a in (("x0", x0), ("v0", v0), ("F_prev0", F_prev0))
+    )
+    substeps = check.integer("substeps", substeps, 1)
+    T = iface.T
+    nsteps = int(round(duration / T))
+    if nsteps < 1:
+        raise ValueError(
+            f"duration must cover at least one sample period T = {T:.6g} s, got {duration}"
+        )
+    xc = _initial_controller_state(iface, env, x0, xc0)
+    h = T / substeps
+    plant = [a[0] for a in zoh_plant(iface.m, iface.b, h, human.m_h, human.b_h, human.k_h)]
+    return delay, x0, v0, F_prev0, substeps, nsteps, xc, h, plant
+
+
 def simulate_loop(
     iface,
     human: Human,
@@ -118,23 +140,35 @@ def simulate_loop(
 ) -> SimResult:
     """Simulate the sampled-data loop for ``duration`` seconds (``round(duration/T)`` samples).
 
-    The plant is propagated exactly (ZOH equivalent over ``T/substeps``);
-    the controller runs its difference equations once per sample.
+    The plant is propagated exactly (ZOH equivalent over ``T/substeps``),
+    the controller's difference equations once per sample.
+
+    How: the loop is linear, so one sample is the closed-loop matrix
+    ``xi[k+1] = Phi xi[k]`` (:func:`~twoport.sampled.loop.assemble`, with the
+    controller's matrices read off its own difference equations), and the
+    trajectory is ``xi[k] = Phi^k xi[0]``: blocked powers (``Phi^j`` for
+    ``j < L``, ``L ~ sqrt(n)``, applied to every ``L``-th state in one matrix
+    product, in the balanced coordinates of the loop), so ``n`` samples cost
+    about ``2 sqrt(n)`` small matrix products instead of ``n`` Python steps.
+    The energy flows are quadratic forms of the sampled states, summed at
+    once.  The per-sample loop (the controller's equations run one sample at
+    a time, as a haptic program would) is kept as the reference the tests
+    hold this path to (``~1e-11`` relative).
 
     Parameters
     ----------
     iface : ImpedanceInterface or AdmittanceInterface
     human : Human
     env : Environment
-    duration : float
+    duration : float > 0
         Simulated time (s), at least one sample.
     x0, v0 : float
         Initial handle position from the hand anchor (m; ``x0 < 0`` with
         ``k_h > 0`` is a hand pushing forward) and velocity (m/s).
     delay : {0, 1}
         Samples of computational delay (module docstring).
-    substeps : int
-        Plant sub-steps per sample for the ``fine`` output (>= 1).
+    substeps : int >= 1
+        Plant sub-steps per sample for the ``fine`` output.
     xc0 : array, optional
         Initial controller state (default zeros; for the position-sensing
         wall the default is ``[x0, x0]``: the wall surface at the anchor).
@@ -142,23 +176,141 @@ def simulate_loop(
         Force held before ``t = 0`` (N), seen by the force sensor at ``t = 0``
         through the hand mass.
     """
-    delay, _ = check_loop(iface, human, env, delay)
-    duration = check.positive("duration", duration, "s")
-    x0, v0, F_prev0 = (
-        check.finite_real(n, a) for n, a in (("x0", x0), ("v0", v0), ("F_prev0", F_prev0))
+    delay, x0, v0, F_prev0, substeps, nsteps, xc, h, plant = _setup(
+        iface, human, env, duration, x0, v0, delay, substeps, xc0, F_prev0
     )
-    substeps = check.integer("substeps", substeps, 1)
-    T = iface.T
-    nsteps = int(round(duration / T))
-    if nsteps < 1:
-        raise ValueError(
-            f"duration must cover at least one sample period T = {T:.6g} s, got {duration}"
-        )
-    xc = _initial_controller_state(iface, env, x0, xc0)
-    m, b, h = iface.m, iface.b, T / substeps
-    Ad, Bd, Cy, Dy, M = (a[0] for a in zoh_plant(m, b, h, human.m_h, human.b_h, human.k_h))
-    Bt = b + human.b_h
-    Wv = _velocity_gram(m, b, human, h)
+    Ad, Bd, Cy, Dy, M = plant
+    # one hold interval of [x, v, F_d] (F_d held) and its powers over the substeps
+    Aa = np.eye(3)
+    Aa[:2, :2], Aa[:2, 2] = Ad, Bd
+    Apow = np.empty((substeps + 1, 3, 3))
+    Apow[0] = np.eye(3)
+    for i in range(substeps):
+        Apow[i + 1] = Aa @ Apow[i]
+    # the sample-to-sample plant in the form of loop_plant (exact model); for one substep it is
+    # exactly the plant of closed_loop_matrix
+    one = (Apow[-1][None, :2, :2], Apow[-1][None, :2, 2], Cy[None], Dy[None], np.zeros((1, 3)))
+    Phi, scale, _ = assemble(iface, env, one + (np.array([M]), 1.0, 0.0), delay)
+    Phi, scale = Phi[0], scale[0]
+    n1 = nsteps + 1
+    xi0 = np.zeros(Phi.shape[0])
+    xi0[:3] = x0, v0, F_prev0
+    xi0[3 + delay :] = xc
+    X = _powers(Phi, scale, xi0, n1)
+    # sampled outputs, rows of the state: F_h (sensor), the held force f (= the next F_prev), v_e
+    x, vel = X[:, 0], X[:, 1]
+    F_h = Cy[2] @ X[:, :2].T + Dy[2] * X[:, 2]
+    F_d = X @ Phi[2]
+    _, _, _, _, Ec, Fe = linear_step(iface, env)
+    xcs = X[:, 3 + delay :]
+    v_e = xcs @ Ec + Fe[0] * x + Fe[1] * vel + Fe[2] * F_h
+    # energy: the dissipation of each hold interval is a quadratic form of [x, v, F_d] at its start
+    Wv = _velocity_gram(iface.m, iface.b, human, h)
+    Wq = np.einsum("iab,ac,icd->bd", Apow[:-1], Wv, Apow[:-1])
+    Z = np.stack([x, vel, F_d], axis=1)[:-1]
+    Bt = iface.b + human.b_h
+    dD = Bt * np.einsum("ki,ij,kj->k", Z, Wq, Z)
+    dE = F_d[:-1] * np.diff(x)
+    D = np.concatenate([[0.0], np.cumsum(dD)])
+    E_act = np.concatenate([[0.0], np.cumsum(dE)])
+    fine = None
+    if substeps > 1:
+        P = np.einsum("imn,kn->kim", Apow[:-1, :2, :], Z).reshape(-1, 2)
+        fine = np.empty((nsteps * substeps + 1, 3))
+        fine[:-1, :2] = P
+        fine[-1, :2] = x[-1], vel[-1]
+        fine[:-1, 2] = np.repeat(F_d[:-1], substeps)
+        fine[-1, 2] = F_d[-1]
+    return _result(iface, human, x, vel, F_h, F_d, v_e, D, E_act, xcs, fine, h)
+
+
+def _powers(Phi, scale, xi0, n1):
+    """``xi[k] = Phi^k xi0`` for ``k < n1``, by blocked powers in the balanced coordinates.
+
+    ``Phi^j`` for ``j < L`` (``L = ceil(sqrt(n1))``), the block starts
+    ``xi[b L] = (Phi^L)^b xi0`` one after another, then every state in one
+    matrix product.  In the coordinates ``xi/scale`` (positions, velocities
+    times ``T``, forces times ``T^2/M``) the entries of ``Phi`` are of order
+    one, so the powers lose no more digits than the sample-by-sample product.
+    """
+    n = Phi.shape[0]
+    S = Phi / scale[:, None] * scale[None, :]
+    L = max(1, math.isqrt(n1 - 1) + 1)
+    P = np.empty((L, n, n))
+    P[0] = np.eye(n)
+    for j in range(1, L):
+        P[j] = S @ P[j - 1]
+    SL = S @ P[-1]
+    nb = -(-n1 // L)
+    starts = np.empty((nb, n))
+    starts[0] = xi0 / scale
+    for b in range(1, nb):
+        starts[b] = SL @ starts[b - 1]
+    X = (starts @ P.reshape(L * n, n).T).reshape(nb * L, n)[:n1]
+    return X * scale
+
+
+def _result(iface, human, x, vel, F_h, F_d, v_e, D, E_act, XC, fine, h):
+    """The :class:`SimResult` of the sampled arrays: stored energy, port energy, observer."""
+    T, m = iface.T, iface.m
+    Bt = iface.b + human.b_h
+    W = 0.5 * (m + human.m_h) * vel * vel + 0.5 * human.k_h * x * x
+    # operator -> device port: E_port = (change of device kinetic energy) + b int v^2 + E_act;
+    # the device's share of the dissipation is b/(b + b_h) of D.
+    Wd = 0.5 * m * vel**2
+    E_port = (Wd - Wd[0]) + (D * (iface.b / Bt) if Bt > 0 else 0.0) + E_act
+    fine = (
+        {}
+        if fine is None
+        else {
+            "t": np.arange(fine.shape[0]) * h,
+            "x": fine[:, 0],
+            "v": fine[:, 1],
+            "F_d": fine[:, 2],
+        }
+    )
+    return SimResult(
+        np.arange(x.size) * T,
+        x,
+        vel,
+        F_d,
+        F_h,
+        v_e,
+        W,
+        D,
+        E_act,
+        E_port,
+        passivity_observer(F_h, vel, T),
+        XC,
+        fine,
+    )
+
+
+def simulate_loop_per_sample(
+    iface,
+    human: Human,
+    env: Environment,
+    duration: float,
+    x0: float = 0.0,
+    v0: float = 0.0,
+    delay: int = 0,
+    substeps: int = 1,
+    xc0=None,
+    F_prev0: float = 0.0,
+) -> SimResult:
+    """:func:`simulate_loop` one sample at a time: the reference of the fast path.
+
+    The controller's difference equations (:func:`~twoport.sampled.controllers.step`)
+    run once per sample on the sampled outputs, the exact plant once per
+    substep, the energy flows accumulated as they go: the loop as a haptic
+    program runs it, with nothing derived.  Same arguments and result.
+    """
+    delay, x0, v0, F_prev0, substeps, nsteps, xc, h, plant = _setup(
+        iface, human, env, duration, x0, v0, delay, substeps, xc0, F_prev0
+    )
+    Ad, Bd, Cy, Dy, M = plant
+    Bt = iface.b + human.b_h
+    Wv = _velocity_gram(iface.m, iface.b, human, h)
     n1 = nsteps + 1
     rec = np.zeros((n1, 7))  # x, v, F_h, F_d, v_e, D, E_act at the samples
     XC = np.zeros((n1, xc.size))
@@ -185,35 +337,8 @@ def simulate_loop(
         xc, f_prev, f_next = xc_next, f, u_c
     fine[-1, 2] = f
     x, vel, F_h, F_d, v_e, D, E_act = rec.T.copy()
-    W = 0.5 * M * vel * vel + 0.5 * human.k_h * x * x
-    # operator -> device port: E_port = (change of device kinetic energy) + b int v^2 + E_act;
-    # the device's share of the dissipation is b/(b + b_h) of D.
-    Wd = 0.5 * m * vel**2
-    E_port = (Wd - Wd[0]) + (D * (b / Bt) if Bt > 0 else 0.0) + E_act
-    fine = (
-        {}
-        if substeps == 1
-        else {
-            "t": np.arange(fine.shape[0]) * h,
-            "x": fine[:, 0],
-            "v": fine[:, 1],
-            "F_d": fine[:, 2],
-        }
-    )
-    return SimResult(
-        np.arange(n1) * T,
-        x,
-        vel,
-        F_d,
-        F_h,
-        v_e,
-        W,
-        D,
-        E_act,
-        E_port,
-        passivity_observer(F_h, vel, T),
-        XC,
-        fine,
+    return _result(
+        iface, human, x, vel, F_h, F_d, v_e, D, E_act, XC, fine if substeps > 1 else None, h
     )
 
 
