@@ -235,3 +235,103 @@ def test_printed_sign_differs():
     assert not tp.is_unconditionally_stable(prin.p, w)
     with pytest.raises(ValueError, match="sign"):
         tp.impedance_interface_hybrid(w, M, B, T, k_c, b_c, sign="plus")
+
+
+# ------------------------------------------------ the closed form of (1) on (9) beside the general
+
+
+def _general_terms(w, k_c, b_c, sign="corrected", m=M, b=B, Ts=T):
+    return tp.llewellyn_terms(tp.impedance_interface_hybrid(w, m, b, Ts, k_c, b_c, sign).p)
+
+
+def _fast_terms(w, k_c, b_c, sign="corrected", m=M, b=B, Ts=T):
+    return tp.llewellyn_terms_9(w, m, b, Ts, k_c, b_c, sign)
+
+
+PATHS = {"general": _general_terms, "closed form": _fast_terms}
+STIFF = tp.max_stiffness_coupling(M, B, T)
+COUPLINGS = SATISFIES + VIOLATES + [(STIFF.k_c_max, STIFF.b_c), (0.9 * STIFF.k_c_max, STIFF.b_c)]
+
+
+def _edge_grid(Ts, n=400):
+    # from the lowest admissible frequency to the last double below pi/T
+    wn = np.pi / Ts
+    return np.concatenate(
+        [[1e-15 * wn], np.geomspace(1e-12 * wn, (1 - 1e-12) * wn, n), [np.nextafter(wn, 0.0)]]
+    )
+
+
+@pytest.mark.parametrize("sign", ["corrected", "printed"])
+@pytest.mark.parametrize("k_c,b_c", COUPLINGS)
+def test_closed_form_9_equals_the_general_path(k_c, b_c, sign):
+    w = _edge_grid(T)
+    g, f = _general_terms(w, k_c, b_c, sign), _fast_terms(w, k_c, b_c, sign)
+    assert np.array_equal(f[0], g[0])  # Re Z_dI = b exactly, in both
+    assert_allclose(f[1], g[1], rtol=1e-13, atol=0)
+    # the difference of (1), to rounding of its two sides
+    lhs = 2.0 * g[0] * g[1]
+    scale = np.abs(lhs) + np.abs(lhs - g[2])
+    assert np.all(np.abs(f[2] - g[2]) <= 1e-13 * scale)
+
+
+@pytest.mark.parametrize("path", PATHS)
+@pytest.mark.parametrize("sign", ["corrected", "printed"])
+@pytest.mark.parametrize("k_c,b_c", [(0.9 * STIFF.k_c_max, STIFF.b_c), (20000.0, 10.5), (0, 2)])
+def test_llewellyn_terms_of_9_against_mpmath(path, sign, k_c, b_c):
+    # both paths, one oracle: (1) on (9) evaluated from the definitions at 50 digits, the
+    # normalised margin (lhs - rhs)/(|lhs| + rhs) to 1e-13, from DC to Nyquist
+    mp.mp.dps = 50
+    w = np.concatenate([np.geomspace(1e-9, 1e-3, 7), [0.1, 0.5, 0.9, 0.999, 1 - 1e-9]]) * np.pi / T
+    re11, re22, diff = PATHS[path](w, k_c, b_c, sign)
+    h21 = -1 if sign == "corrected" else 1
+    for i, wi in enumerate(w):
+        z = mp.expj(mp.mpf(float(wi)) * mp.mpf(T))
+        Z_dI = M * (2 / mp.mpf(T)) * (z - 1) / (z + 1) + B
+        zoh = (z + 1) / (2 * z)
+        y_c = 1 / (b_c + k_c * mp.mpf(T) / (z - 1))
+        prod = zoh * h21
+        lhs = 2 * mp.re(Z_dI) * mp.re(y_c)
+        rhs = abs(prod) + mp.re(prod)
+        assert re11[i] == pytest.approx(float(mp.re(Z_dI)), rel=1e-14)
+        assert re22[i] == pytest.approx(float(mp.re(y_c)), rel=1e-13)
+        margin = diff[i] / (abs(2 * re11[i] * re22[i]) + 2 * re11[i] * re22[i] - diff[i])
+        assert margin == pytest.approx(float((lhs - rhs) / (abs(lhs) + rhs)), rel=1e-12, abs=1e-15)
+
+
+@pytest.mark.parametrize("path", PATHS)
+@pytest.mark.parametrize("k_c,b_c", COUPLINGS)
+def test_llewellyn_terms_of_9_against_scikit_rf(path, k_c, b_c):
+    # Rollett's K of scikit-rf (from the S-parameters of (9)'s z-matrix, built here from the
+    # entries on z = exp(j w T)) is Llewellyn's eta; (1)'s difference is |h12 h21| (eta - 1)
+    import skrf
+    from skrf import network as rfn
+
+    w = np.geomspace(1e-2, 0.99, 300) * np.pi / T
+    z = np.exp(1j * w * T)
+    h11 = M * (2 / T) * (z - 1) / (z + 1) + B
+    h12, h21 = (z + 1) / (2 * z), -np.ones_like(z)
+    h22 = 1 / (b_c + k_c * T / (z - 1))
+    det = h11 * h22 - h12 * h21
+    zm = np.moveaxis(np.array([[det / h22, h12 / h22], [-h21 / h22, 1 / h22]]), -1, 0)
+    eta = skrf.Network(s=rfn.z2s(zm, 50.0), z0=50.0).stability
+    _, _, diff = PATHS[path](w, k_c, b_c)
+    assert_allclose(diff, np.abs(h12 * h21) * (eta - 1), rtol=1e-7, atol=1e-9 * B / b_c)
+
+
+def test_closed_form_9_checks_its_arguments_and_leaves_w_alone():
+    w = tp.w_grid(T, 50)
+    w0 = w.copy()
+    tp.llewellyn_terms_9(w, M, B, T, 1000.0, 5.0)
+    assert np.array_equal(w, w0)
+    for bad, match in [
+        (dict(k_c=0.0, b_c=0.0), "both be 0"),
+        (dict(k_c=-1.0), "k_c"),
+        (dict(b_c=float("nan")), "b_c"),
+        (dict(m=0.0), "m"),
+        (dict(sign="plus"), "sign"),
+    ]:
+        kw = {"m": M, "b": B, "T": T, "k_c": 1000.0, "b_c": 5.0, "sign": "corrected", **bad}
+        with pytest.raises(ValueError, match=match):
+            tp.llewellyn_terms_9(w, **kw)
+    with pytest.raises(ValueError, match="w must lie"):
+        tp.llewellyn_terms_9(np.array([np.pi / T]), M, B, T, 1000.0, 5.0)

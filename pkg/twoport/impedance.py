@@ -25,6 +25,7 @@ __all__ = [
     "Z_cI",
     "coupling_conductance",
     "impedance_interface_hybrid",
+    "llewellyn_terms_9",
     "conditions_10_11",
     "bound_12",
     "bound_12_closed_form",
@@ -68,6 +69,86 @@ def impedance_interface_hybrid(w, m, b, T, k_c, b_c, sign: str = "corrected") ->
     h21 = -1.0 if sign == "corrected" else 1.0
     y_c = np.reciprocal(Z_cI(z, k_c, b_c, T))
     return TwoPort(as_matrix(Z_dI(z, m, b, T), ZOH(z), h21, y_c), "h", w)
+
+
+def llewellyn_terms_9(w, m, b, T, k_c, b_c, sign: str = "corrected"):
+    """Llewellyn's three terms (1) of the interface (9), in closed form on the grid ``w``.
+
+    The same quantities as ``llewellyn_terms(impedance_interface_hybrid(w, ...).p)``
+    (``Re h11``, ``Re h22`` and ``2 Re h11 Re h22 - |h12 h21| - Re(h12 h21)``),
+    in real arithmetic in ``t = tan(w T/2)``, the one transcendental function
+    per frequency (as :class:`~twoport.discrete.UnitCircle`): with
+    ``K = k_c T/2``, ``a = b_c - K`` and ``c = |ZOH| = 1/sqrt(1 + t^2)``::
+
+        Re h11 = Re Z_dI = b,
+        Re h22 = Re(1/Z_cI) = a t^2/(a^2 t^2 + K^2),
+        |h12 h21| + Re(h12 h21) = c (1 - c) = c^3 t^2/(1 + c)   (h21 = -1),
+                                = c (1 + c)                    (h21 = +1, as printed).
+
+    Why beside the general path: it builds no complex (2, 2, n) matrix (a
+    few real arrays instead of a dozen complex ones), several times faster
+    and a third of the memory, and ``1 - c`` is written without cancellation
+    near DC, where the general path needs :func:`~twoport.llewellyn.abs_plus_re`
+    for the same digits.  The general path stays the definition; the tests
+    hold the two to the same oracles (mpmath, scikit-rf, each other).
+
+    Parameters
+    ----------
+    w : array of float, in (0, pi/T)
+        Angular frequencies (rad/s).
+    m : float > 0
+        Device mass (kg; validated, it does not enter: ``Re Z_dI = b``).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    k_c, b_c : float >= 0, not both 0
+        Coupling spring (N/m) and damper (N s/m) of (8).
+    sign : {'corrected', 'printed'}
+        ``h21 = -1`` (derived) or ``+1`` (as printed), as in
+        :func:`impedance_interface_hybrid`.
+
+    Returns
+    -------
+    re11, re22, lhs_minus_rhs : ndarray
+        As :func:`~twoport.llewellyn.llewellyn_terms`.
+    """
+    v.choice("sign", sign, ("corrected", "printed"))
+    v.positive("m", m, "kg")
+    b = v.nonnegative("b", b, "N s/m")
+    T = v.positive("T", T, "s")
+    k_c = v.nonnegative("k_c", k_c, "N/m")
+    b_c = v.nonnegative("b_c", b_c, "N s/m")
+    if k_c == 0 and b_c == 0:
+        raise ValueError(
+            "k_c and b_c cannot both be 0: the coupling would be a free end (Z_cI = 0)"
+        )
+    K = 0.5 * k_c * T
+    a = b_c - K
+    t2 = v.frequencies(w, T)  # a new array: worked on in place (the time is memory traffic)
+    t2 *= 0.5 * T
+    np.tan(t2, out=t2)
+    t2 *= t2
+    re22 = a * t2
+    den = a * re22
+    den += K * K
+    re22 /= den
+    c = den  # reused: c = 1/sqrt(1 + t^2)
+    np.add(t2, 1.0, out=c)
+    np.sqrt(c, out=c)
+    np.reciprocal(c, out=c)
+    if sign == "corrected":
+        rhs = c * c
+        rhs *= c
+        rhs *= t2
+        c += 1.0
+        rhs /= c
+    else:
+        rhs = c + 1.0
+        rhs *= c
+    diff = np.multiply(re22, 2.0 * b, out=t2)
+    diff -= rhs
+    return np.full_like(re22, b), re22, diff
 
 
 def conditions_10_11(w, m, b, T, k_c, b_c):
