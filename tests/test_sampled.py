@@ -585,6 +585,83 @@ def test_min_stable_b_c_is_a_limit_of_the_true_loop():
     assert sim.worst_termination(_adm(math.inf, res.value * 1.001)).stable
 
 
+def _bisect_limit(make, human, env, stable, unstable, rtol):
+    """The old geometric bisection on the verdict of closed_loop_poles: the oracle of the limit."""
+    a, c = stable, unstable
+    n = 0
+    while abs(math.log(c / a)) > rtol:
+        mid = math.sqrt(a * c)
+        n += 1
+        if sim.closed_loop_poles(make(mid), human, env).stable:
+            a = mid
+        else:
+            c = mid
+    return a, n
+
+
+@pytest.mark.parametrize(
+    "make, human, env, stable, unstable",
+    [
+        # the terminations that set the limits (worst_termination beyond them)
+        (
+            lambda k: _imp(k, STIFF.b_c),
+            sim.Human(),
+            sim.Environment.wall(0.0, 0.0),
+            1.0,
+            10 * STIFF.k_c_max,
+        ),
+        (
+            lambda k: _imp(k, 4.0),
+            sim.Human(0.3, 2.0, 2e3),
+            sim.Environment.wall(1e4, 0.0),
+            1e3,
+            3e4,
+        ),
+        (
+            lambda k: _imp(k, 0.5, sensing="position"),
+            sim.Human(1.0, 0.0, 0.0),
+            sim.Environment.rigid(),
+            10.0,
+            1e4,
+        ),
+        # the admittance limit is approached from above (stable end > unstable end)
+        (
+            lambda bc: _adm(math.inf, bc),
+            sim.Human(1.0, 50.0, 1e5),
+            sim.Environment.free(),
+            1e3,
+            1e-2,
+        ),
+    ],
+)
+def test_per_termination_limit_is_the_bisection_limit_in_fewer_pole_evaluations(
+    make, human, env, stable, unstable
+):
+    # brentq on log(radius) against the geometric bisection it replaced, run here to 1e-13:
+    # the same limit to rtol/2 = 5e-7, in fewer evaluations than the bisection to rtol (23)
+    from twoport.sampled import search
+
+    calls = []
+    f = search._log_radius(make, human, env, 0, "exact")
+    real = search._log_radius
+    search._log_radius = lambda *a: lambda x: calls.append(x) or f(x)
+    try:
+        lim = search._per_termination_limit(make, human, env, 0, "exact", stable, unstable, 1e-6)
+    finally:
+        search._log_radius = real
+    root, _ = _bisect_limit(make, human, env, stable, unstable, 1e-13)
+    old, n_old = _bisect_limit(make, human, env, stable, unstable, 1e-6)
+    assert sim.closed_loop_poles(make(stable), human, env).stable  # a valid bracket
+    assert not sim.closed_loop_poles(make(unstable), human, env).stable
+    assert abs(lim / root - 1) <= 5e-7
+    assert abs(old / root - 1) <= 1e-6
+    assert len(calls) < n_old
+    # the limit separates the verdicts of the poles
+    assert sim.closed_loop_poles(
+        make(root * (1 - 1e-6) if stable < unstable else root * (1 + 1e-6)), human, env
+    ).stable
+
+
 # ------------------------------------------------------------- validation
 
 

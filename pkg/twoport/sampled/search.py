@@ -17,7 +17,7 @@ from .interfaces import (
     check_iface,
     check_model,
 )
-from .loop import assemble, closed_loop_poles, metrics, phi_batch
+from .loop import assemble, metrics, phi_batch
 from .plant import loop_plant
 from .terminations import ENV_KINDS, Environment, Human
 
@@ -267,17 +267,47 @@ class StableRange:
     reason: str = ""
 
 
+def _log_radius(make, human, env, delay, model):
+    """``log p -> log(radius)`` of the loop with parameter ``p`` and one termination: < 0 iff
+    stable."""
+
+    def f(log_p):
+        Phi, scale, drop = phi_batch(
+            make(math.exp(log_p)), env, human.m_h, human.b_h, human.k_h, delay, model
+        )
+        return math.log(max(float(metrics(Phi, scale, drop)[0][0]), 1e-300))
+
+    return f
+
+
 def _per_termination_limit(make, human, env, delay, model, stable, unstable, rtol):
-    """Bisection (geometric) for one termination between a ``stable`` and an ``unstable`` parameter
-    value."""
-    a, c = stable, unstable
-    while abs(math.log(c / a)) > rtol:
-        mid = math.sqrt(a * c)
-        if closed_loop_poles(make(mid), human, env, delay, model).stable:
-            a = mid
-        else:
-            c = mid
-    return a
+    """The stability limit for one termination between a ``stable`` and an ``unstable``
+    parameter value, to ``rtol/2`` relative.
+
+    Brent's root finder (:func:`scipy.optimize.brentq`) on ``log(radius)``
+    as a function of ``log p``: smooth near the limit (the radius is the
+    modulus of one pole pair there), so the secant and inverse-quadratic
+    steps converge superlinearly, about 9 pole evaluations where the
+    geometric bisection this replaces needed 23 for ``rtol = 1e-6``; the
+    bracket keeps it safe where the radius has a kink (two pole pairs
+    crossing).
+    """
+    g = _log_radius(make, human, env, delay, model)
+    seen = {}
+
+    def f(x):  # brentq starts with the two ends, evaluated here already
+        if x not in seen:
+            seen[x] = g(x)
+        return seen[x]
+
+    lo, hi = math.log(stable), math.log(unstable)
+    # no sign change (the termination is unstable at the stable end, or stable at the unstable
+    # one): the end a bisection would have converged to
+    if f(lo) >= 0:
+        return stable
+    if f(hi) < 0:
+        return unstable
+    return math.exp(_optimize().brentq(f, lo, hi, xtol=0.5 * rtol))
 
 
 def _worst_limit(
