@@ -12,11 +12,11 @@ for the algebra: :mod:`~twoport.immittance` and :mod:`~twoport.llewellyn`
 :mod:`~twoport.passivity` (one function per equation), :mod:`~twoport.defaults`
 and :mod:`~twoport.cli`.  The wings are subpackages: :mod:`twoport.sampled`
 (the true sampled-data loop: terminations, plant, controllers, closed loop,
-time series, worst-case search; numpy, and scipy for the search, imported when it runs), :mod:`twoport.figures`
-(style, schematics of Figs. 1-6, design plots, file output; needs the
-``figures`` extra) and the toy (pymunk; the ``toy`` extra).  The order in
-which the modules may import each other is written once, in
-``tests/test_layering.py``.
+time series, worst-case search; numpy, and scipy for the search, imported
+when a search runs), :mod:`twoport.figures` (style, schematics of Figs. 1-6,
+design plots, file output; needs the ``figures`` extra) and the toy
+(pymunk; the ``toy`` extra).  The order in which the modules may import
+each other is written once, in ``tests/test_layering.py``.
 """
 
 from .immittance import *  # noqa: F401,F403
