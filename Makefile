@@ -10,7 +10,7 @@ STAMP  := $(VENV)/.installed
 FIGSTAMP := _build/.figures-made
 LIBRARY  := $(shell find pkg/twoport -name '*.py')
 
-.PHONY: book book-clean check-book test figures benchmarks benchmarks-book clean venv
+.PHONY: book book-clean check-book test figures benchmarks benchmarks-book benchmarks-speed clean venv
 
 venv: $(STAMP)
 
@@ -59,9 +59,15 @@ test: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m pytest -m "not built_book" -n auto --dist loadfile
 
 benchmarks: $(STAMP)
+	$(BIN)/python benchmarks/bench_speed.py --fast
 	$(BIN)/python benchmarks/bench_llewellyn.py
 	$(BIN)/python benchmarks/bench_design.py
 	$(BIN)/python benchmarks/bench_toy.py
+
+# Issue 13's table, every row in one run: the rows above plus make book-clean, make test and
+# .ci/run on a fresh clone (about ten minutes; removes and rebuilds _build).
+benchmarks-speed: $(STAMP)
+	$(BIN)/python benchmarks/bench_speed.py
 
 # Times make book-clean, a no-change make book, the browser checks and make test
 # (several minutes; removes and rebuilds _build).

@@ -170,6 +170,26 @@ def test_the_cli_designs_and_checks_with_numpy_only(args):
     assert _loaded_after(code) == "[]"
 
 
+def test_the_sampled_wing_is_imported_on_first_use():
+    code = textwrap.dedent("""
+        import sys, twoport as tp
+        print("twoport.sampled" in sys.modules, "sampled" in dir(tp), "sampled" in tp.__all__)
+        human = tp.sampled.Human(0.1, 1.0, 10.0)
+        from twoport import sampled
+        print("twoport.sampled" in sys.modules, sampled is tp.sampled, type(human).__name__)
+        try:
+            tp.no_such_name
+        except AttributeError as e:
+            print(e)
+    """)
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.splitlines() == [
+        "False True True",
+        "True True Human",
+        "module 'twoport' has no attribute 'no_such_name'",
+    ]
+
+
 def test_the_sampled_loop_runs_without_scipy_and_its_search_says_what_is_missing():
     blocked = textwrap.dedent("""
         import importlib.abc, sys

@@ -30,7 +30,6 @@ from .design import *  # noqa: F401,F403
 from .zwidth import *  # noqa: F401,F403
 from .passivity import *  # noqa: F401,F403
 from . import defaults  # noqa: F401
-from . import sampled  # noqa: F401  (a subpackage: not star-imported)
 from . import (
     immittance,
     llewellyn,
@@ -57,5 +56,20 @@ __all__ = (
     + design.__all__
     + zwidth.__all__
     + passivity.__all__
-    + ["defaults", "sampled"]
+    + ["defaults", "sampled"]  # noqa: F405 (sampled: imported on first use, __getattr__)
 )
+
+
+def __getattr__(name):
+    """``twoport.sampled`` is imported when first used (PEP 562): ``import twoport`` (and the
+    CLI's process) pays for numpy and the core only; ``from twoport import sampled`` and
+    ``twoport.sampled.X`` work as before."""
+    if name == "sampled":
+        import importlib
+
+        return importlib.import_module(".sampled", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | {"sampled"})
