@@ -359,7 +359,14 @@ def row_ci():
     tmp = Path(tempfile.mkdtemp(prefix="twoport-ci-"))
     try:
         clone = tmp / "clone"
-        subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
+        branch = subprocess.run(
+            ["git", "rev-parse", "--abbrev-ref", "HEAD"],
+            cwd=ROOT,
+            check=True,
+            capture_output=True,
+            text=True,
+        ).stdout.strip()  # the branch checked out here (ROOT may be a worktree)
+        subprocess.run(["git", "clone", "-q", "-b", branch, str(ROOT), str(clone)], check=True)
         t_venv, proc = _run(["make", "venv"], cwd=clone)
         if proc.returncode != 0:
             return Row(
