@@ -1,10 +1,11 @@
 """Optional dependencies, reported one way.
 
-The core needs numpy only; the wings need more (:mod:`twoport.sampled`
-scipy, :mod:`twoport.figures` matplotlib and schemdraw, the toy pymunk and
-pygame).  A wing asks for each with :func:`require`, so a missing package
-is always the same :class:`ImportError`, naming the wing, the package and
-the command that installs it.
+The core needs numpy only; the wings need more (the worst-case search of
+:mod:`twoport.sampled` scipy, :mod:`twoport.figures` matplotlib and
+schemdraw, the toy pymunk and pygame).  A wing asks for each with
+:func:`require`, so a missing package is always the same
+:class:`ImportError`, naming the wing, the package and the command that
+installs it.
 """
 
 from __future__ import annotations
