@@ -12,9 +12,9 @@ for the algebra: :mod:`~twoport.immittance` and :mod:`~twoport.llewellyn`
 :mod:`~twoport.passivity` (one function per equation), :mod:`~twoport.defaults`
 and :mod:`~twoport.cli`.  The wings are subpackages: :mod:`twoport.sampled`
 (the true sampled-data loop: terminations, plant, controllers, closed loop,
-time series, worst-case search; needs scipy), :mod:`twoport.general`
-(the design for any linear device, measured data, delay and encoder),
-:mod:`twoport.figures`
+time series, worst-case search; numpy, and scipy for the search, imported
+when a search runs), :mod:`twoport.general` (the design for any linear
+device, measured data, delay and encoder; scipy), :mod:`twoport.figures`
 (style, schematics of Figs. 1-6, design plots, file output; needs the
 ``figures`` extra) and the toy (pymunk; the ``toy`` extra).  The order in
 which the modules may import each other is written once, in
@@ -32,8 +32,6 @@ from .design import *  # noqa: F401,F403
 from .zwidth import *  # noqa: F401,F403
 from .passivity import *  # noqa: F401,F403
 from . import defaults  # noqa: F401
-from . import sampled  # noqa: F401  (a subpackage: not star-imported)
-from . import general  # noqa: F401  (general devices, a subpackage: not star-imported)
 from . import (
     immittance,
     llewellyn,
@@ -60,5 +58,25 @@ __all__ = (
     + design.__all__
     + zwidth.__all__
     + passivity.__all__
-    + ["defaults", "sampled", "general"]
+    + ["defaults", "sampled", "general"]  # noqa: F405 (the wings: imported on first use)
 )
+
+
+#: The wings imported when first used: the sampled-data loop and the general devices.
+_LAZY = ("sampled", "general")
+
+
+def __getattr__(name):
+    """``twoport.sampled`` and ``twoport.general`` are imported when first used (PEP 562):
+    ``import twoport`` (and the CLI's process) pays for numpy and the core only, and scipy is
+    loaded only by what needs it; ``from twoport import sampled`` and ``twoport.sampled.X``
+    work as before."""
+    if name in _LAZY:
+        import importlib
+
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_LAZY))
