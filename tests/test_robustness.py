@@ -261,3 +261,28 @@ def test_domain_edges_are_accepted_and_finite():
     for bad in (1e-21, 1e21, 5e-324, 1e-310):
         with pytest.raises(ValueError, match=r"^T must be in \(0, inf\) s, got .* \(domain"):
             tp.w_grid(bad)
+
+
+# -------------------------------------------------- the sampled-data loop's run length
+
+
+@pytest.mark.parametrize(
+    "kw, match",
+    [
+        (dict(duration=1e-3, substeps=10**9), r"substeps .*<= 1000"),
+        (dict(duration=10.0, substeps=1001), r"substeps .*<= 1000"),
+        (dict(duration=1e4, substeps=2), r"substeps must keep duration/T \* substeps"),
+        (dict(duration=1e5), r"duration must cover 1 to 1e\+07 sample periods"),
+        (dict(duration=1e-5), r"duration must cover 1 to 1e\+07 sample periods"),
+        (dict(duration=1e308), r"duration must be in \(0, inf\)"),
+        (dict(duration=0.01, x0=1e308), r"x0 must be"),
+    ],
+)
+def test_simulate_loop_refuses_runs_it_cannot_finish(kw, match):
+    """Issue 12: substeps=10**9 ran for minutes; a run is bounded up front, naming the
+    parameter (the fine grid holds at most 1e7 samples)."""
+    from twoport import sampled as sim
+
+    iface = sim.ImpedanceInterface(0.1, 1.0, 1e-3, 5000.0, 8.0)
+    with pytest.raises(ValueError, match=match):
+        sim.simulate_loop(iface, sim.Human(), sim.Environment("free"), **kw)

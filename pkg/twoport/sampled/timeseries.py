@@ -106,6 +106,10 @@ def passivity_observer(F, vel, T: float):
     return T * np.cumsum(F * vel)
 
 
+#: Largest number of substeps per sample period (the fine grid is only for plotting).
+MAX_SUBSTEPS = 1000
+
+
 def _setup(iface, human, env, duration, x0, v0, delay, substeps, xc0, F_prev0):
     """Checked arguments and the one-substep plant shared by both simulation paths."""
     delay, _ = check_loop(iface, human, env, delay)
@@ -113,12 +117,18 @@ def _setup(iface, human, env, duration, x0, v0, delay, substeps, xc0, F_prev0):
     x0, v0, F_prev0 = (
         check.finite_real(n, a) for n, a in (("x0", x0), ("v0", v0), ("F_prev0", F_prev0))
     )
-    substeps = check.integer("substeps", substeps, 1)
+    substeps = check.integer("substeps", substeps, 1, MAX_SUBSTEPS)
     T = iface.T
-    nsteps = int(round(duration / T))
-    if nsteps < 1:
+    if not 0.5 * T <= duration <= check.N_MAX * T:
         raise ValueError(
-            f"duration must cover at least one sample period T = {T:.6g} s, got {duration}"
+            f"duration must cover 1 to {check.N_MAX:g} sample periods T = {T:.6g} s, "
+            f"got {duration:.6g} s"
+        )
+    nsteps = int(round(duration / T))
+    if nsteps * substeps > check.N_MAX:
+        raise ValueError(
+            f"substeps must keep duration/T * substeps <= {check.N_MAX:g} fine samples, "
+            f"got {nsteps} periods x {substeps}"
         )
     xc = _initial_controller_state(iface, env, x0, xc0)
     h = T / substeps
@@ -160,14 +170,14 @@ def simulate_loop(
     iface : ImpedanceInterface or AdmittanceInterface
     human : Human
     env : Environment
-    duration : float > 0
+    duration : float, T/2 <= duration <= 1e7 T
         Simulated time (s), at least one sample.
     x0, v0 : float
         Initial handle position from the hand anchor (m; ``x0 < 0`` with
         ``k_h > 0`` is a hand pushing forward) and velocity (m/s).
     delay : {0, 1}
         Samples of computational delay (module docstring).
-    substeps : int >= 1
+    substeps : int, 1 <= substeps <= MAX_SUBSTEPS, with duration/T * substeps <= 1e7
         Plant sub-steps per sample for the ``fine`` output.
     xc0 : array, optional
         Initial controller state (default zeros; for the position-sensing
