@@ -38,6 +38,8 @@ sphinx:
     parallel_execution: book/_ext
     # the API page's re-exported constants (book/api.md)
     api_data: book/_ext
+    # every tp.NAME written as inline code links to its API entry
+    api_links: book/_ext
   extra_extensions:
     - sphinx_exercise
     # the API reference (book/api.md) from the docstrings, numpy style

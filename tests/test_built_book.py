@@ -191,3 +191,25 @@ def test_every_page_with_its_images_is_under_2_MB():
     assert "toy" in sizes
     too_big = {name: f"{size / 1e6:.2f} MB" for name, size in sizes.items() if size >= 2e6}
     assert not too_big, too_big
+
+
+def test_library_names_in_the_prose_link_to_the_api_page():
+    """Every public name written as ``tp.NAME`` in a chapter's text is a link to its API entry
+    (book/_ext/api_links.py); the API page has an anchor ``twoport.NAME`` for each."""
+    import twoport as tp
+
+    public = set(tp.__all__)
+    unlinked = []
+    for page, html in _pages().items():
+        code = r"(<a [^>]*>)?<code[^>]*>(?:<span class=\"pre\">)?tp\.(\w+)"
+        for m in re.finditer(code, html):
+            if m.group(2) in public and not m.group(1):
+                unlinked.append(f"{page}: tp.{m.group(2)}")
+    assert not unlinked, unlinked
+    api = (HTML / "book" / "api.html").read_text(encoding="utf-8")
+    missing = [
+        n
+        for n in sorted(public)
+        if f'id="twoport.{n}"' not in api and f'id="module-twoport.{n}"' not in api
+    ]
+    assert not missing, missing
