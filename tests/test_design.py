@@ -754,7 +754,7 @@ def test_check_admittance_unilateral():
 
 
 # --------------------------------------------------------------------------
-# the core's bounded scalar minimiser (design._bounded_minimum) is scipy's 'bounded' method
+# the core's bounded scalar minimiser (scalar._bounded_minimum) is scipy's 'bounded' method
 # --------------------------------------------------------------------------
 
 
@@ -777,7 +777,7 @@ _MINIMISER_CASES = [
 
 @pytest.mark.parametrize("case", range(len(_MINIMISER_CASES)))
 def test_bounded_minimum_is_scipys_bounded_brent_to_the_bit(case):
-    from twoport.design import _bounded_minimum
+    from twoport.scalar import _bounded_minimum
 
     f, a, b, xatol = _MINIMISER_CASES[case]
     x, fx = _bounded_minimum(f, a, b, xatol)
@@ -786,7 +786,7 @@ def test_bounded_minimum_is_scipys_bounded_brent_to_the_bit(case):
 
 
 def test_bounded_minimum_stops_at_maxfun_like_scipy():
-    from twoport.design import _bounded_minimum
+    from twoport.scalar import _bounded_minimum
 
     calls = []
 

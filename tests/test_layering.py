@@ -32,6 +32,7 @@ ORDER = [
     "admittance",
     "duality",
     "defaults",
+    "scalar",
     "design",
     "zwidth",
     "passivity",

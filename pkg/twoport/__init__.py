@@ -9,7 +9,8 @@ for the algebra: :mod:`~twoport.immittance` and :mod:`~twoport.llewellyn`
 (two-port algebra, criterion (1)), :mod:`~twoport.discrete` (the z-domain),
 :mod:`~twoport.device`, :mod:`~twoport.impedance`, :mod:`~twoport.admittance`,
 :mod:`~twoport.duality`, :mod:`~twoport.design`, :mod:`~twoport.zwidth`,
-:mod:`~twoport.passivity` (one function per equation), :mod:`~twoport.defaults`
+:mod:`~twoport.passivity` (one function per equation), :mod:`~twoport.scalar`
+(the one-dimensional searches the designs share), :mod:`~twoport.defaults`
 and :mod:`~twoport.cli`.  The wings are subpackages: :mod:`twoport.sampled`
 (the true sampled-data loop: terminations, plant, controllers, closed loop,
 time series, worst-case search; numpy, and scipy for the search, imported
@@ -28,6 +29,7 @@ from .device import *  # noqa: F401,F403
 from .impedance import *  # noqa: F401,F403
 from .admittance import *  # noqa: F401,F403
 from .duality import *  # noqa: F401,F403
+from .scalar import *  # noqa: F401,F403
 from .design import *  # noqa: F401,F403
 from .zwidth import *  # noqa: F401,F403
 from .passivity import *  # noqa: F401,F403
@@ -40,6 +42,7 @@ from . import (
     impedance,
     admittance,
     duality,
+    scalar,
     design,
     zwidth,
     passivity,
@@ -55,6 +58,7 @@ __all__ = (
     + impedance.__all__
     + admittance.__all__
     + duality.__all__
+    + scalar.__all__
     + design.__all__
     + zwidth.__all__
     + passivity.__all__

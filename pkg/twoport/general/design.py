@@ -44,7 +44,8 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from .. import _validate as v
-from ..design import CheckResult, ImpedanceDesign, _quadratic_roots, _refine
+from ..design import CheckResult, ImpedanceDesign, _quadratic_roots
+from ..scalar import _refine
 from ..discrete import w_grid
 from ..immittance import TwoPort, as_matrix
 from ..impedance import Z_cI
