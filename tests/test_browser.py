@@ -42,7 +42,6 @@ from __future__ import annotations
 
 import functools
 import http.server
-import os
 import re
 import shutil
 import threading
@@ -51,24 +50,11 @@ from urllib.parse import unquote, urldefrag, urljoin, urlsplit
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
-HTML = ROOT / "_build" / "html"
-SHOTS = ROOT / "_build" / "screenshots"
-CHROMIUM = os.environ.get("TWOPORT_CHROMIUM", "/usr/bin/chromium")
-REQUIRE = os.environ.get("TWOPORT_REQUIRE_BOOK") == "1"
+from _browser import CHROMIUM, CHROMIUM_ARGS, HTML, QuietHandler, skip_unless_ready
 
-#: Chromium flags: headless, no sandbox (CI runs as root), and no traffic of its own.
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--disable-quic",
-    "--no-first-run",
-    "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
-]
+ROOT = Path(__file__).resolve().parents[1]
+SHOTS = ROOT / "_build" / "screenshots"
+
 
 #: How long MathJax may take to typeset one page (ms).
 MATHJAX_TIMEOUT = 60_000
@@ -115,25 +101,9 @@ def _pending(name, problems):
         pytest.xfail(f"{PENDING[name]}: {len(problems)} found")
 
 
-def _missing_reason():
-    if not (HTML / "book" / "intro.html").exists():
-        return "book not built: run `make book` first (or `make check-book`)"
-    if not Path(CHROMIUM).exists():
-        return f"no Chromium at {CHROMIUM} (apt-get install chromium; .ci/run does)"
-    try:
-        import playwright.sync_api  # noqa: F401
-    except ImportError:  # pragma: no cover - pinned in requirements.txt
-        return "playwright is not installed"
-    return None
-
-
 pytestmark = pytest.mark.built_book
 
-_REASON = _missing_reason()
-if _REASON is not None:
-    if REQUIRE:
-        raise RuntimeError(f"TWOPORT_REQUIRE_BOOK=1 but {_REASON}")
-    pytest.skip(_REASON, allow_module_level=True)
+skip_unless_ready("book/intro.html")
 
 PAGES = sorted(
     p.relative_to(HTML).as_posix()
@@ -143,11 +113,6 @@ PAGES = sorted(
 
 
 _REFRESH = re.compile(r'<meta http-equiv="Refresh" content="0; url=([^"]+)"', re.IGNORECASE)
-
-
-class _QuietHandler(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args):  # keep pytest's output clean
-        pass
 
 
 # In-page script: what a reader sees at the current width.  Installed on every page
@@ -284,7 +249,7 @@ def walk():
     """Serve the build, open every page once, and return ``{page: report}``."""
     from playwright.sync_api import sync_playwright
 
-    handler = functools.partial(_QuietHandler, directory=str(HTML))
+    handler = functools.partial(QuietHandler, directory=str(HTML))
     server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()

@@ -20,58 +20,24 @@ from __future__ import annotations
 import functools
 import http.server
 import math
-import os
 import threading
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from _browser import CHROMIUM, CHROMIUM_ARGS, HTML, QuietHandler, skip_unless_ready
+
 ROOT = Path(__file__).resolve().parents[1]
-HTML = ROOT / "_build" / "html"
 PAGE = "book/push.html"
 SHOTS = ROOT / "_build" / "screenshots-toy"
-CHROMIUM = os.environ.get("TWOPORT_CHROMIUM", "/usr/bin/chromium")
-REQUIRE = os.environ.get("TWOPORT_REQUIRE_BOOK") == "1"
 #: The flags of tests/test_browser.py: headless, no sandbox, no traffic of Chromium's own,
 #: no name resolves.
-CHROMIUM_ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--disable-quic",
-    "--no-first-run",
-    "--host-resolver-rules=MAP * ~NOTFOUND, EXCLUDE 127.0.0.1",
-]
-
-
-def _missing_reason():
-    if not (HTML / PAGE).exists():
-        return f"{PAGE} not built: run `make book` first"
-    if not Path(CHROMIUM).exists():
-        return f"no Chromium at {CHROMIUM} (apt-get install chromium; .ci/run does)"
-    try:
-        import playwright.sync_api  # noqa: F401
-    except ImportError:  # pragma: no cover - pinned in requirements.txt
-        return "playwright is not installed"
-    return None
 
 
 pytestmark = pytest.mark.built_book
 
-_REASON = _missing_reason()
-if _REASON is not None:
-    if REQUIRE:
-        raise RuntimeError(f"TWOPORT_REQUIRE_BOOK=1 but {_REASON}")
-    pytest.skip(_REASON, allow_module_level=True)
-
-
-class _QuietHandler(http.server.SimpleHTTPRequestHandler):
-    def log_message(self, *args):
-        pass
+skip_unless_ready(PAGE)
 
 
 @pytest.fixture(scope="module")
@@ -79,7 +45,7 @@ def browser():
     from playwright.sync_api import sync_playwright
 
     server = http.server.ThreadingHTTPServer(
-        ("127.0.0.1", 0), functools.partial(_QuietHandler, directory=str(HTML))
+        ("127.0.0.1", 0), functools.partial(QuietHandler, directory=str(HTML))
     )
     threading.Thread(target=server.serve_forever, daemon=True).start()
     base = f"http://127.0.0.1:{server.server_address[1]}/"

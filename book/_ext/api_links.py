@@ -11,13 +11,19 @@ document (a private helper, a typo) stays plain text, and
 ``tests/test_built_book.py`` checks that every public name cited is a link.
 """
 
+import inspect
 import re
-import sys
 
 from docutils import nodes
 
-#: The API page; it carries a plain anchor ``twoport.NAME`` for each subpackage of ``__all__``.
+#: The API page; it carries a plain anchor ``twoport.NAME`` for each module in ``__all__``.
 API_PAGE = "book/api"
+
+
+def _modules_in_all():
+    import twoport
+
+    return {f"twoport.{n}" for n in twoport.__all__ if inspect.ismodule(getattr(twoport, n))}
 
 #: The chapters' import names: ``import twoport as tp``, ``from twoport import sampled as sim``,
 #: ``from twoport import toy``.
@@ -32,6 +38,7 @@ def _link_names(app, doctree, docname):
     # (docname, anchor) of every documented object and module
     targets = {name: (e.docname, e.node_id) for name, e in domain.objects.items()}
     targets.update({name: (e.docname, e.node_id) for name, e in domain.modules.items()})
+    modules = _modules_in_all() if API_PAGE in app.env.all_docs else set()
     for lit in list(doctree.findall(nodes.literal)):
         if isinstance(lit.parent, nodes.reference):
             continue
@@ -41,8 +48,8 @@ def _link_names(app, doctree, docname):
         target = ALIASES[m.group(1)] + "." + m.group(2)
         if target in targets:
             where, anchor = targets[target]
-        elif target in sys.modules and API_PAGE in app.env.all_docs:
-            where, anchor = API_PAGE, target  # a subpackage: the page's own anchor
+        elif target in modules:
+            where, anchor = API_PAGE, target  # a module of __all__: the page's own anchor
         else:
             continue
         uri = app.builder.get_relative_uri(docname, where) + "#" + anchor
