@@ -182,6 +182,10 @@ def test_validation():
         tw.run_window(max_frames=1, fps=0)
     with pytest.raises(ValueError, match="events"):
         tw.run_window(max_frames=1, events=[1])
+    # issue 12: the paths are checked before any frame runs (10**6 frames would take hours)
+    for name in ("screenshot", "record"):
+        with pytest.raises(ValueError, match=name):
+            tw.run_window(max_frames=10**6, realtime=False, **{name: "/no/such/folder/x"})
 
 
 def test_python_m_twoport_toy_opens_the_window(tmp_path):

@@ -39,6 +39,7 @@ import math
 import os
 import time
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
@@ -496,6 +497,10 @@ def run_window(
         raise ValueError(f"fps must be an integer in [1, 1000], got {fps!r}")
     if not (isinstance(hand_speed, (int, float)) and 0 < hand_speed < math.inf):
         raise ValueError(f"hand_speed must be in (0, inf) m/s, got {hand_speed!r}")
+    for name, path in (("screenshot", screenshot), ("record", record)):
+        # checked before the first frame: a run of many frames must not end in a bad path
+        if path is not None and not Path(path).resolve().parent.is_dir():
+            raise ValueError(f"{name} must be a file in an existing folder, got {str(path)!r}")
     scheduled, planned = {}, {}
     for item in events:
         try:
