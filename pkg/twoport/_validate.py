@@ -68,6 +68,8 @@ __all__ = [
     "complex_array",
     "frequencies",
     "finite_result",
+    "PARAMETERS",
+    "parameters",
 ]
 
 #: Smallest nonzero magnitude of a physical parameter (SI units).
@@ -274,3 +276,26 @@ def finite_result(what: str, x, names: str):
             f"the domain the float arithmetic covers (see twoport._validate)"
         )
     return x
+
+
+#: The device and coupling parameters that the command line and the atlas take by name:
+#: name -> (the library's domain check for it, its unit).
+PARAMETERS = {
+    "m": (positive, "kg"),
+    "b": (nonnegative, "N s/m"),
+    "T": (positive, "s"),
+    "b_c": (nonnegative, "N s/m"),
+    "k_c": (nonnegative, "N/m"),
+    "K_p": (nonnegative, "N s/m"),
+    "K_i": (nonnegative, "N/m"),
+    "m_c": (positive_or_inf, "kg"),
+}
+
+
+def parameters(**values) -> tuple:
+    """The named :data:`PARAMETERS` as floats, each checked in its domain, in the order given.
+
+    One call for a function's run of device and coupling arguments, so that every function
+    that takes ``m``, ``b``, ``T``... checks each the same way, with the same message.
+    """
+    return tuple(PARAMETERS[name][0](name, x, PARAMETERS[name][1]) for name, x in values.items())

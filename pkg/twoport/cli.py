@@ -103,17 +103,8 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
-# parameter name on the command line -> (validator, unit)
-_PARAMS = {
-    "m": (v.positive, "kg"),
-    "b": (v.nonnegative, "N s/m"),
-    "T": (v.positive, "s"),
-    "b_c": (v.nonnegative, "N s/m"),
-    "k_c": (v.nonnegative, "N/m"),
-    "k_p": (v.nonnegative, "N s/m"),
-    "k_i": (v.nonnegative, "N/m"),
-    "m_c": (v.positive_or_inf, "kg"),
-}
+# parameter name on the command line -> (validator, unit); the gains are lower case there
+_PARAMS = {n.replace("K_", "k_"): pair for n, pair in v.PARAMETERS.items()}
 _RANGE = {v.positive: "(0, inf)", v.nonnegative: "[0, inf)", v.positive_or_inf: "(0, inf]"}
 _FLAG = {
     "m": "--m",

@@ -176,6 +176,27 @@ def _w_from_u(u, T):
 # ------------------------------------------------------------ impedance design
 
 
+def _no_spring(b_c):
+    """The design for ``b_c = 0`` (any device): condition (10) admits no spring."""
+    return ImpedanceDesign(
+        False,
+        b_c,
+        reason="b_c = 0: Re(Z_cI) = b_c - k_c T/2 must be positive (condition (10)), "
+        "so no spring is admissible",
+    )
+
+
+def _too_large(b_c, what, near):
+    """The design when (12) fails for every ``k_c`` near a frequency: ``b_c`` is too large for
+    ``what`` (the device)."""
+    return ImpedanceDesign(
+        False,
+        b_c,
+        reason=f"b_c = {b_c:.6g} N s/m is too large for {what}: (12) fails for every k_c "
+        f"near {near}",
+    )
+
+
 def design_impedance(m: float, b: float, T: float, b_c: float) -> ImpedanceDesign:
     """The interval of ``k_c`` for which the spring-damper coupling satisfies (12).
 
@@ -218,12 +239,7 @@ def design_impedance(m: float, b: float, T: float, b_c: float) -> ImpedanceDesig
             "(first observation after (11))",
         )
     if b_c == 0:
-        return ImpedanceDesign(
-            False,
-            b_c,
-            reason="b_c = 0: Re(Z_cI) = b_c - k_c T/2 must be positive (condition (10)), "
-            "so no spring is admissible",
-        )
+        return _no_spring(b_c)
     u = np.linspace(0.0, 1.0, _N_GRID)[1:]
 
     def roots(uu):
@@ -231,12 +247,7 @@ def design_impedance(m: float, b: float, T: float, b_c: float) -> ImpedanceDesig
 
     lo, hi = roots(u)
     if np.any(np.isnan(lo)):
-        return ImpedanceDesign(
-            False,
-            b_c,
-            reason=f"b_c = {b_c:.6g} N s/m is too large for b = {b:.6g} N s/m: (12) fails for "
-            f"every k_c near u = {u[np.argmax(np.isnan(lo))]:.4g}",
-        )
+        return _too_large(b_c, f"b = {b:.6g} N s/m", f"u = {u[np.argmax(np.isnan(lo))]:.4g}")
     u_hi, K_hi = _refine(lambda x: float(roots(x)[1]), u, hi, "min")
     _, K_lo = _refine(lambda x: float(roots(x)[0]), u, lo, "max")
     K_lo = max(K_lo, 0.0)
@@ -327,12 +338,7 @@ def design_admittance(
         ``Re(1/Z_dA) < 0``, or when the mass-damper cannot meet (21) near
         DC (finite ``m_c`` with ``b > 0`` and ``K_i > 0``).
     """
-    m = v.positive("m", m, "kg")
-    b = v.nonnegative("b", b, "N s/m")
-    T = v.positive("T", T, "s")
-    K_p = v.nonnegative("K_p", K_p, "N s/m")
-    K_i = v.nonnegative("K_i", K_i, "N/m")
-    m_c = v.positive_or_inf("m_c", m_c, "kg")
+    m, b, T, K_p, K_i, m_c = v.parameters(m=m, b=b, T=T, K_p=K_p, K_i=K_i, m_c=m_c)
     why = _admittance_checks(m, b, T, K_p, K_i)
     if why:
         return AdmittanceDesign(False, m_c, reason=why)

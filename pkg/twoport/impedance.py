@@ -32,18 +32,21 @@ __all__ = [
 ]
 
 
+def _not_free(k_c, b_c):
+    """Reject the coupling that is no coupling: ``k_c = b_c = 0`` leaves the handle a free end."""
+    if k_c == 0 and b_c == 0:
+        raise ValueError(
+            "k_c and b_c cannot both be 0: the coupling would be a free end (Z_cI = 0)"
+        )
+
+
 def Z_cI(z, k_c: float, b_c: float, T: float):
     """Virtual coupling impedance, eq. (8): ``b_c + k_c/s`` with ``s = (z - 1)/T``.
 
     On the unit circle ``Z_cI = (b_c - k_c T/2) - j (k_c T/2) cot(w T/2)``.
     """
-    k_c = v.nonnegative("k_c", k_c, "N/m")
-    b_c = v.nonnegative("b_c", b_c, "N s/m")
-    T = v.positive("T", T, "s")
-    if k_c == 0 and b_c == 0:
-        raise ValueError(
-            "k_c and b_c cannot both be 0: the coupling would be a free end (Z_cI = 0)"
-        )
+    k_c, b_c, T = v.parameters(k_c=k_c, b_c=b_c, T=T)
+    _not_free(k_c, b_c)
     zc = integrator(z, T)  # a new array: scaled in place
     zc *= k_c
     zc += b_c
@@ -114,15 +117,8 @@ def llewellyn_terms_9(w, m, b, T, k_c, b_c, sign: str = "corrected"):
         As :func:`~twoport.llewellyn.llewellyn_terms`.
     """
     v.choice("sign", sign, ("corrected", "printed"))
-    v.positive("m", m, "kg")
-    b = v.nonnegative("b", b, "N s/m")
-    T = v.positive("T", T, "s")
-    k_c = v.nonnegative("k_c", k_c, "N/m")
-    b_c = v.nonnegative("b_c", b_c, "N s/m")
-    if k_c == 0 and b_c == 0:
-        raise ValueError(
-            "k_c and b_c cannot both be 0: the coupling would be a free end (Z_cI = 0)"
-        )
+    _, b, T, k_c, b_c = v.parameters(m=m, b=b, T=T, k_c=k_c, b_c=b_c)
+    _not_free(k_c, b_c)
     K = 0.5 * k_c * T
     a = b_c - K
     t2 = v.frequencies(w, T)  # a new array: worked on in place (the time is memory traffic)

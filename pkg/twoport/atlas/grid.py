@@ -32,17 +32,9 @@ DISPLAYS = ("impedance", "admittance")
 #: Largest number of cells of one atlas (at ~0.1 s a cell, 10**7 cells are ~12 core-days).
 MAX_CELLS = 10**7
 
-# Axis name -> (check, unit); the check is the library's domain check for that parameter.
-_CHECKS = {
-    "m": (check.positive, "kg"),
-    "b": (check.nonnegative, "N s/m"),
-    "T": (check.positive, "s"),
-    "K_p": (check.nonnegative, "N s/m"),
-    "K_i": (check.nonnegative, "N/m"),
-    "k_c": (check.nonnegative, "N/m"),
-    "m_c": (check.positive_or_inf, "kg"),
-    "b_c": (check.positive, "N s/m"),
-}
+# Axis name -> (check, unit); the check is the library's domain check for that parameter, but
+# b_c > 0 (with velocity sensing the coupling needs its damper; see axis_values).
+_CHECKS = {**check.PARAMETERS, "b_c": (check.positive, "N s/m")}
 
 #: Axes of each display, in the order of the atlas's array dimensions: device parameters, the
 #: termination family (an index into ``families``), the delay, then the coupling plane.

@@ -184,6 +184,12 @@ def bound12_plot(m: float, b: float, T: float, n: int = 1200) -> Figure:
 
 
 @styled
+def _limit(ax, x, y, marker, color, gid, label):
+    """A limit of a bound: a dotted line at ``y`` and a labelled marker at ``(x, y)`` on it."""
+    ax.axhline(y, color=color, lw=1.0, ls=":", gid=f"{gid}_line")
+    ax.plot([x], [y], marker, color=color, ms=7, zorder=5, clip_on=False, gid=gid, label=label)
+
+
 def bound21_plot(
     m: float,
     b: float,
@@ -250,30 +256,10 @@ def bound21_plot(
         f, rhs, color=C_BOUND, lw=2.4, label="the bound: right-hand side of (21)", gid="bound_21"
     )
     if dc is not None:
-        ax.axhline(dc, color=C_SOFT, lw=1.0, ls=":", gid="dc_limit_line")
-        ax.plot(
-            [f[0]],
-            [dc],
-            "s",
-            color=C_SOFT,
-            ms=7,
-            zorder=5,
-            clip_on=False,
-            gid="dc_limit",
-            label=f"DC limit (21a) $b^2/(4(b+K_p-K_iT))$ = {dc:.4g} N s/m",
-        )
-    ax.axhline(nyq, color=C_MARK, lw=1.0, ls=":", gid="nyquist_limit_line")
-    ax.plot(
-        [0.5 / T],
-        [nyq],
-        "o",
-        color=C_MARK,
-        ms=7,
-        zorder=5,
-        clip_on=False,
-        gid="nyquist_limit",
-        label=f"Nyquist limit (21b) $2m(K_p-K_iT/2)/(bT)$ = {nyq:.4g} N s/m",
-    )
+        dc_label = f"DC limit (21a) $b^2/(4(b+K_p-K_iT))$ = {dc:.4g} N s/m"
+        _limit(ax, f[0], dc, "s", C_SOFT, "dc_limit", dc_label)
+    nyq_label = f"Nyquist limit (21b) $2m(K_p-K_iT/2)/(bT)$ = {nyq:.4g} N s/m"
+    _limit(ax, 0.5 / T, nyq, "o", C_MARK, "nyquist_limit", nyq_label)
     ax.loglog(
         f,
         re_zc,

@@ -44,7 +44,7 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from .. import _validate as v
-from ..design import CheckResult, ImpedanceDesign, _quadratic_roots
+from ..design import CheckResult, ImpedanceDesign, _no_spring, _quadratic_roots, _too_large
 from ..scalar import _refine
 from ..discrete import w_grid
 from ..immittance import TwoPort, as_matrix
@@ -302,20 +302,10 @@ def design_impedance(
     if why:
         return ImpedanceDesign(False, b_c, reason=why)
     if b_c == 0:
-        return ImpedanceDesign(
-            False,
-            b_c,
-            reason="b_c = 0: Re(Z_cI) = b_c - k_c T/2 must be positive (condition (10)), "
-            "so no spring is admissible",
-        )
+        return _no_spring(b_c)
     lo, hi = _quadratic_roots(A, B, C)
     if np.any(np.isnan(lo)):
-        return ImpedanceDesign(
-            False,
-            b_c,
-            reason=f"b_c = {b_c:.6g} N s/m is too large for this device: (12) fails for every "
-            f"k_c near {_hz(u[np.argmax(np.isnan(lo))], T):.6g} Hz",
-        )
+        return _too_large(b_c, "this device", f"{_hz(u[np.argmax(np.isnan(lo))], T):.6g} Hz")
 
     def roots(uu):
         return _quadratic_roots(*model.coefficients(uu, b_c)[:3])

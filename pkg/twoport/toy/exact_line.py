@@ -155,10 +155,7 @@ def line_trace(m, b, T, k_c, b_c, m_h, b_h, k_h, wall, hand, duration, k_w=None)
         held from ``t_k``; positive pushes the device back from the wall),
         ``x_proxy`` (m, the coupling's far end), ``x_hand`` (m, the anchor).
     """
-    m = v.positive("m", m, "kg")
-    b = v.nonnegative("b", b, "N s/m")
-    T = v.positive("T", T, "s")
-    k_c = v.nonnegative("k_c", k_c, "N/m")
+    m, b, T, k_c = v.parameters(m=m, b=b, T=T, k_c=k_c)
     b_c = v.positive("b_c", b_c, "N s/m")
     m_h = v.nonnegative("m_h", m_h, "kg")
     b_h = v.nonnegative("b_h", b_h, "N s/m")
