@@ -35,16 +35,11 @@ FAM = TerminationFamily(n_mass=2, n_spring=3, n_damper=2, refine=True)
 FAM_GRID = TerminationFamily(n_mass=2, n_spring=3, n_damper=2, refine=False)
 
 
-def small_spec(chunk=3, family=FAM):
+def small_spec(chunk=3, family=FAM, b_c=(1.0, 6.0, 11.0), **options):
     """12 cells in 4 chunks: both sides of the true loop's boundary at b = 1, T = 1 ms."""
     return A.impedance_atlas(
-        0.1,
-        1.0,
-        1e-3,
-        [0.0, 6000.0, 12000.0, 20000.0],
-        [1.0, 6.0, 11.0],
-        family=family,
-        chunk=chunk,
+        0.1, 1.0, 1e-3, [0.0, 6000.0, 12000.0, 20000.0], list(b_c), family=family, chunk=chunk,
+        **options,
     )
 
 
@@ -237,29 +232,9 @@ def test_hash_names_every_parameter():
     variants = [
         small_spec(chunk=4),
         small_spec(family=FAM_GRID),
-        A.impedance_atlas(
-            0.1,
-            1.0,
-            1e-3,
-            [0.0, 6000.0, 12000.0, 20000.0],
-            [1.0, 6.0, 11.0],
-            family=FAM,
-            chunk=3,
-            delay=1,
-        ),
-        A.impedance_atlas(
-            0.1, 1.0, 1e-3, [0.0, 6000.0, 12000.0, 20000.0], [1.0, 6.0, 11.5], family=FAM, chunk=3
-        ),
-        A.impedance_atlas(
-            0.1,
-            1.0,
-            1e-3,
-            [0.0, 6000.0, 12000.0, 20000.0],
-            [1.0, 6.0, 11.0],
-            family=FAM,
-            chunk=3,
-            model="paper",
-        ),
+        small_spec(delay=1),
+        small_spec(b_c=(1.0, 6.0, 11.5)),
+        small_spec(model="paper"),
     ]
     assert len({base.hash} | {v.hash for v in variants}) == 1 + len(variants)
     assert A.AtlasSpec.from_json(base.to_json()) == base

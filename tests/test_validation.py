@@ -26,6 +26,9 @@ MD = dict(m_c=0.5, b_c=3.0)  # mass-damper (17)
 
 #: name -> (function, valid keyword arguments, {parameter: kind})
 POS, NONNEG, POS_INF, FINITE, WBAND = "(0, inf)", "[0, inf)", "(0, inf]", "finite", "(0, pi/T)"
+DEV_K = {"m": POS, "b": NONNEG, "T": POS}  # the kinds of DEV's, PI's and SD's parameters
+PI_K = {"K_p": NONNEG, "K_i": NONNEG}
+SD_K = {"k_c": NONNEG, "b_c": NONNEG}
 FUNCS = {
     "w_grid": (tp.w_grid, dict(T=T, n=10, w_min=1.0), {"T": POS, "w_min": WBAND}),
     "z_of_w": (tp.z_of_w, dict(w=W, T=T), {"T": POS}),
@@ -33,68 +36,68 @@ FUNCS = {
     "rectangular": (tp.rectangular, dict(z=Z, T=T), {"T": POS}),
     "zoh_exact": (tp.zoh_exact, dict(w=W, T=T), {"T": POS}),
     "Y_d_continuous": (tp.Y_d_continuous, dict(s=S, m=0.1, b=1.0), {"m": POS, "b": NONNEG}),
-    "Y_dI": (tp.Y_dI, dict(z=Z, **DEV), {"m": POS, "b": NONNEG, "T": POS}),
-    "Z_dI": (tp.Z_dI, dict(z=Z, **DEV), {"m": POS, "b": NONNEG, "T": POS}),
+    "Y_dI": (tp.Y_dI, dict(z=Z, **DEV), DEV_K),
+    "Z_dI": (tp.Z_dI, dict(z=Z, **DEV), DEV_K),
     "impedance_display_hybrid": (
         tp.impedance_display_hybrid,
         dict(w=W, **DEV),
-        {"m": POS, "b": NONNEG, "T": POS},
+        DEV_K,
     ),
-    "device_tf": (tp.device_tf, dict(**DEV), {"m": POS, "b": NONNEG, "T": POS}),
-    "Z_cI": (tp.Z_cI, dict(z=Z, T=T, **SD), {"k_c": NONNEG, "b_c": NONNEG, "T": POS}),
+    "device_tf": (tp.device_tf, dict(**DEV), DEV_K),
+    "Z_cI": (tp.Z_cI, dict(z=Z, T=T, **SD), {**SD_K, "T": POS}),
     "coupling_conductance": (
         tp.coupling_conductance,
         dict(w=W, T=T, **SD),
-        {"k_c": NONNEG, "b_c": NONNEG, "T": POS},
+        {**SD_K, "T": POS},
     ),
     "impedance_interface_hybrid": (
         tp.impedance_interface_hybrid,
         dict(w=W, **DEV, **SD),
-        {"m": POS, "b": NONNEG, "T": POS, "k_c": NONNEG, "b_c": NONNEG},
+        {**DEV_K, **SD_K},
     ),
     "conditions_10_11": (
         tp.conditions_10_11,
         dict(w=W, **DEV, **SD),
-        {"m": POS, "b": NONNEG, "T": POS, "k_c": NONNEG, "b_c": NONNEG},
+        {**DEV_K, **SD_K},
     ),
-    "bound_12": (tp.bound_12, dict(w=W, **DEV), {"m": POS, "b": NONNEG, "T": POS}),
+    "bound_12": (tp.bound_12, dict(w=W, **DEV), DEV_K),
     "bound_12_closed_form": (
         tp.bound_12_closed_form,
         dict(w=W, b=1.0, T=T),
         {"b": NONNEG, "T": POS},
     ),
-    "K_PI": (tp.K_PI, dict(z=Z, T=T, **PI), {"K_p": NONNEG, "K_i": NONNEG, "T": POS}),
+    "K_PI": (tp.K_PI, dict(z=Z, T=T, **PI), {**PI_K, "T": POS}),
     "T_track": (
         tp.T_track,
         dict(z=Z, **DEV, **PI),
-        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+        {**DEV_K, **PI_K},
     ),
     "Z_dA": (
         tp.Z_dA,
         dict(z=Z, **DEV, **PI),
-        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+        {**DEV_K, **PI_K},
     ),
     "admittance_display_alt_hybrid": (
         tp.admittance_display_alt_hybrid,
         dict(w=W, **DEV, **PI),
-        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+        {**DEV_K, **PI_K},
     ),
     "Y_cA": (tp.Y_cA, dict(z=Z, T=T, **MD), {"m_c": POS_INF, "b_c": POS, "T": POS}),
     "Z_cA": (tp.Z_cA, dict(z=Z, T=T, **MD), {"m_c": POS_INF, "b_c": POS, "T": POS}),
     "admittance_interface_alt_hybrid": (
         tp.admittance_interface_alt_hybrid,
         dict(w=W, **DEV, **PI, **MD),
-        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF, "b_c": POS},
+        {**DEV_K, **PI_K, "m_c": POS_INF, "b_c": POS},
     ),
     "conditions_19_20": (
         tp.conditions_19_20,
         dict(w=W, **DEV, **PI, **MD),
-        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF, "b_c": POS},
+        {**DEV_K, **PI_K, "m_c": POS_INF, "b_c": POS},
     ),
     "bound_21": (
         tp.bound_21,
         dict(w=W, **DEV, **PI),
-        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+        {**DEV_K, **PI_K},
     ),
     "bound_21_dc_limit": (
         tp.bound_21_dc_limit,
@@ -109,37 +112,37 @@ FUNCS = {
     "inner_loop_poles": (
         tp.inner_loop_poles,
         dict(**DEV, **PI),
-        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+        {**DEV_K, **PI_K},
     ),
     "design_impedance": (
         tp.design_impedance,
         dict(**DEV, b_c=8.0),
-        {"m": POS, "b": NONNEG, "T": POS, "b_c": NONNEG},
+        {**DEV_K, "b_c": NONNEG},
     ),
     "max_stiffness_coupling": (
         tp.max_stiffness_coupling,
         dict(**DEV),
-        {"m": POS, "b": NONNEG, "T": POS},
+        DEV_K,
     ),
     "design_admittance": (
         tp.design_admittance,
         dict(**DEV, **PI, m_c=np.inf),
-        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF},
+        {**DEV_K, **PI_K, "m_c": POS_INF},
     ),
     "min_impedance_admittance_coupling": (
         tp.min_impedance_admittance_coupling,
         dict(**DEV, **PI, m_c_grid=[0.5]),
-        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG},
+        {**DEV_K, **PI_K},
     ),
     "check_impedance": (
         tp.check_impedance,
         dict(**DEV, **SD, n=200),
-        {"m": POS, "b": NONNEG, "T": POS, "k_c": NONNEG, "b_c": NONNEG},
+        {**DEV_K, **SD_K},
     ),
     "check_admittance": (
         tp.check_admittance,
         dict(**DEV, **PI, m_c=np.inf, b_c=4000.0, n=200),
-        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF, "b_c": POS},
+        {**DEV_K, **PI_K, "m_c": POS_INF, "b_c": POS},
     ),
     "impedance_margin_u": (
         tp.impedance_margin_u,
@@ -149,12 +152,12 @@ FUNCS = {
     "impedance_zwidth": (
         tp.impedance_zwidth,
         dict(w=W, **DEV, **SD),
-        {"m": POS, "b": NONNEG, "T": POS, "k_c": NONNEG, "b_c": NONNEG},
+        {**DEV_K, **SD_K},
     ),
     "admittance_zwidth": (
         tp.admittance_zwidth,
         dict(w=W, **DEV, **PI, **MD),
-        {"m": POS, "b": NONNEG, "T": POS, "K_p": NONNEG, "K_i": NONNEG, "m_c": POS_INF, "b_c": POS},
+        {**DEV_K, **PI_K, "m_c": POS_INF, "b_c": POS},
     ),
     "dual_coupling_parameters": (
         tp.dual_coupling_parameters,
