@@ -72,22 +72,8 @@ PENDING = {"book/toy.html": "the toy chapter is rewritten under issue 17 (book/t
 #: (with what it found) until they are done; remove a page from the list when it passes.
 OPEN = {
     # notebook plots drawn wider than the column (688 px), multi-panel ones side by side
-    "figures": {
-        "book/admittance.html",
-        "book/duality.html",
-        "book/impedance.html",
-        "book/sampled_data.html",
-        "book/twoports.html",
-        "book/zwidth.html",
-    },
-    "markers": {  # result cells that still print a check ("...: True") among their results
-        "book/admittance.html",
-        "book/device.html",
-        "book/duality.html",
-        "book/impedance.html",
-        "book/twoports.html",
-        "book/zwidth.html",
-    },
+    "figures": set(),
+    "markers": set(),  # result cells that still print a check ("...: True") among their results
 }
 
 
