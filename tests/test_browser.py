@@ -67,7 +67,7 @@ MIN_FIGURE_SCALE = 0.70
 LIBRARY_FIGURES = frozenset(p.name for p in (ROOT / "figures").glob("*.png"))
 #: Pages whose reading layout is another issue's work: expected to fail the layout checks until
 #: then.
-PENDING = {"book/toy.html": "the toy chapter is rewritten under issue 17 (book/toy.ipynb)"}
+PENDING: dict[str, str] = {}
 #: Chapters with work of issue 16 still open, per check: the test reports them as xfail
 #: (with what it found) until they are done; remove a page from the list when it passes.
 OPEN = {

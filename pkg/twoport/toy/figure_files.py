@@ -6,7 +6,9 @@
   each shown 60 ms (16 fps; GIF delays are hundredths of a second): 0.2x
   real time;
 * ``toy_window.png``: the window's screenshot at the end of the committed
-  recording :data:`TOUR` (:func:`twoport.toy.replay.replay`, headless).
+  recording :data:`TOUR` (:func:`twoport.toy.replay.replay`, headless),
+  scaled to the book's column (:data:`WIDTH_PX`): the page shows it at its
+  natural size, the window itself is 1280 x 800.
 
 Both are written only when their bytes change
 (:func:`twoport.figures.write_if_changed`), and both are deterministic: the
@@ -23,6 +25,8 @@ __all__ = ["TOUR", "FILENAMES", "write_toy_figures"]
 
 #: The committed recording whose last frame is the chapter's window screenshot.
 TOUR = Path(__file__).resolve().parent / "data" / "window_tour.json"
+#: Width of the chapter's window screenshot (px): the book's column, as the library's figures.
+WIDTH_PX = 660
 #: The files :func:`write_toy_figures` writes, in order.
 FILENAMES = ("toy_push.gif", "toy_window.png")
 
@@ -57,7 +61,14 @@ def _window_png(path):
         out = replay(TOUR, screenshot=shot)
         if not out["identical"]:
             raise RuntimeError(f"the replay of {TOUR} no longer ends where it was recorded")
-        write_if_changed(path, shot.read_bytes())
+        import pygame
+
+        full = pygame.image.load(str(shot))
+        w, h = full.get_size()
+        small = pygame.transform.smoothscale(full, (WIDTH_PX, round(h * WIDTH_PX / w)))
+        scaled = Path(tmp) / "scaled.png"
+        pygame.image.save(small, str(scaled))
+        write_if_changed(path, scaled.read_bytes())
 
 
 def write_toy_figures(out_dir) -> list[Path]:
