@@ -40,6 +40,7 @@ import numpy as np
 
 from .. import _validate as v
 from ..discrete import z_of_w
+from ..sampled.loop import metrics
 from ..sampled.plant import exact_zoh
 from ..sampled.terminations import GRIPS, Environment, Human
 from .device import Device, _finite, as_device, state_space
@@ -209,14 +210,16 @@ def closed_loop_matrix(
     return Phi[0], E[0], _layout(n, env, delay, velocity)
 
 
-_EQ_TOL = 1e-10
-
-
 def _radius(Phi):
-    lam = np.linalg.eigvals(Phi)
-    eq = np.abs(lam - 1.0) < _EQ_TOL
-    mod = np.where(eq, 0.0, np.abs(lam))
-    return mod.max(axis=-1), eq.sum(axis=-1), lam
+    """``(radius, n_equilibria, eigenvalues)`` of ``Phi`` (one matrix or a batch): the exact
+    loop's own pole measure, :func:`twoport.sampled.loop.metrics` (eigenvalues within 1e-10 of
+    1 set aside as structural equilibria), without state scaling."""
+    Phi = np.asarray(Phi)
+    batch = Phi.reshape(-1, *Phi.shape[-2:])
+    r, _, neq, lam = metrics(batch, np.ones(batch.shape[:2]))
+    if Phi.ndim == 2:
+        return r[0], neq[0], lam[0]
+    return r, neq, lam
 
 
 @dataclass(frozen=True)
