@@ -56,11 +56,12 @@ book-clean: $(STAMP)
 	rm -rf _build
 	$(MAKE) book
 
-# The built book in headless Chromium, offline (tests/test_browser.py) and the
-# checks of the built HTML (tests/test_built_book.py).  Needs /usr/bin/chromium
+# Every test marked built_book: the built book in headless Chromium, offline
+# (tests/test_browser.py, tests/test_browser_toy.py), the checks of the built HTML
+# (tests/test_built_book.py) and of the API page (tests/test_api_page.py).  Needs /usr/bin/chromium
 # (Debian's chromium package: .ci/run installs it).
 check-book: book
-	TWOPORT_REQUIRE_BOOK=1 $(BIN)/python -m pytest -p no:xdist tests/test_browser.py tests/test_browser_toy.py tests/test_built_book.py
+	TWOPORT_REQUIRE_BOOK=1 $(BIN)/python -m pytest -p no:xdist -m built_book tests
 
 # The linter (ruff, configured in pyproject.toml), then everything but the built-book checks:
 # library, CLI, figures, notebooks (nbval),

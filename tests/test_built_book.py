@@ -195,7 +195,7 @@ def test_every_page_with_its_images_is_under_2_MB():
 
 def test_library_names_in_the_prose_link_to_the_api_page():
     """Every public name written as ``tp.NAME`` in a chapter's text is a link to its API entry
-    (book/_ext/api_links.py); the API page has an anchor ``twoport.NAME`` for each."""
+    (book/_ext/api_links.py); tests/test_api_page.py holds the page to an anchor per name."""
     import twoport as tp
 
     public = set(tp.__all__)
@@ -206,10 +206,3 @@ def test_library_names_in_the_prose_link_to_the_api_page():
             if m.group(2) in public and not m.group(1):
                 unlinked.append(f"{page}: tp.{m.group(2)}")
     assert not unlinked, unlinked
-    api = (HTML / "book" / "api.html").read_text(encoding="utf-8")
-    missing = [
-        n
-        for n in sorted(public)
-        if f'id="twoport.{n}"' not in api and f'id="module-twoport.{n}"' not in api
-    ]
-    assert not missing, missing
