@@ -5,6 +5,11 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+# Python caches byte-compiled modules (and pytest its rewritten test modules) in __pycache__
+# folders (ignored by git), whatever the caller's PYTHONDONTWRITEBYTECODE says: without the cache
+# every pytest worker, notebook kernel and CLI subprocess compiles the tests and the library again
+# (about 3 s of CPU per pytest process).
+unexport PYTHONDONTWRITEBYTECODE
 # figures/ is regenerated only when the library (or the toy's recording) changes: rewriting them would
 # make Sphinx re-read every page that shows one (a no-change rebuild must be fast).
 FIGSTAMP := _build/.figures-made

@@ -11,7 +11,6 @@ value checks use ``twoport.cli.main([...])`` in-process.  Values are compared
 with direct calls of the library.
 """
 
-import importlib.util
 import json
 import math
 import os
@@ -404,16 +403,4 @@ def test_inprocess_matches_subprocess(capsys, runs):
         assert (rc, out, err) == runs[key]
 
 
-@pytest.mark.skipif(
-    importlib.util.find_spec("twoport.figures") is None, reason="twoport.figures not written yet"
-)
-def test_figures_subcommand(tmp_path):
-    rc, out, err = _run(["figures", "--out", str(tmp_path)])
-    assert rc == 0, err
-    r = _strict_json(out)
-    assert set(r) == {"written"} and r["written"]
-    for p in r["written"]:
-        assert os.path.dirname(os.path.abspath(p)) == str(tmp_path)
-        with open(p, "rb") as f:  # the PNGs, and the toy chapter's animated GIF
-            head = f.read(8)
-        assert head == b"\x89PNG\r\n\x1a\n" or (p.endswith(".gif") and head[:6] == b"GIF89a")
+# `python -m twoport figures` as a process: tests/test_figures.py (one render shared by its checks).

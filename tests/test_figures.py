@@ -71,26 +71,6 @@ def test_write_all_returns_exactly_the_ten_files(generated):
         assert b"Software" not in data, f"{p} carries a Software metadata chunk"
 
 
-def test_write_all_leaves_identical_files_untouched(tmp_path):
-    """Same bytes: no write (mtime kept: Sphinx does not re-read pages); other bytes: rewritten."""
-    import os
-
-    first = figures.write_all(tmp_path)
-    old = 1_000_000_000  # 2001: any rewrite would move the mtime to now
-    for p in first:
-        os.utime(p, (old, old))
-    stale = first[3]
-    stale.write_bytes(b"not a figure")
-    os.utime(stale, (old, old))
-    second = figures.write_all(tmp_path)
-    assert second == first
-    for p in second:
-        if p == stale:
-            assert p.stat().st_mtime > old and p.read_bytes()[:4] == b"\x89PNG"
-        else:
-            assert p.stat().st_mtime == old, p
-
-
 def _image_difference(expected: Path, actual: Path):
     """None when the two PNGs are the same image, else why not.
 
@@ -143,17 +123,56 @@ def test_regression_catches_a_4x4_patch(tmp_path):
     assert diff is not None and diff.startswith("patched.png: ") and " pixels differ" in diff
 
 
-def test_regenerating_gives_identical_bytes(generated, tmp_path):
-    """A second run in the same process, through the CLI, writes the same bytes."""
-    from twoport.cli import run
+def test_the_cli_rewrites_only_changed_files_with_identical_bytes(generated, tmp_path):
+    """``python -m twoport figures --out DIR`` (a process of its own) over a copy of the first run:
 
-    _, first = generated
-    result = run(["figures", "--out", str(tmp_path / "again")])
-    second = [Path(p) for p in result["written"]]
-    # the CLI also writes the toy chapter's figures (twoport.toy.figure_files), after these
-    assert [p.name for p in second] == EXPECTED_NAMES + ["toy_push.gif", "toy_window.png"]
-    for a, b in zip(first, second):
-        assert Path(a).read_bytes() == b.read_bytes(), b.name
+    - it prints one line of strict JSON, ``{"written": [...]}``: the ten figures, then the toy
+      chapter's (twoport.toy.figure_files), all inside DIR;
+    - a second run gives the same bytes (determinism across processes);
+    - a file whose bytes would not change keeps its mtime (Sphinx then does not re-read the
+      pages that show it); a file with other bytes is rewritten.
+
+    One render for all three checks: each full render of the figures costs seconds.
+    """
+    import json
+    import os
+    import shutil
+    import subprocess
+    import sys
+
+    out, first = generated
+    again = tmp_path / "again"
+    shutil.copytree(out, again)
+    old = 1_000_000_000  # 2001: any rewrite would move the mtime to now
+    for p in again.iterdir():
+        os.utime(p, (old, old))
+    stale = again / EXPECTED_NAMES[3]
+    stale.write_bytes(b"not a figure")
+    os.utime(stale, (old, old))
+
+    p = subprocess.run(
+        [sys.executable, "-m", "twoport", "figures", "--out", str(again)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=dict(os.environ, MPLBACKEND="Agg"),
+    )
+    assert p.returncode == 0 and p.stderr == "", p.stderr
+    lines = p.stdout.strip().splitlines()
+    assert len(lines) == 1, p.stdout
+    result = json.loads(lines[0], parse_constant=lambda c: pytest.fail(f"JSON constant {c}"))
+    assert set(result) == {"written"}
+    written = [Path(w) for w in result["written"]]
+    assert [w.name for w in written] == EXPECTED_NAMES + ["toy_push.gif", "toy_window.png"]
+    assert all(w.parent == again for w in written)
+    for a, w in zip(first, written):
+        assert Path(a).read_bytes() == w.read_bytes(), w.name
+        if w == stale:
+            assert w.stat().st_mtime > old
+        else:
+            assert w.stat().st_mtime == old, w
+    assert written[-2].read_bytes()[:6] == b"GIF89a"
+    assert written[-1].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_style_is_restored_after_building():
