@@ -70,8 +70,8 @@ def _change_one_digit(nb) -> str:
     raise AssertionError("no digit found in the stdout of any checked cell")
 
 
-def _run_nbval(notebook: Path, workdir: Path) -> subprocess.CompletedProcess:
-    """Run nbval on ``notebook`` with an explicit, minimal configuration.
+def _run_nbval(notebooks: list[Path], workdir: Path) -> subprocess.CompletedProcess:
+    """Run nbval on ``notebooks`` (in one folder) with an explicit, minimal configuration.
 
     An empty ini file passed with ``-c`` keeps the repository's pyproject
     addopts out; the options that matter are given explicitly (the same as
@@ -96,44 +96,65 @@ def _run_nbval(notebook: Path, workdir: Path) -> subprocess.CompletedProcess:
         "-W",
         "error::RuntimeWarning",
         "-q",
-        str(notebook),
+        "-rf",
+        *[str(nb) for nb in notebooks],
     ]
     env = dict(os.environ, MPLBACKEND="Agg")
     return subprocess.run(
-        cmd, cwd=notebook.parent, env=env, capture_output=True, text=True, timeout=600
+        cmd, cwd=notebooks[0].parent, env=env, capture_output=True, text=True, timeout=600
     )
 
 
-def _copy(src: Path, tmp_path: Path, nb=None) -> Path:
+def _copy(src: Path, tmp_path: Path, nb=None, name: str | None = None) -> Path:
     # Keep the book layout (book/<name>.ipynb next to figures/) so relative paths still work.
     (tmp_path / "book").mkdir(exist_ok=True)
     figures = tmp_path / "figures"
     if not figures.exists() and (ROOT / "figures").is_dir():
         figures.symlink_to(ROOT / "figures", target_is_directory=True)
-    dst = tmp_path / "book" / src.name
+    dst = tmp_path / "book" / (name or src.name)
     nbformat.write(nb if nb is not None else _read(src), dst)
     return dst
 
 
+@pytest.fixture(scope="module")
+def bite_run(tmp_path_factory):
+    """One nbval process over two copies of each bite chapter: ``<name>.ipynb`` unmodified and
+    ``<name>_bitten.ipynb`` with one stored digit changed (one kernel start and one pytest start
+    fewer than two separate runs).  Returns (process, {chapter: description of the change})."""
+    tmp_path = tmp_path_factory.mktemp("bites")
+    changes, paths = {}, []
+    for chapter in BITE_CHAPTERS:
+        assert chapter.exists(), f"{chapter} is missing"
+        paths.append(_copy(chapter, tmp_path))
+        nb = _read(chapter)
+        changes[chapter] = _change_one_digit(nb)
+        paths.append(_copy(chapter, tmp_path, nb, name=f"{chapter.stem}_bitten.ipynb"))
+    return _run_nbval(paths, tmp_path), changes
+
+
+def _failed(report: str) -> list[str]:
+    """The node ids nbval reports as failed (``-rf``'s short summary)."""
+    return re.findall(r"^FAILED (\S+)", report, flags=re.M)
+
+
 @pytest.mark.parametrize("chapter", BITE_CHAPTERS, ids=lambda p: p.stem)
-def test_unmodified_copy_passes_nbval(chapter, tmp_path):
-    assert chapter.exists(), f"{chapter} is missing"
-    result = _run_nbval(_copy(chapter, tmp_path), tmp_path)
+def test_unmodified_copy_passes_nbval(chapter, bite_run):
+    result, _ = bite_run
     report = result.stdout + result.stderr
-    assert result.returncode == 0, report
-    assert re.search(r"\b\d+ passed\b", report) and "failed" not in report, report
+    assert re.search(r"\b\d+ passed\b", report), report
+    assert not [f for f in _failed(report) if f"{chapter.name}::" in f], report
 
 
 @pytest.mark.parametrize("chapter", BITE_CHAPTERS, ids=lambda p: p.stem)
-def test_one_changed_digit_fails_nbval(chapter, tmp_path):
-    assert chapter.exists(), f"{chapter} is missing"
-    nb = _read(chapter)
-    change = _change_one_digit(nb)
-    result = _run_nbval(_copy(chapter, tmp_path, nb), tmp_path)
+def test_one_changed_digit_fails_nbval(chapter, bite_run):
+    result, changes = bite_run
+    change = changes[chapter]
     report = result.stdout + result.stderr
     # Exit code 1 = tests ran and some failed (not a usage or collection error).
     assert result.returncode == 1, f"{change}\n{report}"
-    assert re.search(r"\b1 failed\b", report), f"{change}\n{report}"
+    failed = _failed(report)
+    assert len(failed) == len(BITE_CHAPTERS), f"{change}\n{report}"
+    assert [f for f in failed if f"{chapter.stem}_bitten.ipynb::" in f], f"{change}\n{report}"
     assert "Cell outputs differ" in report, f"{change}\n{report}"
 
 
