@@ -16,6 +16,7 @@ Oracles, independent of the module's own code paths
   for the position-sampled virtual wall.
 """
 
+import dataclasses
 import math
 
 import control as ct
@@ -737,3 +738,65 @@ def test_device_response_paper_over_exact_is_cos_squared():
     z = np.exp(1j * w * T)
     assert_allclose(ex, T / (M * (z - 1)), rtol=1e-10)
     assert_allclose(pa / ex, np.cos(w * T / 2) ** 2, rtol=1e-10, atol=1e-12)
+
+
+# ------------------------------------------------ a grid of couplings in one batch
+
+_GRID_CASES = [
+    (sim.ImpedanceInterface(0.1, 1.0, 1e-3, 9000.0, 10.0), env)
+    for env in (sim.Environment.free(), sim.Environment.rigid(), sim.Environment.wall(2e4, 3.0),
+                sim.Environment.mass(0.5))
+] + [
+    (sim.ImpedanceInterface(0.1, 1.0, 1e-3, 9000.0, 0.0, sensing="position"), env)
+    for env in (sim.Environment.free(), sim.Environment.rigid())
+] + [
+    (sim.AdmittanceInterface(0.1, 1.0, 1e-3, 50.0, 800.0, m_c, 40.0), env)
+    for m_c in (0.02, math.inf)
+    for env in (sim.Environment.free(), sim.Environment.rigid(), sim.Environment.wall(2e4, 3.0),
+                sim.Environment.mass(0.5))
+]
+
+
+@pytest.mark.parametrize("iface, env", _GRID_CASES)
+def test_a_grid_of_couplings_is_each_coupling_exactly(iface, env):
+    """linear_step and assemble on grid_interface give, entry by entry, the same bits as one
+    coupling at a time (the matrices, the closed loop, its scales and reads_x)."""
+    from twoport.sampled.controllers import GRID_GAINS, grid_interface, linear_step
+    from twoport.sampled.loop import assemble
+    from twoport.sampled.plant import loop_plant
+
+    rng = np.random.default_rng(7)
+    gains = {k: getattr(iface, k) * rng.uniform(0.0 if k == "k_c" else 0.2, 3.0, 5)
+             for k in GRID_GAINS[iface.display]}
+    gains = {k: np.append(g, getattr(iface, k)) for k, g in gains.items()}
+    grid = grid_interface(iface, **gains)
+    plant = loop_plant(iface, 0.2, 4.0, 800.0, "exact")
+    batch = linear_step(grid, env)
+    Phi, scale, reads_x = assemble(grid, env, plant, 0)
+    for i in range(len(next(iter(gains.values())))):
+        one = dataclasses.replace(iface, **{k: float(g[i]) for k, g in gains.items()})
+        for a, b in zip(batch, linear_step(one, env)):
+            np.testing.assert_array_equal(a[i], b)
+        P1, s1, r1 = assemble(one, env, plant, 0)
+        np.testing.assert_array_equal(Phi[i], P1[0])
+        np.testing.assert_array_equal(scale[i], s1[0])
+        assert bool(reads_x[i]) == r1
+
+
+def test_grid_interface_validates_every_value_and_the_shapes():
+    from twoport.sampled.controllers import grid_interface
+
+    imp = sim.ImpedanceInterface(0.1, 1.0, 1e-3, 9000.0, 10.0)
+    with pytest.raises(ValueError, match="k_c"):
+        grid_interface(imp, k_c=[1.0, -2.0], b_c=[1.0, 1.0])
+    with pytest.raises(ValueError, match="b_c"):
+        grid_interface(imp, k_c=[1.0, 2.0], b_c=[1.0, 0.0])
+    with pytest.raises(ValueError, match="one length"):
+        grid_interface(imp, k_c=[1.0, 2.0], b_c=[1.0])
+    with pytest.raises(ValueError, match="non-empty"):
+        grid_interface(imp, k_c=[], b_c=[])
+    adm = sim.AdmittanceInterface(0.1, 1.0, 1e-3, 50.0, 800.0, 0.02, 40.0)
+    with pytest.raises(ValueError, match="takes b_c"):
+        grid_interface(adm, m_c=[1.0])
+    assert grid_interface(imp, k_c=[5.0], b_c=[2.0]).k_c.tolist() == [5.0]
+    assert imp.k_c == 9000.0  # the original is unchanged

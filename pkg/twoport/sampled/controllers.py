@@ -10,6 +10,7 @@ matrices are read off by applying a step to unit vectors
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -48,6 +49,14 @@ def controller_layout(iface, env):
     return names
 
 
+def _vec(*parts):
+    """The next controller state as one array: ``(n,)`` for scalar gains, ``(n, N)`` when a gain
+    is a grid of ``N`` values (:func:`grid_interface`); each entry is the same arithmetic."""
+    if all(np.ndim(p) == 0 for p in parts):
+        return np.array(parts, dtype=float)
+    return np.array(np.broadcast_arrays(*parts), dtype=float)
+
+
 def _impedance_step(iface, env, xc, y):
     T, k_c, b_c = iface.T, iface.k_c, iface.b_c
     x, vd = y[0], y[1]
@@ -59,11 +68,11 @@ def _impedance_step(iface, env, xc, y):
         d = x - x_prev
         s_new = s + d
         u = k_c * s_new + b_c * d / T
-        return np.array([x, s_new]), u, 0.0
+        return _vec(x, s_new), u, 0.0
     if env.kind == "rigid":
         (s,) = xc
         u = k_c * s + b_c * vd
-        return np.array([s + T * vd]), u, 0.0
+        return _vec(s + T * vd), u, 0.0
     if env.kind == "wall":
         s, q = xc
         Bw = (
@@ -71,13 +80,13 @@ def _impedance_step(iface, env, xc, y):
         )  # trapezoidal spring = rectangular spring + K_e T/2 of damping
         ve = (k_c * s - env.K_e * q + b_c * vd) / (b_c + Bw)
         u = k_c * s + b_c * (vd - ve)
-        return np.array([s + T * (vd - ve), q + T * ve]), u, ve
+        return _vec(s + T * (vd - ve), q + T * ve), u, ve
     # mass: v_e = p + tau F, p[k+1] = p[k] + 2 tau F  (trapezoidal)
     s, p = xc
     tau = 0.5 * T / env.m_e
     u = (k_c * s + b_c * (vd - p)) / (1.0 + b_c * tau)
     ve = p + tau * u
-    return np.array([s + T * (vd - ve), p + 2.0 * tau * u]), u, ve
+    return _vec(s + T * (vd - ve), p + 2.0 * tau * u), u, ve
 
 
 def _admittance_step(iface, env, xc, y):
@@ -116,7 +125,7 @@ def _admittance_step(iface, env, xc, y):
     head = [e_int + T * e]
     if finite_mc:
         head.append(w + T * Fc / m_c)
-    return np.array(head + nxt, dtype=float), u, vc
+    return _vec(*head, *nxt), u, vc
 
 
 def step(iface, env, xc, y):
@@ -150,22 +159,55 @@ def controller_ss(iface, env: Environment):
     }
 
 
+#: The gains :func:`grid_interface` may set to a grid, per display.
+GRID_GAINS = {"impedance": ("k_c", "b_c"), "admittance": ("b_c",)}
+
+
+def grid_interface(iface, **gains):
+    """A copy of ``iface`` whose coupling gains are 1-D grids of ``N`` values (``k_c``, ``b_c`` of
+    the impedance display; ``b_c`` of the admittance display, whose ``m_c`` sets the layout).
+
+    For :func:`linear_step` on a whole grid of couplings at once: the steps
+    are written in elementwise arithmetic, so each entry of the batched
+    matrices is computed by the same operations as for one coupling.  Every
+    value is validated by the interface's own checks (the same messages).
+    """
+    names = GRID_GAINS[iface.display]
+    if not gains or set(gains) - set(names):
+        raise ValueError(f"grid_interface takes {', '.join(names)} (got {sorted(gains)})")
+    grids = {k: np.atleast_1d(np.asarray(g, dtype=float)) for k, g in gains.items()}
+    sizes = {g.shape for g in grids.values()}
+    if len(sizes) != 1 or len(next(iter(sizes))) != 1 or next(iter(sizes))[0] == 0:
+        raise ValueError("the grids must be non-empty, 1-D and of one length")
+    for k, g in grids.items():  # validate each value, as the interface itself would
+        for value in np.unique(g):
+            dataclasses.replace(iface, **{k: float(value)})
+    out = dataclasses.replace(iface)
+    for k, g in grids.items():
+        object.__setattr__(out, k, g)
+    return out
+
+
 def linear_step(iface, env):
     """:func:`step` as matrices, read off by linearity (arguments already checked).
 
     ``xc[k+1] = Ac xc + Bc y``, ``F_d = Cc xc + Dc y``, ``v_e = Ec xc + Fe y``:
     the rows of :func:`controller_ss` and the row of the environment-side
-    velocity, which the simulation's fast path records.
+    velocity, which the simulation's fast path records.  For an interface of
+    :func:`grid_interface` each matrix has a leading axis of the grid's length.
     """
     n = len(controller_layout(iface, env))
-    Ac = np.zeros((n, n))
-    Bc = np.zeros((n, 3))
-    Cc, Ec = np.zeros(n), np.zeros(n)
-    Dc, Fe = np.zeros(3), np.zeros(3)
+    batch = np.broadcast_shapes(*(np.shape(getattr(iface, k)) for k in GRID_GAINS[iface.display]))
+    Ac = np.zeros(batch + (n, n))
+    Bc = np.zeros(batch + (n, 3))
+    Cc, Ec = np.zeros(batch + (n,)), np.zeros(batch + (n,))
+    Dc, Fe = np.zeros(batch + (3,)), np.zeros(batch + (3,))
     for j in range(n):
-        Ac[:, j], Cc[j], Ec[j] = step(iface, env, np.eye(n)[j], np.zeros(3))
+        xn, Cc[..., j], Ec[..., j] = step(iface, env, np.eye(n)[j], np.zeros(3))
+        Ac[..., :, j] = np.moveaxis(xn, 0, -1)
     for j in range(3):
-        Bc[:, j], Dc[j], Fe[j] = step(iface, env, np.zeros(n), np.eye(3)[j])
+        xn, Dc[..., j], Fe[..., j] = step(iface, env, np.zeros(n), np.eye(3)[j])
+        Bc[..., :, j] = np.moveaxis(xn, 0, -1)
     return Ac, Bc, Cc, Dc, Ec, Fe
 
 

@@ -8,8 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .controllers import FORCE, POS, VEL, controller_layout, controller_ss
-from .interfaces import check_loop
+from .controllers import FORCE, POS, VEL, controller_layout, linear_step
+from .interfaces import check_env, check_iface, check_loop
 from .plant import loop_plant
 from .terminations import Environment, Human
 
@@ -25,34 +25,44 @@ def _layout(iface, env, delay):
 
 
 def phi_batch(iface, env, m_h, b_h, k_h, delay, model="exact"):
-    """Closed-loop matrices for a batch of operators: ``Phi (N, n, n)``, state scales ``(N, n)``,
-    ``drop_x (N,)``."""
+    """Closed-loop matrices for a batch of operators, or for one operator and a grid of couplings
+    (:func:`~twoport.sampled.controllers.grid_interface`): ``Phi (N, n, n)``, state scales
+    ``(N, n)``, ``drop_x (N,)``."""
     Phi, scale, reads_x = assemble(iface, env, loop_plant(iface, m_h, b_h, k_h, model), delay)
-    return Phi, scale, (np.atleast_1d(np.asarray(k_h, dtype=float)) == 0) & (not reads_x)
+    return Phi, scale, (np.atleast_1d(np.asarray(k_h, dtype=float)) == 0) & ~np.asarray(reads_x)
 
 
 def assemble(iface, env, plant, delay):
     """Stack a batch of plants (from :func:`~twoport.sampled.plant.loop_plant`) with the controller
     of ``(iface, env)``.
 
-    Returns ``Phi``, the state scales and whether the controller reads the position ``x``.
+    ``iface`` may carry a grid of couplings (:func:`~twoport.sampled.controllers.grid_interface`,
+    ``N`` values): one plant is then closed with each of them.  Returns ``Phi``, the state scales
+    and whether the controller reads the position ``x`` (per batch entry for a grid).
     """
     Ad, Bd, Cy, Dp, Da, M, alpha, beta = plant
-    ss = controller_ss(iface, env)
-    Ac, Bc, Cc, Dc = ss["Ac"], ss["Bc"], ss["Cc"], ss["Dc"]
-    N = Ad.shape[0]
-    nc = Ac.shape[0]
+    check_iface(iface)
+    check_env(iface, env)
+    Ac, Bc, Cc, Dc, _, _ = linear_step(iface, env)  # the matrices of controller_ss
+    grid = Dc.ndim == 2
+    N = max(Ad.shape[0], Dc.shape[0]) if grid else Ad.shape[0]
+    if grid:  # one plant, N controllers: the plant's arrays repeated (views)
+        Ad, Bd, Cy, Dp, Da = (np.broadcast_to(a, (N,) + a.shape[1:]) for a in (Ad, Bd, Cy, Dp, Da))
+        M = np.broadcast_to(M, (N,))  # alpha, beta: scalars
+    nc = Ac.shape[-1]
     i_f = 2
     i_q = 3 if delay == 1 else None
     i_c = 3 + delay
     n = i_c + nc
     eye = np.eye(n)
-    DcDa = np.einsum("j,nj->n", Dc, Da)  # (N,)
+    # one controller: "j,..."; a grid of them: "nj,..." (the same products, summed in one order)
+    c = "n" if grid else ""
+    DcDa = np.einsum(f"{c}j,nj->n", Dc, Da)  # (N,)
     # controller output fc = Cc xc + Dc y with y = Cy p + Dp u_prev + Da f, f = alpha u + beta
     # u_prev
     base = np.zeros((N, n))
-    base[:, 0:2] = np.einsum("j,njk->nk", Dc, Cy)
-    base[:, i_f] = np.einsum("j,nj->n", Dc, Dp) + beta * DcDa
+    base[:, 0:2] = np.einsum(f"{c}j,njk->nk", Dc, Cy)
+    base[:, i_f] = np.einsum(f"{c}j,nj->n", Dc, Dp) + beta * DcDa
     base[:, i_c:] = Cc
     if delay == 0:
         fc = (
@@ -73,7 +83,7 @@ def assemble(iface, env, plant, delay):
     Phi[:, i_f, :] = urow
     if delay == 1:
         Phi[:, i_q, :] = fc
-    Phi[:, i_c:, :] = np.einsum("ij,njk->nik", Bc, yrow)
+    Phi[:, i_c:, :] = np.einsum(f"{c}ij,njk->nik", Bc, yrow)
     Phi[:, i_c:, i_c:] += Ac
     kinds = np.array([k for _, k in _layout(iface, env, delay)])
     T = iface.T
@@ -81,8 +91,8 @@ def assemble(iface, env, plant, delay):
     scale[:, kinds == POS] = 1.0
     scale[:, kinds == VEL] = 1.0 / T
     scale[:, kinds == FORCE] = (M / T**2)[:, None]
-    reads_x = bool(np.any(Bc[:, 0] != 0) or Dc[0] != 0)
-    return Phi, scale, reads_x
+    reads_x = np.any(Bc[..., :, 0] != 0, axis=-1) | (Dc[..., 0] != 0)
+    return Phi, scale, reads_x if grid else bool(reads_x)
 
 
 def closed_loop_matrix(iface, human: Human, env: Environment, delay: int = 0, model: str = "exact"):

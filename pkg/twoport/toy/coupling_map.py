@@ -24,9 +24,11 @@ Free space needs no grid for the impedance display: the massless proxy makes
 the coupling force zero there, so the loop is the device and the grip alone
 (one :func:`~twoport.sampled.closed_loop_poles`) plus the proxy's own mode
 ``z = 1 - k_c T/b_c`` (a closed form); contact is
-:func:`twoport.toy.stability_map`, one batch.  The admittance grid calls
-:func:`~twoport.sampled.closed_loop_poles` per point (a coarse grid: about
-half a second).
+:func:`twoport.toy.stability_map`, one batch.  The admittance grid takes
+every ``b_c`` of one ``m_c`` in one batch
+(:func:`~twoport.sampled.controllers.grid_interface`, the matrices of
+:func:`~twoport.sampled.closed_loop_poles` to the last bits), in contact and in
+free space: about 0.2 s for the window's 40 x 32 grid.
 
 Maps are cached by everything they depend on, and :class:`MapWorker`
 computes them in a background thread so that the window keeps its frame
@@ -43,6 +45,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..sampled.controllers import grid_interface
+from ..sampled.loop import metrics as loop_metrics
+from ..sampled.loop import phi_batch
 from .exact_line import stability_map
 from .scene import Scenario
 
@@ -163,14 +168,15 @@ def _admittance_map(s, n_x, n_b, key):
     b_c = np.geomspace(0.3, 3.0e4, n_b) * b_ref
     env, free = _environment(s, sim), sim.Environment.free()
     rate = np.empty((n_b, n_x))
-    for j, mc in enumerate(m_c):
-        for i, bc in enumerate(b_c):
-            iface = sim.AdmittanceInterface(s.m, s.b, s.T, s.K_p, s.K_i, float(mc), float(bc))
-            r = max(
-                sim.closed_loop_poles(iface, s.grip, env).radius,
-                sim.closed_loop_poles(iface, s.grip, free).radius,
-            )
-            rate[i, j] = math.log(r) / s.T if r > 0 else -math.inf
+    g = s.grip
+    for j, mc in enumerate(m_c):  # each m_c: every b_c in one batch, in contact and in free space
+        iface = sim.AdmittanceInterface(s.m, s.b, s.T, s.K_p, s.K_i, float(mc), float(b_c[0]))
+        grid = grid_interface(iface, b_c=b_c)
+        r = np.maximum(
+            *(loop_metrics(*phi_batch(grid, e, g.m_h, g.b_h, g.k_h, 0))[0] for e in (env, free))
+        )
+        with np.errstate(divide="ignore"):
+            rate[:, j] = np.log(r) / s.T
     lo, hi = np.full(n_x, np.nan), np.full(n_x, np.nan)
     for j, mc in enumerate(m_c):
         d = design_admittance(s.m, s.b, s.T, s.K_p, s.K_i, float(mc))

@@ -79,6 +79,7 @@ from .. import _validate as v
 # The library's exact discretisation and closed loop: the one place this module
 # reaches into the sampled-data loop (helper R is moving it to twoport.sampled).
 from ..sampled import Environment, ImpedanceInterface
+from ..sampled.controllers import grid_interface
 from ..sampled.loop import assemble as _assemble
 from ..sampled.loop import metrics as _metrics
 from ..sampled.plant import loop_plant as _plant
@@ -250,25 +251,23 @@ def stability_map(m, b, T, k_c, b_c, m_h, b_h, k_h, k_w=None, B_e=0.0):
     """
     k_c = np.atleast_1d(np.asarray(k_c, dtype=float))
     b_c = np.atleast_1d(np.asarray(b_c, dtype=float))
-    if k_c.ndim != 1 or b_c.ndim != 1:
-        raise ValueError("k_c and b_c must be 1-D grids")
+    if k_c.ndim != 1 or b_c.ndim != 1 or not k_c.size or not b_c.size:
+        raise ValueError("k_c and b_c must be non-empty 1-D grids")
     env = (
         Environment.rigid()
         if k_w is None or math.isinf(v.positive_or_inf("k_w", k_w, "N/m"))
         else Environment.wall(k_w, v.nonnegative("B_e", B_e, "N s/m"))
     )
-    ifaces = [
-        ImpedanceInterface(m, b, T, float(kc), float(bc)) for bc in b_c for kc in k_c
-    ]  # validates
+    # validates m, b, T and every k_c and b_c
+    iface = ImpedanceInterface(m, b, T, float(k_c[0]), float(b_c[0]))
     m_h = v.nonnegative("m_h", m_h, "kg")
     b_h = v.nonnegative("b_h", b_h, "N s/m")
     k_h = v.nonnegative("k_h", k_h, "N/m")
-    plant = _plant(ifaces[0], m_h, b_h, k_h, "exact")
-    mats = [_assemble(iface, env, plant, 0) for iface in ifaces]
-    Phi = np.concatenate([p for p, _, _ in mats])
-    scale = np.concatenate([s for _, s, _ in mats])
-    drop = np.array([(k_h == 0) and not rx for _, _, rx in mats])
-    rad, _, _, _ = _metrics(Phi, scale, drop)
+    kk, bb = np.meshgrid(k_c, b_c)  # row i: b_c[i]; column j: k_c[j]
+    grid = grid_interface(iface, k_c=kk.ravel(), b_c=bb.ravel())
+    # the plant discretised once, closed with every coupling of the grid in one batch
+    Phi, scale, reads_x = _assemble(grid, env, _plant(iface, m_h, b_h, k_h, "exact"), 0)
+    rad, _, _, _ = _metrics(Phi, scale, (k_h == 0) & ~reads_x)
     with np.errstate(divide="ignore"):
         rate = np.log(rad) / T
     return rate.reshape(len(b_c), len(k_c))
