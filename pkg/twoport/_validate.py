@@ -66,6 +66,7 @@ __all__ = [
     "frequency",
     "real_array",
     "complex_array",
+    "two_port",
     "frequencies",
     "finite_result",
     "PARAMETERS",
@@ -118,16 +119,27 @@ def _scalar(name, value, rule):
     return x
 
 
-def _check(name, value, interval, unit, ok, domain):
+def _in_band(x):
+    return MAG_MIN <= abs(x) <= MAG_MAX
+
+
+#: The intervals of :func:`positive`, :func:`nonnegative` and :func:`positive_or_inf`, as the
+#: messages write them: interval -> (the test of a float, the domain the message names).
+_INTERVALS = {
+    "(0, inf)": (lambda x: x > 0 and _in_band(x), _BAND),
+    "[0, inf)": (lambda x: x == 0.0 or (x > 0 and _in_band(x)), f"0 or {_BAND}"),
+    "(0, inf]": (lambda x: x == math.inf or (x > 0 and _in_band(x)), f"{_BAND} or inf"),
+}
+
+
+def _in_interval(name, value, interval, unit):
+    """``value`` as float, or an error naming ``name``, its interval, unit and domain."""
+    ok, domain = _INTERVALS[interval]
     rule = f"must be in {interval} {unit}" if unit else f"must be in {interval}"
     x = _scalar(name, value, rule)
     if not ok(x):
         raise ValueError(f"{name} {rule}, got {x} (domain: {domain})")
     return x
-
-
-def _in_band(x):
-    return MAG_MIN <= abs(x) <= MAG_MAX
 
 
 def finite_real(name: str, value) -> float:
@@ -140,31 +152,17 @@ def finite_real(name: str, value) -> float:
 
 def positive(name: str, value, unit: str = "") -> float:
     """Return ``value`` as float; it must satisfy ``MAG_MIN <= value <= MAG_MAX``."""
-    return _check(name, value, "(0, inf)", unit, lambda x: x > 0 and _in_band(x), _BAND)
+    return _in_interval(name, value, "(0, inf)", unit)
 
 
 def nonnegative(name: str, value, unit: str = "") -> float:
     """Return ``value`` as float; it must be 0 or satisfy ``MAG_MIN <= value <= MAG_MAX``."""
-    return _check(
-        name,
-        value,
-        "[0, inf)",
-        unit,
-        lambda x: x == 0.0 or (x > 0 and _in_band(x)),
-        f"0 or {_BAND}",
-    )
+    return _in_interval(name, value, "[0, inf)", unit)
 
 
 def positive_or_inf(name: str, value, unit: str = "") -> float:
     """Return ``value`` as float; it must be ``inf`` or satisfy ``MAG_MIN <= value <= MAG_MAX``."""
-    return _check(
-        name,
-        value,
-        "(0, inf]",
-        unit,
-        lambda x: x == math.inf or (x > 0 and _in_band(x)),
-        f"{_BAND} or inf",
-    )
+    return _in_interval(name, value, "(0, inf]", unit)
 
 
 def integer(name: str, value, lo: int, hi: int | None = None) -> int:
@@ -226,6 +224,20 @@ def complex_array(name: str, value, max_abs: float = MAG_MAX) -> np.ndarray:
             f"{name} must contain finite numbers of magnitude <= {max_abs:g} (no NaN or inf)"
         )
     return a
+
+
+def two_port(name: str, value) -> np.ndarray:
+    """``value`` as two-port parameters: a complex ``(2, 2, ...)`` array of finite entries with
+    ``|p| <= P_MAX`` (the 2x2 matrix first, frequency or any batch on the trailing axes).
+
+    The one check of every function of the two-port algebra (:mod:`twoport.immittance`,
+    :mod:`twoport.llewellyn`, :mod:`twoport.duality`) that takes a matrix ``p`` (or a chain
+    matrix ``t``): ``name`` is that parameter's name, which the messages quote.
+    """
+    p = complex_array(f"two-port parameters {name}", value, P_MAX)
+    if p.ndim < 2 or p.shape[:2] != (2, 2):
+        raise ValueError(f"two-port parameters {name} must have shape (2, 2, ...), got {p.shape}")
+    return p
 
 
 def frequency(name: str, value, T: float, hz: bool = False) -> float:

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 
 from . import _validate as v
-from .immittance import TwoPort, _check
+from .immittance import TwoPort
 
 __all__ = [
     "DUAL_FORM",
@@ -44,7 +44,7 @@ DUAL_FORM = {"z": "y", "y": "z", "h": "g", "g": "h"}
 def dual_matrix(p):
     """``D P D`` with ``D = diag(1, -1)``: parameters of the dual network (form swapped by
     :data:`DUAL_FORM`)."""
-    p = _check(p).copy()
+    p = v.two_port("p", p).copy()
     p[0, 1] = -p[0, 1]
     p[1, 0] = -p[1, 0]
     return p

@@ -74,14 +74,6 @@ def as_matrix(p11, p12, p21, p22) -> np.ndarray:
     return out
 
 
-def _check(p, name="p") -> np.ndarray:
-    """``p`` as a complex ``(2, 2, ...)`` array of finite entries with ``|p| <= P_MAX``."""
-    p = v.complex_array(f"two-port parameters {name}", p, v.P_MAX)
-    if p.ndim < 2 or p.shape[:2] != (2, 2):
-        raise ValueError(f"two-port parameters {name} must have shape (2, 2, ...), got {p.shape}")
-    return p
-
-
 def _divide(num, den, what):
     if np.any(den == 0):
         raise ValueError(
@@ -95,7 +87,7 @@ def _divide(num, den, what):
 
 def _invert(p):
     """Full inversion: Z<->Y and H<->G."""
-    p = _check(p)
+    p = v.two_port("p", p)
     det = p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]
     out = np.array([[p[1, 1], -p[0, 1]], [-p[1, 0], p[0, 0]]])
     return _divide(out, det, "the determinant")
@@ -103,7 +95,7 @@ def _invert(p):
 
 def _swap2(p):
     """Partial inversion of port 2 (exchange e2 and f2): Z<->H and Y<->G."""
-    p = _check(p)
+    p = v.two_port("p", p)
     d = p[1, 1]
     det = p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]
     out = np.array([[det, p[0, 1]], [-p[1, 0], np.ones_like(d)]])
@@ -112,7 +104,7 @@ def _swap2(p):
 
 def _swap1(p):
     """Partial inversion of port 1 (exchange e1 and f1): Z<->G and Y<->H."""
-    p = _check(p)
+    p = v.two_port("p", p)
     d = p[0, 0]
     det = p[0, 0] * p[1, 1] - p[0, 1] * p[1, 0]
     out = np.array([[np.ones_like(d), -p[0, 1]], [p[1, 0], det]])
@@ -201,7 +193,7 @@ def convert(p, src: str, dst: str):
     v.choice("src", src, FORMS)
     v.choice("dst", dst, FORMS)
     if src == dst:
-        return _check(p).copy()
+        return v.two_port("p", p).copy()
     return _CONVERT[(src, dst)](p)
 
 
@@ -219,7 +211,7 @@ def to_abcd(p, form: str):
 def from_abcd(t, form: str):
     """Inverse of :func:`to_abcd`: ``H = [[B, det T], [-1, C]] / D``, then to ``form``."""
     v.choice("form", form, FORMS)
-    t = _check(t, "t")
+    t = v.two_port("t", t)
     det = t[0, 0] * t[1, 1] - t[0, 1] * t[1, 0]
     h = _divide(np.array([[t[0, 1], det], [-np.ones_like(det), t[1, 0]]]), t[1, 1], "D")
     return convert(h, "h", form)
@@ -250,7 +242,7 @@ def input_impedance(p, form: str, Z_L=None, Y_L=None):
     v.choice("form", form, FORMS)
     if (Z_L is None) == (Y_L is None):
         raise ValueError("give exactly one of Z_L or Y_L")
-    p = _check(p)
+    p = v.two_port("p", p)
     # The form's natural load: Z_L for Z and G (it adds to p22 as an impedance), Y_L for Y and H.
     wants_Z = form in ("z", "g")
     given = _load("Z_L" if Z_L is not None else "Y_L", Z_L if Z_L is not None else Y_L)
@@ -321,7 +313,7 @@ class TwoPort:
 
     def __post_init__(self):
         v.choice("form", self.form, FORMS)
-        p = _check(self.p)
+        p = v.two_port("p", self.p)
         w = v.real_array("w", self.w)
         if w.shape != p.shape[2:]:
             if w.size != p[0, 0].size:

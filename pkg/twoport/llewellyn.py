@@ -28,7 +28,6 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _validate as v
-from .immittance import _check
 
 __all__ = [
     "abs_plus_re",
@@ -105,7 +104,7 @@ def llewellyn_terms(p):
         ``2 Re p11 Re p22 - |p12 p21| - Re(p12 p21)``; the second condition
         of (1) holds where it is ``>= 0``.
     """
-    p = _check(p)
+    p = v.two_port("p", p)
     lhs, rhs, _ = _sides(p)
     return p[0, 0].real, p[1, 1].real, lhs - rhs
 
@@ -116,7 +115,7 @@ def llewellyn_eta(p):
     ``eta = (2 Re p11 Re p22 - Re(p12 p21)) / |p12 p21|``; ``+inf`` where
     ``p12 p21 = 0`` and the numerator is positive (a unilateral network).
     """
-    p = _check(p)
+    p = v.two_port("p", p)
     prod = p[0, 1] * p[1, 0]
     return _eta(2.0 * p[0, 0].real * p[1, 1].real, prod)
 
@@ -128,7 +127,7 @@ def llewellyn_margin(p):
     where the second condition of (1) holds.  Unlike ``eta - 1`` it stays
     bounded when ``p12 p21 -> 0``.
     """
-    lhs, rhs, _ = _sides(_check(p))
+    lhs, rhs, _ = _sides(v.two_port("p", p))
     return _margin(lhs, rhs)
 
 
@@ -140,7 +139,7 @@ def llewellyn_ratio(p):
     and (18) (where ``eta -> 1`` for every coupling).  ``+inf`` (or ``-inf``)
     where the right-hand side vanishes.
     """
-    lhs, rhs, _ = _sides(_check(p))
+    lhs, rhs, _ = _sides(v.two_port("p", p))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         return np.where(
             rhs > 0, lhs / np.where(rhs > 0, rhs, 1.0), np.where(lhs >= 0, np.inf, -np.inf)
@@ -200,7 +199,7 @@ def llewellyn_test(p, w, tol: float = 1e-12) -> LlewellynResult:
     >>> tp.llewellyn_test(p, w).unconditionally_stable
     False
     """
-    p = _check(p)
+    p = v.two_port("p", p)
     tol = v.tolerance("tol", tol)
     w = v.real_array("w", w).reshape(-1)
     if w.size != p[0, 0].size:
