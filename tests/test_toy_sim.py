@@ -38,85 +38,36 @@ def _bound_12_closed_form(k_c, b_c):
     )
 
 
-# --------------------------------------------------------------------------------------------- the
-# verdict table
+# ----------------------------------------------------------------------------- the verdict table
 # (display, coupling, grip, environment, wall, bound (12)/(21), exact loop, toy).  The toy is stable
-# exactly where the
-# exact analysis is (the toy is that loop, plus the unilateral wall and the limiters); an unstable
-# loop either grows
-# with nothing to stop it ('diverged', E13's slow growth) or is held in a limit cycle by the force
-# limit or the
-# unilateral contact ('saturated').  Where the toy differs from the bound, the row says so.
+# exactly where the exact analysis is (the toy is that loop, plus the unilateral wall and the
+# limiters); an unstable loop either grows with nothing to stop it ('diverged', E13's slow growth)
+# or is held in a limit cycle by the force limit or the unilateral contact ('saturated').  Where the
+# toy differs from the bound, the comment above the row says so.
+AT_K = dict(k_c=1.0 * K, b_c=BC)  # the stiffest coupling of (12) (max_stiffness_coupling)
+#: The lossless trapezoidal wall of the worst termination (b_w = k_w T/2 is B_e = 0).
+LOSSLESS = dict(k_w=KW_WORST, b_w=KW_WORST * T_ / 2)
 TABLE = [
-    ("impedance", dict(k_c=1.0 * K, b_c=BC), "light", "rigid", {}, True, True, "stable"),
-    ("impedance", dict(k_c=1.0 * K, b_c=BC), "firm", "rigid", {}, True, True, "stable"),
+    ("impedance", AT_K, "light", "rigid", {}, True, True, "stable"),
+    ("impedance", AT_K, "firm", "rigid", {}, True, True, "stable"),
     # E13: inside the bound, unstable for a stiff undamped grip on a lossless wall
-    (
-        "impedance",
-        dict(k_c=1.0 * K, b_c=BC),
-        "stiff, undamped",
-        "penalty",
-        dict(k_w=KW_WORST, b_w=KW_WORST * T_ / 2),
-        True,
-        False,
-        "diverged",
-    ),
+    ("impedance", AT_K, "stiff, undamped", "penalty", LOSSLESS, True, False, "diverged"),
     ("impedance", dict(k_c=1.5 * K, b_c=BC), "light", "rigid", {}, False, False, "saturated"),
     ("impedance", dict(k_c=1.5 * K, b_c=BC), "firm", "rigid", {}, False, True, "stable"),
     ("impedance", dict(k_c=2.0 * K, b_c=BC), "light", "rigid", {}, False, False, "saturated"),
     ("impedance", dict(k_c=2.0 * K, b_c=BC), "stiff", "rigid", {}, False, True, "stable"),
-    (
-        "impedance",
-        dict(k_c=0.5 * K, b_c=BC),
-        "light",
-        "rigid",
-        {},
-        False,
-        True,
-        "stable",
-    ),  # below k_c,min
-    (
-        "impedance",
-        dict(k_c=4.0 * K, b_c=BC),
-        "light",
-        "rigid",
-        {},
-        False,
-        False,
-        "saturated",
-    ),  # Re Z_cI < 0
-    (
-        "admittance",
-        dict(),
-        "stiff",
-        "penalty",
-        {},
-        True,
-        True,
-        "stable",
-    ),  # the pure damper of (21), 3950 N s/m
+    # below k_c,min
+    ("impedance", dict(k_c=0.5 * K, b_c=BC), "light", "rigid", {}, False, True, "stable"),
+    # Re Z_cI < 0
+    ("impedance", dict(k_c=4.0 * K, b_c=BC), "light", "rigid", {}, False, False, "saturated"),
+    # the pure damper of (21), 3950 N s/m
+    ("admittance", dict(), "stiff", "penalty", {}, True, True, "stable"),
     ("admittance", dict(), "stiff, undamped", "penalty", {}, True, True, "stable"),
-    (
-        "admittance",
-        dict(b_c=80.0),
-        "firm",
-        "penalty",
-        {},
-        False,
-        True,
-        "stable",
-    ),  # (21) is pessimistic
+    # (21) is pessimistic
+    ("admittance", dict(b_c=80.0), "firm", "penalty", {}, False, True, "stable"),
     ("admittance", dict(b_c=40.0), "stiff, undamped", "penalty", {}, False, False, "saturated"),
-    (
-        "admittance",
-        dict(b_c=200.0, m_c=0.5),
-        "firm",
-        "penalty",
-        {},
-        False,
-        True,
-        "stable",
-    ),  # E6: (21) infeasible
+    # E6: (21) infeasible
+    ("admittance", dict(b_c=200.0, m_c=0.5), "firm", "penalty", {}, False, True, "stable"),
     ("admittance", dict(b_c=10.0), "firm", "rigid", {}, False, False, "saturated"),
 ]
 
