@@ -79,6 +79,23 @@ IN0 = st.one_of(IN, st.just(0.0))
 MOSTLY = st.one_of(IN, IN, IN, ANY)
 MOSTLY0 = st.one_of(IN0, IN0, IN0, ANY)
 
+#: The strategy of each device and coupling parameter, from its domain in
+#: twoport._validate.PARAMETERS: MOSTLY where the domain is positive, MOSTLY0 where it includes 0,
+#: and inf besides where it includes inf (m_c, the pure damper).
+_STRATEGY_OF_DOMAIN = {
+    _validate.positive: MOSTLY,
+    _validate.nonnegative: MOSTLY0,
+    _validate.positive_or_inf: st.one_of(st.just(math.inf), MOSTLY),
+}
+PARAMETERS = {name: _STRATEGY_OF_DOMAIN[check] for name, (check, _) in _validate.PARAMETERS.items()}
+
+
+def given_parameters(*names, **strategies):
+    """``@given`` with the :data:`PARAMETERS` strategy of each of ``names``, in that order, then
+    ``strategies`` (another strategy for a parameter, or a further argument)."""
+    return given(**{name: PARAMETERS[name] for name in names}, **strategies)
+
+
 INTERNAL = (
     ArithmeticError,
     IndexError,
@@ -158,7 +175,7 @@ def _contract(call, *args):
 
 
 @PROFILE
-@given(m=MOSTLY, b=MOSTLY0, T=MOSTLY, b_c=MOSTLY0)
+@given_parameters("m", "b", "T", "b_c")
 def test_design_impedance(m, b, T, b_c):
     d = _contract(tp.design_impedance, m, b, T, b_c)
     if d is not None and d.feasible:
@@ -166,7 +183,7 @@ def test_design_impedance(m, b, T, b_c):
 
 
 @PROFILE
-@given(m=MOSTLY, b=MOSTLY0, T=MOSTLY)
+@given_parameters("m", "b", "T")
 def test_max_stiffness_coupling(m, b, T):
     d = _contract(tp.max_stiffness_coupling, m, b, T)
     if d is not None and d.feasible:
@@ -174,14 +191,7 @@ def test_max_stiffness_coupling(m, b, T):
 
 
 @PROFILE
-@given(
-    m=MOSTLY,
-    b=MOSTLY0,
-    T=MOSTLY,
-    K_p=MOSTLY0,
-    K_i=MOSTLY0,
-    m_c=st.one_of(st.just(math.inf), MOSTLY),
-)
+@given_parameters("m", "b", "T", "K_p", "K_i", "m_c")
 def test_design_admittance(m, b, T, K_p, K_i, m_c):
     d = _contract(tp.design_admittance, m, b, T, K_p, K_i, m_c)
     if d is not None and d.feasible:
@@ -189,7 +199,7 @@ def test_design_admittance(m, b, T, K_p, K_i, m_c):
 
 
 @PROFILE
-@given(m=MOSTLY, b=MOSTLY0, T=MOSTLY, k_c=MOSTLY0, b_c=MOSTLY0)
+@given_parameters("m", "b", "T", "k_c", "b_c")
 def test_check_impedance(m, b, T, k_c, b_c):
     r = _contract(tp.check_impedance, m, b, T, k_c, b_c, 64)
     if r is not None:
@@ -197,21 +207,13 @@ def test_check_impedance(m, b, T, k_c, b_c):
 
 
 @PROFILE
-@given(
-    m=MOSTLY,
-    b=MOSTLY0,
-    T=MOSTLY,
-    K_p=MOSTLY0,
-    K_i=MOSTLY0,
-    m_c=st.one_of(st.just(math.inf), MOSTLY),
-    b_c=MOSTLY,
-)
+@given_parameters("m", "b", "T", "K_p", "K_i", "m_c", b_c=MOSTLY)
 def test_check_admittance(m, b, T, K_p, K_i, m_c, b_c):
     _contract(tp.check_admittance, m, b, T, K_p, K_i, m_c, b_c, 64)
 
 
 @PROFILE
-@given(m=MOSTLY, b=MOSTLY0, T=MOSTLY, K_p=MOSTLY0, K_i=MOSTLY0)
+@given_parameters("m", "b", "T", "K_p", "K_i")
 def test_display_limits_and_poles(m, b, T, K_p, K_i):
     _contract(tp.inner_loop_poles, m, b, T, K_p, K_i)
     _contract(tp.bound_21_dc_limit, b, T, K_p, K_i)
@@ -219,17 +221,7 @@ def test_display_limits_and_poles(m, b, T, K_p, K_i):
 
 
 @PROFILE
-@given(
-    m=MOSTLY,
-    b=MOSTLY0,
-    T=MOSTLY,
-    k_c=MOSTLY0,
-    b_c=MOSTLY0,
-    K_p=MOSTLY0,
-    K_i=MOSTLY0,
-    m_c=st.one_of(st.just(math.inf), MOSTLY),
-    f=st.floats(1e-15, 1 - 1e-15),
-)
+@given_parameters("m", "b", "T", "k_c", "b_c", "K_p", "K_i", "m_c", f=st.floats(1e-15, 1 - 1e-15))
 def test_frequency_responses_at_any_point_of_the_band(m, b, T, k_c, b_c, K_p, K_i, m_c, f):
     """Each response at w = f pi/T, f anywhere in the band (the edges of the band included)."""
     try:
