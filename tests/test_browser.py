@@ -78,7 +78,7 @@ OPEN = {
 
 
 def _open(check, name, problems, lines):
-    if problems and name in OPEN[check]:
+    if problems and name in OPEN.get(check, ()):
         pytest.xfail(f"issue 16 still open here ({check}): " + "; ".join(lines)[:2000])
 
 
@@ -399,20 +399,6 @@ def test_one_screenshot_per_page(walk):
 
 
 @pytest.mark.parametrize("name", PAGES)
-def test_nothing_wider_than_its_box_at_1280(walk, name):
-    wide = walk["pages"][name]["layout"]["wide"]
-    _pending(name, wide)
-    assert not wide, f"{len(wide)} boxes scroll sideways at {WIDE} px:\n" + "\n".join(wide)
-
-
-@pytest.mark.parametrize("name", PAGES)
-def test_no_equation_cut_at_the_left_at_390(walk, name):
-    cut = walk["pages"][name]["narrow"]["cutLeft"]
-    _pending(name, cut)
-    assert not cut, f"{len(cut)} equations lose their left side at {NARROW} px:\n" + "\n".join(cut)
-
-
-@pytest.mark.parametrize("name", PAGES)
 def test_figures_shown_at_70_percent_of_their_drawn_size(walk, name):
     small = walk["pages"][name]["layout"]["small"]
     ours = [s for s in small if s["name"] not in LIBRARY_FIGURES]
@@ -432,23 +418,27 @@ def test_figures_shown_at_70_percent_of_their_drawn_size(walk, name):
         )
 
 
+#: What a reader must not see on any page, one check each: its name -> (the width's report,
+#: ``"layout"`` at 1280 px or ``"narrow"`` at 390 px; its key there, a list of what was found;
+#: what one of those is, for the failure message).
+NOT_SEEN = {
+    "nothing_wider_than_its_box_at_1280": ("layout", "wide", f"boxes scroll sideways at {WIDE} px"),
+    "no_equation_cut_at_the_left_at_390": (
+        "narrow",
+        "cutLeft",
+        f"equations lose their left side at {NARROW} px",
+    ),
+    "no_test_machinery_is_visible": ("layout", "markers", "visible test lines"),
+    "erratum_mentions_are_links": ("layout", "unlinked", "erratum mentions without a link"),
+    "no_raw_markdown_table_text": ("layout", "rawTables", "raw Markdown tables shown as text"),
+}
+
+
+@pytest.mark.parametrize("check", NOT_SEEN)
 @pytest.mark.parametrize("name", PAGES)
-def test_no_test_machinery_is_visible(walk, name):
-    markers = walk["pages"][name]["layout"]["markers"]
-    _pending(name, markers)
-    _open("markers", name, markers, markers)
-    assert not markers, f"{len(markers)} visible test lines:\n" + "\n".join(markers)
-
-
-@pytest.mark.parametrize("name", PAGES)
-def test_erratum_mentions_are_links(walk, name):
-    unlinked = walk["pages"][name]["layout"]["unlinked"]
-    _pending(name, unlinked)
-    assert not unlinked, f"{len(unlinked)} erratum mentions without a link:\n" + "\n".join(unlinked)
-
-
-@pytest.mark.parametrize("name", PAGES)
-def test_no_raw_markdown_table_text(walk, name):
-    raw = walk["pages"][name]["layout"]["rawTables"]
-    _pending(name, raw)
-    assert not raw, f"raw Markdown tables shown as text: {raw}"
+def test_what_a_reader_must_not_see(walk, name, check):
+    width, key, what = NOT_SEEN[check]
+    found = walk["pages"][name][width][key]
+    _pending(name, found)
+    _open(key, name, found, [str(f) for f in found])
+    assert not found, f"{len(found)} {what}:\n" + "\n".join(str(f) for f in found)
