@@ -50,20 +50,44 @@ ROOT = Path(__file__).resolve().parents[1]
 PY = sys.executable
 
 
-def _timed(fn):
+def _seconds(fn):
+    """Wall time of one call of ``fn`` (s)."""
     t0 = time.perf_counter()
-    out = fn()
-    return time.perf_counter() - t0, out
+    fn()
+    return time.perf_counter() - t0
 
 
-def side_by_side(ours, peer, runs):
-    """Interleaved repetitions (one untimed warm-up each): lists of seconds ``(ours, peer)``."""
-    ours(), peer()
+def side_by_side(ours, peer, runs, measure=_seconds):
+    """Interleaved repetitions (one untimed warm-up each), so that both sides see the same load:
+    lists ``(ours, peer)`` of ``measure(side)`` (default: the seconds of one call)."""
+    measure(ours), measure(peer)
     a, b = [], []
     for _ in range(runs):
-        a.append(_timed(ours)[0])
-        b.append(_timed(peer)[0])
+        a.append(measure(ours))
+        b.append(measure(peer))
     return a, b
+
+
+def ratios(num, den):
+    """``(ratio of the mins, ratio of the medians)`` of two lists of times."""
+    return min(num) / min(den), statistics.median(num) / statistics.median(den)
+
+
+def faster(what, ours, peer, peer_name, goal, factor, note):
+    """The row of a goal "ours at least ``factor`` times faster than the peer", met when it is so
+    by the mins and by the medians; the note begins with the two speed-ups."""
+    r_min, r_med = ratios(peer, ours)
+    note = f"{r_min:.1f}x (min), {r_med:.1f}x (median); {note}"
+    return Row(what, ours, peer, peer_name, goal, r_min >= factor and r_med >= factor, note)
+
+
+def benchmark_device():
+    """``(m, b, T, design)``: the book's impedance display (:data:`twoport.defaults.IMPEDANCE`)
+    and its stiffest coupling of (12) (:func:`twoport.max_stiffness_coupling`)."""
+    import twoport as tp
+
+    m, b, T = (tp.defaults.IMPEDANCE[k] for k in ("m", "b", "T"))
+    return m, b, T, tp.max_stiffness_coupling(m, b, T)
 
 
 class Row:
@@ -98,17 +122,10 @@ def row_cli(runs):
     cli = [PY, "-m", "twoport", "design", "impedance", "--m", "0.1", "--b", "1", "--T", "0.001"]
     bare = [PY, "-c", "import numpy"]
     runs = max(runs, 15)  # a process start is the noisiest of the rows: more repetitions
-    _process(cli), _process(bare)
-    ours, peer = [], []
-    for _ in range(runs):
-        ours.append(_process(cli))
-        peer.append(_process(bare))
-
-    def ratios(k):
-        a, b = [x[k] for x in ours], [x[k] for x in peer]
-        return min(a) / min(b), statistics.median(a) / statistics.median(b)
-
-    (w_min, w_med), (c_min, c_med) = ratios(0), ratios(1)
+    ours, peer = side_by_side(cli, bare, runs, measure=_process)
+    (w_min, w_med), (c_min, c_med) = (
+        ratios([x[k] for x in ours], [x[k] for x in peer]) for k in (0, 1)
+    )
     cpu = [x[1] for x in ours]
     return Row(
         "`python -m twoport design impedance` process / `python -c 'import numpy'`",
@@ -129,12 +146,10 @@ def row_cli(runs):
 def row_simulation(runs):
     import control
 
-    import twoport as tp
     from twoport import sampled as sim
     from twoport.sampled.timeseries import simulate_loop_per_sample
 
-    m, b, T = 0.1, 1.0, 1e-3
-    d = tp.max_stiffness_coupling(m, b, T)
+    m, b, T, d = benchmark_device()
     iface = sim.ImpedanceInterface(m, b, T, 0.9 * d.k_c_max, d.b_c)
     human, env, duration, x0 = sim.Human(0.1, 5.0, 1e3), sim.Environment.rigid(), 10.0, -0.01
     Phi, names = sim.closed_loop_matrix(iface, human, env)
@@ -158,19 +173,17 @@ def row_simulation(runs):
         np.max(np.abs(r.v - y[1])) / np.max(np.abs(y[1])),
     )
     t_ref = min(
-        _timed(lambda: simulate_loop_per_sample(iface, human, env, duration, x0=x0))[0]
+        _seconds(lambda: simulate_loop_per_sample(iface, human, env, duration, x0=x0))
         for _ in range(3)
     )
-    r_min, r_med = min(p) / min(a), statistics.median(p) / statistics.median(a)
-    return Row(
+    return faster(
         "10 s of `simulate_loop` at T = 1 ms / `control.forced_response` of the same Phi",
         a,
         p,
         "forced_response",
         ">= 10x faster",
-        r_min >= 10 and r_med >= 10,
-        f"{r_min:.1f}x (min), {r_med:.1f}x (median); x, v agree to {err:.1e}; "
-        f"the per-sample reference: {1e3 * t_ref:.0f} ms",
+        10,
+        f"x, v agree to {err:.1e}; the per-sample reference: {1e3 * t_ref:.0f} ms",
     )
 
 
@@ -183,8 +196,7 @@ def row_llewellyn(runs):
     import twoport as tp
 
     N = 100_000
-    m, b, T = (tp.defaults.IMPEDANCE[k] for k in ("m", "b", "T"))
-    d = tp.max_stiffness_coupling(m, b, T)
+    m, b, T, d = benchmark_device()
     k_c, b_c = 0.9 * d.k_c_max, d.b_c
     w = tp.w_grid(T, N, spacing="linear")
 
@@ -207,16 +219,14 @@ def row_llewellyn(runs):
     f, ref = ours(), general()
     scale = np.abs(2 * ref[0] * ref[1]) + np.abs(2 * ref[0] * ref[1] - ref[2])
     agree = float(np.max(np.abs(f[2] - ref[2]) / scale))
-    r_min, r_med = min(p) / min(a), statistics.median(p) / statistics.median(a)
-    return Row(
+    return faster(
         "Llewellyn's terms of (9) on 1e5 frequencies (`llewellyn_terms_9`) / python-control",
         a,
         p,
         "tf entries + frequency_response",
         ">= 8x",
-        r_min >= 8 and r_med >= 8,
-        f"{r_min:.1f}x (min), {r_med:.1f}x (median); the general path "
-        f"{statistics.median(p) / statistics.median(g):.1f}x (median, "
+        8,
+        f"the general path {ratios(p, g)[1]:.1f}x (median, "
         f"{1e3 * statistics.median(g):.2f} ms); closed form = general to {agree:.0e}",
     )
 
@@ -225,12 +235,10 @@ def row_llewellyn(runs):
 
 
 def row_limit(runs):
-    import twoport as tp
     from twoport import sampled as sim
     from twoport.sampled import search
 
-    m, b, T = 0.1, 1.0, 1e-3
-    d = tp.max_stiffness_coupling(m, b, T)
+    m, b, T, d = benchmark_device()
     # the termination that sets max_stable_k_c(m, b, T, b_c*) (worst_termination beyond it), and
     # the bracket _worst_limit hands over: the start k_c*/20 and the coarse bisection's 10 %
     human = sim.Human(1.2567307140742526e-06, 0.0, 1e5)
@@ -277,7 +285,7 @@ def row_limit(runs):
     a, p = side_by_side(ours, peer, runs)
     counts = {"ours": 0, "peer": 0}
     lim_new, lim_old = ours(), peer()
-    r_med = statistics.median(p) / statistics.median(a)
+    r_med = ratios(p, a)[1]
     return Row(
         "per-termination limit (`_per_termination_limit`): brentq on log(radius) / bisection",
         a,
