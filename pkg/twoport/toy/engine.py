@@ -25,7 +25,14 @@ per sample period, so the device behaves like the continuous one)
       acceleration ``space.gravity = -F_d/M`` (the device is the only dynamic
       body; pymunk does not reset it between substeps).  The substeps call
       pymunk's ``cpSpaceStep`` directly (the space has no callbacks or
-      add/remove queues for :meth:`pymunk.Space.step` to service).
+      add/remove queues for :meth:`pymunk.Space.step` to service).  Every
+      per-period call into pymunk (the device's position and velocity, the
+      held force, the hand, the walls' queries) goes the same way, straight
+      to chipmunk through pymunk's cffi module ``pymunk._chipmunk``: the same
+      C functions pymunk's properties and queries call, without the Python
+      objects (``Vec2d``, query-info tuples, shape look-ups) they build, which
+      cost several times the C call at this size.  The numbers are the same
+      bit for bit.
 
     pymunk's step is semi-implicit Euler: positions first, then the grip's
     spring impulse, then the velocity damping, then the held force.  Two
@@ -124,6 +131,28 @@ __all__ = ["Engine", "grip_force"]
 _EPS = 1e-7  # the god-object proxy stops this far (m) before a wall
 _CLEAR_MAX = 0.01  # clearance (m) looked for around the proxy; beyond it no query is needed
 _QUERY_LEN = 1e-3  # shortest swept-disc query (m)
+_CFFI = None  # (ffi, lib, the point query's callback), made on first use
+
+
+def _cffi():
+    """pymunk's cffi module and a point-query callback that appends ``(q, gradient)``.
+
+    The callback is chipmunk's ``cpSpacePointQueryFunc``, called by
+    ``cpSpacePointQuery`` for each wall within reach in the order
+    :meth:`pymunk.Space.point_query` reports them (``q = PROXY_RADIUS -
+    distance`` is the proxy's penetration); its ``data`` is a handle to the
+    caller's list, so engines in different threads do not share one.
+    """
+    global _CFFI
+    if _CFFI is None:
+        from pymunk._chipmunk import ffi, lib
+
+        @ffi.callback("cpSpacePointQueryFunc")
+        def hits(shape, point, distance, gradient, data):
+            ffi.from_handle(data).append((PROXY_RADIUS - distance, gradient.x, gradient.y))
+
+        _CFFI = ffi, lib, hits
+    return _CFFI
 
 
 def grip_force(k_h, b_h, dx, dy, dvx, dvy):
@@ -171,18 +200,27 @@ class Engine:
         self.hand = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
         self.hand.position = (x0, y0)
         self.space.add(self.device, self.hand)
-        self.space.step(
-            0.0
-        )  # pymunk's checks of newly added bodies (a zero step does not move anything)
-        # pymunk's own cpSpaceStep: Space.step's Python bookkeeping (add/remove queues, post-step
-        try:
-            # callbacks, none of which this space uses) costs twice the step itself; fall back if it
-            # moves
-            from pymunk._chipmunk import lib as _lib
-
-            self._cstep, self._cspace = _lib.cpSpaceStep, self.space._space
-        except (ImportError, AttributeError):  # pragma: no cover - another pymunk
-            self._cstep = self._cspace = None
+        # pymunk's checks of newly added bodies (a zero step does not move anything)
+        self.space.step(0.0)
+        # chipmunk's own functions (module docstring): cpSpaceStep without Space.step's Python
+        # bookkeeping (add/remove queues, post-step callbacks, none of which this space uses)
+        ffi, lib, self._hits_cb = _cffi()
+        self._ffi, self._lib = ffi, lib
+        self._cstep, self._cspace = lib.cpSpaceStep, self.space._space
+        self._cdevice, self._chand = self.device._body, self.hand._body
+        self._cwalls = self.walls._space
+        self._cfilter = ffi.new("cpShapeFilter *", tuple(self.filter))[0]
+        # the swept-disc query's function and arguments, unpacked at once by _sweep
+        self._seg = (
+            lib.cpSpaceSegmentQueryFirst,
+            self._cwalls,
+            self._cfilter,
+            ffi.new("cpSegmentQueryInfo *"),
+            ffi.NULL,
+        )
+        self._point_info = ffi.new("cpPointQueryInfo *")
+        self._hits = []
+        self._hits_data = ffi.new_handle(self._hits)
         self.grip = None
         self.t = 0.0
         self.k = 0
@@ -261,6 +299,15 @@ class Engine:
         }
 
     # -- the proxy's environment ------------------------------------------------
+    def _nearest(self, px, py):
+        """Distance (m) from (px, py) to the nearest wall within ``PROXY_RADIUS + _CLEAR_MAX``, or
+        None (:meth:`pymunk.Space.point_query_nearest`'s C function)."""
+        info = self._point_info
+        shape = self._lib.cpSpacePointQueryNearest(
+            self._cwalls, (px, py), PROXY_RADIUS + _CLEAR_MAX, self._cfilter, info
+        )
+        return None if shape == self._ffi.NULL else info.distance
+
     def _rigid(self, px, py, gx, gy):
         """God-object move from (px, py) toward (gx, gy): new position and whether a wall stopped
         it.
@@ -271,12 +318,8 @@ class Engine:
         dx, dy = gx - px, gy - py
         L = math.sqrt(dx * dx + dy * dy)
         if self._clear != 0.0:  # 0: in contact last period, go straight to the sweep
-            nearest = self.walls.point_query_nearest(
-                (px, py), PROXY_RADIUS + _CLEAR_MAX, self.filter
-            )
-            self._clear = (
-                (nearest.distance - PROXY_RADIUS - 2 * _EPS) if nearest is not None else _CLEAR_MAX
-            )
+            d = self._nearest(px, py)
+            self._clear = (d - PROXY_RADIUS - 2 * _EPS) if d is not None else _CLEAR_MAX
             if L < self._clear:
                 self._clear -= L
                 return gx, gy, False
@@ -287,7 +330,8 @@ class Engine:
         return px, py, hit
 
     def _sweep(self, px, py, gx, gy):
-        query = self.walls.segment_query_first
+        # pymunk's segment_query_first, without its SegmentQueryInfo
+        query, walls, flt, info, NULL = self._seg
         hit_any = False
         for _ in range(3):
             dx, dy = gx - px, gy - py
@@ -297,13 +341,16 @@ class Engine:
             # pymunk's swept-disc query misses contacts along very short segments: query at least
             # _QUERY_LEN
             Lq = max(L, _QUERY_LEN)
-            hit = query((px, py), (px + dx * Lq / L, py + dy * Lq / L), PROXY_RADIUS, self.filter)
-            if hit is None:
+            shape = query(
+                walls, (px, py), (px + dx * Lq / L, py + dy * Lq / L), PROXY_RADIUS, flt, info
+            )
+            if shape == NULL:
                 return gx, gy, hit_any
-            nx, ny = hit.normal
+            normal = info.normal
+            nx, ny = normal.x, normal.y
             if dx * nx + dy * ny >= 0.0:  # touching a wall but moving off it
                 return gx, gy, hit_any
-            c = hit.alpha * Lq - _EPS  # how far the proxy may go before it is _EPS from the wall
+            c = info.alpha * Lq - _EPS  # how far the proxy may go before it is _EPS from the wall
             if c >= L:
                 return gx, gy, hit_any
             hit_any = True
@@ -323,14 +370,16 @@ class Engine:
         (with one, the proxy moves freely and it makes the move itself).
         """
         s = self.scenario
-        infos = self.walls.point_query((px, py), PROXY_RADIUS, self.filter)
-        if not infos:
-            nearest = self.walls.point_query_nearest(
-                (px, py), PROXY_RADIUS + _CLEAR_MAX, self.filter
-            )
-            self._clear = (nearest.distance - PROXY_RADIUS) if nearest is not None else _CLEAR_MAX
+        hits = self._hits  # pymunk's point_query, without its PointQueryInfo
+        hits.clear()
+        self._lib.cpSpacePointQuery(
+            self._cwalls, (px, py), PROXY_RADIUS, self._cfilter, self._hits_cb, self._hits_data
+        )
+        if not hits:
+            d = self._nearest(px, py)
+            self._clear = (d - PROXY_RADIUS) if d is not None else _CLEAR_MAX
             return vfx, vfy, False
-        contacts = [(PROXY_RADIUS - i.distance, i.gradient.x, i.gradient.y) for i in infos]
+        contacts = hits  # (penetration q_i, normal n_i) of each wall the proxy is in
         b_c, k_w, b_w = s.b_c, s.k_w, s.b_w
         while contacts:
             a11 = a22 = b_c
@@ -421,9 +470,13 @@ class Engine:
         # substep
         kick_E = N * h * h / (2.0 * M)
         c_grip = -math.expm1(-b_h * h / M) if (b_h > 0.0 and self.grip is not None) else 0.0
-        dev, hand, space = self.device, self.hand, self.space
-        step = space.step
+        # chipmunk's functions on the raw pointers (module docstring), looked up once
+        lib = self._lib
+        get_p, get_v = lib.cpBodyGetPosition, lib.cpBodyGetVelocity
+        set_p, set_v, set_g = lib.cpBodySetPosition, lib.cpBodySetVelocity, lib.cpSpaceSetGravity
+        cdev, chand = self._cdevice, self._chand
         cstep, cspace = self._cstep, self._cspace
+        substeps = range(N)
         xp, yp = self.xp, self.yp
         sx, sy, wx, wy, Ix, Iy = self.sx, self.sy, self.wx, self.wy, self.Ix, self.Iy
         Fx, Fy = self.F
@@ -431,18 +484,31 @@ class Engine:
         hvx, hvy = self._hand_v
         contact, sat = self.contact, self.saturated
         append = record.append if record is not None else None
+        # the grip's force at the sample: recorded, and the admittance display's force sensor
+        grip_needed = append is not None or not imp
+        damped = b_h > 0.0
         rigid_move, penalty = self._rigid, self._penalty
         clear = self._clear
         hypot, isfinite = math.hypot, math.isfinite
         n = len(hx) - 1
         if forces is not None and len(forces) < n:
             raise ValueError(f"forces must hold one (F_x, F_y) per period ({n}), got {len(forces)}")
-        p, vv = dev.position, dev.velocity
+        p, vv = get_p(cdev), get_v(cdev)
         xd, yd, vx, vy = p.x, p.y, vv.x, vv.y
+        ghx = ghy = 0.0
         done = n
         for k in range(n):
             rx, ry = hx[k], hy[k]
-            ghx, ghy = grip_force(k_h, b_h, rx - xd, ry - yd, hvx - vx, hvy - vy)
+            if grip_needed:  # grip_force, inline (the same operations in the same order)
+                dx, dy = rx - xd, ry - yd
+                ghx, ghy = k_h * dx, k_h * dy
+                if damped:
+                    L = hypot(dx, dy)
+                    if L > 0.0:
+                        nx, ny = dx / L, dy / L
+                        vr = (hvx - vx) * nx + (hvy - vy) * ny
+                        ghx += b_h * vr * nx
+                        ghy += b_h * vr * ny
             if forces is not None:
                 ux, uy = forces[k]
                 vex = vey = 0.0
@@ -513,19 +579,15 @@ class Engine:
             if append is not None:
                 append((xd, yd, vx, vy, xp, yp, rx, ry, Fx, Fy, ghx, ghy, E, contact, sat))
             # hold the force and move the hand over the period
-            space.gravity = (-Fx / M, -Fy / M)
+            set_g(cspace, (-Fx / M, -Fy / M))
             nvx, nvy = (hx[k + 1] - rx) / T, (hy[k + 1] - ry) / T
             if nvx != hvx or nvy != hvy:
                 hvx, hvy = nvx, nvy
-                hand.position = (rx, ry)
-                hand.velocity = (hvx, hvy)
-            if cstep is not None:
-                for _ in range(N):
-                    cstep(cspace, h)
-            else:  # pragma: no cover
-                for _ in range(N):
-                    step(h)
-            p, vv = dev.position, dev.velocity
+                set_p(chand, (rx, ry))
+                set_v(chand, (hvx, hvy))
+            for _ in substeps:
+                cstep(cspace, h)
+            p, vv = get_p(cdev), get_v(cdev)
             x1, y1, v1x, v1y = p.x, p.y, vv.x, vv.y
             # the meter (module docstring): S = sum h v_{n+1}, less the grip damper's impulses
             Sx, Sy = x1 - xd + h * (v1x - vx), y1 - yd + h * (v1y - vy)
