@@ -21,6 +21,7 @@ import pytest  # noqa: E402
 
 import twoport as tp  # noqa: E402
 from twoport import toy as ts  # noqa: E402
+from twoport.toy import panels as tpn  # noqa: E402
 from twoport.toy import window as tw  # noqa: E402
 
 
@@ -81,17 +82,17 @@ def test_screenshot_shows_walls_device_proxy_and_hand(tmp_path):
     # walls: the centres of the block, the slanted wall and a box wall are wall-coloured
     for name in ("block", "slant", "box_left", "box_bottom"):
         cx, cy = tw.to_pixels(*np.mean(ts.WALLS[name], axis=0))
-        assert _colour_near(img, cx, cy, 1, tw._WALL), name
+        assert _colour_near(img, cx, cy, 1, tpn.COLOURS["wall"]), name
     # free space far from everything is background
     assert not _non_background(img, *tw.to_pixels(0.06, -0.045), 5)
     # device (filled disc), proxy (ring) and hand (ring and cross) at their positions
     dx, dy = tw.to_pixels(*st["x_device"])
-    assert _colour_near(img, dx, dy, 2, tw._DEVICE)
+    assert _colour_near(img, dx, dy, 2, tpn.COLOURS["device"])
     px, py = tw.to_pixels(*st["x_proxy"])
     ring = int(round(ts.PROXY_RADIUS * tw.SCALE))
-    assert _colour_near(img, px + ring - 1, py, 2, tw._PROXY)
+    assert _colour_near(img, px + ring - 1, py, 2, tpn.COLOURS["proxy"])
     hx, hy = tw.to_pixels(*st["x_hand"])
-    assert _colour_near(img, hx + tw._HAND_PX + 3, hy, 1, tw._HAND)
+    assert _colour_near(img, hx + tw._HAND_PX + 3, hy, 1, tpn.COLOURS["hand"])
     # the readout and the help line
     assert _non_background(img, 100, 12, 8) and _non_background(img, 100, tw.SIZE[1] - 12, 6)
 
@@ -111,7 +112,9 @@ def test_pushing_into_the_block_keeps_the_proxy_out(tmp_path):
     assert st["x_device"][0] > st["x_proxy"][0]
     img = _load(shot)
     px, py = tw.to_pixels(*st["x_proxy"])
-    assert _colour_near(img, px - int(round(ts.PROXY_RADIUS * tw.SCALE)) + 1, py, 2, tw._PROXY)
+    assert _colour_near(
+        img, px - int(round(ts.PROXY_RADIUS * tw.SCALE)) + 1, py, 2, tpn.COLOURS["proxy"]
+    )
 
 
 def test_keys_change_the_parameters():
@@ -203,7 +206,6 @@ def test_python_m_twoport_toy_opens_the_window(tmp_path):
 
 
 # ------------------------------------------------------------------ panels, controls, replay
-from twoport.toy import panels as tpn  # noqa: E402
 from twoport.toy.coupling_map import coupling_map  # noqa: E402
 from twoport.toy.figure_files import TOUR  # noqa: E402
 from twoport.toy.recording import load_recording  # noqa: E402
@@ -246,7 +248,7 @@ def test_panels_change_with_the_state(tmp_path):
     for name in ("strip", "fx", "inset"):
         assert np.count_nonzero(np.any(_region(free, name) != _region(push, name), axis=-1)) > 200
     # the force-penetration trace (red) exists only with contact
-    red = np.array(tpn._FORCE)
+    red = np.array(tpn.COLOURS["force"])
     assert not np.any(np.abs(_region(free, "fx") - red).sum(axis=-1) < 30)
     assert np.count_nonzero(np.abs(_region(push, "fx") - red).sum(axis=-1) < 30) > 20
     # the inset: the device's rim (blue) is drawn inside the wall's grey when pressed

@@ -299,13 +299,15 @@ class Engine:
         }
 
     # -- the proxy's environment ------------------------------------------------
-    def _nearest(self, px, py):
-        """Distance (m) from (px, py) to the nearest wall within ``PROXY_RADIUS + _CLEAR_MAX``, or
-        None (:meth:`pymunk.Space.point_query_nearest`'s C function)."""
+    def nearest_wall(self, x, y, reach):
+        """Distance (m) from the point ``(x, y)`` (m) to the nearest wall, or None when none is
+        nearer than ``reach`` (m); negative inside a wall.
+
+        :meth:`pymunk.Space.point_query_nearest`'s distance, from its C function
+        (module docstring).
+        """
         info = self._point_info
-        shape = self._lib.cpSpacePointQueryNearest(
-            self._cwalls, (px, py), PROXY_RADIUS + _CLEAR_MAX, self._cfilter, info
-        )
+        shape = self._lib.cpSpacePointQueryNearest(self._cwalls, (x, y), reach, self._cfilter, info)
         return None if shape == self._ffi.NULL else info.distance
 
     def _rigid(self, px, py, gx, gy):
@@ -318,7 +320,7 @@ class Engine:
         dx, dy = gx - px, gy - py
         L = math.sqrt(dx * dx + dy * dy)
         if self._clear != 0.0:  # 0: in contact last period, go straight to the sweep
-            d = self._nearest(px, py)
+            d = self.nearest_wall(px, py, PROXY_RADIUS + _CLEAR_MAX)
             self._clear = (d - PROXY_RADIUS - 2 * _EPS) if d is not None else _CLEAR_MAX
             if L < self._clear:
                 self._clear -= L
@@ -376,7 +378,7 @@ class Engine:
             self._cwalls, (px, py), PROXY_RADIUS, self._cfilter, self._hits_cb, self._hits_data
         )
         if not hits:
-            d = self._nearest(px, py)
+            d = self.nearest_wall(px, py, PROXY_RADIUS + _CLEAR_MAX)
             self._clear = (d - PROXY_RADIUS) if d is not None else _CLEAR_MAX
             return vfx, vfy, False
         contacts = hits  # (penetration q_i, normal n_i) of each wall the proxy is in

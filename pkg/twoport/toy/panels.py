@@ -28,6 +28,7 @@ The force arrow is drawn in the scene, ``ARROW_PX_PER_N`` pixels per newton.
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -43,6 +44,8 @@ __all__ = [
     "HISTORY_FRAMES",
     "ARROW_PX_PER_N",
     "PANELS",
+    "COLOURS",
+    "CachedFont",
     "History",
     "draw_strip",
     "draw_fx",
@@ -74,19 +77,24 @@ HISTORY_FRAMES = 240
 #: Force arrow length per newton (pixels).
 ARROW_PX_PER_N = 10.0
 _FX_PERIODS = 1000  # periods of contact the force-penetration plot keeps
-_INK = (20, 20, 20)
-_GRID = (215, 215, 215)
-_PANEL = (255, 255, 255)
-_WALL = (165, 165, 175)
-_DEVICE = (30, 100, 220)
-_BAND = (150, 185, 245)
-_PROXY = (240, 140, 20)
-_FORCE = (220, 40, 40)
-_ENERGY_IN = (40, 170, 60)
-_STABLE = (226, 240, 252)
-_UNSTABLE = (252, 212, 212)
-_BOUND = (40, 160, 70)
-_COLGATE = (140, 60, 170)
+#: The window's colours (RGB), by what they draw: one table for the scene and the panels.
+COLOURS = {
+    "background": (250, 250, 250),  # behind the scene
+    "ink": (20, 20, 20),  # text, axes, the operating point
+    "grid": (215, 215, 215),  # grid lines, panel borders
+    "panel": (255, 255, 255),  # behind a panel
+    "wall": (165, 165, 175),  # the walls, in the scene and the inset
+    "device": (30, 100, 220),  # the device; its penetration in the strip chart
+    "band": (150, 185, 245),  # where the device went during the frame
+    "proxy": (240, 140, 20),  # the proxy
+    "hand": (20, 150, 60),  # the hand and the grip
+    "force": (220, 40, 40),  # the coupling, the actuator force, the arrow
+    "energy_in": (40, 170, 60),  # the energy meter
+    "stable": (226, 240, 252),  # couplings the true loop holds (map)
+    "unstable": (252, 212, 212),  # couplings it does not (map)
+    "bound": (40, 160, 70),  # the bound's region, its design point, the k_c line
+    "colgate": (140, 60, 170),  # Colgate and Schenkel's limit (map)
+}
 
 
 class History:
@@ -117,10 +125,42 @@ class History:
         return np.concatenate([self.env[k:], self.env[:k]]) if self.n >= self.frames else self.env
 
 
+class CachedFont:
+    """A :class:`pygame.font.Font` whose renders are kept, by text and colour, between frames.
+
+    Most of the window's text is the same from one frame to the next (titles,
+    axis labels, help lines, the parameters); rendering a line costs more than
+    blitting it, so :meth:`render` renders each ``(text, antialias, colour)``
+    once.  The surfaces are the font's own, so the pixels are the same.  At
+    ``most`` entries the cache starts afresh (text that changes every frame,
+    such as the clock, would otherwise grow it without bound).
+    """
+
+    def __init__(self, font, most: int = 512):
+        self.font = font  # the pygame font that renders
+        self.most = most  # entries kept at most
+        self._kept = {}
+
+    def render(self, text, antialias, colour):
+        """:meth:`pygame.font.Font.render`, rendered once per ``(text, antialias, colour)``."""
+        key = (text, antialias, colour)
+        surface = self._kept.get(key)
+        if surface is None:
+            if len(self._kept) >= self.most:
+                self._kept.clear()
+            surface = self._kept[key] = self.font.render(text, antialias, colour)
+        return surface
+
+
+def _text(screen, font, text, pos, colour=COLOURS["ink"]):
+    """Blit one line of antialiased ``text`` at ``pos`` (pixels)."""
+    screen.blit(font.render(text, True, colour), pos)
+
+
 def _frame(screen, pygame, rect, title, font):
-    pygame.draw.rect(screen, _PANEL, rect)
-    pygame.draw.rect(screen, _GRID, rect, 1)
-    screen.blit(font.render(title, True, _INK), (rect[0] + 6, rect[1] + 3))
+    pygame.draw.rect(screen, COLOURS["panel"], rect)
+    pygame.draw.rect(screen, COLOURS["grid"], rect, 1)
+    _text(screen, font, title, (rect[0] + 6, rect[1] + 3))
 
 
 def _nice(x):
@@ -136,9 +176,9 @@ def draw_strip(screen, pygame, font, hist: History, F_max: float):
     x0, y0, w, h = rect
     env = hist.ordered()
     rows = [
-        ("penetration", env[:, 0:2] * 1e3, "mm", _DEVICE, True),
-        ("|F_d|", env[:, 2:4], "N", _FORCE, False),
-        ("energy into the controller", env[:, 4:6] * 1e3, "mJ", _ENERGY_IN, True),
+        ("penetration", env[:, 0:2] * 1e3, "mm", COLOURS["device"], True),
+        ("|F_d|", env[:, 2:4], "N", COLOURS["force"], False),
+        ("energy into the controller", env[:, 4:6] * 1e3, "mJ", COLOURS["energy_in"], True),
     ]
     rh = h // 3
     left = 150
@@ -146,32 +186,31 @@ def draw_strip(screen, pygame, font, hist: History, F_max: float):
     for r, (name, data, unit, colour, auto) in enumerate(rows):
         top = y0 + r * rh + 3
         bot = top + rh - 6
-        good = data[np.isfinite(data[:, 0])]
+        ks = np.flatnonzero(np.isfinite(data[:, 0]))  # the frames drawn so far
+        good = data[ks]
         if name == "|F_d|":
             lo, hi = 0.0, F_max * 1.05
         else:
             span = _nice(max(np.abs(good).max() if good.size else 0.0, 1e-3))
             lo, hi = (-span, span) if (good.size and good.min() < 0) else (0.0, span)
         label = f"{name}: {lo:+.3g}..{hi:.3g} {unit}" if auto else f"{name}: 0..{hi:.3g} {unit}"
-        screen.blit(font.render(label, True, _INK), (x0 + 4, top))
+        _text(screen, font, label, (x0 + 4, top))
         if good.size:
             last = good[-1]
-            screen.blit(
-                font.render(f"now {last[0]:.3g}..{last[1]:.3g}", True, colour), (x0 + 4, top + 15)
-            )
+            _text(screen, font, f"now {last[0]:.3g}..{last[1]:.3g}", (x0 + 4, top + 15), colour)
 
         def y(val):
             return bot - (np.clip(val, lo, hi) - lo) / (hi - lo) * (bot - top)
 
-        pygame.draw.line(screen, _GRID, (x0 + left, y(0.0)), (x0 + w - 8, y(0.0)), 1)
+        pygame.draw.line(screen, COLOURS["grid"], (x0 + left, y(0.0)), (x0 + w - 8, y(0.0)), 1)
         if name == "|F_d|":
             yl = y(F_max)
-            pygame.draw.line(screen, _GRID, (x0 + left, yl), (x0 + w - 8, yl), 1)
+            pygame.draw.line(screen, COLOURS["grid"], (x0 + left, yl), (x0 + w - 8, yl), 1)
         # the envelope as one polygon: the maxima left to right, the minima back (C, not a loop)
-        ks = np.flatnonzero(np.isfinite(data[:, 0]))
         if ks.size:
             xk = x0 + left + ks * dx
-            ya, yb = y(data[ks, 0]), np.minimum(y(data[ks, 1]), y(data[ks, 0]) - 1)
+            ya = y(good[:, 0])
+            yb = np.minimum(y(good[:, 1]), ya - 1)
             pts = np.concatenate([np.stack([xk, yb], 1), np.stack([xk, ya], 1)[::-1]])
             if len(pts) >= 3:
                 pygame.draw.polygon(screen, colour, pts.tolist())
@@ -187,7 +226,7 @@ def draw_fx(screen, pygame, font, hist: History, k_line: float, k_name: str):
     _frame(screen, pygame, rect, "force vs penetration (slope = rendered stiffness)", font)
     x0, y0, w, h = rect
     ax, ay, aw, ah = x0 + 44, y0 + 22, w - 56, h - 50
-    pygame.draw.rect(screen, _GRID, (ax, ay, aw, ah), 1)
+    pygame.draw.rect(screen, COLOURS["grid"], (ax, ay, aw, ah), 1)
     pts = hist.fx
     d_max = pts[:, 0].max() if len(pts) else 0.0
     F_top = max(pts[:, 1].max() if len(pts) else 0.0, 1e-3)
@@ -197,17 +236,17 @@ def draw_fx(screen, pygame, font, hist: History, k_line: float, k_name: str):
     def px(d, F):
         return ax + d / d_span * aw, ay + ah - F / F_span * ah
 
-    screen.blit(font.render(f"{F_span:.3g} N", True, _INK), (x0 + 2, ay))
-    screen.blit(font.render(f"{d_span * 1e3:.3g} mm", True, _INK), (ax + aw - 48, ay + ah + 2))
+    _text(screen, font, f"{F_span:.3g} N", (x0 + 2, ay))
+    _text(screen, font, f"{d_span * 1e3:.3g} mm", (ax + aw - 48, ay + ah + 2))
     if k_line > 0:
         d_end = min(d_span, F_span / k_line)
-        pygame.draw.line(screen, _BOUND, px(0.0, 0.0), px(d_end, k_line * d_end), 2)
+        pygame.draw.line(screen, COLOURS["bound"], px(0.0, 0.0), px(d_end, k_line * d_end), 2)
     if len(pts) >= 2:
         xy = np.stack(px(pts[:, 0], pts[:, 1]), axis=1)
-        pygame.draw.lines(screen, _FORCE, False, xy.tolist(), 1)
+        pygame.draw.lines(screen, COLOURS["force"], False, xy.tolist(), 1)
     slope = float(pts[:, 0] @ pts[:, 1] / (pts[:, 0] @ pts[:, 0])) if len(pts) >= 2 else math.nan
     text = f"{k_name} line {k_line:.4g} N/m | measured {slope:.4g} N/m"
-    screen.blit(font.render(text, True, _INK), (x0 + 6, y0 + h - 16))
+    _text(screen, font, text, (x0 + 6, y0 + h - 16))
 
 
 def _clip_polygon(poly, x0, y0, x1, y1):
@@ -229,22 +268,33 @@ def _clip_polygon(poly, x0, y0, x1, y1):
     return poly
 
 
-def _rim(centre, n, to_px, half_angle=0.5, k=48):
-    """Points of the disc of radius PROXY_RADIUS at ``centre`` facing ``n``, in inset pixels."""
-    a0 = math.atan2(n[1], n[0])
+@functools.lru_cache(maxsize=64)
+def _arc(a0, half_angle, k):
+    """Cosines and sines of ``k`` angles about ``a0`` (rad), ``half_angle`` each side (math's)."""
     a = a0 + np.linspace(-half_angle, half_angle, k)
-    return [
-        to_px(centre[0] + PROXY_RADIUS * math.cos(t), centre[1] + PROXY_RADIUS * math.sin(t))
-        for t in a
-    ]
+    return np.array([math.cos(t) for t in a]), np.array([math.sin(t) for t in a])
 
 
-def draw_inset(screen, pygame, font, focus, normal, proxy, device, dev_lo, dev_hi, band=True):
+def _rim(centre, n, to_px, half_angle=0.5, k=48):
+    """Points of the disc of radius PROXY_RADIUS at ``centre`` facing ``n``, in inset pixels.
+
+    ``to_px`` maps arrays of x and y (m) to pixels; the arc's directions are
+    kept per normal (:func:`_arc`).
+    """
+    c, s = _arc(math.atan2(n[1], n[0]), half_angle, k)
+    x, y = to_px(centre[0] + PROXY_RADIUS * c, centre[1] + PROXY_RADIUS * s)
+    return np.stack([x, y], axis=1).tolist()
+
+
+def draw_inset(
+    screen, pygame, font, focus, normal, proxy, device, dev_lo, dev_hi, band=True, cache=None
+):
     """The contact at ZOOM x: ``focus`` (m) at the centre, ``normal`` the unit vector into the wall.
 
     ``proxy``/``device``: the centres (m); ``dev_lo``/``dev_hi``: the device's
     extreme positions along ``normal`` over the frame (m, as points), drawn as
-    a band when ``band``.
+    a band when ``band``.  ``cache`` (a dict) keeps the panel with its walls
+    while ``focus`` stays (in a steady contact it does); returns the cache.
     """
     rect = LAYOUT["inset"]
     x0, y0, w, h = rect
@@ -254,28 +304,39 @@ def draw_inset(screen, pygame, font, focus, normal, proxy, device, dev_lo, dev_h
     def to_px(x, y):
         return cx + (x - focus[0]) * scale, cy - (y - focus[1]) * scale
 
-    _frame(screen, pygame, rect, "", font)
     clip = screen.get_clip()
+    key = (float(focus[0]), float(focus[1]))
+    cache = {} if cache is None else cache
+    if cache.get("focus") == key:
+        screen.blit(cache["walls"], rect[:2])
+    else:
+        _frame(screen, pygame, rect, "", font)
+        screen.set_clip(rect)
+        for verts in WALLS.values():
+            poly = _clip_polygon([to_px(x, y) for x, y in verts], x0, y0, x0 + w, y0 + h)
+            if len(poly) >= 3:
+                pygame.draw.polygon(screen, COLOURS["wall"], poly)
+        screen.set_clip(clip)
+        cache = {"focus": key, "walls": screen.subsurface(rect).copy()}
     screen.set_clip(rect)
-    for verts in WALLS.values():
-        poly = _clip_polygon([to_px(x, y) for x, y in verts], x0, y0, x0 + w, y0 + h)
-        if len(poly) >= 3:
-            pygame.draw.polygon(screen, _WALL, poly)
     if band:
         lo, hi = _rim(dev_lo, normal, to_px), _rim(dev_hi, normal, to_px)
-        pygame.draw.polygon(screen, _BAND, lo + hi[::-1])
-    pygame.draw.lines(screen, _PROXY, False, _rim(proxy, normal, to_px), 3)
-    pygame.draw.lines(screen, _DEVICE, False, _rim(device, normal, to_px), 2)
+        pygame.draw.polygon(screen, COLOURS["band"], lo + hi[::-1])
+    pygame.draw.lines(screen, COLOURS["proxy"], False, _rim(proxy, normal, to_px), 3)
+    pygame.draw.lines(screen, COLOURS["device"], False, _rim(device, normal, to_px), 2)
     screen.set_clip(clip)
     bar_m = _nice(60.0 / scale)
     bar = bar_m * scale
-    pygame.draw.line(screen, _INK, (x0 + 10, y0 + h - 12), (x0 + 10 + bar, y0 + h - 12), 3)
-    screen.blit(font.render(f"{bar_m * 1e3:g} mm", True, _INK), (x0 + 16 + bar, y0 + h - 20))
+    pygame.draw.line(
+        screen, COLOURS["ink"], (x0 + 10, y0 + h - 12), (x0 + 10 + bar, y0 + h - 12), 3
+    )
+    _text(screen, font, f"{bar_m * 1e3:g} mm", (x0 + 16 + bar, y0 + h - 20))
     title = f"contact x{ZOOM:g}: proxy rim (orange), device rim (blue)"
-    screen.blit(font.render(title, True, _INK), (x0 + 6, y0 + 3))
+    _text(screen, font, title, (x0 + 6, y0 + 3))
+    return cache
 
 
-def draw_arrow(screen, pygame, start, F, px_per_n=ARROW_PX_PER_N, colour=_FORCE):
+def draw_arrow(screen, pygame, start, F, px_per_n=ARROW_PX_PER_N, colour=COLOURS["force"]):
     """The force ``F`` (N, pymunk axes) as an arrow from ``start`` (pixels), to scale."""
     fx, fy = F[0] * px_per_n, -F[1] * px_per_n
     L = math.hypot(fx, fy)
@@ -331,7 +392,7 @@ def draw_map(screen, pygame, font, cmap, point, cache=None):
     _frame(screen, pygame, rect, title, font)
     ax, ay, aw, ah = _map_axes()
     if cmap is None:
-        screen.blit(font.render("computing the true loop...", True, _INK), (ax + 10, ay + ah / 2))
+        _text(screen, font, "computing the true loop...", (ax + 10, ay + ah / 2))
         return cache
     cache = {} if cache is None else cache
 
@@ -347,9 +408,9 @@ def draw_map(screen, pygame, font, cmap, point, cache=None):
         _draw_map_panel(screen, pygame, font, cmap, X, Y, imp)
         cache = {"key": cmap.key, "panel": screen.subsurface(rect).copy()}
     op = (float(np.clip(X(point[0]), ax, ax + aw)), float(np.clip(Y(point[1]), ay, ay + ah)))
-    pygame.draw.circle(screen, _INK, op, 6, 2)
-    pygame.draw.line(screen, _INK, (op[0] - 9, op[1]), (op[0] + 9, op[1]), 1)
-    pygame.draw.line(screen, _INK, (op[0], op[1] - 9), (op[0], op[1] + 9), 1)
+    pygame.draw.circle(screen, COLOURS["ink"], op, 6, 2)
+    pygame.draw.line(screen, COLOURS["ink"], (op[0] - 9, op[1]), (op[0] + 9, op[1]), 1)
+    pygame.draw.line(screen, COLOURS["ink"], (op[0], op[1] - 9), (op[0], op[1] + 9), 1)
     return cache
 
 
@@ -360,7 +421,7 @@ def _draw_map_panel(screen, pygame, font, cmap, X, Y, imp):
     nb, nx = cmap.rate.shape
     for i in range(nb):
         for j in range(nx):
-            colour = _STABLE if cmap.rate[i, j] < 0 else _UNSTABLE
+            colour = COLOURS["stable"] if cmap.rate[i, j] < 0 else COLOURS["unstable"]
             xa, xb = int(j * aw / nx), int((j + 1) * aw / nx)
             ya, yb = int(ah - (i + 1) * ah / nb), int(ah - i * ah / nb)
             surf.fill(colour, (xa, ya, xb - xa + 1, yb - ya + 1))
@@ -371,36 +432,38 @@ def _draw_map_panel(screen, pygame, font, cmap, X, Y, imp):
             lo = np.maximum(cmap.bound_lo[ok], cmap.x[0])
             left = np.stack([X(lo), Y(cmap.b_c[ok])], 1)
             right = np.stack([X(cmap.bound_hi[ok]), Y(cmap.b_c[ok])], 1)
-            pygame.draw.lines(screen, _BOUND, True, np.concatenate([left, right[::-1]]).tolist(), 2)
+            pygame.draw.lines(
+                screen, COLOURS["bound"], True, np.concatenate([left, right[::-1]]).tolist(), 2
+            )
         okc = np.isfinite(cmap.colgate) & (cmap.colgate >= cmap.x[0])
         if np.count_nonzero(okc) >= 2:
             pts = np.stack([X(cmap.colgate[okc]), Y(cmap.b_c[okc])], 1)
-            pygame.draw.lines(screen, _COLGATE, False, pts.tolist(), 2)
+            pygame.draw.lines(screen, COLOURS["colgate"], False, pts.tolist(), 2)
     else:
         for j in np.flatnonzero(np.isfinite(cmap.bound_lo)):
             xj = float(X(cmap.x[j]))
             yl = float(Y(cmap.bound_lo[j]))
             yh = float(Y(min(cmap.bound_hi[j], cmap.b_c[-1])))
-            pygame.draw.line(screen, _BOUND, (xj, yl), (xj, yh), 4)
+            pygame.draw.line(screen, COLOURS["bound"], (xj, yl), (xj, yh), 4)
     bx, by = cmap.bound_point
     if math.isfinite(by):
         p = (float(X(bx)), float(Y(by)))
         pygame.draw.polygon(
-            screen, _BOUND, [(p[0], p[1] - 7), (p[0] + 6, p[1] + 5), (p[0] - 6, p[1] + 5)]
+            screen, COLOURS["bound"], [(p[0], p[1] - 7), (p[0] + 6, p[1] + 5), (p[0] - 6, p[1] + 5)]
         )
         label = f"bound: {by:.4g} N s/m" if not imp else f"bound: {bx:.4g} N/m"
-        screen.blit(font.render(label, True, _BOUND), (min(p[0] + 6, ax + aw - 110), p[1] - 20))
+        _text(screen, font, label, (min(p[0] + 6, ax + aw - 110), p[1] - 20), COLOURS["bound"])
     xs = cmap.x[np.isfinite(cmap.x)]
     xl = f"k_c {xs[0]:.3g}..{xs[-1]:.3g} N/m" if imp else f"m_c {xs[0]:.3g}..{xs[-1]:.3g} kg | inf"
-    screen.blit(font.render(xl, True, _INK), (ax, ay + ah + 2))
+    _text(screen, font, xl, (ax, ay + ah + 2))
     bl = f"b_c {cmap.b_c[0]:.3g}..{cmap.b_c[-1]:.3g} N s/m"
-    screen.blit(font.render(bl, True, _INK), (ax, ay + ah + 16))
+    _text(screen, font, bl, (ax, ay + ah + 16))
     legend = (
         "red: unstable | green: bound | purple: Colgate"
         if imp
         else ("red: unstable | green: bound (21) | o: now")
     )
-    screen.blit(font.render(legend, True, _INK), (ax, ay + ah + 30))
+    _text(screen, font, legend, (ax, ay + ah + 30))
 
 
 def map_coupling_at(cmap, pos):

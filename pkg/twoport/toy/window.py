@@ -64,9 +64,7 @@ __all__ = [
 
 SIZE, SCALE = P.SIZE, P.SCALE
 #: Background colour (RGB).
-BACKGROUND = (250, 250, 250)
-_WALL, _DEVICE, _PROXY, _HAND = (165, 165, 175), (30, 100, 220), (240, 140, 20), (20, 150, 60)
-_COUPLING, _TEXT = (220, 40, 40), (20, 20, 20)
+BACKGROUND = P.COLOURS["background"]
 _HELP = (
     "mouse: hand | k/K k_c | c/C b_c | m/M m_c | p/P K_p | i/I K_i | w/W k_w | q/Q b_w | "
     "t/T T | f/F F_max | g grip | e walls | d display",
@@ -134,6 +132,7 @@ class _Toy:
         self.maps = MapWorker()
         self.maps_small = MapWorker(20, 20)
         self.map_wait, self.map_cache = map_wait, None
+        self.inset_cache = None  # the inset's walls, kept while its focus stays
         self.sound = Sound(pygame)
         self.status = ""
         self.last = None  # the last frame's periods (engine records)
@@ -148,15 +147,16 @@ class _Toy:
 
     def _update_verdict(self):
         s = self.scenario
+        # what the library analyses: the penalty wall made passive (b_w >= k_w T/2)
+        self.analysed = replace(s, b_w=max(s.b_w, s.k_w * s.T / 2))
         try:
-            self.verdict = library_verdict(replace(s, b_w=max(s.b_w, s.k_w * s.T / 2)))
+            self.verdict = library_verdict(self.analysed)
         except ValueError as exc:  # pragma: no cover - a parameter the analysis does not take
             self.verdict = str(exc)
 
     def coupling_map(self):
-        s = self.scenario
-        worker = self.maps if s.display == "impedance" else self.maps_small
-        return worker.get(replace(s, b_w=max(s.b_w, s.k_w * s.T / 2)), wait=self.map_wait)
+        worker = self.maps if self.scenario.display == "impedance" else self.maps_small
+        return worker.get(self.analysed, wait=self.map_wait)
 
     def set(self, reset=False, **kw):
         """Change scenario parameters (validated by Scenario); keep the motion unless ``reset``."""
@@ -286,19 +286,18 @@ class _Toy:
         if trace is not None:
             trace.extend((t0 + k * T,) + r for k, r in enumerate(rec))
         a = np.array(rec, dtype=float)
-        walls, flt = self.engine.walls, self.engine.filter
+        nearest = self.engine.nearest_wall
         pen = np.empty(len(a))
-        for k, (xd, yd) in enumerate(a[:, 0:2]):
-            q = walls.point_query_nearest((xd, yd), 2 * PROXY_RADIUS, flt)
-            pen[k] = PROXY_RADIUS - q.distance if q is not None else -PROXY_RADIUS
+        for k, r in enumerate(rec):
+            d = nearest(r[0], r[1], 2 * PROXY_RADIUS)
+            pen[k] = PROXY_RADIUS - d if d is not None else -PROXY_RADIUS
         F = np.hypot(a[:, 8], a[:, 9])
         self.hist.add(np.maximum(pen, 0.0), F, a[:, 12], a[:, 13] > 0)
         self.last = a
         self.sound.feed(a[:, 8], T)
 
 
-def _inset_geometry(toy):
-    st = toy.engine.state()
+def _inset_geometry(toy, st):
     xp, xd = st["x_proxy"], st["x_device"]
     q = toy.engine.walls.point_query_nearest(xp, 0.03, toy.engine.filter)
     if q is not None and q.distance > -PROXY_RADIUS:
@@ -310,36 +309,38 @@ def _inset_geometry(toy):
     return focus, n, xp, xd, tuple(pos[np.argmin(along)]), tuple(pos[np.argmax(along)])
 
 
-def _draw(screen, font, toy, pygame, fps_now):
+def _background(screen, pygame):
+    """The scene's still part, the background and the walls, drawn on ``screen`` and kept (a copy
+    of the screen, blitted at the start of every frame instead of drawing it again)."""
     screen.fill(BACKGROUND)
     for verts in WALLS.values():
-        pygame.draw.polygon(screen, _WALL, [to_pixels(x, y) for x, y in verts])
+        pygame.draw.polygon(screen, P.COLOURS["wall"], [to_pixels(x, y) for x, y in verts])
+    return screen.copy()
+
+
+def _draw(screen, font, toy, pygame, fps_now, background):
+    C = P.COLOURS
+    screen.blit(background, (0, 0))
     st = toy.engine.state()
     dev, prx, hand = (to_pixels(*st[k]) for k in ("x_device", "x_proxy", "x_hand"))
     if toy.panels["band"] and toy.last is not None:  # the device's positions over the frame
-        pts = [to_pixels(x, y) for x, y in toy.last[:, 0:2]]
+        pts = [to_pixels(x, y) for x, y in toy.last[:, 0:2].tolist()]
         if len(pts) >= 2:
-            pygame.draw.lines(screen, (150, 185, 245), False, pts, 5)
-    pygame.draw.line(screen, _HAND, hand, dev, 2)
-    pygame.draw.line(screen, _COUPLING, dev, prx, 2)
-    pygame.draw.circle(screen, _PROXY, prx, max(2, int(round(PROXY_RADIUS * SCALE))), 3)
-    pygame.draw.circle(screen, _DEVICE, dev, _DEVICE_PX)
-    pygame.draw.circle(screen, _HAND, hand, _HAND_PX, 2)
-    for a, b in (((-1, 0), (1, 0)), ((0, -1), (0, 1))):
-        r = _HAND_PX + 4
-        pygame.draw.line(
-            screen,
-            _HAND,
-            (hand[0] + a[0] * r, hand[1] + a[1] * r),
-            (hand[0] + b[0] * r, hand[1] + b[1] * r),
-            1,
-        )
+            pygame.draw.lines(screen, C["band"], False, pts, 5)
+    pygame.draw.line(screen, C["hand"], hand, dev, 2)
+    pygame.draw.line(screen, C["force"], dev, prx, 2)
+    pygame.draw.circle(screen, C["proxy"], prx, max(2, int(round(PROXY_RADIUS * SCALE))), 3)
+    pygame.draw.circle(screen, C["device"], dev, _DEVICE_PX)
+    pygame.draw.circle(screen, C["hand"], hand, _HAND_PX, 2)
+    r = _HAND_PX + 4
+    for ux, uy in ((1, 0), (0, 1)):  # the hand's cross
+        end_a, end_b = (hand[0] - ux * r, hand[1] - uy * r), (hand[0] + ux * r, hand[1] + uy * r)
+        pygame.draw.line(screen, C["hand"], end_a, end_b, 1)
     F = st["F_device"]
     if toy.panels["arrow"]:  # the actuator's force on the device is -F_d
         P.draw_arrow(screen, pygame, dev, (-F[0], -F[1]))
-        screen.blit(
-            font.render(f"arrow: force on the device, {P.ARROW_PX_PER_N:g} px/N", True, _TEXT),
-            (10, 4 + 18 * 5),
+        P._text(
+            screen, font, f"arrow: force on the device, {P.ARROW_PX_PER_N:g} px/N", (10, 4 + 18 * 5)
         )
     _readout(screen, font, toy, st, fps_now)
     if toy.panels["strip"]:
@@ -348,21 +349,19 @@ def _draw(screen, font, toy, pygame, fps_now):
     if toy.panels["fx"]:
         k_name, k = ("k_c", s.k_c) if s.display == "impedance" else ("K_i", s.K_i)
         k_w = math.inf if s.environment == "rigid" else s.k_w
-        P.draw_fx(
-            screen,
-            pygame,
-            font,
-            toy.hist,
-            expected_contact_stiffness(k, k_w) if k > 0 else 0.0,
-            k_name,
-        )
+        k_line = expected_contact_stiffness(k, k_w) if k > 0 else 0.0
+        P.draw_fx(screen, pygame, font, toy.hist, k_line, k_name)
     if toy.panels["inset"]:
-        P.draw_inset(screen, pygame, font, *_inset_geometry(toy), band=toy.panels["band"])
+        geometry = _inset_geometry(toy, st)
+        band = toy.panels["band"]
+        toy.inset_cache = P.draw_inset(
+            screen, pygame, font, *geometry, band=band, cache=toy.inset_cache
+        )
     if toy.panels["map"]:
         point = (s.k_c, s.b_c) if s.display == "impedance" else (s.m_c, s.b_c)
         toy.map_cache = P.draw_map(screen, pygame, font, toy.coupling_map(), point, toy.map_cache)
     for i, line in enumerate(_HELP):
-        screen.blit(font.render(line, True, _TEXT), (10, SIZE[1] - 38 + 18 * i))
+        P._text(screen, font, line, (10, SIZE[1] - 38 + 18 * i))
 
 
 def _readout(screen, font, toy, st, fps_now):
@@ -404,7 +403,7 @@ def _readout(screen, font, toy, st, fps_now):
     lines = (coupling + " | " + walls, grip, lib, meter, toy.status)
     for i, line in enumerate(lines):
         if line:
-            screen.blit(font.render(line, True, _TEXT), (10, 4 + 18 * i))
+            P._text(screen, font, line, (10, 4 + 18 * i))
 
 
 def _action(ev, pygame):
@@ -525,7 +524,9 @@ def run_window(
                 "SDL_VIDEODRIVER=dummy"
             ) from exc
         pygame.display.set_caption("twoport toy: push the device against the walls (Esc quits)")
-        font = pygame.font.Font(None, 18)
+        # text rendered once per line and colour (P.CachedFont), the walls once (_background)
+        font = P.CachedFont(pygame.font.Font(None, 18))
+        background = _background(screen, pygame)
         # Pacing by deadlines, not pygame's Clock.tick: tick waits 1/fps after the previous tick,
         # so every late wake-up of a busy machine's scheduler is lost for good and the rate
         # drifts below fps; a deadline schedule makes up a late frame with a shorter wait.
@@ -541,7 +542,7 @@ def run_window(
                 log.append((frames,) + a)
                 toy.act(a)
             toy.frame(fps, hand_speed, periods)
-            _draw(screen, font, toy, pygame, fps_now)
+            _draw(screen, font, toy, pygame, fps_now, background)
             pygame.display.flip()
             frames += 1
             if realtime:
