@@ -342,7 +342,7 @@ class Engine:
                 return px, py, hit_any
             # pymunk's swept-disc query misses contacts along very short segments: query at least
             # _QUERY_LEN
-            Lq = max(L, _QUERY_LEN)
+            Lq = _QUERY_LEN if _QUERY_LEN > L else L  # max(L, _QUERY_LEN)
             shape = query(
                 walls, (px, py), (px + dx * Lq / L, py + dy * Lq / L), PROXY_RADIUS, flt, info
             )
@@ -489,7 +489,7 @@ class Engine:
         # the grip's force at the sample: recorded, and the admittance display's force sensor
         grip_needed = append is not None or not imp
         damped = b_h > 0.0
-        rigid_move, penalty = self._rigid, self._penalty
+        rigid_move, sweep, penalty = self._rigid, self._sweep, self._penalty
         clear = self._clear
         hypot, isfinite = math.hypot, math.isfinite
         n = len(hx) - 1
@@ -537,6 +537,9 @@ class Engine:
                     if d < clear:  # far from every wall: a free move, no query
                         clear -= d
                         nxp, nyp, contact = gx, gy, False
+                    elif clear == 0.0:  # in contact last period: _rigid's sweep, called here
+                        nxp, nyp, contact = sweep(xp, yp, gx, gy)
+                        clear = 0.0 if contact else -1.0
                     else:
                         self._clear = clear
                         nxp, nyp, contact = rigid_move(xp, yp, gx, gy)
