@@ -24,6 +24,15 @@ top-left; the panels sit around it (:data:`LAYOUT`):
     operating point; a click there sets the coupling (:func:`map_coupling_at`).
 
 The force arrow is drawn in the scene, ``ARROW_PX_PER_N`` pixels per newton.
+
+What does not change from frame to frame is drawn once and blitted after:
+the text through :class:`CachedFont`, the map's grid and lines while the
+map stays (:func:`draw_map`'s cache), the inset's walls while its focus
+stays (:func:`draw_inset`'s cache), the scene's walls
+(:mod:`twoport.toy.window`).  A blit of a kept surface gives the pixels
+drawing it again would, so the screenshots do not depend on it; with every
+panel on a frame costs a few milliseconds of the 16.7 ms a 60 fps frame
+has (``benchmarks/bench_toy.py``).
 """
 
 from __future__ import annotations
@@ -52,6 +61,7 @@ __all__ = [
     "draw_inset",
     "draw_map",
     "draw_arrow",
+    "draw_text",
     "map_coupling_at",
 ]
 
@@ -152,15 +162,16 @@ class CachedFont:
         return surface
 
 
-def _text(screen, font, text, pos, colour=COLOURS["ink"]):
-    """Blit one line of antialiased ``text`` at ``pos`` (pixels)."""
+def draw_text(screen, font, text, pos, colour=COLOURS["ink"]):
+    """One line of antialiased ``text`` at ``pos`` (pixels), through ``font.render``: a
+    :class:`CachedFont` renders each line once."""
     screen.blit(font.render(text, True, colour), pos)
 
 
 def _frame(screen, pygame, rect, title, font):
     pygame.draw.rect(screen, COLOURS["panel"], rect)
     pygame.draw.rect(screen, COLOURS["grid"], rect, 1)
-    _text(screen, font, title, (rect[0] + 6, rect[1] + 3))
+    draw_text(screen, font, title, (rect[0] + 6, rect[1] + 3))
 
 
 def _nice(x):
@@ -194,10 +205,10 @@ def draw_strip(screen, pygame, font, hist: History, F_max: float):
             span = _nice(max(np.abs(good).max() if good.size else 0.0, 1e-3))
             lo, hi = (-span, span) if (good.size and good.min() < 0) else (0.0, span)
         label = f"{name}: {lo:+.3g}..{hi:.3g} {unit}" if auto else f"{name}: 0..{hi:.3g} {unit}"
-        _text(screen, font, label, (x0 + 4, top))
+        draw_text(screen, font, label, (x0 + 4, top))
         if good.size:
             last = good[-1]
-            _text(screen, font, f"now {last[0]:.3g}..{last[1]:.3g}", (x0 + 4, top + 15), colour)
+            draw_text(screen, font, f"now {last[0]:.3g}..{last[1]:.3g}", (x0 + 4, top + 15), colour)
 
         def y(val):
             return bot - (np.clip(val, lo, hi) - lo) / (hi - lo) * (bot - top)
@@ -236,8 +247,8 @@ def draw_fx(screen, pygame, font, hist: History, k_line: float, k_name: str):
     def px(d, F):
         return ax + d / d_span * aw, ay + ah - F / F_span * ah
 
-    _text(screen, font, f"{F_span:.3g} N", (x0 + 2, ay))
-    _text(screen, font, f"{d_span * 1e3:.3g} mm", (ax + aw - 48, ay + ah + 2))
+    draw_text(screen, font, f"{F_span:.3g} N", (x0 + 2, ay))
+    draw_text(screen, font, f"{d_span * 1e3:.3g} mm", (ax + aw - 48, ay + ah + 2))
     if k_line > 0:
         d_end = min(d_span, F_span / k_line)
         pygame.draw.line(screen, COLOURS["bound"], px(0.0, 0.0), px(d_end, k_line * d_end), 2)
@@ -246,7 +257,7 @@ def draw_fx(screen, pygame, font, hist: History, k_line: float, k_name: str):
         pygame.draw.lines(screen, COLOURS["force"], False, xy.tolist(), 1)
     slope = float(pts[:, 0] @ pts[:, 1] / (pts[:, 0] @ pts[:, 0])) if len(pts) >= 2 else math.nan
     text = f"{k_name} line {k_line:.4g} N/m | measured {slope:.4g} N/m"
-    _text(screen, font, text, (x0 + 6, y0 + h - 16))
+    draw_text(screen, font, text, (x0 + 6, y0 + h - 16))
 
 
 def _clip_polygon(poly, x0, y0, x1, y1):
@@ -330,9 +341,9 @@ def draw_inset(
     pygame.draw.line(
         screen, COLOURS["ink"], (x0 + 10, y0 + h - 12), (x0 + 10 + bar, y0 + h - 12), 3
     )
-    _text(screen, font, f"{bar_m * 1e3:g} mm", (x0 + 16 + bar, y0 + h - 20))
+    draw_text(screen, font, f"{bar_m * 1e3:g} mm", (x0 + 16 + bar, y0 + h - 20))
     title = f"contact x{ZOOM:g}: proxy rim (orange), device rim (blue)"
-    _text(screen, font, title, (x0 + 6, y0 + 3))
+    draw_text(screen, font, title, (x0 + 6, y0 + 3))
     return cache
 
 
@@ -392,7 +403,7 @@ def draw_map(screen, pygame, font, cmap, point, cache=None):
     _frame(screen, pygame, rect, title, font)
     ax, ay, aw, ah = _map_axes()
     if cmap is None:
-        _text(screen, font, "computing the true loop...", (ax + 10, ay + ah / 2))
+        draw_text(screen, font, "computing the true loop...", (ax + 10, ay + ah / 2))
         return cache
     cache = {} if cache is None else cache
 
@@ -452,18 +463,18 @@ def _draw_map_panel(screen, pygame, font, cmap, X, Y, imp):
             screen, COLOURS["bound"], [(p[0], p[1] - 7), (p[0] + 6, p[1] + 5), (p[0] - 6, p[1] + 5)]
         )
         label = f"bound: {by:.4g} N s/m" if not imp else f"bound: {bx:.4g} N/m"
-        _text(screen, font, label, (min(p[0] + 6, ax + aw - 110), p[1] - 20), COLOURS["bound"])
+        draw_text(screen, font, label, (min(p[0] + 6, ax + aw - 110), p[1] - 20), COLOURS["bound"])
     xs = cmap.x[np.isfinite(cmap.x)]
     xl = f"k_c {xs[0]:.3g}..{xs[-1]:.3g} N/m" if imp else f"m_c {xs[0]:.3g}..{xs[-1]:.3g} kg | inf"
-    _text(screen, font, xl, (ax, ay + ah + 2))
+    draw_text(screen, font, xl, (ax, ay + ah + 2))
     bl = f"b_c {cmap.b_c[0]:.3g}..{cmap.b_c[-1]:.3g} N s/m"
-    _text(screen, font, bl, (ax, ay + ah + 16))
+    draw_text(screen, font, bl, (ax, ay + ah + 16))
     legend = (
         "red: unstable | green: bound | purple: Colgate"
         if imp
         else ("red: unstable | green: bound (21) | o: now")
     )
-    _text(screen, font, legend, (ax, ay + ah + 30))
+    draw_text(screen, font, legend, (ax, ay + ah + 30))
 
 
 def map_coupling_at(cmap, pos):

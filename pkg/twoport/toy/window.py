@@ -339,7 +339,7 @@ def _draw(screen, font, toy, pygame, fps_now, background):
     F = st["F_device"]
     if toy.panels["arrow"]:  # the actuator's force on the device is -F_d
         P.draw_arrow(screen, pygame, dev, (-F[0], -F[1]))
-        P._text(
+        P.draw_text(
             screen, font, f"arrow: force on the device, {P.ARROW_PX_PER_N:g} px/N", (10, 4 + 18 * 5)
         )
     _readout(screen, font, toy, st, fps_now)
@@ -361,7 +361,7 @@ def _draw(screen, font, toy, pygame, fps_now, background):
         point = (s.k_c, s.b_c) if s.display == "impedance" else (s.m_c, s.b_c)
         toy.map_cache = P.draw_map(screen, pygame, font, toy.coupling_map(), point, toy.map_cache)
     for i, line in enumerate(_HELP):
-        P._text(screen, font, line, (10, SIZE[1] - 38 + 18 * i))
+        P.draw_text(screen, font, line, (10, SIZE[1] - 38 + 18 * i))
 
 
 def _readout(screen, font, toy, st, fps_now):
@@ -403,7 +403,7 @@ def _readout(screen, font, toy, st, fps_now):
     lines = (coupling + " | " + walls, grip, lib, meter, toy.status)
     for i, line in enumerate(lines):
         if line:
-            P._text(screen, font, line, (10, 4 + 18 * i))
+            P.draw_text(screen, font, line, (10, 4 + 18 * i))
 
 
 def _action(ev, pygame):
