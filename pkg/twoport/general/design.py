@@ -114,13 +114,7 @@ def bound_12(device: Device, w, T: float, delay: int = 0, velocity: str = "ideal
 
 
 def interface_hybrid(
-    device: Device,
-    w,
-    T: float,
-    k_c: float,
-    b_c: float,
-    delay: int = 0,
-    velocity: str = "ideal",
+    device: Device, w, T: float, k_c: float, b_c: float, delay: int = 0, velocity: str = "ideal",
 ) -> TwoPort:
     """Hybrid matrix (9) of display + coupling for a general device, with delay and encoder.
 
@@ -250,12 +244,7 @@ def _hz(u, T):
 
 
 def design_impedance(
-    device: Device,
-    T: float,
-    b_c: float,
-    delay: int = 0,
-    velocity: str = "ideal",
-    n: int = _N_GRID,
+    device: Device, T: float, b_c: float, delay: int = 0, velocity: str = "ideal", n: int = _N_GRID,
 ) -> ImpedanceDesign:
     """The interval of ``k_c`` for which the spring-damper coupling satisfies (12) for ``device``.
 
@@ -422,12 +411,7 @@ def _max_over_b_c(device, T, delay, velocity, n, a_max):
 
 
 def check_impedance(
-    device: Device,
-    T: float,
-    k_c: float,
-    b_c: float,
-    delay: int = 0,
-    velocity: str = "ideal",
+    device: Device, T: float, k_c: float, b_c: float, delay: int = 0, velocity: str = "ideal",
     n: int = _N_GRID,
 ) -> CheckResult:
     """Llewellyn's criteria (1) for the interface (9) of a general device.

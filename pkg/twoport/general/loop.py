@@ -189,14 +189,8 @@ def _args(device, T, k_c, b_c, delay, velocity):
 
 
 def closed_loop_matrix(
-    device: Device,
-    T: float,
-    k_c: float,
-    b_c: float,
-    human: Human = Human(),
-    env: Environment = Environment.rigid(),
-    delay: int = 0,
-    velocity: str = "ideal",
+    device: Device, T: float, k_c: float, b_c: float, human: Human = Human(),
+    env: Environment = Environment.rigid(), delay: int = 0, velocity: str = "ideal",
 ):
     """``(Phi, E, names)``: ``xi[k+1] = Phi xi[k] + E e[k]`` with ``e`` the position error the
     controller reads (the quantisation error; it enters only with ``'backward_difference'``).
@@ -267,12 +261,7 @@ def termination_grid():
 
 
 def worst_radius(
-    device: Device,
-    T: float,
-    k_c: float,
-    b_c: float,
-    delay: int = 0,
-    velocity: str = "ideal",
+    device: Device, T: float, k_c: float, b_c: float, delay: int = 0, velocity: str = "ideal",
     terminations=None,
 ):
     """``(radius, human, env)``: the largest closed-loop pole modulus over the termination grid.
@@ -292,14 +281,8 @@ def worst_radius(
 
 
 def max_stable_k_c(
-    device: Device,
-    T: float,
-    b_c: float,
-    delay: int = 0,
-    velocity: str = "ideal",
-    terminations=None,
-    k_c_hi: float | None = None,
-    rtol: float = 1e-4,
+    device: Device, T: float, b_c: float, delay: int = 0, velocity: str = "ideal",
+    terminations=None, k_c_hi: float | None = None, rtol: float = 1e-4,
 ) -> float:
     """The largest ``k_c`` (N/m) for which every termination of the grid leaves the true loop
     stable, by bisection (assumes stability is lost once, as ``k_c`` grows).
@@ -330,16 +313,8 @@ def max_stable_k_c(
 
 
 def simulate_quantised(
-    device: Device,
-    T: float,
-    k_c: float,
-    b_c: float,
-    counts_per_m: float,
-    human: Human = Human(),
-    env: Environment = Environment.rigid(),
-    delay: int = 0,
-    n_steps: int = 2000,
-    x0: float = 1e-3,
+    device: Device, T: float, k_c: float, b_c: float, counts_per_m: float, human: Human = Human(),
+    env: Environment = Environment.rigid(), delay: int = 0, n_steps: int = 2000, x0: float = 1e-3,
 ):
     """Simulate the true loop with an encoder (backward difference of the rounded position).
 
