@@ -369,17 +369,22 @@ def test_stored_atlas_cells_recomputed():
         assert got[6] == want[6]  # the same environment kind
 
 
-def test_figure_from_the_stored_atlas(tmp_path):
+def test_figure_from_the_stored_atlas(tmp_path, monkeypatch):
     """write_all draws the atlas figure when the atlas is stored beside it; the committed PNG is
-    that drawing; its curves are the library's closed forms."""
+    that drawing; its curves are the library's closed forms.
+
+    The ten other figures are left out here (tests/test_figures.py renders them): write_all
+    then writes the atlas figure alone."""
     pytest.importorskip("matplotlib")
     import matplotlib.image as mpimg
 
     from twoport import design, figures, passivity
+    from twoport.figures import output
 
     (tmp_path / "atlas_impedance.npz").write_bytes(STORED.read_bytes())
+    monkeypatch.setattr(output, "_all_figures", lambda: [])
     written = figures.write_all(tmp_path)
-    assert written[-1].name == "atlas_impedance.png" and len(written) == 11
+    assert [p.name for p in written] == ["atlas_impedance.png"]
     new, old = written[-1].read_bytes(), (REPO / "figures" / "atlas_impedance.png").read_bytes()
     if new != old:
         np.testing.assert_array_equal(mpimg.imread(io.BytesIO(new)), mpimg.imread(io.BytesIO(old)))
