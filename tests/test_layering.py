@@ -80,6 +80,7 @@ ORDER = [
     "toy.sound",
     "toy.window",
     "toy.replay",
+    "toy.widget",
     "toy.figure_files",
     "toy.__main__",
     "toy",
@@ -167,9 +168,9 @@ def test_the_walk_sees_subpackage_imports():
 _HEAVY = "('scipy', 'matplotlib', 'pymunk', 'pygame', 'control', 'schemdraw')"
 
 
-def _loaded_after(code):
+def _loaded_after(code, heavy=_HEAVY):
     """Which heavy packages a fresh interpreter has imported after running ``code``."""
-    code += f"\nimport sys; print(sorted(m for m in {_HEAVY} if m in sys.modules))"
+    code += f"\nimport sys; print(sorted(m for m in {heavy} if m in sys.modules))"
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True
     ).stdout
@@ -179,6 +180,14 @@ def _loaded_after(code):
 def test_core_import_pulls_in_no_scipy_plotting_physics_or_control():
     # numpy only: the sampled subpackage is imported too, and it imports scipy only to search
     assert _loaded_after("import twoport, twoport.cli") == "[]"
+
+
+def test_the_toy_imports_no_widget_library_window_or_plotting():
+    # pymunk at call time, pygame only in the window, anywidget (and with it ipywidgets and
+    # traitlets) only when twoport.toy.notebook_toy is called
+    pytest.importorskip("pymunk")
+    heavy = "('matplotlib', 'pymunk', 'pygame', 'anywidget', 'ipywidgets', 'traitlets', 'comm')"
+    assert _loaded_after("import twoport.toy, twoport.toy.widget", heavy) == "[]"
 
 
 @pytest.mark.parametrize(

@@ -100,3 +100,22 @@ def test_the_schematics_without_schemdraw_say_install_the_figures_extra():
     )
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == "twoport.figures needs schemdraw: pip install 'twoport[figures]'"
+
+
+def test_the_notebook_toy_without_anywidget_says_install_the_notebook_extra():
+    pytest.importorskip("pymunk")
+    r = _run_without(
+        "anywidget",
+        """
+        from twoport import toy
+        session = toy.ToySession()  # the Python side needs no widget library
+        try:
+            toy.notebook_toy()
+        except ImportError as e:
+            print(e)
+    """,
+    )
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == (
+        "twoport.toy.notebook_toy needs anywidget: pip install 'twoport[notebook]'"
+    )

@@ -43,12 +43,17 @@ One folder, one step per file (each imports only from those before it):
     the pygame window (``python -m twoport.toy``);
 ``replay``
     a recording replayed headless (``python -m twoport.toy --replay FILE``);
+``widget``
+    :func:`notebook_toy`, the toy inside a running notebook (Binder, Colab, a
+    remote JupyterLab): an anywidget canvas (front end ``data/widget.js``)
+    where the mouse is the hand and :class:`ToySession` steps the engine;
 ``figure_files``
     the chapter's figures (the push animation, the window screenshot),
     written by ``python -m twoport figures``.
 
 pymunk is imported at call time (``pip install 'twoport[toy]'``); matplotlib
-only by ``plots``, pygame only by ``window``.
+only by ``plots``, pygame only by ``window``, anywidget only by
+:func:`notebook_toy` (``pip install 'twoport[notebook]'``).
 """
 
 # plots (matplotlib) and window (pygame) are imported by name, not here.
@@ -60,6 +65,7 @@ from .trace import *  # noqa: F401,F403
 from .line import *  # noqa: F401,F403
 from .exact_line import *  # noqa: F401,F403
 from .pop_through import *  # noqa: F401,F403
+from .widget import ToySession, notebook_toy  # its protocol's names stay in twoport.toy.widget
 
 __all__ = (
     scene.__all__
@@ -69,4 +75,5 @@ __all__ = (
     + line.__all__
     + exact_line.__all__
     + pop_through.__all__
+    + ["ToySession", "notebook_toy"]
 )
