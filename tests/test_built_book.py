@@ -206,3 +206,33 @@ def test_library_names_in_the_prose_link_to_the_api_page():
             if m.group(2) in public and not m.group(1):
                 unlinked.append(f"{page}: tp.{m.group(2)}")
     assert not unlinked, unlinked
+
+
+def test_the_toy_page_shows_the_notebook_widget_cell_but_loads_no_widget_javascript():
+    """The chapter's notebook-toy cell (skip-execution) is shown as code without output, and no
+    page carries widget state or loads a widget manager, require.js or any script from outside
+    (myst-nb would add the manager from a CDN for a page with widget state)."""
+    from bs4 import BeautifulSoup
+
+    pages = _pages()
+    soup = BeautifulSoup(pages["toy"], "html.parser")
+    cells = [c for c in soup.select("div.cell") if "toy.notebook_toy()" in c.get_text()]
+    assert len(cells) == 1, "the toy page shows no (or more than one) toy.notebook_toy() cell"
+    assert cells[0].select("div.cell_output") == [], "the notebook-toy cell has an output"
+    assert soup.find(id="in-a-running-notebook") is not None
+    bad = []
+    for name, text in pages.items():
+        low = text.lower()
+        for needle in (
+            "application/vnd.jupyter.widget-state+json",
+            "application/vnd.jupyter.widget-view+json",
+            "@jupyter-widgets/html-manager",
+            "require.js",
+            "requirejs",
+        ):
+            if needle in low:
+                bad.append(f"{name}: {needle}")
+        for tag in BeautifulSoup(text, "html.parser").find_all("script", src=True):
+            if re.match(r"^(?:[a-z][a-z0-9+.-]*:)?//", tag["src"], re.IGNORECASE):
+                bad.append(f"{name}: <script src={tag['src']}>")
+    assert not bad, "\n".join(bad)

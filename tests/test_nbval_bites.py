@@ -157,12 +157,25 @@ def test_notebook_is_executed_and_clean(path):
     nb = _read(path)
     code_cells = [c for c in nb.cells if c.cell_type == "code"]
     assert code_cells, f"{path.name}: no code cells"
+    skipped = [
+        i
+        for i, c in enumerate(nb.cells)
+        if c.cell_type == "code" and "skip-execution" in c.metadata.get("tags", [])
+    ]
     not_run = [
         i
         for i, c in enumerate(nb.cells)
-        if c.cell_type == "code" and c.get("execution_count") is None
+        if c.cell_type == "code" and c.get("execution_count") is None and i not in skipped
     ]
     assert not not_run, f"{path.name}: code cells without execution_count: {not_run}"
+    # a cell for a live kernel only (the toy's notebook widget): run neither by the build
+    # (myst-nb's skip-execution) nor by nbval, and it leaves nothing behind: no output, no
+    # widget state in the notebook (the built page would load a widget manager for it)
+    for i in skipped:
+        cell = nb.cells[i]
+        assert "nbval-skip" in cell.metadata["tags"], f"{path.name}, cell {i}: not nbval-skip"
+        assert cell.outputs == [] and cell.execution_count is None, f"{path.name}, cell {i}"
+    assert "widgets" not in nb.metadata, f"{path.name}: widget state in the notebook's metadata"
     for i, cell in enumerate(nb.cells):
         for out in cell.get("outputs", []):
             kind = out.get("output_type")
