@@ -52,7 +52,7 @@ function render({ model, el }) {
   const canvas = document.createElement("canvas");
   canvas.width = W; canvas.height = H;
   canvas.style.cssText = "max-width:100%;height:auto;cursor:crosshair;touch-action:none;" +
-    "border:1px solid #ddd";
+    "outline:1px solid #ddd";                  // an outline: the pointer's pixels stay the canvas's
   const controls = document.createElement("div");
   controls.style.cssText = "display:flex;flex-wrap:wrap;gap:4px 12px;margin:6px 0";
   const status = document.createElement("div");
