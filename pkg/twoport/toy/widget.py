@@ -134,6 +134,10 @@ def _number(name, value):
 class ToySession:
     """The Python side of the notebook toy: the engine and the controls, driven by messages.
 
+    :meth:`handle` takes one message (the protocol is in the docstring of
+    :mod:`twoport.toy.widget`) and returns the reply; nothing else changes
+    the state, so a list of messages replays a session exactly.
+
     Parameters
     ----------
     scenario : Scenario, optional
@@ -143,10 +147,6 @@ class ToySession:
         used: the mouse is the hand.
     hand_speed : float > 0
         Largest speed (m/s) at which the hand follows the pointer.
-
-    :meth:`handle` takes one message (module docstring) and returns the
-    reply; nothing else changes the state, so a list of messages replays a
-    session exactly.
     """
 
     def __init__(self, scenario: Scenario | None = None, hand_speed: float = 0.5):
@@ -194,7 +194,8 @@ class ToySession:
 
     # -- messages -----------------------------------------------------------------------------
     def handle(self, content) -> dict:
-        """Answer one message from the front end (module docstring): the reply, a plain dict."""
+        """Answer one message from the front end: the reply, a plain dict (never an exception for a
+        bad message: its ``error`` says what was refused)."""
         error = None
         try:
             if not isinstance(content, dict):
@@ -272,7 +273,8 @@ class ToySession:
         }
 
     def set_control(self, name, value):
-        """Set one control (module docstring); a refused value changes nothing."""
+        """Set the control ``name`` (:data:`CONTROLS`, ``'grip'``, ``'display'``,
+        ``'environment'``) to ``value``; a refused value raises ValueError and changes nothing."""
         s = self.scenario
         if name not in _SET_NAMES:
             raise ValueError(f"name must be one of {_SET_NAMES}, got {name!r}")
