@@ -45,6 +45,16 @@ def _independent(session, pointers, dt):
     return eng
 
 
+@pytest.fixture
+def widget():
+    """A notebook toy widget, closed after the test (ipywidgets keeps every open widget, and with
+    it the session's pymunk space, until the interpreter ends)."""
+    pytest.importorskip("anywidget")
+    w = toy.notebook_toy()
+    yield w
+    w.close()
+
+
 def _same_state(reply, eng):
     st = eng.state()
     for k in ("t", "x_device", "v_device", "x_proxy", "x_hand", "F_device", "energy", "contact"):
@@ -72,9 +82,8 @@ def test_synthetic_pointer_messages_move_the_hand_and_the_reply_is_the_engines_s
     assert reply["x_hand"] == list(_metres(*PUSH[-1]))
 
 
-def test_the_widget_handler_sends_what_it_returns_and_it_is_the_engines_state(monkeypatch):
-    pytest.importorskip("anywidget")
-    w = toy.notebook_toy()
+def test_the_widget_handler_sends_what_it_returns_and_it_is_the_engines_state(widget, monkeypatch):
+    w = widget
     sent = []
     monkeypatch.setattr(w, "send", lambda content, buffers=None: sent.append(content))
     for p in PUSH[:30]:
@@ -86,9 +95,8 @@ def test_the_widget_handler_sends_what_it_returns_and_it_is_the_engines_state(mo
     assert json.loads(json.dumps(sent[-1], allow_nan=False)) == sent[-1]
 
 
-def test_the_handler_is_registered_for_the_front_ends_messages():
-    pytest.importorskip("anywidget")
-    w = toy.notebook_toy()
+def test_the_handler_is_registered_for_the_front_ends_messages(widget):
+    w = widget
     sent = []
     w.send = lambda content, buffers=None: sent.append(content)
     # what ipywidgets calls for a custom message from the front end
@@ -311,4 +319,6 @@ def test_the_front_end_is_an_es_module_with_render_that_fetches_nothing():
     for kind in sent:
         assert f"'{kind}'" in toy.ToySession().handle({"type": "?"})["error"]
     pytest.importorskip("anywidget")
-    assert toy.notebook_toy()._esm == src
+    w = toy.notebook_toy()
+    assert w._esm == src
+    w.close()
