@@ -37,6 +37,9 @@ __all__ = [
     "WALLS",
     "ROOM",
     "PUSH_FACE_X",
+    "clamp_to_room",
+    "bound_coupling",
+    "hand_step",
     "GRIPS",
     "MAX_SUBSTEPS",
     "MAX_PERIODS",
@@ -69,6 +72,42 @@ ROOM = (
 )
 #: The block's left face (m): the scripted pushes go along y = 0 in +x into it.
 PUSH_FACE_X = 0.03
+
+
+def clamp_to_room(x, y):
+    """The point ``(x, y)`` (m) moved inside the box, a proxy radius and 1 mm from its walls: where
+    the window's and the notebook toy's pointer may take the hand."""
+    m = PROXY_RADIUS + 0.001
+    x0, x1, y0, y1 = ROOM
+    return min(max(x, x0 + m), x1 - m), min(max(y, y0 + m), y1 - m)
+
+
+def bound_coupling(display):
+    """The :class:`Scenario` fields that select the bound's own coupling for ``display``: the
+    stiffest spring-damper of (12) (``k_c = b_c = None``), or the pure damper at ``b_c,min`` of
+    (21) (``b_c = None``, ``m_c = inf``)."""
+    if display == "impedance":
+        return {"k_c": None, "b_c": None}
+    if display == "admittance":
+        return {"b_c": None, "m_c": math.inf}
+    raise ValueError(f"display must be 'impedance' or 'admittance', got {display!r}")
+
+
+def hand_step(hand, target, n, T, speed):
+    """The hand's path over one frame of ``n`` periods: from ``hand`` straight toward ``target``
+    (m), at most ``speed`` (m/s), linearly in time.
+
+    Returns the ``n + 1`` waypoints ``xs, ys`` (lists, as :meth:`Engine.advance` takes them) and
+    the frame's displacement ``(dx, dy)``.  The window and the notebook toy move the hand this way.
+    """
+    x0, y0 = hand
+    dx, dy = target[0] - x0, target[1] - y0
+    d = math.hypot(dx, dy)
+    lim = speed * n * T
+    if d > lim:
+        dx, dy = dx * lim / d, dy * lim / d
+    f = np.linspace(0.0, 1.0, n + 1)
+    return (x0 + f * dx).tolist(), (y0 + f * dy).tolist(), (dx, dy)
 
 #: Grips from none to a stiff grip (:class:`twoport.sampled.Human`).  The first four are
 #: :data:`twoport.sampled.GRIPS`; 'stiff, undamped' is the worst grip of

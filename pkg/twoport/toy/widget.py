@@ -66,7 +66,7 @@ import numpy as np
 
 from .._optional import require
 from .engine import Engine
-from .scene import GRIPS, PROXY_RADIUS, ROOM, WALLS, Scenario
+from .scene import GRIPS, PROXY_RADIUS, WALLS, Scenario, bound_coupling, clamp_to_room, hand_step
 from .verdict import judge, library_verdict
 
 __all__ = ["CONTROLS", "MAX_FRAME_PERIODS", "to_metres", "ToySession", "notebook_toy"]
@@ -96,12 +96,6 @@ def to_metres(px: float, py: float) -> tuple[float, float]:
     end draws with the inverse, ``px = 300 + 2500 x``, ``py = 200 - 2500 y``.
     """
     return (px - _SCENE[0] / 2) / _SCALE, (_SCENE[1] / 2 - py) / _SCALE
-
-
-def _clamp_to_room(x, y):
-    m = PROXY_RADIUS + 0.001
-    x0, x1, y0, y1 = ROOM
-    return min(max(x, x0 + m), x1 - m), min(max(y, y0 + m), y1 - m)
 
 
 def _plain(x):
@@ -231,7 +225,7 @@ class ToySession:
             if not (math.isfinite(px) and math.isfinite(py)):
                 raise ValueError(f"pointer must be finite pixels, got {pointer!r}")
             if 0 <= px <= _SCENE[0] and 0 <= py <= _SCENE[1]:
-                self.target = _clamp_to_room(*to_metres(px, py))
+                self.target = clamp_to_room(*to_metres(px, py))
         T = self.scenario.T
         self.carry += dt / T
         n = int(self.carry + 1e-9)
@@ -242,15 +236,10 @@ class ToySession:
         if n == 0 or self.engine.failed is not None:
             return
         x0, y0 = self.hand
-        dx, dy = self.target[0] - x0, self.target[1] - y0
-        d = math.hypot(dx, dy)
-        lim = self.hand_speed * n * T
-        if d > lim:
-            dx, dy = dx * lim / d, dy * lim / d
-        f = np.linspace(0.0, 1.0, n + 1)
+        xs, ys, (dx, dy) = hand_step(self.hand, self.target, n, T, self.hand_speed)
         rec = []
         t0 = self.engine.t
-        done = self.engine.advance((x0 + f * dx).tolist(), (y0 + f * dy).tolist(), record=rec)
+        done = self.engine.advance(xs, ys, record=rec)
         self.hand = (x0 + dx * done / n, y0 + dy * done / n) if done < n else (x0 + dx, y0 + dy)
         if dx != 0.0 or dy != 0.0:
             self.t_still = self.engine.t
@@ -318,10 +307,7 @@ class ToySession:
         """The bound's coupling (``'bound'``) or the window's default (``'default'``)."""
         s = self.scenario
         if which == "bound":
-            if s.display == "impedance":
-                self._apply(k_c=None, b_c=None)
-            else:
-                self._apply(b_c=None, m_c=math.inf)
+            self._apply(**bound_coupling(s.display))
         elif which == "default":
             from .window import default_coupling
 
@@ -394,21 +380,7 @@ class ToySession:
         verdict, reason = self.run_verdict()
         out = {
             "type": "state",
-            **{
-                k: st[k]
-                for k in (
-                    "t",
-                    "x_device",
-                    "v_device",
-                    "x_proxy",
-                    "x_hand",
-                    "F_device",
-                    "F_hand",
-                    "energy",
-                    "contact",
-                    "saturated",
-                )
-            },
+            **st,  # every field of Engine.state()
             "target": self.target,
             "penetration": self._penetration(xd, yd),
             "force": math.hypot(*st["F_device"]),

@@ -48,7 +48,7 @@ from .coupling_map import MapWorker
 from .engine import Engine
 from .line import expected_contact_stiffness
 from .recording import save_recording
-from .scene import GRIPS, PROXY_RADIUS, ROOM, WALLS, Scenario
+from .scene import GRIPS, PROXY_RADIUS, WALLS, Scenario, bound_coupling, clamp_to_room, hand_step
 from .sound import Sound
 from .verdict import library_verdict
 
@@ -95,12 +95,6 @@ def to_metres(px: float, py: float) -> tuple[float, float]:
     return (px - P.SCENE[2] / 2) / SCALE, (P.SCENE[3] / 2 - py) / SCALE
 
 
-def _clamp_to_room(x, y):
-    m = PROXY_RADIUS + 0.001
-    x0, x1, y0, y1 = ROOM
-    return min(max(x, x0 + m), x1 - m), min(max(y, y0 + m), y1 - m)
-
-
 @functools.lru_cache(maxsize=16)
 def _true_loop_b_c(m, b, T, K_p, K_i, m_c):
     from ..sampled import min_stable_b_c
@@ -111,7 +105,7 @@ def _true_loop_b_c(m, b, T, K_p, K_i, m_c):
 def default_coupling(s: Scenario) -> dict:
     """The window's default coupling for the display of ``s`` (see the module docstring)."""
     if s.display == "impedance":
-        return {"k_c": None, "b_c": None}
+        return bound_coupling("impedance")
     return {"b_c": _true_loop_b_c(s.m, s.b, s.T, s.K_p, s.K_i, s.m_c), "m_c": s.m_c}
 
 
@@ -194,7 +188,7 @@ class _Toy:
         elif kind == "motion":
             px, py = action[1:]
             if px < P.SCENE[2] and py < P.SCENE[3]:  # over a panel the hand stays where it is
-                self.target = _clamp_to_room(*to_metres(px, py))
+                self.target = clamp_to_room(*to_metres(px, py))
         elif kind == "click":
             self.click(action[1:])
         elif kind == "key":
@@ -236,7 +230,7 @@ class _Toy:
         elif ch == "d":
             new = "admittance" if s.display == "impedance" else "impedance"
             c = self.couplings[new] or (
-                {"k_c": None, "b_c": None}
+                bound_coupling(new)
                 if new == "impedance"
                 else default_coupling(replace(s, display=new, b_c=1.0))
             )
@@ -247,10 +241,7 @@ class _Toy:
         elif ch == "e":
             self.set(environment="penalty" if s.environment == "rigid" else "rigid")
         elif ch == "b":
-            if s.display == "impedance":
-                self.set(k_c=None, b_c=None)
-            else:
-                self.set(b_c=None, m_c=math.inf)
+            self.set(**bound_coupling(s.display))
         elif ch == "n":
             self.set(**default_coupling(s))
         elif ch == "r":
@@ -271,15 +262,10 @@ class _Toy:
         if n == 0:
             return
         x0, y0 = self.hand
-        dx, dy = self.target[0] - x0, self.target[1] - y0
-        d = math.hypot(dx, dy)
-        lim = hand_speed * n * T
-        if d > lim:
-            dx, dy = dx * lim / d, dy * lim / d
-        f = np.linspace(0.0, 1.0, n + 1)
+        xs, ys, (dx, dy) = hand_step(self.hand, self.target, n, T, hand_speed)
         rec = []
         t0 = self.engine.t
-        self.engine.advance((x0 + f * dx).tolist(), (y0 + f * dy).tolist(), record=rec)
+        self.engine.advance(xs, ys, record=rec)
         self.hand = (x0 + dx, y0 + dy)
         if not rec:
             return
