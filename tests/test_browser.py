@@ -17,7 +17,9 @@ reader's offline laptop.  For every page it asserts:
 * every internal link resolves: the target file exists and, when the link has
   a ``#fragment``, the target page has an element with that id;
 * one full-page screenshot per page is saved in ``_build/screenshots/``
-  (and one at a phone's width, 390 px, in ``_build/screenshots/390/``).
+  (and one at a phone's width, 390 px, in ``_build/screenshots/390/``), as JPEG: for a
+  person to look at, and about twice as fast to encode as PNG for the long pages (of a page
+  taller than JPEG's 65,535 px, the API page, its first screen).
 
 And, as a reader sees the page (issue 16):
 
@@ -230,6 +232,13 @@ async () => {
 """
 
 
+def _screenshot(page, path):
+    """A JPEG of the whole page, or of its first screen when the page is taller than JPEG's
+    65,535 px (the API page): for a person to look at."""
+    tall = page.evaluate("document.documentElement.scrollHeight") > 65_000
+    page.screenshot(path=str(path), full_page=not tall, type="jpeg", quality=80)
+
+
 @pytest.fixture(scope="module")
 def walk():
     """Serve the build, open every page once, and return ``{page: report}``."""
@@ -286,16 +295,12 @@ def walk():
                 else:
                     page.goto(base + name, wait_until="load")
                 report = page.evaluate(_INSPECT)
-                page.screenshot(
-                    path=str(SHOTS / (name.replace("/", "__")[:-5] + ".png")), full_page=True
-                )
+                shot = name.replace("/", "__")[:-5] + ".jpg"
+                _screenshot(page, SHOTS / shot)
                 page.set_viewport_size({"width": NARROW, "height": 844})
                 page.wait_for_timeout(100)
                 report["narrow"] = page.evaluate("window.__twoportLayout()")
-                page.screenshot(
-                    path=str(SHOTS / str(NARROW) / (name.replace("/", "__")[:-5] + ".png")),
-                    full_page=True,
-                )
+                _screenshot(page, SHOTS / str(NARROW) / shot)
                 report.update(failed=failed, outside=outside, bad_status=bad_status, url=page.url)
                 reports[name] = report
                 page.close()
@@ -390,9 +395,10 @@ def test_every_internal_link_resolves(walk, name):
 
 
 def test_one_screenshot_per_page(walk):
-    shots = sorted(SHOTS.glob("*.png"))
-    assert len(shots) == len(PAGES)
-    assert all(p.stat().st_size > 5_000 for p in shots)  # a rendered page, not a blank
+    shots = sorted(SHOTS.glob("*.jpg"))
+    narrow = sorted((SHOTS / str(NARROW)).glob("*.jpg"))
+    assert len(shots) == len(PAGES) == len(narrow)
+    assert all(p.stat().st_size > 5_000 for p in shots + narrow)  # a rendered page, not a blank
 
 
 # ------------------------------------------------------------------ what a reader sees
