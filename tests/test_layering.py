@@ -67,6 +67,7 @@ ORDER = [
     "figures",
     # the toy: scene -> the one engine -> verdicts -> runs -> the 1-D analysis -> plots, window
     "toy.scene",
+    "toy.chipmunk",
     "toy.engine",
     "toy.verdict",
     "toy.trace",

@@ -25,14 +25,9 @@ per sample period, so the device behaves like the continuous one)
       acceleration ``space.gravity = -F_d/M`` (the device is the only dynamic
       body; pymunk does not reset it between substeps).  The substeps call
       pymunk's ``cpSpaceStep`` directly (the space has no callbacks or
-      add/remove queues for :meth:`pymunk.Space.step` to service).  Every
-      per-period call into pymunk (the device's position and velocity, the
-      held force, the hand, the walls' queries) goes the same way, straight
-      to chipmunk through pymunk's cffi module ``pymunk._chipmunk``: the same
-      C functions pymunk's properties and queries call, without the Python
-      objects (``Vec2d``, query-info tuples, shape look-ups) they build, which
-      cost several times the C call at this size.  The numbers are the same
-      bit for bit.
+      add/remove queues for :meth:`pymunk.Space.step` to service), and every
+      per-period call into pymunk goes straight to chipmunk
+      (:mod:`twoport.toy.chipmunk`), the same numbers bit for bit.
 
     pymunk's step is semi-implicit Euler: positions first, then the grip's
     spring impulse, then the velocity damping, then the held force.  Two
@@ -124,54 +119,14 @@ from __future__ import annotations
 
 import math
 
-from .scene import PROXY_RADIUS, V_MAX, Scenario, _walls_space
+from .chipmunk import c_api
+from .scene import PROXY_RADIUS, V_MAX, Scenario, _walls_space, grip_force
 
-__all__ = ["Engine", "grip_force"]
+__all__ = ["Engine"]
 
 _EPS = 1e-7  # the god-object proxy stops this far (m) before a wall
 _CLEAR_MAX = 0.01  # clearance (m) looked for around the proxy; beyond it no query is needed
 _QUERY_LEN = 1e-3  # shortest swept-disc query (m)
-_CFFI = None  # (ffi, lib, the point query's callback), made on first use
-
-
-def _cffi():
-    """pymunk's cffi module and a point-query callback that appends ``(q, gradient)``.
-
-    The callback is chipmunk's ``cpSpacePointQueryFunc``, called by
-    ``cpSpacePointQuery`` for each wall within reach in the order
-    :meth:`pymunk.Space.point_query` reports them (``q = PROXY_RADIUS -
-    distance`` is the proxy's penetration); its ``data`` is a handle to the
-    caller's list, so engines in different threads do not share one.
-    """
-    global _CFFI
-    if _CFFI is None:
-        from pymunk._chipmunk import ffi, lib
-
-        @ffi.callback("cpSpacePointQueryFunc")
-        def hits(shape, point, distance, gradient, data):
-            ffi.from_handle(data).append((PROXY_RADIUS - distance, gradient.x, gradient.y))
-
-        _CFFI = ffi, lib, hits
-    return _CFFI
-
-
-def grip_force(k_h, b_h, dx, dy, dvx, dvy):
-    """The grip's force (N) on the device, as pymunk's :class:`~pymunk.DampedSpring` of rest length
-    0 applies it.
-
-    ``(dx, dy)``: hand minus device position (m); ``(dvx, dvy)``: hand minus
-    device velocity (m/s).  The spring ``k_h (dx, dy)``, plus the damper
-    ``b_h`` on the relative velocity along the line hand-device.
-    """
-    gx, gy = k_h * dx, k_h * dy
-    if b_h > 0.0:
-        L = math.hypot(dx, dy)
-        if L > 0.0:
-            nx, ny = dx / L, dy / L
-            vr = dvx * nx + dvy * ny
-            gx += b_h * vr * nx
-            gy += b_h * vr * ny
-    return gx, gy
 
 
 class Engine:
@@ -204,7 +159,7 @@ class Engine:
         self.space.step(0.0)
         # chipmunk's own functions (module docstring): cpSpaceStep without Space.step's Python
         # bookkeeping (add/remove queues, post-step callbacks, none of which this space uses)
-        ffi, lib, self._hits_cb = _cffi()
+        ffi, lib, self._hits_cb = c_api()
         self._ffi, self._lib = ffi, lib
         self._cstep, self._cspace = lib.cpSpaceStep, self.space._space
         self._cdevice, self._chand = self.device._body, self.hand._body

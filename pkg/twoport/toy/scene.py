@@ -40,6 +40,7 @@ __all__ = [
     "clamp_to_room",
     "bound_coupling",
     "hand_step",
+    "grip_force",
     "GRIPS",
     "MAX_SUBSTEPS",
     "MAX_PERIODS",
@@ -91,6 +92,25 @@ def bound_coupling(display):
     if display == "admittance":
         return {"b_c": None, "m_c": math.inf}
     raise ValueError(f"display must be 'impedance' or 'admittance', got {display!r}")
+
+
+def grip_force(k_h, b_h, dx, dy, dvx, dvy):
+    """The grip's force (N) on the device, as pymunk's :class:`~pymunk.DampedSpring` of rest length
+    0 applies it.
+
+    ``(dx, dy)``: hand minus device position (m); ``(dvx, dvy)``: hand minus
+    device velocity (m/s).  The spring ``k_h (dx, dy)``, plus the damper
+    ``b_h`` on the relative velocity along the line hand-device.
+    """
+    gx, gy = k_h * dx, k_h * dy
+    if b_h > 0.0:
+        L = math.hypot(dx, dy)
+        if L > 0.0:
+            nx, ny = dx / L, dy / L
+            vr = dvx * nx + dvy * ny
+            gx += b_h * vr * nx
+            gy += b_h * vr * ny
+    return gx, gy
 
 
 def hand_step(hand, target, n, T, speed):
