@@ -122,7 +122,9 @@ function render({ model, el }) {
     raf = requestAnimationFrame(tick);
     if (!running) { last = now; return; }
     if (waiting && now - sentAt < 1000) return;
-    const dt = Math.min((now - last) / 1000, 0.1);
+    // rAF's time stamp is the frame's start, which may precede the performance.now() of the first
+    // `last`: never a negative frame
+    const dt = Math.max(0, Math.min((now - last) / 1000, 0.1));
     last = now; sentAt = now; waiting = true;
     model.send({ type: "frame", pointer, dt });
   });
