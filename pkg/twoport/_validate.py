@@ -44,11 +44,8 @@ Immittance entries
 
 from __future__ import annotations
 
-import functools
-import inspect
 import math
 import numbers
-from typing import Callable, ParamSpec, TypeVar
 
 import numpy as np
 
@@ -74,7 +71,6 @@ __all__ = [
     "finite_result",
     "PARAMETERS",
     "parameters",
-    "same_arguments_as",
 ]
 
 #: Smallest nonzero magnitude of a physical parameter (SI units).
@@ -315,45 +311,3 @@ def parameters(**values) -> tuple:
     that takes ``m``, ``b``, ``T``... checks each the same way, with the same message.
     """
     return tuple(PARAMETERS[name][0](name, x, PARAMETERS[name][1]) for name, x in values.items())
-
-
-_P = ParamSpec("_P")
-_R = TypeVar("_R")
-
-
-def same_arguments_as(
-    partner: Callable[_P, object],
-) -> Callable[[Callable[[inspect.BoundArguments], _R]], Callable[_P, _R]]:
-    """Decorator of a twin: a function that takes exactly the arguments of ``partner`` (the same
-    call, another answer, e.g. the poles of a closed-loop matrix), so that the signature, its
-    defaults and their checks stand once and the two cannot drift apart.
-
-    The twin's body receives the call bound to ``partner``'s signature with the defaults applied
-    (an :class:`inspect.BoundArguments`: ``.args`` and ``.kwargs`` to pass the call on,
-    ``.arguments`` by name); a call that does not fit raises the TypeError any call would.
-    ``help()``, the API page, :func:`inspect.signature` and type checkers (``ParamSpec``) show
-    ``partner``'s parameters with the twin's own return type.
-    """
-    signature = inspect.signature(partner, eval_str=True)
-
-    def decorate(twin):
-        returns = inspect.signature(twin, eval_str=True).return_annotation
-        own = signature.replace(return_annotation=returns)
-
-        def call(*args, **kwargs):
-            try:
-                bound = own.bind(*args, **kwargs)
-            except TypeError as e:
-                raise TypeError(f"{twin.__name__}() {e}") from None
-            bound.apply_defaults()
-            return twin(bound)
-
-        functools.update_wrapper(call, twin)
-        del call.__wrapped__  # the signature is partner's, not the body's
-        call.__signature__ = own
-        call.__annotations__ = {
-            name: q.annotation for name, q in own.parameters.items() if q.annotation is not q.empty
-        } | {"return": returns}
-        return call
-
-    return decorate

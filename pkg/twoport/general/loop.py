@@ -230,11 +230,13 @@ class LoopPoles:
     stable: bool
 
 
-@v.same_arguments_as(closed_loop_matrix)
-def closed_loop_poles(call) -> LoopPoles:
+def closed_loop_poles(
+    device: Device, T: float, k_c: float, b_c: float, human: Human = Human(),
+    env: Environment = Environment.rigid(), delay: int = 0, velocity: str = "ideal",
+) -> LoopPoles:
     """The poles of :func:`closed_loop_matrix`, called with the same arguments (see
     :class:`LoopPoles`)."""
-    Phi, _, _ = closed_loop_matrix(*call.args, **call.kwargs)
+    Phi, _, _ = closed_loop_matrix(device, T, k_c, b_c, human, env, delay, velocity)
     r, neq, lam = _radius(Phi)
     return LoopPoles(np.sort_complex(lam), int(neq), float(r), bool(r < 1.0))
 

@@ -296,8 +296,10 @@ def _result(iface, human, x, vel, F_h, F_d, v_e, D, E_act, XC, fine, h):
     )
 
 
-@check.same_arguments_as(simulate_loop)
-def simulate_loop_per_sample(call) -> SimResult:
+def simulate_loop_per_sample(
+    iface, human: Human, env: Environment, duration: float, x0: float = 0.0, v0: float = 0.0,
+    delay: int = 0, substeps: int = 1, xc0=None, F_prev0: float = 0.0,
+) -> SimResult:
     """:func:`simulate_loop` one sample at a time: the reference of the fast path.
 
     The controller's difference equations (:func:`~twoport.sampled.controllers.step`)
@@ -306,8 +308,9 @@ def simulate_loop_per_sample(call) -> SimResult:
     program runs it, with nothing derived.  Same arguments (checked by the
     same :func:`_setup`) and result.
     """
-    iface, human, env = (call.arguments[name] for name in ("iface", "human", "env"))
-    delay, x0, v0, F_prev0, substeps, nsteps, xc, h, plant = _setup(**call.arguments)
+    delay, x0, v0, F_prev0, substeps, nsteps, xc, h, plant = _setup(
+        iface, human, env, duration, x0, v0, delay, substeps, xc0, F_prev0
+    )
     Ad, Bd, Cy, Dy, M = plant
     Bt = iface.b + human.b_h
     Wv = _velocity_gram(iface.m, iface.b, human, h)
