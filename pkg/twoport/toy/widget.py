@@ -183,8 +183,8 @@ class ToySession:
 
     def _penetration(self, xd, yd):
         """How far (m) the device's disc (the proxy's radius, at the device) is inside a wall."""
-        q = self.engine.walls.point_query_nearest((xd, yd), 2 * PROXY_RADIUS, self.engine.filter)
-        return max(PROXY_RADIUS - q.distance, 0.0) if q is not None else 0.0
+        d = self.engine.nearest_wall(xd, yd, 2 * PROXY_RADIUS)  # the window's query, in C
+        return max(PROXY_RADIUS - d, 0.0) if d is not None else 0.0
 
     # -- messages -----------------------------------------------------------------------------
     def handle(self, content) -> dict:
