@@ -17,7 +17,7 @@ LIBRARY  := $(shell find pkg/twoport -name '*.py' -o -name '*.json')
 # The stored atlas of the true sampled-data loop (twoport.atlas), drawn by `make figures`.
 ATLAS    := figures/atlas_impedance.npz
 
-.PHONY: book book-clean check-book test figures atlas benchmarks benchmarks-book benchmarks-speed clean venv
+.PHONY: book book-clean check-book screenshots test figures atlas benchmarks benchmarks-book benchmarks-speed clean venv
 
 venv: $(STAMP)
 
@@ -62,11 +62,19 @@ book-clean: $(STAMP)
 	$(MAKE) book
 
 # Every test marked built_book: the built book in headless Chromium, offline
-# (tests/test_browser.py, tests/test_browser_toy.py), the checks of the built HTML
-# (tests/test_built_book.py) and of the API page (tests/test_api_page.py).  Needs /usr/bin/chromium
-# (Debian's chromium package: .ci/run installs it).
+# (tests/test_browser.py, tests/test_browser_toy.py, tests/test_browser_toy_widget.py), the checks
+# of the built HTML (tests/test_built_book.py) and of the API page (tests/test_api_page.py).  Needs
+# /usr/bin/chromium (Debian's chromium package: .ci/run installs it).  Only these files are
+# collected (tests/test_book_sources.py checks that no other file has a built_book test).
+BUILT_BOOK_TESTS := tests/test_browser.py tests/test_browser_toy.py tests/test_browser_toy_widget.py \
+                    tests/test_built_book.py tests/test_api_page.py
 check-book: book
-	TWOPORT_REQUIRE_BOOK=1 $(BIN)/python -m pytest -p no:xdist -m built_book tests
+	TWOPORT_REQUIRE_BOOK=1 $(BIN)/python -m pytest -p no:xdist -m built_book $(BUILT_BOOK_TESTS)
+
+# check-book, and a JPEG of every page at 1280 and 390 px in _build/screenshots/ (for a person to
+# look at: CI does not take them, they cost about as much as the rest of the walk).
+screenshots: book
+	TWOPORT_SCREENSHOTS=1 TWOPORT_REQUIRE_BOOK=1 $(BIN)/python -m pytest -p no:xdist -m built_book $(BUILT_BOOK_TESTS)
 
 # The linter (ruff, configured in pyproject.toml), then everything but the built-book checks:
 # library, CLI, figures, notebooks (nbval),

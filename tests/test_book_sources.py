@@ -133,3 +133,52 @@ def test_every_test_the_book_cites_exists(page, file, name):
     assert re.search(rf"^def {name}\(", source.read_text(encoding="utf-8"), re.M), (
         f"{page} cites {file}::{name}, which is not a test function there"
     )
+
+
+# ------------------------------------------------------- what make check-book runs
+
+
+def test_check_book_collects_every_built_book_test_file():
+    """``make check-book`` collects only the files listed in the Makefile's ``BUILT_BOOK_TESTS``
+    (collecting the whole suite to deselect it costs seconds): every test file that uses the
+    ``built_book`` marker must be listed, and every listed file must use it."""
+    make = (ROOT / "Makefile").read_text(encoding="utf-8").replace("\\\n", " ")
+    listed = set(re.search(r"^BUILT_BOOK_TESTS\s*:=(.*)$", make, flags=re.M).group(1).split())
+    marked = {
+        f"tests/{p.name}"
+        for p in sorted((ROOT / "tests").glob("test_*.py"))
+        if re.search(r"\bpytest\.mark\.built_book\b", p.read_text(encoding="utf-8"))
+    }
+    assert marked and listed == marked
+    assert "$(BUILT_BOOK_TESTS)" in make.split("\ncheck-book:")[1].split("\n\n")[0]
+
+
+def _parallel_execution():
+    sys.path.insert(0, str(BOOK / "_ext"))
+    try:
+        import parallel_execution
+    finally:
+        sys.path.pop(0)
+    return parallel_execution
+
+
+def test_notebooks_are_scheduled_by_their_stored_cell_timings(tmp_path):
+    """The book's parallel execution starts the longest notebook first, its length the sum of the
+    cell timings nbclient stored (``shell.execute_reply - iopub.execute_input``); a notebook
+    without timings counts as longest."""
+    stored_seconds = _parallel_execution().stored_seconds
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_markdown_cell("text"), nbformat.v4.new_code_cell("1"),
+                nbformat.v4.new_code_cell("2"), nbformat.v4.new_code_cell("3")]
+    nb.cells[1].metadata["execution"] = {"iopub.execute_input": "2026-12-16T21:04:42.250000Z",
+                                         "shell.execute_reply": "2026-12-16T21:04:43.500000Z"}
+    nb.cells[2].metadata["execution"] = {"iopub.execute_input": "2026-12-16T21:04:59.000000Z",
+                                         "shell.execute_reply": "2026-12-16T21:05:01.125000Z"}
+    path = tmp_path / "timed.ipynb"
+    nbformat.write(nb, path)
+    assert stored_seconds(path) == pytest.approx(1.25 + 2.125, abs=1e-9)
+    untimed = tmp_path / "untimed.ipynb"
+    nbformat.write(nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell("1")]), untimed)
+    assert stored_seconds(untimed) == float("inf")
+    for path in NOTEBOOKS:  # every chapter has been timed
+        assert 0 < stored_seconds(path) < 600, path.name

@@ -16,10 +16,12 @@ reader's offline laptop.  For every page it asserts:
 * no Python traceback, error or stderr output is shown;
 * every internal link resolves: the target file exists and, when the link has
   a ``#fragment``, the target page has an element with that id;
-* one full-page screenshot per page is saved in ``_build/screenshots/``
-  (and one at a phone's width, 390 px, in ``_build/screenshots/390/``), as JPEG: for a
-  person to look at, and about twice as fast to encode as PNG for the long pages (of a page
-  taller than JPEG's 65,535 px, the API page, its first screen).
+* with ``TWOPORT_SCREENSHOTS=1`` (``make screenshots``), one full-page screenshot per page is
+  saved in ``_build/screenshots/`` (and one at a phone's width, 390 px, in
+  ``_build/screenshots/390/``), as JPEG: for a person to look at, and about twice as fast to
+  encode as PNG for the long pages (of a page taller than JPEG's 65,535 px, the API page, its
+  first screen).  They check nothing and cost as much as the rest of the walk, so CI's
+  ``make check-book`` does not take them.
 
 And, as a reader sees the page (issue 16):
 
@@ -44,6 +46,7 @@ from __future__ import annotations
 
 import functools
 import http.server
+import os
 import re
 import shutil
 import threading
@@ -56,6 +59,8 @@ from _browser import CHROMIUM, CHROMIUM_ARGS, HTML, QuietHandler, skip_unless_re
 
 ROOT = Path(__file__).resolve().parents[1]
 SHOTS = ROOT / "_build" / "screenshots"
+#: Whether the walk saves its screenshots (``make screenshots``).
+TAKE_SHOTS = os.environ.get("TWOPORT_SCREENSHOTS") == "1"
 
 
 #: How long MathJax may take to typeset one page (ms).
@@ -235,6 +240,8 @@ async () => {
 def _screenshot(page, path):
     """A JPEG of the whole page, or of its first screen when the page is taller than JPEG's
     65,535 px (the API page): for a person to look at."""
+    if not TAKE_SHOTS:
+        return
     tall = page.evaluate("document.documentElement.scrollHeight") > 65_000
     page.screenshot(path=str(path), full_page=not tall, type="jpeg", quality=80)
 
@@ -395,6 +402,8 @@ def test_every_internal_link_resolves(walk, name):
 
 
 def test_one_screenshot_per_page(walk):
+    if not TAKE_SHOTS:
+        pytest.skip("screenshots are taken by `make screenshots` (TWOPORT_SCREENSHOTS=1)")
     shots = sorted(SHOTS.glob("*.jpg"))
     narrow = sorted((SHOTS / str(NARROW)).glob("*.jpg"))
     assert len(shots) == len(PAGES) == len(narrow)

@@ -41,11 +41,52 @@ IMP = tp.defaults.IMPEDANCE
 ADM = tp.defaults.ADMITTANCE
 
 
+#: The toy chapter's files, which the CLI writes after the ten (twoport.toy.figure_files).
+TOY_NAMES = ["toy_push.gif", "toy_window.png"]
+OLD = 1_000_000_000  # an mtime in 2001: any rewrite moves it to now
+
+
 @pytest.fixture(scope="module")
 def generated(tmp_path_factory):
-    """All figures written once by write_all (shared by the tests below)."""
+    """Every figure rendered once, by ``python -m twoport figures --out DIR`` in a process of its
+    own, over a copy of the committed files whose mtimes are set to 2001 and one of which is
+    stale (other bytes).  Shared by the tests below: a full render costs seconds.
+
+    Returns ``(DIR, the process, the stale file)``.
+    """
+    import os
+    import shutil
+    import subprocess
+    import sys
+
     out = tmp_path_factory.mktemp("figs")
-    return out, figures.write_all(out)
+    for name in EXPECTED_NAMES + TOY_NAMES:
+        shutil.copy(COMMITTED / name, out / name)
+        os.utime(out / name, (OLD, OLD))
+    stale = out / EXPECTED_NAMES[3]
+    stale.write_bytes(b"not a figure")
+    os.utime(stale, (OLD, OLD))
+    p = subprocess.run(
+        [sys.executable, "-m", "twoport", "figures", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=dict(os.environ, MPLBACKEND="Agg"),
+    )
+    return out, p, stale
+
+
+def _written(generated):
+    """The files the CLI says it wrote, from its one line of strict JSON ``{"written": [...]}``."""
+    import json
+
+    _, p, _ = generated
+    assert p.returncode == 0 and p.stderr == "", p.stderr
+    lines = p.stdout.strip().splitlines()
+    assert len(lines) == 1, p.stdout
+    result = json.loads(lines[0], parse_constant=lambda c: pytest.fail(f"JSON constant {c}"))
+    assert set(result) == {"written"}
+    return [Path(w) for w in result["written"]]
 
 
 def _line(fig, gid, axis=None):
@@ -59,16 +100,21 @@ def _line(fig, gid, axis=None):
 # ------------------------------------------------------------ files written
 
 
-def test_write_all_returns_exactly_the_ten_files(generated):
-    out, paths = generated
-    assert [p.name for p in paths] == EXPECTED_NAMES
-    assert all(Path(p).parent == out for p in paths)
-    assert sorted(q.name for q in out.iterdir()) == sorted(EXPECTED_NAMES)
-    for p in paths:
-        data = Path(p).read_bytes()
+def test_write_all_writes_exactly_the_ten_files_then_the_toys(generated):
+    """The CLI lists ``write_all``'s ten files in order, then the toy chapter's two, all in DIR;
+    each a PNG (the toy's animation a GIF) of a plausible size, without a Software chunk."""
+    out = generated[0]
+    written = _written(generated)
+    assert [w.name for w in written] == EXPECTED_NAMES + TOY_NAMES
+    assert all(w.parent == out for w in written)
+    assert sorted(q.name for q in out.iterdir()) == sorted(EXPECTED_NAMES + TOY_NAMES)
+    for p in written[:10]:
+        data = p.read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n", p
         assert 5_000 < len(data) < 300_000, (p, len(data))
         assert b"Software" not in data, f"{p} carries a Software metadata chunk"
+    assert written[-2].read_bytes()[:6] == b"GIF89a"
+    assert written[-1].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def _image_difference(expected: Path, actual: Path):
@@ -95,7 +141,8 @@ def _image_difference(expected: Path, actual: Path):
 
 @pytest.mark.parametrize("name", EXPECTED_NAMES)
 def test_regression_against_committed_png(generated, name):
-    out, _ = generated
+    out = generated[0]
+    _written(generated)
     expected = COMMITTED / name
     if not expected.exists():
         pytest.fail(f"{expected} is missing: run `make figures` and commit the result")
@@ -123,56 +170,18 @@ def test_regression_catches_a_4x4_patch(tmp_path):
     assert diff is not None and diff.startswith("patched.png: ") and " pixels differ" in diff
 
 
-def test_the_cli_rewrites_only_changed_files_with_identical_bytes(generated, tmp_path):
-    """``python -m twoport figures --out DIR`` (a process of its own) over a copy of the first run:
-
-    - it prints one line of strict JSON, ``{"written": [...]}``: the ten figures, then the toy
-      chapter's (twoport.toy.figure_files), all inside DIR;
-    - a second run gives the same bytes (determinism across processes);
-    - a file whose bytes would not change keeps its mtime (Sphinx then does not re-read the
-      pages that show it); a file with other bytes is rewritten.
-
-    One render for all three checks: each full render of the figures costs seconds.
-    """
-    import json
-    import os
-    import shutil
-    import subprocess
-    import sys
-
-    out, first = generated
-    again = tmp_path / "again"
-    shutil.copytree(out, again)
-    old = 1_000_000_000  # 2001: any rewrite would move the mtime to now
-    for p in again.iterdir():
-        os.utime(p, (old, old))
-    stale = again / EXPECTED_NAMES[3]
-    stale.write_bytes(b"not a figure")
-    os.utime(stale, (old, old))
-
-    p = subprocess.run(
-        [sys.executable, "-m", "twoport", "figures", "--out", str(again)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env=dict(os.environ, MPLBACKEND="Agg"),
-    )
-    assert p.returncode == 0 and p.stderr == "", p.stderr
-    lines = p.stdout.strip().splitlines()
-    assert len(lines) == 1, p.stdout
-    result = json.loads(lines[0], parse_constant=lambda c: pytest.fail(f"JSON constant {c}"))
-    assert set(result) == {"written"}
-    written = [Path(w) for w in result["written"]]
-    assert [w.name for w in written] == EXPECTED_NAMES + ["toy_push.gif", "toy_window.png"]
-    assert all(w.parent == again for w in written)
-    for a, w in zip(first, written):
-        assert Path(a).read_bytes() == w.read_bytes(), w.name
+def test_the_cli_rewrites_only_changed_files_with_identical_bytes(generated):
+    """Over the copy of the committed files, the render in a process of its own gives the
+    committed bytes (determinism across processes and machines: the committed files were made
+    by another run), so a file whose bytes would not change keeps its mtime (Sphinx then does
+    not re-read the pages that show it); the stale file, with other bytes, is rewritten."""
+    _, _, stale = generated
+    for w in _written(generated):
+        assert w.read_bytes() == (COMMITTED / w.name).read_bytes(), w.name
         if w == stale:
-            assert w.stat().st_mtime > old
+            assert w.stat().st_mtime > OLD
         else:
-            assert w.stat().st_mtime == old, w
-    assert written[-2].read_bytes()[:6] == b"GIF89a"
-    assert written[-1].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+            assert w.stat().st_mtime == OLD, w
 
 
 def test_style_is_restored_after_building():

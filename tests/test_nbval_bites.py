@@ -47,11 +47,12 @@ def _is_checked(cell) -> bool:
                                          or cell.source.lstrip().splitlines()[:1] == [MARK])
 
 
-def _change_one_digit(nb) -> str:
+def _change_one_digit(nb) -> tuple[str, int]:
     """Change the first digit of the first stream output of a checked cell, in place.
 
-    Returns a description of the change.  The digit is taken from text that
-    the sanitizers in tests/sanitize.cfg leave alone (not a hex address).
+    Returns a description of the change and the index of its cell.  The digit is
+    taken from text that the sanitizers in tests/sanitize.cfg leave alone (not a
+    hex address).
     """
     for index, cell in enumerate(nb.cells):
         if not _is_checked(cell):
@@ -66,7 +67,7 @@ def _change_one_digit(nb) -> str:
                 new_digit = str((int(m.group()) + 1) % 10)
                 out["text"] = text[: m.start()] + new_digit + text[m.end() :]
                 line = out["text"].splitlines()[text.count("\n", 0, m.start())]
-                return f"cell {index}: {m.group()} -> {new_digit} in line {line!r}"
+                return f"cell {index}: {m.group()} -> {new_digit} in line {line!r}", index
     raise AssertionError("no digit found in the stdout of any checked cell")
 
 
@@ -120,14 +121,18 @@ def _copy(src: Path, tmp_path: Path, nb=None, name: str | None = None) -> Path:
 def bite_run(tmp_path_factory):
     """One nbval process over two copies of each bite chapter: ``<name>.ipynb`` unmodified and
     ``<name>_bitten.ipynb`` with one stored digit changed (one kernel start and one pytest start
-    fewer than two separate runs).  Returns (process, {chapter: description of the change})."""
+    fewer than two separate runs).  Both copies end with the cell whose digit changed: the
+    cells after it cannot change the verdict, and the suite runs the whole chapter anyway.
+    Returns (process, {chapter: description of the change})."""
     tmp_path = tmp_path_factory.mktemp("bites")
     changes, paths = {}, []
     for chapter in BITE_CHAPTERS:
         assert chapter.exists(), f"{chapter} is missing"
-        paths.append(_copy(chapter, tmp_path))
         nb = _read(chapter)
-        changes[chapter] = _change_one_digit(nb)
+        changes[chapter], index = _change_one_digit(nb)
+        same = _read(chapter)
+        same.cells, nb.cells = same.cells[: index + 1], nb.cells[: index + 1]
+        paths.append(_copy(chapter, tmp_path, same))
         paths.append(_copy(chapter, tmp_path, nb, name=f"{chapter.stem}_bitten.ipynb"))
     return _run_nbval(paths, tmp_path), changes
 

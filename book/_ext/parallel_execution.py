@@ -5,23 +5,63 @@ when Sphinx reads it, one after another.  This extension runs first: on
 ``env-before-read-docs`` it takes the notebooks Sphinx is about to read, adds
 them to the same jupyter-cache project myst-nb uses (``_build/.jupyter_cache``)
 and executes those whose cached outputs are missing or stale with
-jupyter-cache's ``local-parallel`` executor (one process per core, each in the
-notebook's own folder, as myst-nb's local execution).  myst-nb then finds every
+jupyter-cache's local parallel worker (one process per core, each in the
+notebook's own folder, as myst-nb's local execution), longest first.  myst-nb then finds every
 notebook in the cache and only merges its outputs, so the semantics of
 ``execute_notebooks: cache`` are unchanged: the cache is keyed on the code
 cells, a notebook whose code did not change is not executed again, and a
 failing notebook still fails the build (myst-nb re-executes it itself and
 raises, with its traceback, as ``nb_execution_raise_on_error`` asks).
+
+The order matters on few cores: jupyter-cache's own ``local-parallel`` executor hands the
+notebooks to ``Pool.map`` in pairs, in name order, so the longest chapter could start last.
+Here each notebook is one task (``imap_unordered``, ``chunksize=1``), the longest first
+(longest-processing-time scheduling), its length read from the cell timings nbclient stored
+in the committed notebook (a notebook without them counts as longest: it has never been timed).
 """
 from __future__ import annotations
 
+import json
 import logging as std_logging
+import math
+import multiprocessing
+import os
 import time
+from datetime import datetime
 from pathlib import Path
 
 from sphinx.util import logging
 
 LOGGER = logging.getLogger(__name__)
+
+
+def stored_seconds(path) -> float:
+    """The execution time of a notebook as its stored cell timings say (``inf`` without them).
+
+    The sum over code cells of ``shell.execute_reply - iopub.execute_input``, the timestamps
+    nbclient records in each cell's ``metadata.execution``: the kernel's start is left out, which
+    is about the same for every notebook.
+    """
+    total, timed = 0.0, False
+    keys = ("iopub.execute_input", "shell.execute_reply")
+    for cell in json.loads(Path(path).read_text(encoding="utf-8")).get("cells", []):
+        t = cell.get("metadata", {}).get("execution", {})
+        if cell.get("cell_type") == "code" and all(k in t for k in keys):
+            start, end = (datetime.fromisoformat(t[k].replace("Z", "+00:00")) for k in keys)
+            total += (end - start).total_seconds()
+            timed = True
+    return total if timed else math.inf
+
+
+def _run_longest_first(cache, records, timeout, allow_errors):
+    """Execute and cache ``records`` on a pool of one process per core, the longest first; returns
+    the ``(status, uri)`` of each (0 cached, 1 excepted, 2 failed), as jupyter-cache's workers."""
+    from jupyter_cache.executors.basic import ExecutionWorkerLocalMProc, ProcessData
+
+    records = sorted(records, key=lambda r: stored_seconds(r.uri), reverse=True)
+    data = [ProcessData(r.pk, r.uri, cache, timeout, allow_errors) for r in records]
+    with multiprocessing.Pool(min(len(data), os.cpu_count() or 1)) as pool:
+        return list(pool.imap_unordered(ExecutionWorkerLocalMProc(), data, chunksize=1))
 
 
 def _pre_execute(app, env, docnames):
@@ -41,11 +81,12 @@ def _pre_execute(app, env, docnames):
     quiet = std_logging.getLogger("twoport.parallel_execution")
     quiet.setLevel(std_logging.WARNING)
     executor = load_executor("local-parallel", cache=cache, logger=quiet)
+    records = executor.get_records(filter_pks=pks, clear_tracebacks=True)  # missing or stale
     start = time.perf_counter()
-    result = executor.run_and_cache(filter_pks=pks, timeout=cfg.execution_timeout,
-                                    allow_errors=cfg.execution_allow_errors)
-    failed = len(result.excepted) + len(result.errored)
-    ran = len(result.succeeded) + failed
+    results = _run_longest_first(cache, records, cfg.execution_timeout,
+                                 cfg.execution_allow_errors) if records else []
+    ran = len(results)
+    failed = sum(1 for status, _ in results if status != 0)
     LOGGER.info(f"parallel execution: {ran} of {len(notebooks)} notebooks executed in "
                 f"{time.perf_counter() - start:.1f} s ({failed} failed)")
     # A failed notebook is left out of the cache: myst-nb executes it again while

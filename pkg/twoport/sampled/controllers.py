@@ -202,12 +202,16 @@ def linear_step(iface, env):
     Bc = np.zeros(batch + (n, 3))
     Cc, Ec = np.zeros(batch + (n,)), np.zeros(batch + (n,))
     Dc, Fe = np.zeros(batch + (3,)), np.zeros(batch + (3,))
+    # one coupling: the next state is (n,) and goes in as it is (np.moveaxis costs more than the
+    # step for these small arrays); a grid: (n, N), the grid axis moved first
+    put = (lambda xn: xn) if batch == () else (lambda xn: np.moveaxis(xn, 0, -1))
+    eye_n, eye_3, zeros_n, zeros_3 = np.eye(n), np.eye(3), np.zeros(n), np.zeros(3)
     for j in range(n):
-        xn, Cc[..., j], Ec[..., j] = step(iface, env, np.eye(n)[j], np.zeros(3))
-        Ac[..., :, j] = np.moveaxis(xn, 0, -1)
+        xn, Cc[..., j], Ec[..., j] = step(iface, env, eye_n[j], zeros_3)
+        Ac[..., :, j] = put(xn)
     for j in range(3):
-        xn, Dc[..., j], Fe[..., j] = step(iface, env, np.zeros(n), np.eye(3)[j])
-        Bc[..., :, j] = np.moveaxis(xn, 0, -1)
+        xn, Dc[..., j], Fe[..., j] = step(iface, env, zeros_n, eye_3[j])
+        Bc[..., :, j] = put(xn)
     return Ac, Bc, Cc, Dc, Ec, Fe
 
 

@@ -140,9 +140,13 @@ def metrics(Phi, scale, drop_x=None):
     lam = np.full((N, n), np.nan + 0j)
     if drop_x is None:
         drop_x = np.zeros(N, dtype=bool)
-    for sel, sub in ((~drop_x, slice(0, n)), (drop_x, slice(1, n))):
-        if np.any(sel):
-            lam[sel, sub] = np.linalg.eigvals(S[sel][:, sub, sub])
+    if N == 1:  # one termination (the worst-case search's many calls): no selection to make
+        sub = slice(1, n) if drop_x[0] else slice(0, n)
+        lam[:, sub] = np.linalg.eigvals(S[:, sub, sub])
+    else:
+        for sel, sub in ((~drop_x, slice(0, n)), (drop_x, slice(1, n))):
+            if np.any(sel):
+                lam[sel, sub] = np.linalg.eigvals(S[sel][:, sub, sub])
     valid = np.isfinite(lam)
     eq = valid & (np.abs(lam - 1.0) < _EQ_TOL)
     keep = valid & ~eq

@@ -45,12 +45,15 @@ def expm(X):
     A = A / (2.0**s)[:, None, None]
     term = A.copy()
     R = A.copy()
-    for k in range(2, 17):
-        term = term @ A / k
-        R = R + term
+    for k in range(2, 17):  # in place: the same operations, without a new array per step
+        np.matmul(term, A, out=term)  # numpy buffers an output that overlaps an input
+        term /= k
+        R += term
     for i in range(int(s.max()) if N else 0):
         sq = 2.0 * R + R @ R
-        R = np.where((i < s)[:, None, None], sq, R)
+        # one matrix (the closed loop of one termination, the worst-case search's many calls):
+        # every squaring applies, so no selection
+        R = sq if N == 1 else np.where((i < s)[:, None, None], sq, R)
     return (R + np.eye(n)).reshape(lead + (n, n))
 
 
