@@ -322,17 +322,49 @@ def _pytest_line():
     ]
 
 
-def row_book():
+def peer_checkout(rev, tmp):
+    """A clone of this repository at ``rev`` that runs in this checkout's venv: ``.venv`` a link
+    to ours, ``PYTHONPATH`` its own ``pkg`` (ahead of our editable install, in every kernel and
+    subprocess too), and the venv's stamp touched after the clone, so that the clone's make
+    does not rebuild it.  The same machine, packages and load, other code: the peer of rows 5
+    when ``--peer`` is given."""
+    clone = tmp / "peer"
+    subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
+    subprocess.run(["git", "checkout", "-q", rev], cwd=clone, check=True)
+    (clone / ".venv").symlink_to(ROOT / ".venv", target_is_directory=True)
+    os.utime(ROOT / ".venv" / ".installed")  # newer than the clone's requirements.txt
+    return clone, dict(os.environ, PYTHONPATH=str(clone / "pkg")), rev
+
+
+def _peer_run(target, peer):
+    """``make target`` in the peer checkout (run just before ours): ``([seconds], name)``, or
+    ``([], "")`` without a peer."""
+    if peer is None:
+        return [], ""
+    clone, env, rev = peer
+    dt_peer, proc = _run(["make", target], cwd=clone, env=env)
+    if proc.returncode != 0:
+        return [dt_peer], f"{rev}, FAILED (exit {proc.returncode})"
+    return [dt_peer], rev
+
+
+def _peer_note(dt, peer_times):
+    return f"; {dt / peer_times[0]:.2f}x the peer's time in the same run" if peer_times else ""
+
+
+def row_book(peer=None):
+    peer_times, peer_name = _peer_run("book-clean", peer)
     dt, proc = _run(["make", "book-clean"])
     ok = proc.returncode == 0
+    note = ("" if ok else f"FAILED (exit {proc.returncode})") + _peer_note(dt, peer_times)
     return Row(
         "clean book build (`make book-clean`)",
         [dt],
-        [],
-        "",
+        peer_times,
+        peer_name,
         "< 45 s on 2 cores",
         ok and dt < 45.0,
-        "" if ok else f"FAILED (exit {proc.returncode})",
+        note.lstrip("; "),
         unit="s",
     )
 
@@ -356,10 +388,19 @@ def _make_test(cwd):
     )
 
 
-def row_test():
+def row_test(peer=None):
+    peer_times, peer_name = _peer_run("test", peer)
     dt, note = _make_test(ROOT)
+    note += _peer_note(dt, peer_times)
     return Row(
-        "`make test`", [dt], [], "", "< 60 s", dt < 60.0 and "FAILED" not in note, note, unit="s"
+        "`make test`",
+        [dt],
+        peer_times,
+        peer_name,
+        "< 60 s",
+        dt < 60.0 and "FAILED" not in note,
+        note.lstrip("; "),
+        unit="s",
     )
 
 
@@ -456,6 +497,12 @@ def main(argv=None):
     ap.add_argument("--fast", action="store_true", help="skip the book, test and CI rows")
     ap.add_argument("--runs", type=int, default=9, help="repetitions of rows 1-4 (>= 7)")
     ap.add_argument("--markdown", help="also write the table to this file")
+    ap.add_argument(
+        "--peer",
+        metavar="REV",
+        help="also time make book-clean and make test of this commit, just before ours, in this "
+        "venv: the machine's speed drifts within a day, a ratio in the same run does not",
+    )
     args = ap.parse_args(argv)
     if args.runs < 7:
         ap.error(f"--runs must be >= 7, got {args.runs}")
@@ -469,7 +516,21 @@ def main(argv=None):
             flush=True,
         )
     if not args.fast:
-        for fn in (row_book, row_test, row_ci):
+        tmp = Path(tempfile.mkdtemp(prefix="twoport-peer-"))
+        try:
+            peer = peer_checkout(args.peer, tmp) if args.peer else None
+            if peer:
+                print(f"  peer: {args.peer} in {peer[0]}", flush=True)
+            for fn in (row_book, row_test):
+                rows.append(fn(peer))
+                print(
+                    f"  {rows[-1].what}: {rows[-1].ours[0]:.1f} s {rows[-1].note}: "
+                    f"{'met' if rows[-1].met else 'NOT MET'}",
+                    flush=True,
+                )
+        finally:
+            shutil.rmtree(tmp, ignore_errors=True)
+        for fn in (row_ci,):
             rows.append(fn())
             print(
                 f"  {rows[-1].what}: {rows[-1].ours[0]:.1f} s {rows[-1].note}: "
