@@ -1,6 +1,10 @@
 """The toy chapter's figure files (twoport.toy.figure_files), written by `twoport figures`:
-byte-stable (written twice, same bytes; an identical file is not rewritten) and equal to the
-committed figures/toy_push.gif and figures/toy_window.png."""
+byte-stable and equal to the committed figures/toy_push.gif and figures/toy_window.png.
+
+One render, over a copy of the committed files: the same bytes, so neither file is rewritten
+(its mtime stays).  The committed files were made by another process, at another time, so this
+is the determinism check too (tests/test_figures.py renders them once more, in the CLI's
+process)."""
 
 import json
 import os
@@ -18,23 +22,27 @@ from twoport.toy import figure_files as ff  # noqa: E402
 ROOT = Path(__file__).resolve().parents[1]
 
 
+OLD = 1_000_000_000  # an mtime in 2001: a rewrite moves it to now
+
+
 @pytest.fixture(scope="module")
 def written(tmp_path_factory):
+    """``write_toy_figures`` once, into a copy of the committed files with their mtimes in 2001."""
+    import shutil
+
     out = tmp_path_factory.mktemp("toyfigs")
+    for name in ff.FILENAMES:
+        shutil.copy(ROOT / "figures" / name, out / name)
+        os.utime(out / name, (OLD, OLD))
     return out, ff.write_toy_figures(out)
 
 
-def test_written_twice_gives_identical_bytes_and_keeps_the_file(written, tmp_path):
-    out, first = written
-    assert [p.name for p in first] == list(ff.FILENAMES)
-    old = 1_000_000_000
-    for p in first:
-        os.utime(p, (old, old))
-    again = ff.write_toy_figures(out)  # same folder: nothing rewritten
-    assert all(p.stat().st_mtime == old for p in again)
-    fresh = ff.write_toy_figures(tmp_path)  # another folder: the same bytes
-    for a, b in zip(first, fresh):
-        assert a.read_bytes() == b.read_bytes(), b.name
+def test_written_with_the_committed_bytes_and_the_files_kept(written):
+    out, paths = written
+    assert [p.name for p in paths] == list(ff.FILENAMES) and all(p.parent == out for p in paths)
+    for p in paths:
+        assert p.read_bytes() == (ROOT / "figures" / p.name).read_bytes(), p.name
+        assert p.stat().st_mtime == OLD, p.name  # identical bytes: not rewritten
 
 
 def test_the_gif_is_the_push_at_a_fifth_of_real_time(written):

@@ -12,7 +12,8 @@
 
 Both are written only when their bytes change
 (:func:`twoport.figures.write_if_changed`), and both are deterministic: the
-same library gives the same bytes (the tests write them twice).
+same library gives the same bytes (the tests render them over copies of the
+committed files, which are then not rewritten).
 """
 
 from __future__ import annotations
