@@ -197,7 +197,10 @@ def linear_step(iface, env):
     :func:`grid_interface` each matrix has a leading axis of the grid's length.
     """
     n = len(controller_layout(iface, env))
-    batch = np.broadcast_shapes(*(np.shape(getattr(iface, k)) for k in GRID_GAINS[iface.display]))
+    gains = [getattr(iface, k) for k in GRID_GAINS[iface.display]]
+    # the interfaces store validated floats; only grid_interface puts arrays there
+    scalar = all(type(g) is float for g in gains)
+    batch = () if scalar else np.broadcast_shapes(*(np.shape(g) for g in gains))
     Ac = np.zeros(batch + (n, n))
     Bc = np.zeros(batch + (n, 3))
     Cc, Ec = np.zeros(batch + (n,)), np.zeros(batch + (n,))

@@ -91,8 +91,9 @@ def assemble(iface, env, plant, delay):
     scale[:, kinds == POS] = 1.0
     scale[:, kinds == VEL] = 1.0 / T
     scale[:, kinds == FORCE] = (M / T**2)[:, None]
-    reads_x = np.any(Bc[..., :, 0] != 0, axis=-1) | (Dc[..., 0] != 0)
-    return Phi, scale, reads_x if grid else bool(reads_x)
+    if not grid:
+        return Phi, scale, bool(np.any(Bc[:, 0] != 0) or Dc[0] != 0)
+    return Phi, scale, np.any(Bc[..., :, 0] != 0, axis=-1) | (Dc[..., 0] != 0)
 
 
 def closed_loop_matrix(iface, human: Human, env: Environment, delay: int = 0, model: str = "exact"):

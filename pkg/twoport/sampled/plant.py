@@ -76,7 +76,9 @@ def exact_zoh(A, B, T, scale=None):
     X[..., :n, :n] = A * T
     X[..., :n, n:] = B * T
     if scale is not None:
-        s = np.broadcast_to(np.asarray(scale, dtype=float), lead + (n + k,))
+        s = np.asarray(scale, dtype=float)
+        if s.shape != lead + (n + k,):
+            s = np.broadcast_to(s, lead + (n + k,))
         X = X / s[..., :, None] * s[..., None, :]
     E = expm(X)
     if scale is not None:
@@ -93,8 +95,11 @@ def continuous_plant(m, b, m_h, b_h, k_h):
     ``B = b + b_h``).  Returns ``A (N, 2, 2)``, ``Bu (N, 2, 1)``,
     ``Cy (N, 3, 2)``, ``Dy (N, 3)``, ``M (N,)``.
     """
-    m_h, b_h, k_h = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (m_h, b_h, k_h))
-    m_h, b_h, k_h = np.broadcast_arrays(m_h, b_h, k_h)
+    if type(m_h) is float and type(b_h) is float and type(k_h) is float:  # one operator
+        m_h, b_h, k_h = np.array([m_h]), np.array([b_h]), np.array([k_h])
+    else:
+        m_h, b_h, k_h = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (m_h, b_h, k_h))
+        m_h, b_h, k_h = np.broadcast_arrays(m_h, b_h, k_h)
     M = m + m_h
     n = M.shape[0]
     A = np.zeros((n, 2, 2))
