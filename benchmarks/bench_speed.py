@@ -1,6 +1,6 @@
 """Issue 13's table, every row side by side in one run: twoport against its peer, as ratios.
 
-    .venv/bin/python benchmarks/bench_speed.py [--fast] [--runs N] [--markdown FILE]
+    .venv/bin/python benchmarks/bench_speed.py [--fast] [--runs N] [--markdown FILE] [--peer REV]
 
 (``make benchmarks-speed``; ``make benchmarks`` runs it with ``--fast``).  Rows:
 
@@ -17,7 +17,11 @@
    evaluations and time (goal: brentq or better);
 5. ``make book-clean`` (goal: under 45 s on 2 cores), ``make test`` (under
    60 s) and ``.ci/run`` on a fresh clone after the venv install (under
-   3 min): measured once each (minutes per run; ``--fast`` skips them).
+   3 min): measured once each (minutes per run; ``--fast`` skips them).  With
+   ``--peer REV`` the book and test rows also time commit ``REV`` just before
+   ours, in this venv (:func:`peer_checkout`): the machine's speed drifts
+   within a day, and only a ratio measured in the same run says whether a
+   change made them faster.
 
 Rows 1-4: ``--runs`` (default 9, at least 7; row 1 at least 15) repetitions,
 the two sides interleaved so that both see the same load; min and median of
