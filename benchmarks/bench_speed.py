@@ -352,15 +352,19 @@ def _peer_run(target, peer):
     return [dt_peer], rev
 
 
-def _peer_note(dt, peer_times):
-    return f"; {dt / peer_times[0]:.2f}x the peer's time in the same run" if peer_times else ""
+def _peer_note(dt, peer_times, peer_name):
+    """The ratio to the peer, when there is one and it passed."""
+    if not peer_times or "FAILED" in peer_name:
+        return ""
+    return f"; {dt / peer_times[0]:.2f}x the peer's time in the same run"
 
 
 def row_book(peer=None):
     peer_times, peer_name = _peer_run("book-clean", peer)
     dt, proc = _run(["make", "book-clean"])
     ok = proc.returncode == 0
-    note = ("" if ok else f"FAILED (exit {proc.returncode})") + _peer_note(dt, peer_times)
+    note = "" if ok else f"FAILED (exit {proc.returncode})"
+    note += _peer_note(dt, peer_times, peer_name)
     return Row(
         "clean book build (`make book-clean`)",
         [dt],
@@ -395,7 +399,7 @@ def _make_test(cwd):
 def row_test(peer=None):
     peer_times, peer_name = _peer_run("test", peer)
     dt, note = _make_test(ROOT)
-    note += _peer_note(dt, peer_times)
+    note += _peer_note(dt, peer_times, peer_name)
     return Row(
         "`make test`",
         [dt],
@@ -525,8 +529,8 @@ def main(argv=None):
             peer = peer_checkout(args.peer, tmp) if args.peer else None
             if peer:
                 print(f"  peer: {args.peer} in {peer[0]}", flush=True)
-            for fn in (row_book, row_test):
-                rows.append(fn(peer))
+            for fn in (lambda: row_book(peer), lambda: row_test(peer), row_ci):
+                rows.append(fn())
                 print(
                     f"  {rows[-1].what}: {rows[-1].ours[0]:.1f} s {rows[-1].note}: "
                     f"{'met' if rows[-1].met else 'NOT MET'}",
@@ -534,13 +538,6 @@ def main(argv=None):
                 )
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
-        for fn in (row_ci,):
-            rows.append(fn())
-            print(
-                f"  {rows[-1].what}: {rows[-1].ours[0]:.1f} s {rows[-1].note}: "
-                f"{'met' if rows[-1].met else 'NOT MET'}",
-                flush=True,
-            )
     text = table(rows)
     print()
     print(text)

@@ -22,7 +22,6 @@ in the committed notebook (a notebook without them counts as longest: it has nev
 from __future__ import annotations
 
 import json
-import logging as std_logging
 import math
 import multiprocessing
 import os
@@ -77,11 +76,11 @@ def _pre_execute(app, env, docnames):
 
     cache = get_cache(cfg.execution_cache_path)
     pks = [cache.add_nb_to_project(str(p)).pk for p in notebooks]
-    # jupyter-cache logs each worker's progress to stderr at its logger's level: warnings only.
-    quiet = std_logging.getLogger("twoport.parallel_execution")
-    quiet.setLevel(std_logging.WARNING)
-    executor = load_executor("local-parallel", cache=cache, logger=quiet)
-    records = executor.get_records(filter_pks=pks, clear_tracebacks=True)  # missing or stale
+    # the executor only selects the records (missing or stale); the workers run them, and log
+    # through multiprocessing's logger, which has no handler: only a warning (a notebook that
+    # raised) reaches stderr
+    executor = load_executor("local-parallel", cache=cache)
+    records = executor.get_records(filter_pks=pks, clear_tracebacks=True)
     start = time.perf_counter()
     results = _run_longest_first(cache, records, cfg.execution_timeout,
                                  cfg.execution_allow_errors) if records else []
