@@ -30,9 +30,10 @@ SANITIZE = ROOT / "tests" / "sanitize.cfg"
 MARK = "# NBVAL_CHECK_OUTPUT"
 
 NOTEBOOKS = sorted(BOOK.glob("*.ipynb"))
-# Chapter used for the bite test: small and fast, with many checked numbers.  (One chapter
-# suffices to show the mechanism; each nbval run costs a kernel start and a full execution.)
-BITE_CHAPTERS = [BOOK / "device.ipynb"]
+# Chapter used for the bite test: the cheapest to execute up to its first checked number (the
+# environment's pins: no search, no plot, no python-control, whose import alone costs 2.5 s).  One
+# chapter suffices to show the mechanism; each nbval run costs a kernel start and an execution.
+BITE_CHAPTERS = [BOOK / "reproducing.ipynb"]
 
 
 def _read(path: Path):
@@ -107,11 +108,13 @@ def _run_nbval(notebooks: list[Path], workdir: Path) -> subprocess.CompletedProc
 
 
 def _copy(src: Path, tmp_path: Path, nb=None, name: str | None = None) -> Path:
-    # Keep the book layout (book/<name>.ipynb next to figures/) so relative paths still work.
+    # Keep the book layout (book/<name>.ipynb next to figures/ and the pins the reproducing
+    # chapter reads) so relative paths still work.
     (tmp_path / "book").mkdir(exist_ok=True)
-    figures = tmp_path / "figures"
-    if not figures.exists() and (ROOT / "figures").is_dir():
-        figures.symlink_to(ROOT / "figures", target_is_directory=True)
+    for name_ in ("figures", "requirements.txt", "runtime.txt"):
+        link = tmp_path / name_
+        if not link.exists() and (ROOT / name_).exists():
+            link.symlink_to(ROOT / name_, target_is_directory=(ROOT / name_).is_dir())
     dst = tmp_path / "book" / (name or src.name)
     nbformat.write(nb if nb is not None else _read(src), dst)
     return dst

@@ -188,6 +188,24 @@ def grid_interface(iface, **gains):
     return out
 
 
+def _linear_step_one(iface, env, n):
+    """:func:`linear_step` for one coupling: one :func:`step` on all ``n + 3`` unit inputs at once.
+
+    The columns of ``[xc; y]`` are the unit vectors of the ``n`` states and
+    the 3 inputs, so each entry of the result is computed by the same
+    elementwise operations as one :func:`step` on that unit vector (the
+    same bits), in one pass instead of ``n + 3`` (the worst-case search
+    builds a controller for each of its thousands of evaluations).
+    """
+    k = n + 3
+    units = np.eye(k)
+    xn, u, ve = step(iface, env, units[:n], units[n:])
+    xn = np.broadcast_to(xn, (n, k)) if n else np.zeros((0, k))
+    u, ve = np.broadcast_to(u, (k,)), np.broadcast_to(ve, (k,))
+    # Ac, Bc, Cc, Dc, Ec, Fe: the state and the input columns (copies: writeable, contiguous)
+    return tuple(a[..., cols].copy() for a in (xn, u, ve) for cols in (slice(0, n), slice(n, k)))
+
+
 def linear_step(iface, env):
     """:func:`step` as matrices, read off by linearity (arguments already checked).
 
@@ -199,22 +217,21 @@ def linear_step(iface, env):
     n = len(controller_layout(iface, env))
     gains = [getattr(iface, k) for k in GRID_GAINS[iface.display]]
     # the interfaces store validated floats; only grid_interface puts arrays there
-    scalar = all(type(g) is float for g in gains)
-    batch = () if scalar else np.broadcast_shapes(*(np.shape(g) for g in gains))
+    if all(type(g) is float for g in gains):
+        return _linear_step_one(iface, env, n)
+    batch = np.broadcast_shapes(*(np.shape(g) for g in gains))
     Ac = np.zeros(batch + (n, n))
     Bc = np.zeros(batch + (n, 3))
     Cc, Ec = np.zeros(batch + (n,)), np.zeros(batch + (n,))
     Dc, Fe = np.zeros(batch + (3,)), np.zeros(batch + (3,))
-    # one coupling: the next state is (n,) and goes in as it is (np.moveaxis costs more than the
-    # step for these small arrays); a grid: (n, N), the grid axis moved first
-    put = (lambda xn: xn) if batch == () else (lambda xn: np.moveaxis(xn, 0, -1))
+    # a grid: the next state is (n, N), the grid axis moved first
     eye_n, eye_3, zeros_n, zeros_3 = np.eye(n), np.eye(3), np.zeros(n), np.zeros(3)
     for j in range(n):
         xn, Cc[..., j], Ec[..., j] = step(iface, env, eye_n[j], zeros_3)
-        Ac[..., :, j] = put(xn)
+        Ac[..., :, j] = np.moveaxis(xn, 0, -1)
     for j in range(3):
         xn, Dc[..., j], Fe[..., j] = step(iface, env, zeros_n, eye_3[j])
-        Bc[..., :, j] = put(xn)
+        Bc[..., :, j] = np.moveaxis(xn, 0, -1)
     return Ac, Bc, Cc, Dc, Ec, Fe
 
 

@@ -32,14 +32,23 @@ __all__ = [
 ]
 
 
+def _clip01(u):
+    """``u`` clipped to [0, 1]: ``np.clip`` for an array; for one coordinate (a float64 of the
+    Nelder-Mead point, the search's many single evaluations) the same value without its cost,
+    still a float64, so the arithmetic after it is unchanged."""
+    if type(u) is np.float64:
+        return u if 0.0 <= u <= 1.0 else np.float64(0.0 if u < 0.0 else 1.0 if u > 1.0 else u)
+    return np.clip(u, 0.0, 1.0)
+
+
 def _zero_log_map(u, hi, decades=4.0):
     """Map ``u`` in [0, 1] onto [0, hi], logarithmic over ``decades`` decades, ``u = 0 -> 0``."""
-    u = np.clip(u, 0.0, 1.0)
+    u = _clip01(u)
     return hi * (10.0 ** (decades * u) - 1.0) / (10.0**decades - 1.0)
 
 
 def _log_map(u, lo, hi):
-    u = np.clip(u, 0.0, 1.0)
+    u = _clip01(u)
     return lo * (hi / lo) ** u
 
 
@@ -90,7 +99,12 @@ class TerminationFamily:
 
     def human(self, u):
         """Operator for the unit-cube coordinates ``u = (u_m, u_b, u_k)``."""
-        return Human(
+        return Human(*self._grip(u))
+
+    def _grip(self, u):
+        """``(m_h, b_h, k_h)`` of :meth:`human` as floats, in the family by construction (the
+        search's evaluations skip the validation of a :class:`Human`)."""
+        return (
             float(_zero_log_map(u[0], self.m_h_max)),
             float(_zero_log_map(u[1], self.b_h_max)),
             float(_zero_log_map(u[2], self.k_h_max)),
@@ -184,9 +198,8 @@ def _grid_search(iface, family, delay, model):
 
 
 def _metrics_at(iface, family, kind, uh, ue, delay, model):
-    h = family.human(uh)
     env = family.env(kind, ue)
-    rad, zeta, _, _ = metrics(*phi_batch(iface, env, h.m_h, h.b_h, h.k_h, delay, model))
+    rad, zeta, _, _ = metrics(*phi_batch(iface, env, *family._grip(uh), delay, model))
     return float(zeta[0]), float(rad[0])
 
 
