@@ -54,20 +54,23 @@ contains them; any *other* root on or outside the circle counts as unstable.
 Destabilising a coupling that violates (12) or (21) takes tuned terminations
 (Llewellyn's criterion quantifies over all passive immittances): first a
 seeded random search, then differential evolution over the six MSD
-parameters (float polynomials expanded about z = +-1 for speed; every
-reported radius is recomputed exactly), and independently a construction at
-the frequencies where (1) fails: the lossless environment that minimises the
-real part of the operator-port input immittance, and an operator equal to
-minus that input immittance (a root on the circle), with its damping then
-lowered.
+parameters (float polynomials expanded about z = +-1 for speed, contracted
+from pieces computed exactly; every reported radius is recomputed exactly,
+mpmath starting from the double-precision roots), and independently a
+construction at the frequencies where (1) fails: the lossless environment that
+minimises the real part of the operator-port input immittance, and an operator
+equal to minus that input immittance (a root on the circle), with its damping
+then lowered.
 """
 
+import functools
 import math
 from fractions import Fraction as Fr
 
 import mpmath
 import numpy as np
 import pytest
+from scipy.linalg import lapack
 from scipy.optimize import differential_evolution
 
 import twoport as tp
@@ -118,6 +121,8 @@ ONE = [1]
 #   's'  fast path: floats, powers of s = z - 1 (roots near z = 1, the slow modes, stay well
 #        conditioned and the cancellations at z = 1 are exact zero coefficients);
 #   't'  fast path: floats, powers of t = z + 1 (the same near z = -1, the Nyquist modes).
+# (radius_fast gets its s and t polynomials by exact shifts of exact pieces instead, see
+# there; the float 's' basis is what test_closed_loop_model_matches_library_interfaces uses.)
 BASIS = {
     "z": ([-1, 1], [1, 1], [0, 1]),
     "s": ([0.0, 1.0], [2.0, 1.0], [1.0, 1.0]),
@@ -253,7 +258,27 @@ def closed_loop_poles(P, M):
     if len(P) < 2:
         return [], cancelled
     coeffs = [mpmath.mpf(a.numerator) / a.denominator for a in P[::-1]]
-    return mpmath.polyroots(coeffs, maxsteps=400, extraprec=300), cancelled
+    roots = mpmath.polyroots(coeffs, maxsteps=400, extraprec=50, roots_init=_float_roots(P))
+    return roots, cancelled
+
+
+def _float_roots(P):
+    """Double-precision roots of P, the starting point of mpmath's Durand-Kerner iteration.
+
+    Only for speed (mpmath's polyroots took ~40 % of this file's time): from these
+    starting points the iteration takes ~3 steps instead of dozens, with the same step
+    limit and stopping rule (every correction below 1e-40), and 50 extra bits of working
+    precision instead of 300 halve the cost of each step.  Measured 2026-12-21 over all
+    858 root computations of this file, and over the 858 of its previous version
+    (mpmath's own start, extraprec=300): every call converges and the roots, hence their
+    moduli, are the same to the last of the 40 digits (difference 0); with extraprec=20
+    all still converge (moduli within 4e-41), with 10 some do not.
+    Coincident starting points would never separate, so then mpmath's own are used.
+    """
+    init = [complex(r) for r in np.roots(np.array([float(a) for a in P[::-1]]))]
+    if len(set(init)) < len(init) or not all(map(np.isfinite, init)):
+        return None
+    return [mpmath.mpc(r) for r in init]
 
 
 def radius_exact(P, M):
@@ -261,17 +286,97 @@ def radius_exact(P, M):
     return max((float(abs(r)) for r in roots), default=0.0)
 
 
-def _roots_shifted(charfun, pair, basis):
-    c = trim(charfun(*pair, basis)[0])
-    while len(c) > 1 and c[0] == 0:  # exact factors of the variable: the cancellations at z = shift
-        c = c[1:]
-    if len(c) < 2:
-        return np.zeros(0, dtype=complex)
-    return np.roots(np.array(c[::-1], dtype=float)) + SHIFT[basis]
+def taylor_shift(p, c):
+    """Coefficients of p(y + c) in powers of y (exact with Fractions; Horner's scheme)."""
+    q = [0]
+    for a in reversed(p):
+        q = padd(pmul(q, [c, 1]), [a])
+    return q
 
 
-def radius_fast(charfun, pair, delta=1e-3):
-    """Float spectral radius, the search objective.
+def _shifted_floats(p, length):
+    """Exact p (powers of z) as floats in powers of s = z - 1 and t = z + 1, shape (2, length).
+
+    The shift is exact, so a root of p at z = 1 (z = -1) of multiplicity n gives exactly
+    n zero low coefficients in the s (t) row, whatever the rounding to floats.
+    """
+    out = np.zeros((2, length))
+    for x, basis in enumerate("st"):
+        q = trim(taylor_shift(p, int(SHIFT[basis])))  # z = y + shift; int keeps it exact
+        out[x, : len(q)] = [float(a) for a in q]
+    return out
+
+
+def _structure(term):
+    """Which elements a termination has: 'rigid', or the presence of (m, b, k)."""
+    if term == RIGID:
+        return RIGID
+    return tuple(v != 0 for v in (term if term != FREE else (0.0, 0.0, 0.0)))
+
+
+@functools.cache
+def _term_generators(structure, T):
+    """msd's (N, D) as linear functions of (1, m, b, k) for one structure, in the s and t bases.
+
+    Array G of shape (4, 2 bases, 2 [N, D], 3 coefficients) with
+    ``(N, D) = G[0] + m G[1] + b G[2] + k G[3]``: msd is linear in the elements that are
+    present (D depends only on which are), so G[i] is an exact difference of two msd
+    calls (Fractions), shifted exactly to s and t and only then rounded.
+    """
+    G = np.zeros((4, 2, 2, 3))
+    if structure == RIGID:
+        N, D = msd(RIGID, T)
+        G[0, :, 0], G[0, :, 1] = _shifted_floats(N, 3), _shifted_floats(D, 3)
+        return G
+    ones = [1.0 if present else 0.0 for present in structure]
+    N1, D = msd(tuple(ones), T)
+    G[0, :, 1] = _shifted_floats(D, 3)
+    for i, present in enumerate(structure):
+        if present:
+            bumped = [2.0 * v if j == i else v for j, v in enumerate(ones)]
+            N2, D2 = msd(tuple(bumped), T)
+            assert D2 == D
+            G[1 + i, :, 0] = _shifted_floats(padd(N2, pscale(N1, -1)), 3)
+    return G
+
+
+def _term_coeffs(term, T):
+    """(N, D) of a termination in the s and t bases, shape (2 bases, 2, 3), from its generators."""
+    structure = _structure(term)
+    p = [1.0, *map(float, term)] if term not in (RIGID, FREE) else [1.0, 0.0, 0.0, 0.0]
+    return (np.array(p) @ _term_generators(structure, T).reshape(4, -1)).reshape(2, 2, 3)
+
+
+@functools.cache
+def _fast_kernels(charfun, T):
+    """The loop's P as a bilinear form in the terminations' (N, D): kernel array for einsum.
+
+    Both char_* are bilinear in (N_h, D_h) and (N_e, D_e) (each of P's terms has one factor
+    of each), so ``P = sum_uv K_uv u_h v_e`` with K_NN = P(rigid, rigid) (N = 1, D = 0),
+    K_ND = P(rigid, free), K_DN = P(free, rigid), K_DD = P(free, free), computed exactly
+    and shifted exactly to s and t.  Checked exactly (Fractions) against charfun itself on
+    a generic pair.  Returned as K[x, u, v, i, j, k] = K_uv[k - i - j] in basis x, so that
+    one einsum over the terminations' coefficients gives P's coefficients.
+    """
+    ends = (RIGID, FREE)  # u, v = N, D
+    K = [[trim(charfun(h, e)[0]) for e in ends] for h in ends]
+    h, e = (0.37, 1.9, 470.0), (0.023, 4.1, 2.9e4)  # generic: every element present
+    (Nh, Dh), (Ne, De) = msd(h, T), msd(e, T)
+    P = padd(*(pmul(K[u][v], (Nh, Dh)[u], (Ne, De)[v]) for u in (0, 1) for v in (0, 1)))
+    assert trim(P) == charfun(h, e)[0], "P is not bilinear in the terminations' (N, D)"
+    n = max(len(k) for row in K for k in row)
+    out = np.zeros((2, 2, 2, 3, 3, n + 4))
+    for u in (0, 1):
+        for v in (0, 1):
+            Kuv = _shifted_floats(K[u][v], n)
+            for i in range(3):
+                for j in range(3):
+                    out[:, u, v, i, j, i + j : i + j + n] = Kuv
+    return out
+
+
+def radius_fast(charfun, pair, delta=1e-3, T=T0):
+    """Float spectral radius, the search objective (``T``: the loop's sampling period).
 
     Roots with Re z > 0 from powers of z - 1, the others from z + 1.
 
@@ -281,12 +386,41 @@ def radius_fast(charfun, pair, delta=1e-3):
     terminations).  Roots within ``delta`` of z = +-1 are left out of the objective:
     otherwise the plateau of slow, nearly marginal modes (|z| -> 1 from inside, soft
     springs) traps the optimiser.  Every reported radius is the exact one, all roots.
+
+    Written for speed (tens of thousands of calls; the list arithmetic and np.roots cost
+    ~0.4 ms a call): the float polynomials are contracted in one einsum from pieces that
+    were computed exactly and shifted exactly to s and t before rounding, the loop's
+    kernels (``_fast_kernels``) and the terminations' generators (``_term_generators``).
+    A zero low coefficient of P there is a sum of products each with an exact zero factor,
+    so it is exactly zero.  Checked over all 21,720 calls of this file (2026-12-21): the
+    number of low zeros dropped equals the exact multiplicity of z = 1 (s) and z = -1 (t)
+    as a root of the exact P, the degree is the exact degree, and the objective agrees
+    with the previous version's (list arithmetic in s and t, np.roots) to 1.1e-12.  The
+    roots are np.roots' (its companion matrix, and LAPACK's dgeev, which np.linalg.eigvals
+    calls, here without numpy's per-call checks: bit-identical to np.roots on 2000 random
+    companion matrices); the loop over at most 2 x 10 roots is plain Python, faster than
+    numpy for so few.
     """
-    zs = _roots_shifted(charfun, pair, "s")
-    zt = _roots_shifted(charfun, pair, "t")
-    z = np.concatenate([zs[zs.real > 0], zt[zt.real <= 0]])
-    z = z[(np.abs(z - 1) > delta) & (np.abs(z + 1) > delta)]
-    return float(np.abs(z).max()) if z.size else 0.0
+    P = np.einsum(
+        "xui,xvj,xuvijk->xk",
+        _term_coeffs(pair[0], T),
+        _term_coeffs(pair[1], T),
+        _fast_kernels(charfun, T),
+    )
+    radius = 0.0
+    for c, shift in zip(P, (1.0, -1.0)):  # powers of s = z - 1, then of t = z + 1
+        nz = np.flatnonzero(c)  # drop the exact zeros: high (degree) and low (cancellations)
+        if nz.size < 2:
+            continue
+        c = c[nz[0] : nz[-1] + 1]
+        A = np.eye(len(c) - 1, k=-1)  # np.roots' companion matrix
+        A[0] = -c[-2::-1] / c[-1]
+        wr, wi = lapack.dgeev(A, compute_vl=0, compute_vr=0)[:2]
+        for y in (wr + 1j * wi).tolist():
+            z = y + shift
+            if (z.real > 0) == (shift > 0) and abs(z - 1) > delta and abs(z + 1) > delta:
+                radius = max(radius, abs(z))
+    return radius
 
 
 def unstable_root(P, M):
