@@ -469,6 +469,21 @@ def row_ci():
 # -------------------------------------------------------------------------- main
 
 
+def speed_probe(repeat=5):
+    """Seconds (min of ``repeat``) for 1e6 additions in a pure-Python loop: the machine's speed at
+    this moment, printed at the start and the end of a run.  The absolute rows (book, test, CI)
+    scale with it: the machines these rows were measured on differ by about 2x, and one machine's
+    speed drifted by 2x within minutes (benchmarks/README.md)."""
+    best = math.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        s = 0
+        for i in range(1_000_000):
+            s += i
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
 def machine():
     cpu = "unknown CPU"
     try:
@@ -482,7 +497,7 @@ def machine():
     return (
         f"{datetime.date.today().isoformat()}, {os.cpu_count()} cores (nproc), {cpu}, "
         f"Python {platform.python_version()}, numpy {np.__version__}; load average {load:.1f} "
-        "at the start"
+        f"at the start; speed probe (1e6 Python additions) {speed_probe() * 1e3:.0f} ms"
     )
 
 
@@ -539,10 +554,12 @@ def main(argv=None):
         finally:
             shutil.rmtree(tmp, ignore_errors=True)
     text = table(rows)
+    tail = f"speed probe at the end: {speed_probe() * 1e3:.0f} ms"
     print()
     print(text)
+    print(tail)
     if args.markdown:
-        Path(args.markdown).write_text(head + "\n\n" + text + "\n", encoding="utf-8")
+        Path(args.markdown).write_text(f"{head}\n\n{text}\n\n{tail}\n", encoding="utf-8")
     return 0
 
 
