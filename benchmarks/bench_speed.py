@@ -30,6 +30,9 @@ shared, so absolute times are noisy; the ratios measured in the same run are
 what counts.  Row 1 is judged on the processes' CPU time (user + system):
 their wall time on a loaded machine is mostly waiting for a core (both ratios
 are printed).  Times with ``time.perf_counter``; nothing here is a test.
+The header and the last line give a speed probe (:func:`speed_probe`) taken
+at the start and at the end: the absolute rows are only comparable between
+runs at similar probes.
 """
 
 from __future__ import annotations
