@@ -783,6 +783,54 @@ def test_a_grid_of_couplings_is_each_coupling_exactly(iface, env):
         assert bool(reads_x[i]) == r1
 
 
+@pytest.mark.parametrize("delay", [0, 1])
+@pytest.mark.parametrize("iface", sorted({i for i, _ in _GRID_CASES}, key=repr), ids=repr)
+def test_stacked_controllers_are_each_environment_exactly(iface, delay):
+    """assemble with stacked controllers (the grid search's batch: several walls and masses, each
+    closing several operators) gives, entry by entry, the same bits as one environment and one
+    operator batch at a time; and the search's batched grid picks the worst point the loop over
+    environments would pick."""
+    from twoport.sampled.controllers import linear_step
+    from twoport.sampled.loop import assemble
+    from twoport.sampled.plant import loop_plant
+    from twoport.sampled.search import _family_for, _grid_search
+
+    plant = loop_plant(iface, np.array([0.0, 0.2, 1.0]), np.array([0.0, 4.0, 0.5]),
+                       np.array([0.0, 800.0, 9e4]), "exact")
+    H = 3
+    walls = [sim.Environment.wall(K, B) for K, B in ((0.0, 0.0), (2e4, 3.0), (1e6, 0.0))]
+    masses = [sim.Environment.mass(m_e) for m_e in (1e-3, 0.5, 10.0)]
+    position = getattr(iface, "sensing", "") == "position"  # free and rigid only
+    for envs in [[sim.Environment.rigid()] * 2] if position else (walls, masses):
+        steps = [linear_step(iface, env)[:4] for env in envs]
+        stacked = tuple(np.repeat(np.stack(mats), H, axis=0) for mats in zip(*steps))
+        plants = tuple(np.tile(a, (len(envs),) + (1,) * (a.ndim - 1)) for a in plant[:6])
+        Phi, scale, reads_x = assemble(iface, envs[0], plants + plant[6:], delay, stacked)
+        for p, env in enumerate(envs):
+            P1, s1, r1 = assemble(iface, env, plant, delay)
+            np.testing.assert_array_equal(Phi[p * H : (p + 1) * H], P1)
+            np.testing.assert_array_equal(scale[p * H : (p + 1) * H], s1)
+            assert list(reads_x[p * H : (p + 1) * H]) == [r1] * H
+
+    # the batched grid search against the loop it replaced, written out here
+    family = _family_for(iface, sim.TerminationFamily(n_mass=3, n_spring=3, n_damper=2))
+    U = family._human_grid()
+    h = [family.human(u) for u in U]
+    for (z, r, uh, kind, ue), kind_ in zip(_grid_search(iface, family, delay, "exact"),
+                                           family.environments):
+        top = None
+        for u_e in family._env_grid(kind_):
+            env = family.env(kind_, u_e)
+            poles = [sim.closed_loop_poles(iface, hh, env, delay) for hh in h]
+            i = int(np.argmin([c.zeta for c in poles]))
+            if top is None or poles[i].zeta < top[0]:
+                top = (poles[i].zeta, poles[i].radius, U[i], u_e)
+        assert kind == kind_
+        assert (z, r) == top[:2]
+        np.testing.assert_array_equal(uh, top[2])
+        np.testing.assert_array_equal(ue, top[3])
+
+
 def test_grid_interface_validates_every_value_and_the_shapes():
     from twoport.sampled.controllers import grid_interface
 

@@ -32,18 +32,25 @@ def phi_batch(iface, env, m_h, b_h, k_h, delay, model="exact"):
     return Phi, scale, (np.atleast_1d(np.asarray(k_h, dtype=float)) == 0) & ~np.asarray(reads_x)
 
 
-def assemble(iface, env, plant, delay):
+def assemble(iface, env, plant, delay, controllers=None):
     """Stack a batch of plants (from :func:`~twoport.sampled.plant.loop_plant`) with the controller
     of ``(iface, env)``.
 
     ``iface`` may carry a grid of couplings (:func:`~twoport.sampled.controllers.grid_interface`,
-    ``N`` values): one plant is then closed with each of them.  Returns ``Phi``, the state scales
-    and whether the controller reads the position ``x`` (per batch entry for a grid).
+    ``N`` values): one plant is then closed with each of them.  ``controllers``: instead, the
+    matrices ``(Ac, Bc, Cc, Dc)`` of :func:`~twoport.sampled.controllers.linear_step` stacked
+    along a first axis of the plants' batch length ``N``, one controller per plant (the grid
+    search's environments of one kind, all with the layout of ``env``).  Returns ``Phi``, the
+    state scales and whether the controller reads the position ``x`` (per batch entry for a grid
+    or stacked controllers).
     """
     Ad, Bd, Cy, Dp, Da, M, alpha, beta = plant
     check_iface(iface)
     check_env(iface, env)
-    Ac, Bc, Cc, Dc, _, _ = linear_step(iface, env)  # the matrices of controller_ss
+    if controllers is None:
+        Ac, Bc, Cc, Dc, _, _ = linear_step(iface, env)  # the matrices of controller_ss
+    else:
+        Ac, Bc, Cc, Dc = controllers
     grid = Dc.ndim == 2
     N = max(Ad.shape[0], Dc.shape[0]) if grid else Ad.shape[0]
     if grid:  # one plant, N controllers: the plant's arrays repeated (views)

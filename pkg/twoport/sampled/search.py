@@ -17,6 +17,7 @@ from .interfaces import (
     check_iface,
     check_model,
 )
+from .controllers import linear_step
 from .loop import assemble, metrics, phi_batch
 from .plant import loop_plant
 from .terminations import ENV_KINDS, Environment, Human
@@ -177,23 +178,40 @@ def _family_for(iface, family):
 
 def _grid_search(iface, family, delay, model):
     """For each environment kind, the worst grid point: list of (zeta, radius, u_human, kind,
-    u_env)."""
+    u_env).
+
+    All grid points of a kind in one batch: each environment's controller
+    (:func:`linear_step`) closes the whole grid of operators, the ``P``
+    environments' loops stacked environment by environment (``P H`` closed
+    loops of ``H`` operators), then one :func:`metrics`.  Each closed loop is
+    computed by the same operations as one environment at a time (the same
+    bits: ``tests/test_sampled.py`` holds stacked controllers equal to a single
+    one), in one pass instead of ``P`` (27 walls by default), and the worst is
+    the one the loop over environments would pick: the first environment
+    with the smallest of their minima, at its first minimising operator.
+    """
     U = family._human_grid()
     mh = _zero_log_map(U[:, 0], family.m_h_max)
     bh = _zero_log_map(U[:, 1], family.b_h_max)
     kh = _zero_log_map(U[:, 2], family.k_h_max)
     plant = loop_plant(iface, mh, bh, kh, model)
+    H = U.shape[0]
     best = []
     for kind in family.environments:
-        top = None
-        for ue in family._env_grid(kind):
-            env = family.env(kind, ue)
-            Phi, scale, reads_x = assemble(iface, env, plant, delay)
-            rad, zeta, _, _ = metrics(Phi, scale, (kh == 0) & (not reads_x))
-            i = int(np.argmin(zeta))
-            if top is None or zeta[i] < top[0]:
-                top = (float(zeta[i]), float(rad[i]), U[i].copy(), kind, np.array(ue, dtype=float))
-        best.append(top)
+        grid = family._env_grid(kind)
+        envs = [family.env(kind, ue) for ue in grid]
+        P = len(envs)
+        steps = [linear_step(iface, env)[:4] for env in envs]
+        # environment-major: entry p H + h is environment p closing operator h
+        controllers = tuple(np.repeat(np.stack(mats), H, axis=0) for mats in zip(*steps))
+        plants = tuple(np.tile(a, (P,) + (1,) * (a.ndim - 1)) for a in plant[:6]) + plant[6:]
+        Phi, scale, reads_x = assemble(iface, envs[0], plants, delay, controllers)
+        rad, zeta, _, _ = metrics(Phi, scale, np.tile(kh == 0, P) & ~reads_x)
+        rad, zeta = rad.reshape(P, H), zeta.reshape(P, H)
+        i = np.argmin(zeta, axis=1)
+        p = int(np.argmin(zeta[np.arange(P), i]))  # the first of the environments' minima
+        h = int(i[p])
+        best.append((float(zeta[p, h]), float(rad[p, h]), U[h].copy(), kind, np.array(grid[p])))
     return best
 
 
