@@ -34,11 +34,11 @@ __all__ = [
 
 
 def _clip01(u):
-    """``u`` clipped to [0, 1]: ``np.clip`` for an array; for one coordinate (a float64 of the
-    Nelder-Mead point, the search's many single evaluations) the same value without its cost,
-    still a float64, so the arithmetic after it is unchanged."""
-    if type(u) is np.float64:
-        return u if 0.0 <= u <= 1.0 else np.float64(0.0 if u < 0.0 else 1.0 if u > 1.0 else u)
+    """``u`` clipped to [0, 1] (``np.clip``), except that one coordinate already inside (a float64
+    of the Nelder-Mead point, the search's many single evaluations) is returned as it is,
+    without the cost of the call."""
+    if type(u) is np.float64 and 0.0 <= u <= 1.0:
+        return u
     return np.clip(u, 0.0, 1.0)
 
 
