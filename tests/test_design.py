@@ -807,3 +807,35 @@ def test_design_refinement_finds_the_closed_form_optimum():
     d = tp.design_impedance(M0, B0, T0, (tp.ALPHA_STAR + tp.KAPPA_STAR) * B0)
     assert d.k_c_max == pytest.approx(2.0 * tp.KAPPA_STAR * B0 / T0, rel=1e-12)
     assert math.cos(d.worst_w * T0 / 2.0) == pytest.approx(tp.U_STAR, abs=1e-6)
+
+
+# the package's root finder (scalar._root) is scipy's brentq, step for step
+
+_ROOT_CASES = [
+    (lambda x: x**3 - 2.0 * x - 5.0, 2.0, 3.0, 1e-12),  # smooth
+    (lambda x: math.cos(x) - x, 0.0, 1.0, 1e-6),  # a loose tolerance
+    (lambda x: math.exp(x) - 1e-3, -10.0, 2.0, 2e-12),  # strongly curved
+    (lambda x: (x - 0.3) ** 3, 0.0, 1.0, 1e-6),  # a triple root
+    (lambda x: math.atan(1e4 * (x - 0.7)), 0.0, 1.0, 1e-12),  # a steep step
+    (lambda x: x - 1e-300, 0.0, 1.0, 1e-320),  # the root near zero
+    (lambda x: 2.0 - x, 0.0, 2.0, 1e-12),  # the root at an end
+    (lambda x: math.log(x) + 13.0, 1e-9, 1.0, 1e-15),  # the search's log-radius shape
+]
+
+
+@pytest.mark.parametrize("case", range(len(_ROOT_CASES)))
+def test_root_is_scipys_brentq_to_the_bit(case):
+    from scipy.optimize import brentq
+
+    from twoport.scalar import _root
+
+    f, a, b, xtol = _ROOT_CASES[case]
+    assert _root(f, a, b, xtol) == brentq(f, a, b, xtol=xtol)
+    assert _root(f, a, b, xtol, rtol=1e-9) == brentq(f, a, b, xtol=xtol, rtol=1e-9)
+
+
+def test_root_refuses_ends_without_a_sign_change():
+    from twoport.scalar import _root
+
+    with pytest.raises(ValueError, match="different signs"):
+        _root(lambda x: x * x + 1.0, -1.0, 1.0, 1e-12)

@@ -19,7 +19,13 @@ import pytest
 
 import twoport as tp
 from twoport import general as g
-from twoport.sampled import Environment, Human, ImpedanceInterface, closed_loop_poles
+from twoport.sampled import (
+    AdmittanceInterface,
+    Environment,
+    Human,
+    ImpedanceInterface,
+    closed_loop_poles,
+)
 
 T0 = 1e-3
 TWO_MASS = dict(m_1=0.06, b_1=0.5, m_2=0.04, b_2=0.5, k_t=1e4, b_t=0.05)
@@ -117,6 +123,204 @@ def test_true_loop_equals_the_sampled_package_for_the_benchmark():
                 a = closed_loop_poles(iface, human, env, delay=delay).radius
                 r = g.closed_loop_poles(dev, T, s.k_c_max, s.b_c, human, env, delay).radius
                 assert abs(a - r) < 1e-12
+
+
+def _zeta_away_from_0(poles):
+    """The smallest damping ratio of the poles, those at z = 1 and near z = 0 aside (a pole that
+    is 0 up to rounding has a damping ratio set by the rounding: anywhere in [0.99, 1])."""
+    p = poles[(np.abs(poles - 1) > 1e-10) & (np.abs(poles) > 1e-9)]
+    s = np.log(p)
+    return float(np.min(-s.real / np.abs(s))) if len(p) else 1.0
+
+
+def _same_poles(a, b, tol):
+    """Every pole of ``a`` within ``tol`` of one of ``b`` and back (the two state bases differ)."""
+    d = np.abs(a[:, None] - b[None, :])
+    return d.min(axis=1).max() <= tol and d.min(axis=0).max() <= tol
+
+
+@pytest.mark.parametrize("model", ["exact", "paper"])
+def test_device_path_equals_the_m_b_path_to_1e_12(model):
+    # the one loop of twoport.sampled: the benchmark as a general device (its state space, the
+    # exact hold of plant.exact_zoh) against the mass-damper's own closed-form plant
+    m, b, T = 0.1, 1.0, 1e-3
+    s = tp.max_stiffness_coupling(m, b, T)
+    humans = (Human(), Human(0.3, 10.0, 2000.0), Human(0.0, 0.0, 1e5), Human(1.0, 50.0, 0.0))
+    envs = [Environment.rigid(), Environment.free(), Environment.wall(1e4, 3.0)]
+    envs.append(Environment.mass(0.1))
+    for dev in benchmark_forms(m, b)[:2]:
+        pairs = []
+        for velocity in ("ideal", "backward_difference"):
+            pairs.append(
+                (
+                    ImpedanceInterface(m, b, T, s.k_c_max, s.b_c, velocity=velocity),
+                    ImpedanceInterface(
+                        None, None, T, s.k_c_max, s.b_c, velocity=velocity, device=dev
+                    ),
+                )
+            )
+            for m_c in (math.inf, 0.05):
+                pairs.append(
+                    (
+                        AdmittanceInterface(m, b, T, 20.0, 500.0, m_c, 40.0, velocity),
+                        AdmittanceInterface(None, None, T, 20.0, 500.0, m_c, 40.0, velocity, dev),
+                    )
+                )
+        for a_if, d_if in pairs:
+            assert d_if.m == pytest.approx(m, rel=1e-15) and d_if.b == pytest.approx(b, rel=1e-14)
+            for human in humans:
+                for env in envs:
+                    for delay in (0, 1, 2):
+                        a = closed_loop_poles(a_if, human, env, delay, model)
+                        r = closed_loop_poles(d_if, human, env, delay, model)
+                        assert abs(a.radius - r.radius) < 1e-12
+                        assert abs(_zeta_away_from_0(a.poles) - _zeta_away_from_0(r.poles)) < 1e-12
+                        if min(a.zeta, r.zeta) < 0.99:
+                            assert abs(a.zeta - r.zeta) < 1e-12
+                        assert a.n_equilibria == r.n_equilibria and a.stable == r.stable
+                        assert _same_poles(a.poles, r.poles, 1e-12)
+
+
+def _zoh_tf(A, B, C, T):
+    """``(num, den)`` of the exact ZOH of ``(A, B, C)`` in z, from scipy.signal (the oracle)."""
+    from scipy.signal import cont2discrete, ss2tf
+
+    Ad, Bd, Cd, Dd, _ = cont2discrete((A, B, C, np.zeros((1, 1))), T, method="zoh")
+    num, den = ss2tf(Ad, Bd, Cd, Dd)
+    return np.trim_zeros(num[0], "f"), den
+
+
+def _two_mass_physics(p, m_h=0.0, b_h=0.0, k_h=0.0):
+    """Position and velocity of mass 1 per force pushing it, from the equations of motion written
+    here (the hand's mass, damper and spring on mass 1), states ``[x_1, v_1, v_2, d]``."""
+    m1, b1 = p["m_1"] + m_h, p["b_1"] + b_h
+    m2, b2, kt, bt = p["m_2"], p["b_2"], p["k_t"], p["b_t"]
+    A = np.array(
+        [
+            [0.0, 1.0, 0.0, 0.0],
+            [-k_h / m1, -(b1 + bt) / m1, bt / m1, -kt / m1],
+            [0.0, bt / m2, -(b2 + bt) / m2, kt / m2],
+            [0.0, 1.0, -1.0, 0.0],
+        ]
+    )
+    B = np.array([[0.0], [1.0 / m1], [0.0], [0.0]])
+    return A, B
+
+
+def _radius_of(char):
+    """Largest root modulus of a characteristic polynomial, roots at z = 1 (equilibria) aside."""
+    r = np.roots(char)
+    r = r[np.abs(r - 1.0) > 1e-6]
+    return float(np.max(np.abs(r)))
+
+
+@pytest.mark.parametrize("delay", [0, 1, 2, 3])
+@pytest.mark.parametrize("velocity", ["ideal", "backward_difference"])
+@pytest.mark.parametrize("human", [(0.0, 0.0, 0.0), (0.3, 10.0, 2000.0)])
+def test_device_loop_equals_the_characteristic_polynomial_of_the_physics(delay, velocity, human):
+    # the impedance display of the two-mass device, rigid environment: the loop is
+    # 1 + z^-delay P(z) F_v(z) Z_c(z) = 0 with P the exact ZOH (scipy) of the physics above,
+    # Z_c = b_c + k_c T/(z - 1) of (8) and F_v = 1 or (z - 1)/(T z) on the position
+    dev = g.two_mass_device(**TWO_MASS)
+    A, B = _two_mass_physics(TWO_MASS, *human)
+    out = np.array([[0.0, 1.0, 0.0, 0.0]] if velocity == "ideal" else [[1.0, 0.0, 0.0, 0.0]])
+    num, den = _zoh_tf(A, B, out, T0)
+    best = g.max_stiffness_coupling(dev, T0, delay, velocity)
+    for k_c in (0.5 * best.k_c_max, 1.3 * best.k_c_max):
+        b_c = best.b_c
+        zc_num, zc_den = np.array([b_c, k_c * T0 - b_c]), np.array([1.0, -1.0])
+        fv_num, fv_den = (
+            (np.array([1.0]), np.array([1.0]))
+            if velocity == "ideal"
+            else (np.array([1.0, -1.0]), np.array([T0, 0.0]))
+        )
+        lag = np.concatenate([[1.0], np.zeros(delay)])
+        char = np.polyadd(
+            np.polymul(np.polymul(np.polymul(den, zc_den), fv_den), lag),
+            np.polymul(np.polymul(num, zc_num), fv_num),
+        )
+        r = g.closed_loop_poles(
+            dev, T0, k_c, b_c, Human(*human), Environment.rigid(), delay, velocity
+        )
+        assert r.radius == pytest.approx(_radius_of(char), rel=1e-9, abs=1e-9)
+
+
+@pytest.mark.parametrize("delay", [0, 1])
+def test_admittance_display_of_a_device_equals_the_physics(delay):
+    # the PI loop (13) on the two-mass device's velocity, rigid environment, no hand: the
+    # commanded velocity is 0, so the loop is 1 + z^-delay P_v(z) K_PI(z) = 0
+    K_p, K_i = 20.0, 500.0
+    A, B = _two_mass_physics(TWO_MASS)
+    num, den = _zoh_tf(A, B, np.array([[0.0, 1.0, 0.0, 0.0]]), T0)
+    pi_num, pi_den = np.array([K_p, K_i * T0 - K_p]), np.array([1.0, -1.0])
+    lag = np.concatenate([[1.0], np.zeros(delay)])
+    char = np.polyadd(np.polymul(np.polymul(den, pi_den), lag), np.polymul(num, pi_num))
+    dev = g.two_mass_device(**TWO_MASS)
+    iface = AdmittanceInterface(None, None, T0, K_p, K_i, math.inf, 10.0, device=dev)
+    r = closed_loop_poles(iface, Human(), Environment.rigid(), delay)
+    assert r.radius == pytest.approx(_radius_of(char), rel=1e-9)
+
+
+def test_device_stability_limit_is_the_one_search():
+    m, b, T = 0.1, 1.0, 1e-3
+    s = tp.max_stiffness_coupling(m, b, T)
+    family = tp.sampled.TerminationFamily(n_mass=3, n_spring=4, n_damper=2, refine=False)
+    a = tp.sampled.max_stable_k_c(m, b, T, s.b_c, family=family, rtol=1e-7)
+    r = tp.sampled.max_stable_k_c(
+        None, None, T, s.b_c, family=family, rtol=1e-7, device=g.benchmark_device(m, b)
+    )
+    assert isinstance(r, tp.sampled.StableRange) and not r.reason and not a.reason
+    assert r.value == pytest.approx(a.value, rel=1e-6)
+    # just inside and just outside the limit, its worst termination is stable and unstable
+    dev = g.benchmark_device(m, b)
+    for f, stable in ((1 - 1e-5, True), (1 + 1e-5, False)):
+        p = g.closed_loop_poles(dev, T, r.value * f, s.b_c, r.worst.human, r.worst.env)
+        assert p.stable is stable
+    # the general call is that search's value, on a finite set of terminations
+    humans, envs = g.termination_grid()
+    few = (humans[::9], envs[::3])
+    k = g.max_stable_k_c(dev, T, s.b_c, terminations=few)
+    ref = tp.sampled.max_stable_k_c(
+        None, None, T, s.b_c, family=tp.sampled.TerminationSet(*few), device=dev
+    )
+    assert k == ref.value
+
+
+def test_worst_termination_of_a_set_is_the_least_damped_of_its_members():
+    dev = g.two_mass_device(**TWO_MASS)
+    best = g.max_stiffness_coupling(dev, T0)
+    humans, envs = g.termination_grid()
+    humans, envs = humans[::5], envs[::2]
+    iface = g.device_interface(dev, T0, best.k_c_max, best.b_c)
+    w = tp.sampled.worst_termination(iface, tp.sampled.TerminationSet(humans, envs))
+    each = [(closed_loop_poles(iface, h, e).zeta, h, e) for e in envs for h in humans]
+    z, h, e = min(each, key=lambda t: t[0])
+    assert w.zeta == pytest.approx(z, abs=1e-12) and (w.human, w.env) == (h, e)
+    r, h2, e2 = g.worst_radius(dev, T0, best.k_c_max, best.b_c, terminations=(humans, envs))
+    assert (r, h2, e2) == (w.radius, w.human, w.env)
+
+
+def test_device_interface_refusals_name_the_problem():
+    dev = g.benchmark_device(0.1, 1.0)
+    with pytest.raises(ValueError, match="either m and b or a device"):
+        ImpedanceInterface(0.2, 1.0, T0, 1.0, 1.0, device=dev)
+    with pytest.raises(ValueError, match="feedthrough"):
+        ImpedanceInterface(None, None, T0, 1.0, 1.0, device=g.admittance_tf([1, 1], [1, 2]))
+    with pytest.raises(ValueError, match="measured data"):
+        f = np.geomspace(1, 1e3, 50)
+        frd = g.admittance_frd(f, g.Y_continuous(dev, 2j * np.pi * f))
+        ImpedanceInterface(None, None, T0, 1.0, 1.0, device=frd)
+    with pytest.raises(ValueError, match="velocity"):
+        ImpedanceInterface(0.1, 1.0, T0, 1.0, 1.0, velocity="forward")
+    with pytest.raises(ValueError, match="sensing='position'"):
+        ImpedanceInterface(0.1, 1.0, T0, 1.0, 1.0, "position", "backward_difference")
+    with pytest.raises(ValueError, match="simulate_loop"):
+        tp.sampled.simulate_loop(
+            ImpedanceInterface(None, None, T0, 1.0, 1.0, device=dev),
+            Human(),
+            Environment.rigid(),
+            0.01,
+        )
 
 
 # ------------------------------------------------------- (ii) the two-mass device

@@ -48,9 +48,9 @@ ORDER = [
     "sampled.loop",
     "sampled.timeseries",
     "sampled.search",
+    "sampled.devices",
     "sampled",
-    # the true loop of a general device, then the subpackage
-    "general.loop",
+    # general devices' subpackage: re-exports the true loop's device-first calls
     "general",
     # the true loop's stability atlas (Dask only inside atlas.run's parallel path)
     "atlas.grid",

@@ -685,7 +685,7 @@ def test_per_termination_limit_is_the_bisection_limit_in_fewer_pole_evaluations(
         lambda: sim.AdmittanceInterface(M, B, T, KP, -KI, math.inf, 10.0),
         lambda: sim.AdmittanceInterface(M, B, T, KP, KI, math.inf, 0.0),
         lambda: sim.closed_loop_poles(
-            _imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), delay=2
+            _imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), delay=11
         ),
         lambda: sim.closed_loop_poles(
             _imp(1.0, 1.0), sim.Human(), sim.Environment.rigid(), delay=True

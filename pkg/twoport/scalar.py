@@ -2,9 +2,9 @@
 
 :func:`_refine` (the extremum of a function over a grid, refined by Brent's
 method between the best point's neighbours: every closed-form design's
-check), :func:`_bounded_minimum` (Brent's bounded minimiser, the core's only
-one) and :func:`verdict_boundary` (where a yes/no verdict turns, the one
-bisection the chapters use).
+check), :func:`_bounded_minimum` (Brent's bounded minimiser, the package's only
+one), :func:`_root` (Brent's root finder, the package's only one) and
+:func:`verdict_boundary` (where a yes/no verdict turns, the one bisection).
 """
 
 from __future__ import annotations
@@ -117,6 +117,57 @@ def _bounded_minimum(f, a, b, xatol, maxfun=500):
         if num >= maxfun:
             break
     return xf, fx
+
+
+def _root(f, a, b, xtol, rtol=4 * 2.220446049250313e-16, maxiter=100):
+    """A root of the scalar function ``f`` in ``[a, b]`` (``f(a)``, ``f(b)`` of opposite signs) by
+    Brent's method.
+
+    Inverse quadratic interpolation and secant steps safeguarded by
+    bisection (Brent 1973, ch. 4), stopped when the bracket is within
+    ``xtol + rtol |x|``.  Step for step the algorithm of
+    :func:`scipy.optimize.brentq` (its C code: same tests, same defaults), so
+    that neither the general design nor the stability-limit search needs
+    scipy for it; the tests hold the two equal.  ``ValueError`` if the ends
+    do not bracket a sign change.
+    """
+    xpre, xcur = float(a), float(b)
+    fpre, fcur = f(xpre), f(xcur)
+    if fpre * fcur > 0:
+        raise ValueError(f"f(a) and f(b) must have different signs, got {fpre:g} and {fcur:g}")
+    if fpre == 0:
+        return xpre
+    if fcur == 0:
+        return xcur
+    xblk = fblk = spre = scur = 0.0
+    for _ in range(maxiter):
+        if fpre != 0 and fcur != 0 and (math.copysign(1, fpre) != math.copysign(1, fcur)):
+            xblk, fblk = xpre, fpre
+            spre = scur = xcur - xpre
+        if abs(fblk) < abs(fcur):
+            xpre, xcur, xblk = xcur, xblk, xcur
+            fpre, fcur, fblk = fcur, fblk, fcur
+        delta = 0.5 * (xtol + rtol * abs(xcur))
+        sbis = 0.5 * (xblk - xcur)
+        if fcur == 0 or abs(sbis) < delta:
+            return xcur
+        if abs(spre) > delta and abs(fcur) < abs(fpre):
+            if xpre == xblk:  # interpolate
+                stry = -fcur * (xcur - xpre) / (fcur - fpre)
+            else:  # extrapolate
+                dpre = (fpre - fcur) / (xpre - xcur)
+                dblk = (fblk - fcur) / (xblk - xcur)
+                stry = -fcur * (fblk * dblk - fpre * dpre) / (dblk * dpre * (fblk - fpre))
+            if 2 * abs(stry) < min(abs(spre), 3 * abs(sbis) - delta):  # good short step
+                spre, scur = scur, stry
+            else:  # bisect
+                spre = scur = sbis
+        else:  # bisect
+            spre = scur = sbis
+        xpre, fpre = xcur, fcur
+        xcur += scur if abs(scur) > delta else (delta if sbis > 0 else -delta)
+        fcur = f(xcur)
+    return xcur
 
 
 def verdict_boundary(

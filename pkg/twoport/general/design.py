@@ -41,11 +41,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
 
 from .. import _validate as v
 from ..design import CheckResult, ImpedanceDesign, _no_spring, _quadratic_roots, _too_large
-from ..scalar import _refine
+from ..scalar import _bounded_minimum, _refine, _root
 from ..discrete import w_grid
 from ..immittance import TwoPort, as_matrix
 from ..impedance import Z_cI
@@ -364,7 +363,7 @@ def max_stiffness_coupling(
         lo, hi = sorted((float(x[i - 1]), float(x[i + 1])))
         g_lo, g_hi = model.dlogF(lo), model.dlogF(hi)
         if g_lo < 0 < g_hi:
-            x1 = brentq(model.dlogF, lo, hi, xtol=1e-15 * hi, rtol=4 * np.finfo(float).eps)
+            x1 = _root(model.dlogF, lo, hi, xtol=1e-15 * hi, rtol=4 * np.finfo(float).eps)
         else:
             lx, K1 = _refine(lambda t: float(model.F(t)[0]), x[::-1], Fx[::-1], "min")
             x1 = lx
@@ -400,10 +399,8 @@ def _max_over_b_c(device, T, delay, velocity, n, a_max):
     if vals[j] <= 0:
         return ImpedanceDesign(False, 0.0, reason="no b_c admits a spring: (12) fails everywhere")
     lo, hi = grid[max(j - 1, 0)], grid[min(j + 1, len(grid) - 1)]
-    res = minimize_scalar(
-        lambda g: -kmax(g), bounds=(lo, hi), method="bounded", options={"xatol": 1e-10}
-    )
-    lb = float(res.x) if -res.fun > vals[j] else float(grid[j])
+    x, fx = _bounded_minimum(lambda g: -kmax(g), lo, hi, 1e-10)
+    lb = float(x) if -fx > vals[j] else float(grid[j])
     return design_impedance(device, T, math.exp(lb), delay, velocity, n)
 
 

@@ -118,6 +118,7 @@ difference equations), ``loop`` (the closed-loop matrix and its poles),
 """
 
 from . import controllers, interfaces, loop, plant, search, terminations, timeseries
+from . import devices  # noqa: F401  (device-first calls; twoport.general re-exports them)
 from .terminations import *  # noqa: F401,F403
 from .interfaces import *  # noqa: F401,F403
 from .plant import *  # noqa: F401,F403

@@ -24,22 +24,31 @@ __all__ = ["controller_ss", "controller_frequency_response"]
 POS, VEL, FORCE = 0, 1, 2
 
 
+def _encoder(iface, env):
+    """True when the controller estimates the velocity by the backward difference of the sampled
+    position (``iface.velocity``), keeping the previous sample as a state (not for the impedance
+    display in free space, whose force is 0 whatever it reads)."""
+    if iface.velocity != "backward_difference":
+        return False
+    return not (isinstance(iface, ImpedanceInterface) and env.kind == "free")
+
+
 def controller_layout(iface, env):
     """Names and physical kinds (position / velocity / force) of the controller states."""
-    names = []
+    names = [("x_prev", POS)] if _encoder(iface, env) else []
     if isinstance(iface, ImpedanceInterface):
         if iface.sensing == "position":
             if env.kind == "rigid":
-                names = [("x_prev", POS), ("s", POS)]
+                names += [("x_prev", POS), ("s", POS)]
         else:
             if env.kind == "rigid":
-                names = [("s", POS)]
+                names += [("s", POS)]
             elif env.kind == "wall":
-                names = [("s", POS), ("q", POS)]
+                names += [("s", POS), ("q", POS)]
             elif env.kind == "mass":
-                names = [("s", POS), ("p", VEL)]
+                names += [("s", POS), ("p", VEL)]
     else:
-        names = [("e_int", POS)]  # the PI integrator: the integral of the velocity error
+        names.append(("e_int", POS))  # the PI integrator: the integral of the velocity error
         if not math.isinf(iface.m_c):
             names.append(("w", VEL))
         if env.kind == "wall":
@@ -129,10 +138,18 @@ def _admittance_step(iface, env, xc, y):
 
 
 def step(iface, env, xc, y):
-    """One controller sample: ``(xc_next, F_d, v_e)`` (``v_e``: the environment-side velocity)."""
-    if isinstance(iface, ImpedanceInterface):
-        return _impedance_step(iface, env, xc, y)
-    return _admittance_step(iface, env, xc, y)
+    """One controller sample: ``(xc_next, F_d, v_e)`` (``v_e``: the environment-side velocity).
+
+    With ``iface.velocity = 'backward_difference'`` the first state is the
+    previous position sample and the coupling reads ``(x[k] - x[k-1])/T`` in
+    place of the sampled velocity.
+    """
+    law = _impedance_step if isinstance(iface, ImpedanceInterface) else _admittance_step
+    if not _encoder(iface, env):
+        return law(iface, env, xc, y)
+    x = y[0]
+    xn, u, ve = law(iface, env, xc[1:], (x, (x - xc[0]) / iface.T, y[2]))
+    return _vec(x, *xn), u, ve
 
 
 def controller_ss(iface, env: Environment):

@@ -5,12 +5,67 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import math
+
 import numpy as np
 
 from .. import _validate as check
+from ..general.device import as_device, state_space
+from ..general.sensing import VELOCITY, check_sensing
 from .terminations import Environment, Human
 
 __all__ = ["ImpedanceInterface", "AdmittanceInterface"]
+
+
+def loop_device(device):
+    """``(device, (A, B, C), m, b)`` for the ``device`` field of an interface: a rational,
+    strictly proper :class:`twoport.general.Device` with at least one state, its state space,
+    its handle mass ``1/(C B)`` (kg) and its static damping ``1/Y(0)`` (N s/m, 0 if ``Y(0)`` is
+    unbounded): what the loop's plant, scales and search ranges need."""
+    device = as_device(device)
+    if not device.rational:
+        raise ValueError(
+            f"device {device.name!r}: the sampled-data loop needs a model (transfer function or "
+            "state space), not measured data"
+        )
+    A, B, C, D = (np.asarray(a, dtype=float) for a in state_space(device))
+    if A.shape[0] == 0:
+        raise ValueError(f"device {device.name!r} must have at least one state")
+    if D[0, 0] != 0:
+        raise ValueError(
+            f"device {device.name!r} has a feedthrough D = {D[0, 0]:g}: the true sampled-data "
+            "loop needs a strictly proper admittance (D = 0, mass at the handle)"
+        )
+    CB = float(C[0] @ B[:, 0])
+    if not CB > 0:
+        raise ValueError(
+            f"device {device.name!r}: C B = {CB:g} must be positive (C B = 1/m for a handle mass m)"
+        )
+    try:
+        Y0 = float(-C[0] @ np.linalg.solve(A, B[:, 0]))
+    except np.linalg.LinAlgError:  # a pole at s = 0: no static damping
+        Y0 = math.inf
+    b = 1.0 / Y0 if np.isfinite(Y0) and Y0 > 0 else 0.0
+    return device, (A, B[:, 0], C[0]), 1.0 / CB, b
+
+
+def _init_device_and_velocity(iface):
+    """Normalise the ``velocity`` and ``device`` fields shared by both interfaces; with a device,
+    ``m`` and ``b`` (given as None) become its handle mass and static damping."""
+    _, velocity = check_sensing(0, iface.velocity)
+    object.__setattr__(iface, "velocity", velocity)
+    if iface.device is None:
+        object.__setattr__(iface, "m", check.positive("m", iface.m, "kg"))
+        object.__setattr__(iface, "b", check.nonnegative("b", iface.b, "N s/m"))
+        return
+    device, ss, m, b = loop_device(iface.device)
+    # dataclasses.replace passes the derived m and b back: accepted as they are
+    if (iface.m is not None and iface.m != m) or (iface.b is not None and iface.b != b):
+        raise ValueError("give either m and b or a device (then m = b = None), not both")
+    object.__setattr__(iface, "device", device)
+    object.__setattr__(iface, "m", m)
+    object.__setattr__(iface, "b", b)
+    object.__setattr__(iface, "_ss", ss)
 
 
 @dataclass(frozen=True)
@@ -20,18 +75,27 @@ class ImpedanceInterface:
     ``sensing='velocity'`` (default) is the paper's coupling (8) driven by
     the sampled velocity; ``sensing='position'`` is Colgate and Schenkel's
     wall ``k_c x[k] + b_c (x[k] - x[k-1])/T`` (free or rigid environment only).
+
+    ``velocity`` (with ``sensing='velocity'``): how the controller gets the
+    velocity, ``'ideal'`` (the sample ``v(kT)``) or ``'backward_difference'``
+    ``(x[k] - x[k-1])/T`` of the sampled position (an encoder;
+    :mod:`twoport.general.sensing`).  ``device``: a general linear device
+    (:class:`twoport.general.Device`, transfer function or state space,
+    strictly proper) in place of the mass-damper (3); then ``m = b = None``
+    and they are set to its handle mass ``1/(C B)`` and static damping.
     """
 
-    m: float
-    b: float
+    m: float | None
+    b: float | None
     T: float
     k_c: float
     b_c: float
     sensing: str = "velocity"
+    velocity: str = "ideal"
+    device: object = None
 
     def __post_init__(self):
-        object.__setattr__(self, "m", check.positive("m", self.m, "kg"))
-        object.__setattr__(self, "b", check.nonnegative("b", self.b, "N s/m"))
+        _init_device_and_velocity(self)
         object.__setattr__(self, "T", check.positive("T", self.T, "s"))
         object.__setattr__(self, "k_c", check.nonnegative("k_c", self.k_c, "N/m"))
         if self.sensing not in ("velocity", "position"):
@@ -40,6 +104,10 @@ class ImpedanceInterface:
             object.__setattr__(self, "b_c", check.positive("b_c", self.b_c, "N s/m"))
         else:
             object.__setattr__(self, "b_c", check.nonnegative("b_c", self.b_c, "N s/m"))
+            if self.velocity != "ideal":
+                raise ValueError(
+                    "sensing='position' reads the position itself: velocity must be 'ideal'"
+                )
 
     display = "impedance"
 
@@ -47,19 +115,26 @@ class ImpedanceInterface:
 @dataclass(frozen=True)
 class AdmittanceInterface:
     """Admittance display (13) + mass-damper coupling (17), sampled at ``T``; ``m_c = inf`` is a
-    pure damper."""
+    pure damper.
 
-    m: float
-    b: float
+    The PI loop acts on the device's velocity at the handle: the sample
+    ``v(kT)`` or (``velocity='backward_difference'``) the encoder's backward
+    difference.  ``device``: a general linear device, as for
+    :class:`ImpedanceInterface` (``m = b = None``).
+    """
+
+    m: float | None
+    b: float | None
     T: float
     K_p: float
     K_i: float
     m_c: float
     b_c: float
+    velocity: str = "ideal"
+    device: object = None
 
     def __post_init__(self):
-        object.__setattr__(self, "m", check.positive("m", self.m, "kg"))
-        object.__setattr__(self, "b", check.nonnegative("b", self.b, "N s/m"))
+        _init_device_and_velocity(self)
         object.__setattr__(self, "T", check.positive("T", self.T, "s"))
         object.__setattr__(self, "K_p", check.nonnegative("K_p", self.K_p, "N s/m"))
         object.__setattr__(self, "K_i", check.nonnegative("K_i", self.K_i, "N/m"))
@@ -104,10 +179,11 @@ def check_human(human):
 
 
 def check_delay(delay) -> int:
-    """``delay`` must be 0 or 1 samples; returned as int."""
-    if isinstance(delay, (bool, np.bool_)) or delay not in (0, 1):
-        raise ValueError(f"delay must be 0 or 1 (samples of computational delay), got {delay!r}")
-    return int(delay)
+    """``delay`` must be an integer in [0, 10] samples (:func:`twoport.general.check_sensing`);
+    returned as int."""
+    if isinstance(delay, (bool, np.bool_)):
+        raise ValueError(f"delay must be an integer in [0, 10] samples, got {delay!r}")
+    return check_sensing(delay, VELOCITY[0])[0]
 
 
 def check_model(model) -> str:

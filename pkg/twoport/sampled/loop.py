@@ -17,10 +17,15 @@ __all__ = ["closed_loop_matrix", "ClosedLoopPoles", "closed_loop_poles"]
 
 
 def _layout(iface, env, delay):
-    """(name, kind) of every closed-loop state."""
-    names = [("x", POS), ("v", VEL), ("F_prev", FORCE)]
-    if delay == 1:
-        names.append(("F_next", FORCE))
+    """(name, kind) of every closed-loop state: the plant (``x, v`` for the mass-damper (3),
+    ``x`` and the device's states ``x_d0, x_d1, ...`` for a general device), the held force,
+    the forces waiting in the delay line (``F_next``, then ``F_next2``, ...), the controller."""
+    if iface.device is None:
+        names = [("x", POS), ("v", VEL)]
+    else:  # the device's states, balanced as velocities (their scale only conditions Phi)
+        names = [("x", POS)] + [(f"x_d{i}", VEL) for i in range(iface._ss[0].shape[0])]
+    names.append(("F_prev", FORCE))
+    names += [("F_next" + (str(j + 1) if j else ""), FORCE) for j in range(delay)]
     return names + controller_layout(iface, env)
 
 
@@ -32,7 +37,7 @@ def phi_batch(iface, env, m_h, b_h, k_h, delay, model="exact"):
     return Phi, scale, (np.atleast_1d(np.asarray(k_h, dtype=float)) == 0) & ~np.asarray(reads_x)
 
 
-def assemble(iface, env, plant, delay, controllers=None):
+def assemble(iface, env, plant, delay, controllers=None, error=False):
     """Stack a batch of plants (from :func:`~twoport.sampled.plant.loop_plant`) with the controller
     of ``(iface, env)``.
 
@@ -42,7 +47,9 @@ def assemble(iface, env, plant, delay, controllers=None):
     along a first axis of the plants' batch length ``N``, one controller per plant (the grid
     search's environments of one kind, all with the layout of ``env``).  Returns ``Phi``, the
     state scales and whether the controller reads the position ``x`` (per batch entry for a grid
-    or stacked controllers).
+    or stacked controllers).  ``error=True``: also ``E (N, n)``, the column of an error added to
+    the position the controller reads (an encoder's quantisation: ``xi[k+1] = Phi xi + E e``),
+    and the row ``(N, n + 1)`` of the force commanded at the sample (on ``[xi, e]``).
     """
     Ad, Bd, Cy, Dp, Da, M, alpha, beta = plant
     check_iface(iface)
@@ -57,20 +64,24 @@ def assemble(iface, env, plant, delay, controllers=None):
         Ad, Bd, Cy, Dp, Da = (np.broadcast_to(a, (N,) + a.shape[1:]) for a in (Ad, Bd, Cy, Dp, Da))
         M = np.broadcast_to(M, (N,))  # alpha, beta: scalars
     nc = Ac.shape[-1]
-    i_f = 2
-    i_q = 3 if delay == 1 else None
-    i_c = 3 + delay
+    npl = Ad.shape[-1]  # plant states: [x, v] or [x, x_d]
+    i_f = npl
+    i_q = npl + 1 if delay else None  # the delay line: i_q applied next, i_q + delay - 1 newest
+    i_c = npl + 1 + delay
     n = i_c + nc
-    eye = np.eye(n)
+    cols = n + int(error)  # with ``error``: one more column, the error added to the position read
+    eye = np.eye(n, cols)
     # one controller: "j,..."; a grid of them: "nj,..." (the same products, summed in one order)
     c = "n" if grid else ""
     DcDa = np.einsum(f"{c}j,nj->n", Dc, Da)  # (N,)
-    # controller output fc = Cc xc + Dc y with y = Cy p + Dp u_prev + Da f, f = alpha u + beta
-    # u_prev
-    base = np.zeros((N, n))
-    base[:, 0:2] = np.einsum(f"{c}j,njk->nk", Dc, Cy)
+    # controller output fc = Cc xc + Dc y with y = Cy p + Dp u_prev + Da f (+ e on x),
+    # f = alpha u + beta u_prev
+    base = np.zeros((N, cols))
+    base[:, 0:npl] = np.einsum(f"{c}j,njk->nk", Dc, Cy)
     base[:, i_f] = np.einsum(f"{c}j,nj->n", Dc, Dp) + beta * DcDa
-    base[:, i_c:] = Cc
+    base[:, i_c:n] = Cc
+    if error:
+        base[:, n] = Dc[..., 0]
     if delay == 0:
         fc = (
             base / (1.0 - alpha * DcDa)[:, None]
@@ -78,29 +89,36 @@ def assemble(iface, env, plant, delay, controllers=None):
         urow = fc
     else:
         fc = base + (alpha * DcDa)[:, None] * eye[i_q][None, :]
-        urow = np.broadcast_to(eye[i_q], (N, n))
+        urow = np.broadcast_to(eye[i_q], (N, cols))
     frow = alpha * urow + beta * eye[i_f][None, :]
-    yrow = np.zeros((N, 3, n))
-    yrow[:, :, 0:2] = Cy
+    yrow = np.zeros((N, 3, cols))
+    yrow[:, :, 0:npl] = Cy
     yrow[:, :, i_f] += Dp
     yrow += Da[:, :, None] * frow[:, None, :]
-    Phi = np.zeros((N, n, n))
-    Phi[:, 0:2, 0:2] = Ad
-    Phi[:, 0:2, :] += Bd[:, :, None] * frow[:, None, :]
+    if error:
+        yrow[:, 0, n] += 1.0
+    Phi = np.zeros((N, n, cols))
+    Phi[:, 0:npl, 0:npl] = Ad
+    Phi[:, 0:npl, :] += Bd[:, :, None] * frow[:, None, :]
     Phi[:, i_f, :] = urow
-    if delay == 1:
-        Phi[:, i_q, :] = fc
+    for j in range(delay):  # the line shifts; the newest command enters at its end
+        Phi[:, i_q + j, :] = eye[i_q + j + 1] if j < delay - 1 else fc
     Phi[:, i_c:, :] = np.einsum(f"{c}ij,njk->nik", Bc, yrow)
-    Phi[:, i_c:, i_c:] += Ac
+    Phi[:, i_c:, i_c:n] += Ac
     kinds = np.array([k for _, k in _layout(iface, env, delay)])
     T = iface.T
     scale = np.empty((N, n))
     scale[:, kinds == POS] = 1.0
     scale[:, kinds == VEL] = 1.0 / T
     scale[:, kinds == FORCE] = (M / T**2)[:, None]
-    if not grid:
-        return Phi, scale, bool(np.any(Bc[:, 0] != 0) or Dc[0] != 0)
-    return Phi, scale, np.any(Bc[..., :, 0] != 0, axis=-1) | (Dc[..., 0] != 0)
+    reads_x = (
+        np.any(Bc[..., :, 0] != 0, axis=-1) | (Dc[..., 0] != 0)
+        if grid
+        else bool(np.any(Bc[:, 0] != 0) or Dc[0] != 0)
+    )
+    if error:
+        return Phi[..., :n], scale, reads_x, Phi[..., n], fc
+    return Phi, scale, reads_x
 
 
 def closed_loop_matrix(iface, human: Human, env: Environment, delay: int = 0, model: str = "exact"):

@@ -133,18 +133,63 @@ def zoh_plant(m, b, T, m_h, b_h, k_h):
     return Ad, Bd[:, :, 0], Cy, Dy, M
 
 
-def tustin_plant(m, b, T, m_h, b_h, k_h):
-    """The paper's model of the same plant: Tustin's rule (4) applied to device + operator.
+def device_continuous_plant(ss, m, m_h, b_h, k_h):
+    """A general device (state space ``(A, B, C)``, force in, handle velocity out, ``D = 0``)
+    gripped by the operator: :func:`continuous_plant` for any linear device.
 
-    The bilinear transform of the continuous system (input ``F``, outputs
-    ``[x, v, F_h]``) is the loop of (7) with the operator as the passive
-    discrete one-port ``Z_h(z) = m_h s + b_h + k_h/s`` at ``s = (2/T)(z-1)/(z+1)``:
-    the bilinear substitution commutes with sums and inverses, so
+    State ``p = [x, x_d]`` (handle position, then the device's states), so
+    that the position comes first as in :func:`continuous_plant`.  With
+    ``F = F_h - F_d`` the net force on the handle and
+    ``F_h = -(m_h dv/dt + b_h v + k_h x)``, ``dv/dt = C A x_d + C B F``::
+
+        F = (-(m_h C A + b_h C) x_d - k_h x - F_d)/(1 + m_h C B).
+
+    ``m``: the handle mass ``1/(C B)``.  Same returns as :func:`continuous_plant`
+    (``M = m + m_h``, the scale of the force states).
+    """
+    A, B, C = ss
+    m_h, b_h, k_h = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (m_h, b_h, k_h))
+    m_h, b_h, k_h = np.broadcast_arrays(m_h, b_h, k_h)
+    n, N = A.shape[0], m_h.shape[0]
+    den = 1.0 + m_h * float(C @ B)
+    Kd = -(m_h[:, None] * (C @ A)[None, :] + b_h[:, None] * C[None, :]) / den[:, None]  # (N, n)
+    Ap = np.zeros((N, n + 1, n + 1))
+    Ap[:, 0, 1:] = C
+    Ap[:, 1:, 1:] = A[None] + B[None, :, None] * Kd[:, None, :]
+    Ap[:, 1:, 0] = B[None, :] * (-k_h / den)[:, None]
+    Bu = np.zeros((N, n + 1, 1))
+    Bu[:, 1:, 0] = B[None, :] * (-1.0 / den)[:, None]
+    Cy = np.zeros((N, 3, n + 1))
+    Cy[:, 0, 0] = 1.0
+    Cy[:, 1, 1:] = C
+    Cy[:, 2, 0] = -k_h / den  # F_h = F + F_d: the net force's state part ...
+    Cy[:, 2, 1:] = Kd
+    Dy = np.zeros((N, 3))
+    Dy[:, 2] = 1.0 - 1.0 / den  # ... and the held force's share, m_h C B/(1 + m_h C B)
+    return Ap, Bu, Cy, Dy, m + m_h
+
+
+def plant_continuous(iface, m_h, b_h, k_h):
+    """The continuous plant of ``iface``: the mass-damper (3) or its general ``device``."""
+    if iface.device is None:
+        return continuous_plant(iface.m, iface.b, m_h, b_h, k_h)
+    return device_continuous_plant(iface._ss, iface.m, m_h, b_h, k_h)
+
+
+def tustin_plant(continuous, T):
+    """The paper's model of the plant: Tustin's rule (4) applied to device + operator.
+
+    ``continuous``: the returns of :func:`continuous_plant` (or of
+    :func:`device_continuous_plant`).  The bilinear transform of the
+    continuous system (input ``F``, outputs ``[x, v, F_h]``) is the loop of
+    (7) with the operator as the passive discrete one-port
+    ``Z_h(z) = m_h s + b_h + k_h/s`` at ``s = (2/T)(z-1)/(z+1)``: the
+    bilinear substitution commutes with sums and inverses, so
     ``v = -Y(z) F`` with ``Y = 1/(Z_dI + Z_h)`` and ``F_h = -Z_h v``.  Returns
     ``Ad, Bd, Cd, Dd (N, 3), M`` (``Dd``: feedthrough of the force into the outputs).
     """
-    A, Bu, C, D, M = continuous_plant(m, b, m_h, b_h, k_h)
-    eye = np.broadcast_to(np.eye(2), A.shape)
+    A, Bu, C, D, M = continuous
+    eye = np.broadcast_to(np.eye(A.shape[-1]), A.shape)
     P = eye - 0.5 * T * A
     Ad = np.linalg.solve(P, eye + 0.5 * T * A)
     Bd = np.linalg.solve(P, T * Bu)[:, :, 0]
@@ -163,9 +208,14 @@ def loop_plant(iface, m_h, b_h, k_h, model):
     i.e. ``ZOH(z) = (z + 1)/(2 z)`` of (5), into the Tustin plant.
     """
     if model == "exact":
-        Ad, Bd, Cy, Dy, M = zoh_plant(iface.m, iface.b, iface.T, m_h, b_h, k_h)
+        if iface.device is None:
+            Ad, Bd, Cy, Dy, M = zoh_plant(iface.m, iface.b, iface.T, m_h, b_h, k_h)
+        else:
+            A, Bu, Cy, Dy, M = plant_continuous(iface, m_h, b_h, k_h)
+            Ad, Bd = exact_zoh(A, Bu, iface.T)
+            Bd = Bd[:, :, 0]
         return Ad, Bd, Cy, Dy, np.zeros_like(Dy), M, 1.0, 0.0
-    Ad, Bd, Cd, Dd, M = tustin_plant(iface.m, iface.b, iface.T, m_h, b_h, k_h)
+    Ad, Bd, Cd, Dd, M = tustin_plant(plant_continuous(iface, m_h, b_h, k_h), iface.T)
     return Ad, Bd, Cd, np.zeros_like(Dd), Dd, M, 0.5, 0.5
 
 

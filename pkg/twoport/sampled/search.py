@@ -9,6 +9,7 @@ import numpy as np
 
 from .. import _validate as check
 from .._optional import require
+from ..scalar import _root
 from ..design import design_admittance, design_impedance
 from .interfaces import (
     AdmittanceInterface,
@@ -24,6 +25,7 @@ from .terminations import ENV_KINDS, Environment, Human
 
 __all__ = [
     "TerminationFamily",
+    "TerminationSet",
     "DEFAULT_FAMILY",
     "WorstCase",
     "worst_termination",
@@ -135,6 +137,31 @@ class TerminationFamily:
         return np.zeros((1, 0))
 
 
+@dataclass(frozen=True)
+class TerminationSet:
+    """A finite set of passive terminations, searched exhaustively: every grip of ``humans`` with
+    every environment of ``envs`` (:class:`Human`, :class:`Environment`).
+
+    :func:`worst_termination` returns the one with the smallest damping
+    ratio, as for a :class:`TerminationFamily`; ``refine`` is there for the
+    stability-limit searches and changes nothing (there is nothing between
+    the points of a set to refine).
+    """
+
+    humans: tuple
+    envs: tuple
+    refine: bool = False
+
+    def __post_init__(self):
+        humans, envs = tuple(self.humans), tuple(self.envs)
+        if not humans or not all(isinstance(h, Human) for h in humans):
+            raise ValueError("humans must be a non-empty sequence of twoport.sampled.Human")
+        if not envs or not all(isinstance(e, Environment) for e in envs):
+            raise ValueError("envs must be a non-empty sequence of twoport.sampled.Environment")
+        object.__setattr__(self, "humans", humans)
+        object.__setattr__(self, "envs", envs)
+
+
 #: The default family of passive terminations: m_h in [0, 1] kg, b_h in [0, 50] N s/m, k_h in [0,
 #: 1e5] N/m, every environment kind.
 DEFAULT_FAMILY = TerminationFamily()
@@ -169,11 +196,31 @@ def _optimize():
 
 def _family_for(iface, family):
     if isinstance(iface, ImpedanceInterface) and iface.sensing == "position":
-        kinds = tuple(k for k in family.environments if k in ("free", "rigid"))
+        if isinstance(family, TerminationSet):
+            envs = tuple(e for e in family.envs if e.kind in ("free", "rigid"))
+            kinds = tuple(e.kind for e in envs)
+        else:
+            kinds = tuple(k for k in family.environments if k in ("free", "rigid"))
         if not kinds:
             raise ValueError("sensing='position' supports only the 'free' and 'rigid' environments")
+        if isinstance(family, TerminationSet):
+            return replace(family, envs=envs)
         return replace(family, environments=kinds)
     return family
+
+
+def _worst_of_set(iface, family, delay, model):
+    """:func:`worst_termination` over a :class:`TerminationSet`: each environment closes every
+    grip in one batch; the first smallest damping ratio."""
+    mh, bh, kh = (np.array([getattr(h, a) for h in family.humans]) for a in ("m_h", "b_h", "k_h"))
+    best = None
+    for env in family.envs:
+        rad, zeta, _, _ = metrics(*phi_batch(iface, env, mh, bh, kh, delay, model))
+        i = int(np.argmin(zeta))
+        if best is None or zeta[i] < best[0]:
+            best = (float(zeta[i]), float(rad[i]), family.humans[i], env)
+    zeta, r, human, env = best
+    return WorstCase(zeta, r, math.log(r) / iface.T if r > 0 else -math.inf, human, env)
 
 
 def _grid_search(iface, family, delay, model):
@@ -232,17 +279,22 @@ def worst_termination(
 
     A grid search over every environment kind, then (``family.refine``) a
     bounded Nelder-Mead minimisation of the damping ratio from the worst
-    grid point of each kind.  The damping ratio, not the spectral radius, is
+    grid point of each kind; over a :class:`TerminationSet`, every
+    termination of the set.  The damping ratio, not the spectral radius, is
     minimised: slow, heavily loaded modes have radii close to 1 without
     being close to instability, and would mislead the search.  A search,
     not a proof: it returns the least stable termination *found*.
     """
     check_iface(iface)
-    if not isinstance(family, TerminationFamily):
-        raise ValueError(f"family must be a TerminationFamily, got {type(family).__name__}")
+    if not isinstance(family, (TerminationFamily, TerminationSet)):
+        raise ValueError(
+            f"family must be a TerminationFamily or a TerminationSet, got {type(family).__name__}"
+        )
     delay = check_delay(delay)
     model = check_model(model)
     family = _family_for(iface, family)
+    if isinstance(family, TerminationSet):
+        return _worst_of_set(iface, family, delay, model)
     results = []
     for z0, r0, uh, kind, ue in _grid_search(iface, family, delay, model):
         x0 = np.concatenate([uh, ue])
@@ -315,7 +367,8 @@ def _per_termination_limit(make, human, env, delay, model, stable, unstable, rto
     """The stability limit for one termination between a ``stable`` and an ``unstable``
     parameter value, to ``rtol/2`` relative.
 
-    Brent's root finder (:func:`scipy.optimize.brentq`) on ``log(radius)``
+    Brent's root finder (:func:`twoport.scalar._root`, step for step
+    :func:`scipy.optimize.brentq`) on ``log(radius)``
     as a function of ``log p``: smooth near the limit (the radius is the
     modulus of one pole pair there), so the secant and inverse-quadratic
     steps converge superlinearly, about 9 pole evaluations where the
@@ -338,7 +391,7 @@ def _per_termination_limit(make, human, env, delay, model, stable, unstable, rto
         return stable
     if f(hi) < 0:
         return unstable
-    return math.exp(_optimize().brentq(f, lo, hi, xtol=0.5 * rtol))
+    return math.exp(_root(f, lo, hi, 0.5 * rtol))
 
 
 def _worst_limit(
@@ -401,6 +454,8 @@ def max_stable_k_c(
     rtol: float = 1e-6,
     model: str = "exact",
     sensing: str = "velocity",
+    velocity: str = "ideal",
+    device=None,
 ) -> StableRange:
     """The largest spring stiffness ``k_c`` (N/m) for which the loop is stable for every termination
     found in ``family``.
@@ -417,11 +472,25 @@ def max_stable_k_c(
     times the bound's ``k_c_max``, or ``100 b/T``).  It assumes, as the
     bisection requires, that for each termination the stable ``k_c`` above
     ``k_c_start`` form an interval.
+
+    ``velocity``, ``device``: as for :class:`ImpedanceInterface` (a general
+    device with ``m = b = None``; its default range is that of
+    :func:`twoport.general.design_impedance` with this ``delay`` and
+    ``velocity``).  ``family`` may also be a :class:`TerminationSet`.
     """
-    probe = ImpedanceInterface(m, b, T, 0.0, b_c, sensing)  # validates m, b, T, b_c and sensing
-    m, b, T, b_c = probe.m, probe.b, probe.T, probe.b_c
+    # validates m, b, T, b_c, sensing, velocity and the device
+    probe = ImpedanceInterface(m, b, T, 0.0, b_c, sensing, velocity, device)
+    m, b, T, b_c, device = probe.m, probe.b, probe.T, probe.b_c, probe.device
     rtol = check.positive("rtol", rtol)
-    d = design_impedance(m, b, T, b_c) if sensing == "velocity" else None
+    delay = check_delay(delay)
+    if sensing != "velocity":
+        d = None
+    elif device is None:
+        d = design_impedance(m, b, T, b_c)
+    else:
+        from ..general.design import design_impedance as general_design  # scipy: on use
+
+        d = general_design(device, T, b_c, delay, velocity)
     if d is not None and d.feasible:
         ref_lo, ref_hi = d.k_c_max / 20.0, 10.0 * d.k_c_max
     else:
@@ -433,9 +502,9 @@ def max_stable_k_c(
         raise ValueError(f"k_c_start must be < k_c_stop, got {lo} and {hi}")
 
     def make(k):
-        return ImpedanceInterface(m, b, T, k, b_c, sensing)
+        return replace(probe, k_c=k)
 
-    return _worst_limit(make, family, check_delay(delay), check_model(model), lo, hi, True, rtol)
+    return _worst_limit(make, family, delay, check_model(model), lo, hi, True, rtol)
 
 
 def min_stable_b_c(
@@ -451,6 +520,8 @@ def min_stable_b_c(
     delay: int = 0,
     rtol: float = 1e-6,
     model: str = "exact",
+    velocity: str = "ideal",
+    device=None,
 ) -> StableRange:
     """The smallest coupling damping ``b_c`` (N s/m) of the mass-damper (17) for which the true
     admittance loop is stable for every termination found in ``family``.
@@ -463,21 +534,27 @@ def min_stable_b_c(
     circle -- else ``1e6`` N s/m), and ``b_c_start`` (default
     ``1e-6 b_c_stop``); assumes that for each termination the stable
     ``b_c`` below ``b_c_stop`` form an interval.
+
+    ``velocity``, ``device``: as for :class:`AdmittanceInterface` (a general
+    device with ``m = b = None``; the default ``b_c_stop`` is then that of
+    its handle mass and static damping in (21)).
     """
-    probe = AdmittanceInterface(m, b, T, K_p, K_i, m_c, 1.0)  # validates m, b, T, K_p, K_i and m_c
+    # validates m, b, T, K_p, K_i, m_c, velocity and the device
+    probe = AdmittanceInterface(m, b, T, K_p, K_i, m_c, 1.0, velocity, device)
     m, b, T, K_p, K_i, m_c = probe.m, probe.b, probe.T, probe.K_p, probe.K_i, probe.m_c
     rtol = check.positive("rtol", rtol)
     if b_c_stop is not None:
         hi = check.positive("b_c_stop", b_c_stop, "N s/m")
     else:
-        d = design_admittance(m, b, T, K_p, K_i, m_c)
-        hi = d.b_c_min if d.feasible else (m_c / T if math.isfinite(m_c) else 1e6)
+        d = design_admittance(m, b, T, K_p, K_i, m_c) if b > 0 or device is None else None
+        feasible = d is not None and d.feasible
+        hi = d.b_c_min if feasible else (m_c / T if math.isfinite(m_c) else 1e6)
     lo = check.positive("b_c_start", b_c_start, "N s/m") if b_c_start is not None else 1e-6 * hi
     if lo >= hi:
         raise ValueError(f"b_c_start must be < b_c_stop, got {lo} and {hi}")
 
     def make(bc):
-        return AdmittanceInterface(m, b, T, K_p, K_i, m_c, bc)
+        return replace(probe, b_c=bc)
 
     # stable end is hi; the limit is approached from above
     return _worst_limit(make, family, check_delay(delay), check_model(model), hi, lo, False, rtol)

@@ -113,6 +113,14 @@ MAX_SUBSTEPS = 1000
 def _setup(iface, human, env, duration, x0, v0, delay, substeps, xc0, F_prev0):
     """Checked arguments and the one-substep plant shared by both simulation paths."""
     delay, _ = check_loop(iface, human, env, delay)
+    if iface.device is not None or iface.velocity != "ideal":
+        raise ValueError(
+            "simulate_loop simulates the mass-damper (3) with sampled velocity (device=None, "
+            "velocity='ideal'); for a general device or an encoder use "
+            "twoport.sampled.devices.simulate_quantised"
+        )
+    if delay > 1:
+        raise ValueError(f"simulate_loop takes delay 0 or 1 samples, got {delay}")
     duration = check.positive("duration", duration, "s")
     x0, v0, F_prev0 = (
         check.finite_real(n, a) for n, a in (("x0", x0), ("v0", v0), ("F_prev0", F_prev0))
