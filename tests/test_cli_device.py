@@ -111,3 +111,91 @@ def test_subprocess_contract(tmp_path):
     )
     assert p.returncode == 2 and p.stdout == "" and p.stderr.count("\n") == 1
     assert "admittance.den" in p.stderr
+
+
+# ------------------------------------------- the admittance display, delay and encoder
+
+ADM = ["--T", str(T), "--k-p", "20", "--k-i", "500"]
+
+
+@pytest.mark.parametrize("m_c", ["inf", "0.05"])
+def test_design_and_check_admittance_with_a_device_equal_m_b(tmp_path, capsys, m_c):
+    dev = write(tmp_path, {"admittance": {"num": [1], "den": [M, B]}})
+    mb = ["--m", str(M), "--b", str(B)]
+    for cmd, extra in (("design", []), ("check", ["--b-c", "3"]), ("check", ["--b-c", "40"])):
+        args = [cmd, "admittance"] + ADM + ["--m-c", m_c] + extra
+        c1, o1, e1 = run(capsys, args + ["--device", dev])
+        c2, o2, e2 = run(capsys, args + mb)
+        assert c1 == c2 == 0 and e1 == e2 == "", (e1, e2)
+        a, b = json.loads(o1), json.loads(o2)
+        assert a.keys() == b.keys()
+        for k in a:
+            if isinstance(b[k], float):
+                assert abs(a[k] - b[k]) <= 1e-9 * abs(b[k]), k
+            else:
+                assert a[k] == b[k], k
+
+
+def test_delay_and_encoder_equal_the_library_and_m_b(tmp_path, capsys):
+    dev = write(tmp_path, {"admittance": {"num": [1], "den": [M, B]}})
+    mb = ["--m", str(M), "--b", str(B)]
+    sens = ["--delay", "1", "--encoder", "1e-5"]
+    c1, o1, _ = run(capsys, ["design", "impedance", "--T", str(T), "--device", dev] + sens)
+    c2, o2, _ = run(capsys, ["design", "impedance", "--T", str(T)] + mb + sens)
+    a, b = json.loads(o1), json.loads(o2)
+    assert c1 == c2 == 0 and a.keys() == b.keys()
+    ref = g.max_stiffness_coupling(g.benchmark_device(M, B), T, 1, "backward_difference")
+    for out in (a, b):
+        assert abs(out["k_c_max"] - ref.k_c_max) <= 1e-9 * ref.k_c_max
+        assert abs(out["b_c"] - ref.b_c) <= 1e-9 * ref.b_c
+        ripple = (ref.k_c_max + ref.b_c / T) * 1e-5  # (k_c + b_c/T)/counts, counts = 1/1e-5
+        assert abs(out["force_ripple_bound"] - ripple) <= 1e-9 * ripple
+    # the delay alone: the stiffest spring of the benchmark falls to 14 % of the paper's
+    _, o3, _ = run(capsys, ["design", "impedance", "--T", str(T), "--delay", "1"] + mb)
+    _, o4, _ = run(capsys, ["design", "impedance", "--T", str(T)] + mb)
+    ratio = json.loads(o3)["k_c_max"] / json.loads(o4)["k_c_max"]
+    assert 0.10 < ratio < 0.18
+    for k_c in ("300", "3000"):
+        args = ["check", "impedance", "--T", str(T), "--k-c", k_c, "--b-c", "3"] + sens
+        c1, o1, _ = run(capsys, args + ["--device", dev])
+        c2, o2, _ = run(capsys, args + mb)
+        a, b = json.loads(o1), json.loads(o2)
+        r = g.check_impedance(
+            g.benchmark_device(M, B), T, float(k_c), 3.0, 1, "backward_difference"
+        )
+        assert c1 == c2 == 0 and a == b
+        assert a["unconditionally_stable"] == r.unconditionally_stable
+        assert abs(a["eta_min"] - r.eta_min) <= 1e-9 * abs(r.eta_min)
+
+
+@pytest.mark.parametrize(
+    "flags,field",
+    [
+        (["--delay", "11"], "--delay"),
+        (["--delay", "-1"], "--delay"),
+        (["--delay", "1.5"], "--delay"),
+        (["--encoder", "0"], "--encoder"),
+        (["--encoder", "inf"], "--encoder"),
+        (["--encoder", "x"], "--encoder"),
+        (["--delay", "1", "--delay", "1"], "more than once"),
+    ],
+)
+def test_bad_delay_and_encoder_exit_2_with_one_line(capsys, flags, field):
+    args = ["check", "impedance", "--m", str(M), "--b", str(B), "--T", str(T)]
+    code, out, err = run(capsys, args + ["--k-c", "100", "--b-c", "3"] + flags)
+    assert code == 2 and out == "" and err.count("\n") == 1 and field in err, err
+
+
+def test_the_device_path_imports_no_scipy(tmp_path):
+    dev = write(tmp_path, {"admittance": {"num": [1], "den": [M, B]}})
+    code = (
+        "from twoport.cli import run\n"
+        f"run(['design', 'impedance', '--device', {dev!r}, '--T', '1e-3', '--delay', '1'])\n"
+        f"run(['design', 'admittance', '--device', {dev!r}, '--T', '1e-3', '--k-p', '20', "
+        "'--k-i', '500', '--m-c', 'inf'])\n"
+        f"run(['check', 'impedance', '--device', {dev!r}, '--T', '1e-3', '--k-c', '100', "
+        "'--b-c', '3', '--encoder', '1e-5'])\n"
+        "import sys; print('scipy' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip().splitlines()[-1] == "False"

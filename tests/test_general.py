@@ -503,6 +503,89 @@ def test_passive_terminations_destabilise_just_outside_the_bound(delay, velocity
         assert r > 1 + 1e-7, (r, human, env)
 
 
+# ------------------------------------------------------ the admittance display (21)
+
+ADM_CASES = [
+    (0.1, 1.0, 1e-3, 20.0, 500.0),
+    (0.1, 1.0, 1e-3, 5.0, 0.0),
+    (2.0, 0.5, 1e-4, 100.0, 1e4),
+]
+
+
+@pytest.mark.parametrize("m,b,T,K_p,K_i", ADM_CASES)
+def test_admittance_design_equals_the_benchmark(m, b, T, K_p, K_i):
+    for dev in benchmark_forms(m, b):
+        assert np.allclose(
+            np.sort_complex(g.inner_loop_poles(dev, T, K_p, K_i)),
+            np.sort_complex(tp.inner_loop_poles(m, b, T, K_p, K_i)),
+            rtol=0,
+            atol=1e-12,
+        )
+        for m_c in (math.inf, 0.05, 0.5):
+            a, r = (
+                tp.design_admittance(m, b, T, K_p, K_i, m_c),
+                g.design_admittance(dev, T, K_p, K_i, m_c),
+            )
+            assert a.feasible == r.feasible and a.reason == r.reason
+            if a.feasible:
+                assert rel(r.b_c_min, a.b_c_min) < REL
+                assert r.b_c_max == a.b_c_max or rel(r.b_c_max, a.b_c_max) < REL
+            for b_c in (1.0, 30.0):
+                c, d = (
+                    tp.check_admittance(m, b, T, K_p, K_i, m_c, b_c),
+                    g.check_admittance(dev, T, K_p, K_i, m_c, b_c),
+                )
+                assert c.unconditionally_stable == d.unconditionally_stable
+                assert c.reason == d.reason and rel(d.eta_min, c.eta_min) < REL
+
+
+def test_admittance_design_of_the_two_mass_device_is_the_physics():
+    # (21) from first principles: Z_dA = Z_dI + K_PI ZOH with the physical two-mass impedance
+    K_p, K_i = 20.0, 500.0
+    dev = g.two_mass_device(**TWO_MASS)
+    d = g.design_admittance(dev, T0, K_p, K_i, math.inf)
+    assert d.feasible
+    # on the unit circle in x = w T/2, without forming z + 1 (which rounds away the tiny real
+    # parts near Nyquist): s = (2j/T) tan x, (z + 1)/(2 z) = cos x e^{-jx},
+    # T/(z - 1) = T e^{-jx}/(2j sin x)
+    x = 0.5 * W_DENSE * T0
+    Z_d = Z_two_mass(2j / T0 * np.tan(x), **TWO_MASS)
+    kz = np.cos(x) * np.exp(-1j * x) * (K_p + K_i * T0 * np.exp(-1j * x) / (2j * np.sin(x)))
+    t = kz / (Z_d + kz)
+    bound = (np.abs(t) - t.real) / (2 * (1 / (Z_d + kz)).real)
+    assert np.all((1 / (Z_d + kz)).real > 0)
+    # high-frequency limit: the handle feels m_1 and b_1 + b_t (the paper's Nyquist limit)
+    nyq = 2 * TWO_MASS["m_1"] * (K_p - K_i * T0 / 2) / ((TWO_MASS["b_1"] + TWO_MASS["b_t"]) * T0)
+    assert d.b_c_min == pytest.approx(max(bound.max(), nyq), rel=1e-6)
+    assert d.b_c_min >= bound.max() * (1 - 1e-9)
+    # and the interface it designs passes Llewellyn's test, just below it fails
+    assert g.check_admittance(dev, T0, K_p, K_i, math.inf, 1.001 * d.b_c_min).unconditionally_stable
+    assert not g.check_admittance(
+        dev, T0, K_p, K_i, math.inf, 0.99 * d.b_c_min
+    ).unconditionally_stable
+
+
+def test_admittance_design_refuses_what_it_cannot_do():
+    dev = g.two_mass_device(**TWO_MASS)
+    f = np.geomspace(1, 1e3, 50)
+    frd = g.admittance_frd(f, g.Y_continuous(dev, 2j * np.pi * f))
+    assert "measured data" in g.design_admittance(frd, T0, 20.0, 500.0, math.inf).reason
+    undamped = g.two_mass_device(**{**TWO_MASS, "b_1": 0.0, "b_t": 0.0})
+    assert "high frequency" in g.design_admittance(undamped, T0, 20.0, 500.0, math.inf).reason
+    assert "unstable" in g.design_admittance(dev, T0, 20.0, 1e5, math.inf).reason
+
+
+@pytest.mark.parametrize("K_i", [0.0, 500.0, 1e5])
+def test_inner_loop_poles_of_a_device_are_the_paper_models_loop(K_i):
+    # two constructions: the polynomial of inner_loop_poles, and the sampled loop's state space
+    # in the paper's model (Tustin device, hold (5)) with the PI loop against a rigid coupling
+    dev = g.two_mass_device(**TWO_MASS)
+    r = np.max(np.abs(g.inner_loop_poles(dev, T0, 20.0, K_i)))
+    iface = AdmittanceInterface(None, None, T0, 20.0, K_i, math.inf, 10.0, device=dev)
+    p = closed_loop_poles(iface, Human(), Environment.rigid(), model="paper")
+    assert p.radius == pytest.approx(r, rel=1e-9)
+
+
 # ------------------------------------------------------------------- the quantiser
 
 

@@ -48,11 +48,11 @@ def K_PI(z, K_p: float, K_i: float, T: float):
     return K_p + K_i * integrator(z, T)
 
 
-def _display(z, m, b, T, K_p, K_i):
+def _display(z, m, b, T, K_p, K_i, zdi=None):
     """``(Z_dA, T(z))`` of (15) and (14), sharing one evaluation of ``Z_dI``, ``K_PI`` and
-    ``ZOH``."""
+    ``ZOH``; ``zdi``: the values of another device's ``Z_dI`` at ``z`` (then ``m, b`` unused)."""
     kz = ZOH(z) * K_PI(z, K_p, K_i, T)
-    zda = Z_dI(z, m, b, T) + kz
+    zda = (Z_dI(z, m, b, T) if zdi is None else zdi) + kz
     if np.any(zda == 0):
         raise ValueError("Z_dA = Z_dI + K_PI ZOH = 0 at some z: a pole of 1/Z_dA and of T(z)")
     with np.errstate(over="ignore", invalid="ignore"):
@@ -151,7 +151,11 @@ def bound_21(w, m, b, T, K_p, K_i):
     """
     T = v.positive("T", T, "s")
     z = unit_circle(w, T)
-    zda, t = _display(z, m, b, T, K_p, K_i)
+    return _bound_21(*_display(z, m, b, T, K_p, K_i))
+
+
+def _bound_21(zda, t):
+    """(21) from the display's ``Z_dA`` and ``T(z)``."""
     num = abs_minus_re(t)
     den = 2.0 * (1.0 / zda).real
     with np.errstate(divide="ignore"):

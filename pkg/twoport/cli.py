@@ -175,6 +175,41 @@ def _device(ns):
         raise UsageError(f"{where}: {str(e).splitlines()[0]}") from None
 
 
+_SENSING_HELP = {
+    "--delay": "samples of computation delay, an integer in [0, 10] (default 0)",
+    "--encoder": "encoder resolution in m per count: the velocity is the backward difference of "
+    "the quantised position (default: the sampled velocity)",
+}
+
+
+def _sensing_opts(sp):
+    for flag, help_ in _SENSING_HELP.items():
+        sp.add_argument(
+            flag, dest=flag[2:], default=None, metavar=flag[2:].upper(), action=_Once, help=help_
+        )
+
+
+def _sensing(ns):
+    """``(delay, velocity, counts_per_m)`` of ``--delay`` and ``--encoder`` (``None`` counts:
+    no encoder)."""
+    delay = 0
+    if ns.delay is not None:
+        if not re.fullmatch(r"[0-9]+", ns.delay, re.ASCII) or int(ns.delay) > 10:
+            raise UsageError(f"--delay must be an integer in [0, 10] samples, got {ns.delay!r}")
+        delay = int(ns.delay)
+    if ns.encoder is None:
+        return delay, "ideal", None
+    if not NUMBER.fullmatch(ns.encoder):
+        raise UsageError(f"--encoder must be a number in (0, inf) m per count, got {ns.encoder!r}")
+    try:
+        res = v.positive("--encoder", float(ns.encoder), "m per count")
+    except ValueError as e:
+        raise UsageError(str(e)) from None
+    if math.isinf(res):
+        raise UsageError("--encoder must be a finite resolution in (0, inf) m per count, got inf")
+    return delay, "backward_difference", 1.0 / res
+
+
 def _hz(w):
     return float(w) / (2.0 * math.pi)
 
@@ -203,16 +238,19 @@ def _build_parser():
     di = dsub.add_parser("impedance", help="spring-damper coupling, bound (12)")
     opts(di, ["m", "b", "T", "b_c"])
     di.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
-    opts(
-        dsub.add_parser("admittance", help="mass-damper coupling, bound (21)"),
-        ["m", "b", "T", "k_p", "k_i", "m_c"],
-    )
+    _sensing_opts(di)
+    da = dsub.add_parser("admittance", help="mass-damper coupling, bound (21)")
+    opts(da, ["m", "b", "T", "k_p", "k_i", "m_c"])
+    da.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
     c = sub.add_parser("check", help="Llewellyn's test (1) for a given coupling")
     csub = c.add_subparsers(dest="display")
     ci = csub.add_parser("impedance")
     opts(ci, ["m", "b", "T", "k_c", "b_c"])
     ci.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
-    opts(csub.add_parser("admittance"), ["m", "b", "T", "k_p", "k_i", "m_c", "b_c"])
+    _sensing_opts(ci)
+    ca = csub.add_parser("admittance")
+    opts(ca, ["m", "b", "T", "k_p", "k_i", "m_c", "b_c"])
+    ca.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
     f = sub.add_parser("figures", help="regenerate every figure as PNG")
     f.add_argument("--out", default=None, action=_Once, help="output directory (default: figures)")
     a = sub.add_parser("atlas", help="the true loop's worst-case stability over a grid (Dask)")
@@ -254,18 +292,24 @@ def run(argv):
     if ns.command == "atlas":
         return _atlas(ns)
     dev = _device(ns) if getattr(ns, "device", None) is not None else None
+    delay, velocity, counts = _sensing(ns) if hasattr(ns, "encoder") else (0, "ideal", None)
     if dev is None:
         m, b, T = (_value(ns, k) for k in ("m", "b", "T"))
+        if delay or counts is not None:  # the general path for delay and encoder
+            from . import general
+
+            dev = general.benchmark_device(m, b)
     else:
         T = _value(ns, "T")
+    if dev is not None:
         from . import general
     if ns.command == "design" and ns.display == "impedance":
         b_c = _value(ns, "b_c", required=False)
         if dev is not None:
             r = (
-                general.max_stiffness_coupling(dev, T)
+                general.max_stiffness_coupling(dev, T, delay, velocity)
                 if b_c is None
-                else general.design_impedance(dev, T, b_c)
+                else general.design_impedance(dev, T, b_c, delay, velocity)
             )
         else:
             r = (
@@ -276,16 +320,21 @@ def run(argv):
         if not r.feasible:
             return {"feasible": False, "reason": r.reason}
         if b_c is None:
-            return {"k_c_max": r.k_c_max, "b_c": r.b_c, "worst_frequency_hz": _hz(r.worst_w)}
-        return {
-            "k_c_min": r.k_c_min,
-            "k_c_max": r.k_c_max,
-            "b_c": r.b_c,
-            "worst_frequency_hz": _hz(r.worst_w),
-        }
+            out = {"k_c_max": r.k_c_max, "b_c": r.b_c, "worst_frequency_hz": _hz(r.worst_w)}
+        else:
+            out = {
+                "k_c_min": r.k_c_min,
+                "k_c_max": r.k_c_max,
+                "b_c": r.b_c,
+                "worst_frequency_hz": _hz(r.worst_w),
+            }
+        return _ripple(out, counts, T, r.k_c_max, r.b_c)
     if ns.command == "design":
         K_p, K_i, m_c = (_value(ns, k) for k in ("k_p", "k_i", "m_c"))
-        r = design.design_admittance(m, b, T, K_p, K_i, m_c)
+        if dev is not None:
+            r = general.design_admittance(dev, T, K_p, K_i, m_c)
+        else:
+            r = design.design_admittance(m, b, T, K_p, K_i, m_c)
         if not r.feasible:
             return {"feasible": False, "reason": r.reason}
         return {
@@ -301,14 +350,17 @@ def run(argv):
                 "--k-c and --b-c cannot both be 0 (no coupling); each must be in [0, inf)"
             )
         if dev is not None:
-            r = general.check_impedance(dev, T, k_c, b_c)
+            r = general.check_impedance(dev, T, k_c, b_c, delay, velocity)
         else:
             r = design.check_impedance(m, b, T, k_c, b_c)
     else:
         K_p, K_i, m_c, b_c = (_value(ns, k) for k in ("k_p", "k_i", "m_c", "b_c"))
         if b_c == 0:
             raise UsageError("--b-c must be in (0, inf) N s/m for the admittance coupling, got 0.0")
-        r = design.check_admittance(m, b, T, K_p, K_i, m_c, b_c)
+        if dev is not None:
+            r = general.check_admittance(dev, T, K_p, K_i, m_c, b_c)
+        else:
+            r = design.check_admittance(m, b, T, K_p, K_i, m_c, b_c)
     out = {
         "unconditionally_stable": r.unconditionally_stable,
         "eta_min": _num(r.eta_min),
@@ -316,7 +368,19 @@ def run(argv):
     }
     if r.reason:
         out["reason"] = r.reason
+    if ns.display == "impedance":
+        return _ripple(out, counts, T, k_c, b_c)
     return out
+
+
+def _ripple(out, counts, T, k_c, b_c):
+    """With ``--encoder``: the largest force error the quantiser causes,
+    :func:`twoport.general.quantisation_force_bound` (N)."""
+    if counts is None:
+        return out
+    from .general import quantisation_force_bound
+
+    return {**out, "force_ripple_bound": quantisation_force_bound(counts, T, k_c, b_c)}
 
 
 #: The grid options of ``atlas``, per display (the library's axis names; K_p, K_i as k_p, k_i).

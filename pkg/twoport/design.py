@@ -312,11 +312,6 @@ def _admittance_checks(m, b, T, K_p, K_i):
     return ""
 
 
-def _bound_21_grid(m, b, T, K_p, K_i, n=_N_GRID):
-    w = w_grid(T, n, w_min=1e-7 * math.pi / T)
-    return w, bound_21(w, m, b, T, K_p, K_i)
-
-
 def design_admittance(
     m: float, b: float, T: float, K_p: float, K_i: float, m_c: float
 ) -> AdmittanceDesign:
@@ -342,7 +337,29 @@ def design_admittance(
     why = _admittance_checks(m, b, T, K_p, K_i)
     if why:
         return AdmittanceDesign(False, m_c, reason=why)
-    w, R = _bound_21_grid(m, b, T, K_p, K_i)
+    R0 = bound_21_dc_limit(b, T, K_p, K_i)
+    R_nyq = bound_21_nyquist_limit(m, b, T, K_p, K_i) if b > 0 else None
+    w = w_grid(T, _N_GRID, w_min=1e-7 * math.pi / T)
+    return _admittance_design(
+        lambda ww: bound_21(ww, m, b, T, K_p, K_i),
+        w,
+        R0,
+        R_nyq,
+        T,
+        K_i,
+        b,
+        m_c,
+        "m, b, T, K_p, K_i",
+    )
+
+
+def _admittance_design(bound, w, R0, R_nyq, T, K_i, b, m_c, names):
+    """The engine of :func:`design_admittance` for a display given by its bound (21):
+    ``bound(w)`` on the grid ``w``, its limits ``R0`` as ``w -> 0`` and ``R_nyq`` as
+    ``w -> pi/T`` (``None``: none), ``b`` the device's static damping (``1/Y(0)``); ``names``
+    of the parameters, for the message of a non-finite result.  Shared by the benchmark and
+    :func:`twoport.general.design_admittance`."""
+    R = bound(w)
     if not np.all(np.isfinite(R)):
         return AdmittanceDesign(
             False, m_c, reason="Re(1/Z_dA) vanishes inside the band: the bound (21) is unbounded"
@@ -350,16 +367,14 @@ def design_admittance(
     logw = np.log(w)
 
     def Rf(lw):
-        return float(bound_21(np.array([math.exp(lw)]), m, b, T, K_p, K_i)[0])
+        return float(bound(np.array([math.exp(lw)]))[0])
 
-    R0 = bound_21_dc_limit(b, T, K_p, K_i)
     if math.isinf(m_c):
         lw, Rmax = _refine(Rf, logw, R, "max")
         worst = math.exp(lw)
         if R0 >= Rmax * (1.0 - 1e-9):
             Rmax, worst = R0, 0.0
-        if b > 0:
-            R_nyq = bound_21_nyquist_limit(m, b, T, K_p, K_i)
+        if R_nyq is not None:
             if R_nyq >= Rmax * (1.0 - 1e-9):
                 Rmax, worst = R_nyq, math.pi / T
         if Rmax <= 0:
@@ -368,7 +383,7 @@ def design_admittance(
                 m_c,
                 reason="the bound (21) is zero: any b_c > 0 works, there is no smallest one",
             )
-        v.finite_result("b_c_min", Rmax, "m, b, T, K_p, K_i")
+        v.finite_result("b_c_min", Rmax, names)
         return AdmittanceDesign(True, m_c, Rmax, math.inf, worst)
     if K_i > 0 and b > 0:
         return AdmittanceDesign(
@@ -385,7 +400,7 @@ def design_admittance(
     def a_roots(lw):
         lw = np.atleast_1d(lw)
         ww = np.exp(lw)
-        RR = bound_21(ww, m, b, T, K_p, K_i)
+        RR = bound(ww)
         c2 = (tau / np.tan(0.5 * ww * T)) ** 2
         disc = 1.0 - 4.0 * RR * RR * c2
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -410,7 +425,7 @@ def design_admittance(
         )
     b_c_min = 1.0 / (tau + a_hi)
     b_c_max = 1.0 / (tau + a_lo)
-    v.finite_result("the b_c interval", np.array([b_c_min, b_c_max]), "m, b, T, K_p, K_i, m_c")
+    v.finite_result("the b_c interval", np.array([b_c_min, b_c_max]), names + ", m_c")
     worst = 0.0 if lw_hi <= logw[0] else math.exp(lw_hi)
     return AdmittanceDesign(True, m_c, b_c_min, b_c_max, worst)
 
@@ -470,18 +485,24 @@ def min_impedance_admittance_coupling(m, b, T, K_p, K_i, m_c_grid=None) -> Admit
 # ------------------------------------------------------------------- checks
 
 
-def _check(build, T, n):
-    """Llewellyn's test on a log grid from ``1e-7 pi/T``, the worst point refined by Brent's
-    method."""
-    w = w_grid(T, n, w_min=1e-7 * math.pi / T)
+def _check(build, T, n, w=None, refine=True):
+    """Llewellyn's test (1) on a log grid from ``1e-7 pi/T`` (or on the grid ``w``), the worst
+    point refined by Brent's method (unless ``refine`` is False: measured data, known at its
+    own points only).  The one check body of every display and device."""
+    if w is None:
+        w = w_grid(T, n, w_min=1e-7 * math.pi / T)
     p = build(w).p
     ratio = llewellyn_ratio(p)
-    lw, r_min = _refine(
-        lambda x: float(llewellyn_ratio(build(np.array([math.exp(x)])).p)[0]),
-        np.log(w),
-        ratio,
-        "min",
-    )
+    if refine:
+        lw, r_min = _refine(
+            lambda x: float(llewellyn_ratio(build(np.array([math.exp(x)])).p)[0]),
+            np.log(w),
+            ratio,
+            "min",
+        )
+    else:
+        j = int(np.argmin(ratio))
+        lw, r_min = math.log(w[j]), float(ratio[j])
     c1 = bool(np.all(p[0, 0].real >= 0))
     ok = c1 and r_min >= 1.0 - 1e-9
     # Tight only as w -> 0 when the lowest grid point is (to 1e-6) as tight as the minimum;
@@ -497,6 +518,49 @@ def _check(build, T, n):
     )
 
 
+def _failed(res, reason, ratio_min=None, worst_w=None):
+    """``res`` (of :func:`_check`) turned into a failure with ``reason``."""
+    return CheckResult(
+        False,
+        res.eta_min,
+        res.ratio_min if ratio_min is None else ratio_min,
+        res.worst_w if worst_w is None else worst_w,
+        reason,
+    )
+
+
+def _impedance_coupling_reason(k_c, b_c, T):
+    """Why the coupling (8) itself fails (1), or ``''``."""
+    if b_c - 0.5 * k_c * T <= 0:
+        return (
+            "Re(Z_cI) = b_c - k_c T/2 <= 0: the coupling's pole z = 1 - k_c T/b_c is not inside "
+            "the unit circle"
+        )
+    return ""
+
+
+def _admittance_coupling_check(res, why, m_c, b_c, T, K_i, b, R0):
+    """The admittance interface's result: ``res`` of :func:`_check`, failed with the display's
+    reason ``why`` (:func:`_admittance_checks` or its device counterpart), a non-passive
+    coupling, or a finite coupling mass against the bound's DC limit ``R0()`` (``b``: the
+    device's static damping)."""
+    if why:
+        return _failed(res, why)
+    if not math.isinf(m_c) and 1.0 / b_c - T / (2.0 * m_c) <= 0:
+        return _failed(res, "Re(Y_cA) = 1/b_c - T/(2 m_c) <= 0: the coupling is not passive")
+    if not math.isinf(m_c) and K_i > 0 and b > 0:
+        # Exact limit: the bound (21) tends to b^2/(4(b + K_p - K_i T)) > 0 while Re Z_cA -> 0,
+        # so (20) fails on some band (0, w_0), however far below the grid it lies.
+        return _failed(
+            res,
+            "a finite coupling mass violates (21) as w -> 0 (Re Z_cA -> 0, bound -> "
+            f"{R0():.6g} N s/m)",
+            min(res.ratio_min, 0.0),
+            0.0,
+        )
+    return res
+
+
 def check_impedance(m, b, T, k_c, b_c, n: int = _N_GRID) -> CheckResult:
     """Llewellyn's criteria (1) for the impedance interface (9) on a dense log grid from ``1e-7
     pi/T``, refined at the worst point.
@@ -509,23 +573,12 @@ def check_impedance(m, b, T, k_c, b_c, n: int = _N_GRID) -> CheckResult:
     n = v.integer("n", n, 2, v.N_MAX)
     res = _check(lambda w: impedance_interface_hybrid(w, m, b, T, k_c, b_c), T, n)
     if b == 0:
-        return CheckResult(
-            False,
-            res.eta_min,
-            res.ratio_min,
-            res.worst_w,
+        return _failed(
+            res,
             "b = 0: Re(Z_dI) = 0, so the second condition of (1) fails wherever ZOH has phase lag",
         )
-    if b_c - 0.5 * k_c * T <= 0:
-        return CheckResult(
-            False,
-            res.eta_min,
-            res.ratio_min,
-            res.worst_w,
-            "Re(Z_cI) = b_c - k_c T/2 <= 0: the coupling's pole z = 1 - k_c T/b_c is not inside "
-            "the unit circle",
-        )
-    return res
+    why = _impedance_coupling_reason(k_c, b_c, T)
+    return _failed(res, why) if why else res
 
 
 def check_admittance(m, b, T, K_p, K_i, m_c, b_c, n: int = _N_GRID) -> CheckResult:
@@ -541,25 +594,6 @@ def check_admittance(m, b, T, K_p, K_i, m_c, b_c, n: int = _N_GRID) -> CheckResu
     n = v.integer("n", n, 2, v.N_MAX)
     res = _check(lambda w: admittance_interface_alt_hybrid(w, m, b, T, K_p, K_i, m_c, b_c), T, n)
     why = _admittance_checks(m, b, T, K_p, K_i)
-    if why:
-        return CheckResult(False, res.eta_min, res.ratio_min, res.worst_w, why)
-    if not math.isinf(m_c) and 1.0 / b_c - T / (2.0 * m_c) <= 0:
-        return CheckResult(
-            False,
-            res.eta_min,
-            res.ratio_min,
-            res.worst_w,
-            "Re(Y_cA) = 1/b_c - T/(2 m_c) <= 0: the coupling is not passive",
-        )
-    if not math.isinf(m_c) and K_i > 0 and b > 0:
-        # Exact limit: the bound (21) tends to b^2/(4(b + K_p - K_i T)) > 0 while Re Z_cA -> 0,
-        # so (20) fails on some band (0, w_0), however far below the grid it lies.
-        return CheckResult(
-            False,
-            res.eta_min,
-            min(res.ratio_min, 0.0),
-            0.0,
-            "a finite coupling mass violates (21) as w -> 0 (Re Z_cA -> 0, bound -> "
-            f"{bound_21_dc_limit(b, T, K_p, K_i):.6g} N s/m)",
-        )
-    return res
+    return _admittance_coupling_check(
+        res, why, m_c, b_c, T, K_i, b, lambda: bound_21_dc_limit(b, T, K_p, K_i)
+    )

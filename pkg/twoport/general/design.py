@@ -39,17 +39,30 @@ beyond them, no refinement): the design then holds on the measured band.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
 from .. import _validate as v
-from ..design import CheckResult, ImpedanceDesign, _no_spring, _quadratic_roots, _too_large
+from ..admittance import Z_cA, _bound_21, _display, bound_21_dc_limit, bound_21_nyquist_limit
+from ..design import (
+    AdmittanceDesign,
+    CheckResult,
+    ImpedanceDesign,
+    _admittance_coupling_check,
+    _admittance_design,
+    _check,
+    _failed,
+    _impedance_coupling_reason,
+    _no_spring,
+    _quadratic_roots,
+    _too_large,
+)
 from ..scalar import _bounded_minimum, _refine, _root
-from ..discrete import w_grid
+from ..discrete import unit_circle, w_grid
 from ..immittance import TwoPort, as_matrix
 from ..impedance import Z_cI
-from ..llewellyn import llewellyn_eta, llewellyn_ratio
-from .device import Device, _rational, as_device, resonances
+from .device import Device, _rational, as_device, resonances, state_space
 from .sensing import _exponents, actuator_path, check_sensing, phase_loss, velocity_filter
 
 __all__ = [
@@ -59,6 +72,9 @@ __all__ = [
     "design_impedance",
     "max_stiffness_coupling",
     "check_impedance",
+    "inner_loop_poles",
+    "design_admittance",
+    "check_admittance",
 ]
 
 _N_GRID = 4001
@@ -113,7 +129,13 @@ def bound_12(device: Device, w, T: float, delay: int = 0, velocity: str = "ideal
 
 
 def interface_hybrid(
-    device: Device, w, T: float, k_c: float, b_c: float, delay: int = 0, velocity: str = "ideal",
+    device: Device,
+    w,
+    T: float,
+    k_c: float,
+    b_c: float,
+    delay: int = 0,
+    velocity: str = "ideal",
 ) -> TwoPort:
     """Hybrid matrix (9) of display + coupling for a general device, with delay and encoder.
 
@@ -243,7 +265,12 @@ def _hz(u, T):
 
 
 def design_impedance(
-    device: Device, T: float, b_c: float, delay: int = 0, velocity: str = "ideal", n: int = _N_GRID,
+    device: Device,
+    T: float,
+    b_c: float,
+    delay: int = 0,
+    velocity: str = "ideal",
+    n: int = _N_GRID,
 ) -> ImpedanceDesign:
     """The interval of ``k_c`` for which the spring-damper coupling satisfies (12) for ``device``.
 
@@ -408,7 +435,12 @@ def _max_over_b_c(device, T, delay, velocity, n, a_max):
 
 
 def check_impedance(
-    device: Device, T: float, k_c: float, b_c: float, delay: int = 0, velocity: str = "ideal",
+    device: Device,
+    T: float,
+    k_c: float,
+    b_c: float,
+    delay: int = 0,
+    velocity: str = "ideal",
     n: int = _N_GRID,
 ) -> CheckResult:
     """Llewellyn's criteria (1) for the interface (9) of a general device.
@@ -422,42 +454,185 @@ def check_impedance(
     device, T, delay, velocity = _args(device, T, delay, velocity)
     k_c, b_c = v.nonnegative("k_c", k_c, "N/m"), v.nonnegative("b_c", b_c, "N s/m")
     n = v.integer("n", n, 2, v.N_MAX)
-    if device.kind == "frd":
-        u = design_grid(device, T)
-        w = np.sort(2.0 * np.arccos(u) / T)
-        w = w[(w > 0) & (w < math.pi / T)]
-    else:
-        w = w_grid(T, n, w_min=1e-7 * math.pi / T)
-        u_extra = design_grid(device, T, 2)
-        extra = 2.0 * np.arccos(u_extra[(u_extra > 0) & (u_extra < 1)]) / T
-        if extra.size and len(resonances(device)):
-            w = np.unique(np.concatenate([w, extra[(extra > w[0]) & (extra < w[-1])]]))
+    w = _check_grid(device, T, n)
 
     def build(ww):
         return interface_hybrid(device, ww, T, k_c, b_c, delay, velocity)
 
-    p = build(w).p
-    ratio = llewellyn_ratio(p)
-    if device.rational:
-        lw, r_min = _refine(
-            lambda t: float(llewellyn_ratio(build(np.array([math.exp(t)])).p)[0]),
-            np.log(w),
-            ratio,
-            "min",
-        )
+    res = _check(build, T, n, w, refine=device.rational)
+    if res.reason:  # condition 1 of (1)
+        return replace(res, reason="Re(p11) = Re(Z_dI) < 0 at some frequency")
+    why = _impedance_coupling_reason(k_c, b_c, T)
+    return _failed(res, why) if why else res
+
+
+def _check_grid(device, T, n):
+    """The check's grid: the benchmark's log grid plus the resonance clusters of
+    :func:`design_grid`; measured data on its own points."""
+    if device.kind == "frd":
+        u = design_grid(device, T)
+        w = np.sort(2.0 * np.arccos(u) / T)
+        return w[(w > 0) & (w < math.pi / T)]
+    w = w_grid(T, n, w_min=1e-7 * math.pi / T)
+    u_extra = design_grid(device, T, 2)
+    extra = 2.0 * np.arccos(u_extra[(u_extra > 0) & (u_extra < 1)]) / T
+    if extra.size and len(resonances(device)):
+        w = np.unique(np.concatenate([w, extra[(extra > w[0]) & (extra < w[-1])]]))
+    return w
+
+
+# ------------------------------------------------------------ admittance display
+
+
+def _zdi(device, w, T):
+    from .device import Z_dI
+
+    return Z_dI(device, w, T)
+
+
+def _high_frequency(device):
+    """``(m_inf, b_inf)``: the mass and damping the handle feels as ``s -> inf``,
+    ``Z(s) = m_inf s + b_inf + O(1/s)`` (``m_inf = 1/(C B)``, ``b_inf = -C A B m_inf^2``), or
+    ``None`` when the admittance is not of relative degree 1."""
+    A, B, C, D = state_space(device)
+    if A.shape[0] == 0 or D[0, 0] != 0:
+        return None
+    CB = float(C[0] @ B[:, 0])
+    if not CB > 0:
+        return None
+    m_inf = 1.0 / CB
+    return m_inf, -float(C[0] @ A @ B[:, 0]) * m_inf * m_inf
+
+
+def _static_damping(device):
+    """``1/Y(0)`` (N s/m), 0 when ``Y(0)`` is unbounded."""
+    A, B, C, D = state_space(device)
+    if A.shape[0] == 0:
+        return 1.0 / float(D[0, 0])
+    try:
+        Y0 = float(-C[0] @ np.linalg.solve(A, B[:, 0]) + D[0, 0])
+    except np.linalg.LinAlgError:
+        return 0.0
+    return 1.0 / Y0 if Y0 != 0 and math.isfinite(Y0) else 0.0
+
+
+def inner_loop_poles(device: Device, T: float, K_p: float, K_i: float) -> np.ndarray:
+    """Poles of ``1/Z_dA`` and ``T(z)`` for a general device: the closed PI velocity loop (13).
+
+    ``Z_dI = den/num`` (``Y = num/den`` from the state space) under Tustin's
+    rule (4), both multiplied by ``(z + 1)^n``; with ``ZOH K_PI = (z + 1)(K_p (z - 1) +
+    K_i T)/(2 z (z - 1))`` the poles are the roots of
+    ``2 z (z - 1) D(z) + (z + 1)(K_p (z - 1) + K_i T) N(z)`` (``z - 1`` cancelled when
+    ``K_i = 0``): for the benchmark, :func:`twoport.inner_loop_poles`.
+    """
+    device = as_device(device)
+    A, B, C, D = state_space(device)
+    n = A.shape[0]
+    den = np.poly(A) if n else np.array([1.0])
+    num = (np.poly(A - B @ C) - den) if n else np.zeros(1)
+    num = num + D[0, 0] * den
+    P = np.polynomial.Polynomial
+    zm, zp = P([-1.0, 1.0]), P([1.0, 1.0])
+
+    def tustin(c):  # (z + 1)^n c(s), s = (2/T)(z - 1)/(z + 1), c of degree <= n, descending
+        c = np.concatenate([np.zeros(n + 1 - len(c)), c])
+        return sum((c[k] * (2.0 / T) ** (n - k)) * zm ** (n - k) * zp**k for k in range(n + 1))
+
+    Dz, Nz = tustin(den), tustin(num)
+    zz = P([0.0, 1.0])
+    if K_i == 0:
+        poly = 2 * zz * Dz + zp * K_p * Nz
     else:
-        j = int(np.argmin(ratio))
-        lw, r_min = math.log(w[j]), float(ratio[j])
-    c1 = bool(np.all(p[0, 0].real >= 0))
-    ok = c1 and r_min >= 1.0 - 1e-9
-    dc = r_min > 0 if math.isinf(r_min) else ratio[0] - r_min <= 1e-6 * abs(r_min)
-    worst = 0.0 if dc else math.exp(lw)
-    eta = float(np.min(llewellyn_eta(p)))
-    reason = "" if c1 else "Re(p11) = Re(Z_dI) < 0 at some frequency"
-    if c1 and b_c - 0.5 * k_c * T <= 0:
-        ok = False
-        reason = (
-            "Re(Z_cI) = b_c - k_c T/2 <= 0: the coupling's pole z = 1 - k_c T/b_c is not inside "
-            "the unit circle"
+        poly = 2 * zz * zm * Dz + zp * (K_p * zm + K_i * T) * Nz
+    return poly.roots()
+
+
+def _admittance_reason(device, T, K_p, K_i):
+    """Why (21) cannot be used for this device's admittance display, or ``''`` (the device
+    counterpart of the benchmark's checks)."""
+    if not device.rational:
+        return (
+            f"device {device.name!r}: measured data; the PI loop's stability needs a model "
+            "(transfer function or state space)"
         )
-    return CheckResult(ok, eta, float(r_min), worst, reason)
+    hf = _high_frequency(device)
+    if hf is not None and hf[1] <= 0:
+        return (
+            "the device's damping at high frequency (-C A B/(C B)^2) is 0: Re(1/Z_dA) vanishes at "
+            "the Nyquist frequency faster than |T(z)| - Re T(z) and the bound (21) is unbounded"
+        )
+    r = float(np.max(np.abs(inner_loop_poles(device, T, K_p, K_i))))
+    if r >= 1.0:
+        return (
+            f"the PI velocity loop is unstable (largest pole modulus {r:.6g} >= 1): "
+            "the display (16) itself is unstable"
+        )
+    b0 = _static_damping(device)
+    if K_i > 0 and b0 + K_p - K_i * T <= 0:
+        return (
+            f"Re(1/Z_dA) < 0 near DC: the static damping 1/Y(0) plus K_p - K_i T must be positive; "
+            f"here {b0 + K_p - K_i * T:.6g} N s/m"
+        )
+    return ""
+
+
+def _adm_args(device, T, K_p, K_i, m_c):
+    device = as_device(device)
+    T = v.positive("T", T, "s")
+    K_p, K_i = v.nonnegative("K_p", K_p, "N s/m"), v.nonnegative("K_i", K_i, "N/m")
+    return device, T, K_p, K_i, v.positive_or_inf("m_c", m_c, "kg")
+
+
+def design_admittance(
+    device: Device, T: float, K_p: float, K_i: float, m_c: float, n: int = _N_GRID
+) -> AdmittanceDesign:
+    """The interval of ``b_c`` for which the mass-damper coupling (17) satisfies (21) with a
+    general device in the PI loop (13).
+
+    ``Z_dA = Z_dI + K_PI ZOH`` (15) with the device's Tustin ``Z_dI``, on the
+    benchmark's grid plus the device's resonance clusters; the limits as
+    ``w -> 0`` and ``w -> pi/T`` are the benchmark's with ``b`` the static
+    damping ``1/Y(0)`` and ``m, b`` the mass and damping the handle feels at
+    high frequency.  Same engine and result as :func:`twoport.design_admittance`,
+    which it equals for the benchmark device.
+    """
+    device, T, K_p, K_i, m_c = _adm_args(device, T, K_p, K_i, m_c)
+    n = v.integer("n", n, 2, v.N_MAX)
+    why = _admittance_reason(device, T, K_p, K_i)
+    if why:
+        return AdmittanceDesign(False, m_c, reason=why)
+    b0 = _static_damping(device)
+    R0 = bound_21_dc_limit(b0, T, K_p, K_i)
+    hf = _high_frequency(device)
+    R_nyq = bound_21_nyquist_limit(hf[0], hf[1], T, K_p, K_i) if hf is not None else None
+
+    def bound(ww):
+        z = unit_circle(ww, T)
+        return _bound_21(*_display(z, None, None, T, K_p, K_i, _zdi(device, ww, T)))
+
+    w = _check_grid(device, T, n)
+    return _admittance_design(bound, w, R0, R_nyq, T, K_i, b0, m_c, "device, T, K_p, K_i")
+
+
+def check_admittance(
+    device: Device, T: float, K_p: float, K_i: float, m_c: float, b_c: float, n: int = _N_GRID
+) -> CheckResult:
+    """Llewellyn's criteria (1) for the admittance interface (18) of a general device, plus the
+    stability of its PI loop: :func:`twoport.check_admittance` for any linear device."""
+    device, T, K_p, K_i, m_c = _adm_args(device, T, K_p, K_i, m_c)
+    b_c = v.positive("b_c", b_c, "N s/m")
+    n = v.integer("n", n, 2, v.N_MAX)
+    why = _admittance_reason(device, T, K_p, K_i)
+    if why and not device.rational:
+        raise ValueError(why)
+
+    def build(ww):
+        z = unit_circle(ww, T)
+        zda, t = _display(z, None, None, T, K_p, K_i, _zdi(device, ww, T))
+        return TwoPort(as_matrix(1.0 / zda, -t, 1.0, Z_cA(z, m_c, b_c, T)), "g", ww)
+
+    res = _check(build, T, n, _check_grid(device, T, n))
+    b0 = _static_damping(device)
+    return _admittance_coupling_check(
+        res, why, m_c, b_c, T, K_i, b0, lambda: bound_21_dc_limit(b0, T, K_p, K_i)
+    )

@@ -85,8 +85,14 @@ def _loop(iface, human, env, delay):
 
 
 def closed_loop_matrix(
-    device: Device, T: float, k_c: float, b_c: float, human: Human = Human(),
-    env: Environment = Environment.rigid(), delay: int = 0, velocity: str = "ideal",
+    device: Device,
+    T: float,
+    k_c: float,
+    b_c: float,
+    human: Human = Human(),
+    env: Environment = Environment.rigid(),
+    delay: int = 0,
+    velocity: str = "ideal",
 ):
     """``(Phi, E, names)``: ``xi[k+1] = Phi xi[k] + E e[k]`` with ``e`` the error added to the
     position the controller reads (an encoder's quantisation error; it enters only with
@@ -102,8 +108,14 @@ def closed_loop_matrix(
 
 
 def closed_loop_poles(
-    device: Device, T: float, k_c: float, b_c: float, human: Human = Human(),
-    env: Environment = Environment.rigid(), delay: int = 0, velocity: str = "ideal",
+    device: Device,
+    T: float,
+    k_c: float,
+    b_c: float,
+    human: Human = Human(),
+    env: Environment = Environment.rigid(),
+    delay: int = 0,
+    velocity: str = "ideal",
 ) -> ClosedLoopPoles:
     """:func:`twoport.sampled.closed_loop_poles` of the device's impedance display."""
     iface, delay = _iface(device, T, k_c, b_c, delay, velocity)
@@ -138,7 +150,12 @@ def _set(terminations):
 
 
 def worst_radius(
-    device: Device, T: float, k_c: float, b_c: float, delay: int = 0, velocity: str = "ideal",
+    device: Device,
+    T: float,
+    k_c: float,
+    b_c: float,
+    delay: int = 0,
+    velocity: str = "ideal",
     terminations=None,
 ):
     """``(radius, human, env)`` of the least stable termination of the set (the smallest damping
@@ -153,8 +170,13 @@ def worst_radius(
 
 
 def max_stable_k_c(
-    device: Device, T: float, b_c: float, delay: int = 0, velocity: str = "ideal",
-    terminations=None, rtol: float = 1e-6,
+    device: Device,
+    T: float,
+    b_c: float,
+    delay: int = 0,
+    velocity: str = "ideal",
+    terminations=None,
+    rtol: float = 1e-6,
 ) -> float:
     """The largest ``k_c`` (N/m) for which every termination of the set leaves the true loop
     stable: the ``value`` of :func:`twoport.sampled.max_stable_k_c` (``device=``, which returns
@@ -166,15 +188,30 @@ def max_stable_k_c(
     delay, velocity = check_sensing(delay, velocity)
     rtol = v.tolerance("rtol", rtol)
     r = _max_stable_k_c(
-        None, None, T, b_c, family=_set(terminations), delay=delay, rtol=rtol,
-        velocity=velocity, device=device,
+        None,
+        None,
+        T,
+        b_c,
+        family=_set(terminations),
+        delay=delay,
+        rtol=rtol,
+        velocity=velocity,
+        device=device,
     )
     return r.value
 
 
 def simulate_quantised(
-    device: Device, T: float, k_c: float, b_c: float, counts_per_m: float, human: Human = Human(),
-    env: Environment = Environment.rigid(), delay: int = 0, n_steps: int = 2000, x0: float = 1e-3,
+    device: Device,
+    T: float,
+    k_c: float,
+    b_c: float,
+    counts_per_m: float,
+    human: Human = Human(),
+    env: Environment = Environment.rigid(),
+    delay: int = 0,
+    n_steps: int = 2000,
+    x0: float = 1e-3,
 ):
     """Simulate the true loop with an encoder (backward difference of the rounded position).
 
