@@ -199,3 +199,46 @@ def test_the_device_path_imports_no_scipy(tmp_path):
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip().splitlines()[-1] == "False"
+
+
+def test_atlas_with_a_device_equals_m_b(tmp_path, capsys):
+    dev = write(tmp_path, {"admittance": {"num": [1], "den": [M, B]}})
+    grid = ["--T", str(T), "--k-c", "2000,12000", "--b-c", "10.5", "--serial", "--quiet"]
+    c1, o1, e1 = run(
+        capsys, ["atlas", "impedance", "--device", dev, "--out", str(tmp_path / "d.npz")] + grid
+    )
+    c2, o2, e2 = run(
+        capsys,
+        ["atlas", "impedance", "--m", str(M), "--b", str(B), "--out", str(tmp_path / "mb.npz")]
+        + grid,
+    )
+    assert c1 == c2 == 0, (e1, e2)
+    a, b = json.loads(o1), json.loads(o2)
+    assert a["hash"] != b["hash"] and a["stable_cells"] == b["stable_cells"] == 1
+    da, db = np.load(tmp_path / "d.npz"), np.load(tmp_path / "mb.npz")
+    for k in ("zeta", "radius", "rate", "m_h", "b_h", "k_h", "env", "K_e", "B_e"):
+        assert np.allclose(da[k], db[k], rtol=1e-9, atol=0), k
+    # --device replaces --m and --b here too
+    code, out, err = run(
+        capsys,
+        ["atlas", "impedance", "--device", dev, "--m", "1", "--out", str(tmp_path / "x.npz")]
+        + grid,
+    )
+    assert code == 2 and out == "" and "--m" in err
+
+
+def test_atlas_spec_of_a_device_round_trips_and_computes_its_own_loop():
+    from twoport import atlas
+    from twoport.sampled import TerminationFamily, worst_termination
+
+    dev = g.two_mass_device(m_1=0.06, b_1=0.5, m_2=0.04, b_2=0.5, k_t=1e4, b_t=0.05)
+    fam = TerminationFamily(n_mass=2, n_spring=2, n_damper=2, refine=False)
+    spec = atlas.impedance_atlas(None, None, T, [1000.0, 5000.0], 5.8, family=fam, device=dev)
+    assert spec.values("m") == (pytest.approx(0.06),) and spec.values("b") == (1.0,)
+    assert atlas.AtlasSpec.from_json(spec.to_json()) == spec
+    out = atlas.compute_chunk(spec, 0)
+    for i, k_c in enumerate((1000.0, 5000.0)):
+        w = worst_termination(g.device_interface(dev, T, k_c, 5.8), fam)
+        assert out["zeta"][i] == w.zeta and out["radius"][i] == w.radius
+    with pytest.raises(ValueError, match="either m and b or a device"):
+        atlas.impedance_atlas(0.1, None, T, 1000.0, 5.8, device=dev)

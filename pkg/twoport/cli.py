@@ -3,13 +3,17 @@
 Prints one JSON object on stdout, SI units, frequencies in Hz::
 
     python -m twoport design impedance --m M --b B --T T [--b-c BC]
-    python -m twoport design impedance --device FILE --T T [--b-c BC]
+    python -m twoport design impedance --device FILE --T T [--b-c BC] [--delay N] [--encoder RES]
     python -m twoport design admittance --m M --b B --T T --k-p KP --k-i KI --m-c MC
+    python -m twoport design admittance --device FILE --T T --k-p KP --k-i KI --m-c MC
     python -m twoport check impedance --m M --b B --T T --k-c KC --b-c BC
-    python -m twoport check impedance --device FILE --T T --k-c KC --b-c BC
+    python -m twoport check impedance --device FILE --T T --k-c KC --b-c BC [--delay N]
+        [--encoder RES]
     python -m twoport check admittance --m M --b B --T T --k-p KP --k-i KI --m-c MC --b-c BC
+    python -m twoport check admittance --device FILE --T T --k-p KP --k-i KI --m-c MC --b-c BC
     python -m twoport figures [--out DIR]   (with the toy extra: also the toy chapter's figures)
     python -m twoport atlas impedance --m M --b B --T T --k-c GRID --b-c GRID --out FILE.npz
+    python -m twoport atlas impedance --device FILE --T T --k-c GRID --b-c GRID --out FILE.npz
     python -m twoport atlas admittance --m M --b B --T T --k-p KP --k-i KI --m-c GRID --b-c GRID
         --out FILE.npz      [--delay 0|1|0,1] [--chunk N] [--serial | --scheduler ADDRESS]
         [--workers N] [--model exact|paper] [--quiet] [--plan]
@@ -31,7 +35,15 @@ powers of s; the benchmark is ``{"num": [1], "den": [m, b]}``),
 output velocity; ``D`` optional) or ``{"frd": "PATH.csv"}`` (columns
 frequency in Hz, Re and Im of the admittance; the path relative to the JSON
 file).  Same output keys and exit codes; a bad file exits 2 with one line
-naming the field.
+naming the field.  ``atlas`` takes ``--device`` too (a model, not measured
+data: the true loop needs a state space); its ``m``, ``b`` axes then hold the
+device's handle mass and static damping.
+
+``--delay N`` (samples of computation delay, 0 to 10) and ``--encoder RES``
+(m per count: the controller differentiates the quantised position) apply to
+the impedance display's ``design`` and ``check``: the bound (12) with the loop
+factor of :mod:`twoport.general.sensing`; with ``--encoder`` the output adds
+``force_ripple_bound`` (N), the largest force error of the quantiser.
 
 ``worst_frequency_hz`` is where the bound is tight (0 when only as w -> 0).
 An unbounded value (``b_c_max``, ``m_c = inf``, the ``eta_min`` of a unilateral
@@ -259,6 +271,7 @@ def _build_parser():
         sp = asub.add_parser(display)
         for n in names:
             sp.add_argument(_FLAG[n], dest=n, default=None, metavar="GRID", action=_Once)
+        sp.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
         for flag, metavar in [
             ("--out", "FILE"),
             ("--delay", "D"),
@@ -428,7 +441,11 @@ def _atlas(ns):
     """``python -m twoport atlas ...``: run the atlas, return its JSON summary."""
     from . import atlas
 
-    grids = {n: _grid(ns, n) for n in _ATLAS_AXES[ns.display]}
+    dev = _device(ns) if ns.device is not None else None
+    axes = [n for n in _ATLAS_AXES[ns.display] if dev is None or n not in ("m", "b")]
+    grids = {n: _grid(ns, n) for n in axes}
+    if dev is not None:
+        grids["m"] = grids["b"] = None
     if ns.out is None or not ns.out.strip():
         raise UsageError("missing option --out, the atlas file to write (FILE.npz)")
     delay = {None: (0,), "0": (0,), "1": (1,), "0,1": (0, 1), "1,0": (1, 0)}.get(ns.delay)
@@ -443,7 +460,7 @@ def _atlas(ns):
         raise UsageError("--serial excludes --scheduler and --workers")
     if ns.scheduler is not None and workers is not None:
         raise UsageError("--workers applies to the embedded cluster, not to --scheduler")
-    common = dict(delay=delay, model=model, chunk=chunk)
+    common = dict(delay=delay, model=model, chunk=chunk, device=dev)
     if ns.display == "impedance":
         g = grids
         spec = atlas.impedance_atlas(g["m"], g["b"], g["T"], g["k_c"], g["b_c"], **common)

@@ -29,9 +29,11 @@ FIELDS = ("zeta", "radius", "rate", "m_h", "b_h", "k_h", "env", "K_e", "B_e", "m
 
 def interface(spec: AtlasSpec, p: dict):
     """The sampled interface of the cell with parameters ``p`` (from :meth:`AtlasSpec.cell`)."""
+    dev = spec.device_model()
+    m, b = (None, None) if dev is not None else (p["m"], p["b"])
     if spec.display == "impedance":
-        return ImpedanceInterface(p["m"], p["b"], p["T"], p["k_c"], p["b_c"], spec.sensing)
-    return AdmittanceInterface(p["m"], p["b"], p["T"], p["K_p"], p["K_i"], p["m_c"], p["b_c"])
+        return ImpedanceInterface(m, b, p["T"], p["k_c"], p["b_c"], spec.sensing, device=dev)
+    return AdmittanceInterface(m, b, p["T"], p["K_p"], p["K_i"], p["m_c"], p["b_c"], device=dev)
 
 
 def cell(spec: AtlasSpec, flat: int) -> tuple:

@@ -77,6 +77,18 @@ class AtlasSpec:
     model: str = "exact"  # 'exact' (the true loop) or 'paper' (Tustin + (5))
     sensing: str = "velocity"  # impedance only: 'velocity' coupling (8) or 'position' wall
     chunk: int = 64  # cells per chunk (the unit of parallel work and of the store)
+    #: a general device's state space ``(A, B, C)`` as nested tuples (``()``: the mass-damper
+    #: (3) of the ``m``, ``b`` axes, which then hold the device's handle mass and damping)
+    device: tuple = ()
+
+    def device_model(self):
+        """The :class:`twoport.general.Device` of :attr:`device`, or ``None``."""
+        if not self.device:
+            return None
+        from ..general.device import admittance_ss
+
+        A, B, C = self.device
+        return admittance_ss(A, [row[0] for row in B], C, 0.0, name="atlas device")
 
     @property
     def names(self) -> tuple:
@@ -128,6 +140,8 @@ class AtlasSpec:
             "sensing": self.sensing,
             "chunk": self.chunk,
         }
+        if self.device:  # only then: the hashes of the mass-damper's atlases are unchanged
+            doc["device"] = [[list(r) for r in M] for M in self.device]
         return json.dumps(doc, sort_keys=True, separators=(",", ":"))
 
     @property
@@ -149,6 +163,12 @@ class AtlasSpec:
             for f in doc["families"]
         )
         common = dict(family=fams, delay=axes["delay"], model=doc["model"], chunk=doc["chunk"])
+        if "device" in doc:
+            from ..general.device import admittance_ss
+
+            A, B, C = doc["device"]
+            common["device"] = admittance_ss(A, [r[0] for r in B], C, 0.0)
+            axes["m"] = axes["b"] = None
         if doc["display"] == "impedance":
             spec = impedance_atlas(
                 axes["m"],
@@ -191,7 +211,26 @@ def _common(family, delay, model, chunk):
     return fams, delays, model, chunk
 
 
-def _spec(display, named, fams, delays, model, sensing, chunk):
+def _device_axes(device, m, b):
+    """``(m, b, device)`` of an atlas: with a general ``device`` (``m = b = None``) its handle
+    mass and static damping (:func:`twoport.sampled.interfaces.loop_device`) and its state space
+    as nested tuples of floats."""
+    if device is None:
+        return m, b, ()
+    if m is not None or b is not None:
+        raise ValueError("give either m and b or a device (then m = b = None), not both")
+    from ..sampled.interfaces import loop_device
+
+    _, (A, B, C), m, b = loop_device(device)
+    ss = (
+        tuple(tuple(float(x) for x in r) for r in A),
+        tuple((float(x),) for x in B),
+        (tuple(float(x) for x in C),),
+    )
+    return m, b, ss
+
+
+def _spec(display, named, fams, delays, model, sensing, chunk, device=()):
     axes = []
     for n in AXES[display]:
         if n == "family":
@@ -200,7 +239,7 @@ def _spec(display, named, fams, delays, model, sensing, chunk):
             axes.append((n, delays))
         else:
             axes.append((n, named[n]))
-    spec = AtlasSpec(display, tuple(axes), fams, model, sensing, chunk)
+    spec = AtlasSpec(display, tuple(axes), fams, model, sensing, chunk, device)
     if spec.n_cells > MAX_CELLS:
         raise ValueError(f"the grid has {spec.n_cells} cells; at most {MAX_CELLS} are allowed")
     return spec
@@ -217,6 +256,7 @@ def impedance_atlas(
     model: str = "exact",
     sensing: str = "velocity",
     chunk: int = 64,
+    device=None,
 ) -> AtlasSpec:
     """The atlas of the impedance display over the plane ``(k_c, b_c)``.
 
@@ -238,14 +278,19 @@ def impedance_atlas(
     sensing : {'velocity', 'position'}
     chunk : int >= 1
         Cells per chunk.
+    device : twoport.general.Device, optional
+        A general linear device (transfer function or state space, strictly
+        proper) in place of the mass-damper; then ``m = b = None``, and the
+        ``m``, ``b`` axes hold its handle mass and static damping.
     """
     sensing = check.choice("sensing", sensing, ("velocity", "position"))
     fams, delays, model, chunk = _common(family, delay, model, chunk)
+    m, b, device = _device_axes(device, m, b)
     named = {
         n: axis_values(n, x, sensing)
         for n, x in zip(("m", "b", "T", "k_c", "b_c"), (m, b, T, k_c, b_c))
     }
-    return _spec("impedance", named, fams, delays, model, sensing, chunk)
+    return _spec("impedance", named, fams, delays, model, sensing, chunk, device)
 
 
 def admittance_atlas(
@@ -260,17 +305,19 @@ def admittance_atlas(
     delay=0,
     model: str = "exact",
     chunk: int = 64,
+    device=None,
 ) -> AtlasSpec:
     """The atlas of the admittance display over the plane ``(m_c, b_c)``.
 
     Parameters as :func:`impedance_atlas`; ``K_p`` (N s/m) and ``K_i`` (N/m),
     0 or in [1e-20, 1e20], are the PI gains (13); ``m_c`` (kg, in [1e-20,
     1e20] or ``inf``, a pure damper) and ``b_c`` (N s/m, in [1e-20, 1e20])
-    the mass-damper coupling (17).
+    the mass-damper coupling (17); ``device`` as for :func:`impedance_atlas`.
     """
     fams, delays, model, chunk = _common(family, delay, model, chunk)
+    m, b, device = _device_axes(device, m, b)
     named = {
         n: axis_values(n, x)
         for n, x in zip(("m", "b", "T", "K_p", "K_i", "m_c", "b_c"), (m, b, T, K_p, K_i, m_c, b_c))
     }
-    return _spec("admittance", named, fams, delays, model, "velocity", chunk)
+    return _spec("admittance", named, fams, delays, model, "velocity", chunk, device)
