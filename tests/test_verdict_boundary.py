@@ -54,3 +54,31 @@ def test_bad_input():
         tp.verdict_boundary(lambda x: x < 1, math.nan, 2.0)
     with pytest.raises(ValueError, match="n"):
         tp.verdict_boundary(lambda x: x < 1, 0.0, 2.0, n=0)
+
+
+def test_rtol_stops_once_the_bracket_is_that_narrow():
+    calls = []
+
+    def holds(x):
+        calls.append(x)
+        return x < math.pi
+
+    good, bad = tp.verdict_boundary(holds, 1.0, 100.0, n=200, log=True, rtol=0.1)
+    assert good < math.pi <= bad and bad / good <= 1.1 + 1e-15
+    # each halving halves log(bad/good): from log(100) to log(1.1) takes ceil(log2(...)) of them
+    assert len(calls) - 2 == math.ceil(math.log2(math.log(100.0) / math.log(1.1)))
+    good, bad = tp.verdict_boundary(lambda x: x < math.pi, 0.0, 10.0, rtol=1e-6)
+    assert good < math.pi <= bad and bad - good <= 1e-6 * bad
+
+
+def test_ends_checked_skips_the_two_end_evaluations():
+    calls = []
+
+    def holds(x):
+        calls.append(x)
+        return x < 0.3
+
+    tp.verdict_boundary(holds, 0.0, 1.0, n=5, ends_checked=True)
+    assert calls == [0.5, 0.25, 0.375, 0.3125, 0.28125]
+    with pytest.raises(ValueError, match="rtol"):
+        tp.verdict_boundary(holds, 0.0, 1.0, rtol=1.0)

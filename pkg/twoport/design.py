@@ -53,7 +53,7 @@ from .admittance import (
 from .discrete import w_grid
 from .impedance import impedance_interface_hybrid
 from .llewellyn import llewellyn_eta, llewellyn_ratio
-from .scalar import _refine
+from .scalar import _refine, verdict_boundary
 
 __all__ = [
     "U_STAR",
@@ -467,15 +467,15 @@ def min_impedance_admittance_coupling(m, b, T, K_p, K_i, m_c_grid=None) -> Admit
     ok = [d.feasible for d in designs]
     if any(ok) and not ok[0]:
         j = ok.index(True)
-        lo, hi = float(m_c_grid[j - 1]), float(m_c_grid[j])
-        for _ in range(60):
-            mid = math.sqrt(lo * hi)
-            if design_admittance(m, b, T, K_p, K_i, mid).feasible:
-                hi = mid
-            else:
-                lo = mid
-            if hi - lo <= 1e-10 * hi:
-                break
+        hi, _ = verdict_boundary(
+            lambda mc: design_admittance(m, b, T, K_p, K_i, mc).feasible,
+            float(m_c_grid[j]),
+            float(m_c_grid[j - 1]),
+            n=60,
+            log=True,
+            rtol=1e-10,
+            ends_checked=True,
+        )
         d = design_admittance(m, b, T, K_p, K_i, hi)
         if d.feasible and d.b_c_min < best.b_c_min:
             best = d

@@ -171,7 +171,13 @@ def _root(f, a, b, xtol, rtol=4 * 2.220446049250313e-16, maxiter=100):
 
 
 def verdict_boundary(
-    holds, good: float, bad: float, n: int = 60, log: bool = False
+    holds,
+    good: float,
+    bad: float,
+    n: int = 60,
+    log: bool = False,
+    rtol: float = 0.0,
+    ends_checked: bool = False,
 ) -> tuple[float, float]:
     """Where a yes/no verdict turns: bisection between a parameter where it holds and one where it
     fails.
@@ -190,6 +196,12 @@ def verdict_boundary(
     log : bool
         Bisect in ``log(x)`` (both ends must then be > 0): for parameters that
         span decades, such as a grip stiffness.
+    rtol : float in [0, 1)
+        Stop early once the bracket is this narrow: ``|bad - good| <= rtol max(|good|, |bad|)``,
+        or (``log``) ``|log(bad/good)| <= log(1 + rtol)``.  0: the ``n`` halvings.
+    ends_checked : bool
+        The caller has evaluated ``holds`` at both ends already (True at
+        ``good``, False at ``bad``): they are not evaluated again.
 
     Returns
     -------
@@ -212,11 +224,21 @@ def verdict_boundary(
         raise ValueError(f"good and bad must differ, got {good} twice")
     if log and not (good > 0 and bad > 0):
         raise ValueError(f"log=True needs good > 0 and bad > 0, got {good} and {bad}")
-    if not holds(good):
-        raise ValueError(f"the verdict must hold at good = {good:.6g}, but it does not")
-    if holds(bad):
-        raise ValueError(f"the verdict must fail at bad = {bad:.6g}, but it holds")
+    rtol = v.tolerance("rtol", rtol)
+    if not ends_checked:
+        if not holds(good):
+            raise ValueError(f"the verdict must hold at good = {good:.6g}, but it does not")
+        if holds(bad):
+            raise ValueError(f"the verdict must fail at bad = {bad:.6g}, but it holds")
+
+    def narrow(a, c):
+        if log:
+            return abs(math.log(c / a)) <= math.log1p(rtol)
+        return abs(c - a) <= rtol * max(abs(a), abs(c))
+
     for _ in range(n):
+        if rtol and narrow(good, bad):
+            break
         mid = math.sqrt(good * bad) if log else 0.5 * (good + bad)
         if mid in (good, bad):  # the bracket is down to adjacent floats
             break

@@ -28,7 +28,7 @@ admittance is interpolated linearly in log frequency, and nothing is known
 outside the measured band (evaluating there is an error).
 
 The exact zero-order hold (the true sampled-data loop) needs a state-space
-model: :func:`twoport.general.loop.Y_zoh` is ``C (zI - Ad)^-1 Bd`` with ``Ad, Bd`` from
+model: :func:`twoport.general.Y_zoh` is ``C (zI - Ad)^-1 Bd`` with ``Ad, Bd`` from
 :func:`twoport.sampled.plant.exact_zoh`; a transfer function is first
 realised in controllable canonical form (:func:`state_space`).
 python-control objects are accepted by :func:`as_device` (imported lazily:

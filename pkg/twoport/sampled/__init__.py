@@ -54,9 +54,21 @@ the force held on ``[kT, (k+1)T)`` (instantaneous computation).  This is
 the loop the paper models: the exact hold has the same linear phase
 ``-w T/2`` as (5), which is a half-sample delay; the models differ in
 magnitude (``sin(x)/x`` against ``cos(x)``, ``x = w T/2``) and in the
-device model.  ``delay=1``: the force computed at ``kT`` is held on
-``[(k+1)T, (k+2)T)`` (a full sample of computation time), a loop the paper
-does not model.
+device model.  ``delay=N`` (up to 10): the force computed at ``kT`` is held
+on ``[(k+N)T, (k+N+1)T)`` (``N`` samples of computation time, a delay line
+in the state), a loop the paper does not model.
+
+*Any linear device.*  Both interfaces take ``device=`` (a
+:class:`twoport.general.Device`, transfer function or state space, strictly
+proper; ``m = b = None``): the plant is then the device's state space
+gripped by the operator (:func:`~twoport.sampled.plant.device_continuous_plant`),
+under the same exact hold, and everything below (poles, worst case, limits,
+the atlas) is computed for it by the same code.  ``velocity=
+'backward_difference'``: the controller differentiates the sampled position
+(an encoder, :mod:`twoport.general.sensing`) instead of reading the
+velocity; :mod:`~twoport.sampled.devices` has the device-first calls that
+:mod:`twoport.general` re-exports, and the encoder's quantisation as an
+input of the loop (:func:`~twoport.sampled.devices.simulate_quantised`).
 
 Closed loop and structural equilibria
 -------------------------------------
@@ -88,7 +100,8 @@ Worst case and limits
 :func:`worst_termination` searches a :class:`TerminationFamily` (grips and
 environments) for the least stable termination: a grid, then Nelder-Mead,
 minimising the smallest damping ratio of the closed-loop poles (a search,
-not a proof).  :func:`max_stable_k_c` and :func:`min_stable_b_c` bisect on
+not a proof), or every member of a finite :class:`TerminationSet`.
+:func:`max_stable_k_c` and :func:`min_stable_b_c` bisect on
 that worst case for the stability limit of the coupling, to compare with
 :func:`twoport.design_impedance` and :func:`twoport.design_admittance`.
 
@@ -113,8 +126,9 @@ Modules, in the order of their imports
 checks), ``plant`` (the continuous plant and its one exact ZOH
 discretisation, and the paper's Tustin model), ``controllers`` (the
 difference equations), ``loop`` (the closed-loop matrix and its poles),
-``timeseries`` (simulation, passivity observer, the growth-rate fit) and
-``search`` (worst termination, stability limits).
+``timeseries`` (simulation, passivity observer, the growth-rate fit),
+``search`` (worst termination, stability limits) and ``devices`` (the
+device-first calls of :mod:`twoport.general`).
 """
 
 from . import controllers, interfaces, loop, plant, search, terminations, timeseries

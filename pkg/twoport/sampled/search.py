@@ -9,7 +9,7 @@ import numpy as np
 
 from .. import _validate as check
 from .._optional import require
-from ..scalar import _root
+from ..scalar import _root, verdict_boundary
 from ..design import design_admittance, design_impedance
 from .interfaces import (
     AdmittanceInterface,
@@ -419,13 +419,15 @@ def _worst_limit(
         w_u = worst_termination(make(unstable_end), family, delay, model)
         if w_u.stable:
             return StableRange(unstable_end, w_u, "no instability found in the searched range")
-    a, c = stable_end, unstable_end
-    while abs(math.log(c / a)) > math.log(1.1):
-        mid = math.sqrt(a * c)
-        if worst_termination(make(mid), coarse, delay, model).stable:
-            a = mid
-        else:
-            c = mid
+    a, c = verdict_boundary(  # to 10 %, the ends' verdicts known from w_s and w_u
+        lambda p: worst_termination(make(p), coarse, delay, model).stable,
+        stable_end,
+        unstable_end,
+        n=200,
+        log=True,
+        rtol=0.1,
+        ends_checked=True,
+    )
     worst = worst_termination(make(c), family, delay, model)
     if worst.stable:
         worst = worst_termination(make(c), coarse, delay, model)
