@@ -13,6 +13,7 @@ constructed terminations cannot.
 """
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -284,6 +285,23 @@ def test_device_stability_limit_is_the_one_search():
         None, None, T, s.b_c, family=tp.sampled.TerminationSet(*few), device=dev
     )
     assert k == ref.value
+
+
+def test_admittance_stability_limit_of_a_device_is_the_m_b_one():
+    m, b, T = 0.1, 1.0, 1e-3
+    family = tp.sampled.TerminationFamily(n_mass=2, n_spring=3, n_damper=2, refine=False)
+    a = tp.sampled.min_stable_b_c(m, b, T, 20.0, 500.0, family=family, rtol=1e-7)
+    r = tp.sampled.min_stable_b_c(
+        None, None, T, 20.0, 500.0, family=family, rtol=1e-7, device=g.benchmark_device(m, b)
+    )
+    assert not a.reason and not r.reason
+    assert r.value == pytest.approx(a.value, rel=1e-6)
+    iface = AdmittanceInterface(
+        None, None, T, 20.0, 500.0, math.inf, 1.0, device=g.benchmark_device(m, b)
+    )
+    for f, stable in ((1 + 1e-5, True), (1 - 1e-5, False)):
+        p = closed_loop_poles(replace(iface, b_c=r.value * f), r.worst.human, r.worst.env)
+        assert p.stable is stable
 
 
 def test_worst_termination_of_a_set_is_the_least_damped_of_its_members():
