@@ -8,6 +8,7 @@ Prints one JSON object on stdout, SI units, frequencies in Hz::
     python -m twoport check impedance --m M --b B --T T --k-c KC --b-c BC
     python -m twoport check impedance --device FILE --T T --k-c KC --b-c BC
     python -m twoport check admittance --m M --b B --T T --k-p KP --k-i KI --m-c MC --b-c BC
+    python -m twoport --version
     python -m twoport figures [--out DIR]   (with the toy extra: also the toy chapter's figures)
     python -m twoport atlas impedance --m M --b B --T T --k-c GRID --b-c GRID --out FILE.npz
     python -m twoport atlas admittance --m M --b B --T T --k-p KP --k-i KI --m-c GRID --b-c GRID
@@ -62,6 +63,7 @@ import sys
 
 import numpy as np
 
+from . import __version__
 from . import _validate as v
 
 __all__ = ["main", "run"]
@@ -192,6 +194,7 @@ def _build_parser():
         "1_0 or non-ASCII digits. Values: SI units, 0 or magnitudes in "
         "[1e-20, 1e20]. A flag may be given once.",
     )
+    p.add_argument("--version", action="version", version=f"twoport {__version__}")
     sub = p.add_subparsers(dest="command")
 
     def opts(sp, names):
