@@ -5,17 +5,29 @@ The core needs numpy only; the wings need more (the worst-case search of
 schemdraw, the toy pymunk and pygame).  A wing asks for each with
 :func:`require`, so a missing package is always the same
 :class:`ImportError`, naming the wing, the package and the command that
-installs it.
+installs it: :class:`MissingExtra`, which the command lines (``python -m
+twoport``, ``python -m twoport.toy``) print as that one line with exit code 2.
 """
 
 from __future__ import annotations
 
 import importlib
+from types import ModuleType
 
-__all__ = ["require"]
+__all__ = ["MissingExtra", "require"]
 
 
-def require(module: str, by: str, extra: str | None = None):
+class MissingExtra(ImportError):
+    """An optional package is missing (or unsupported); the message is one line saying what to
+    install.
+
+    A subclass of :class:`ImportError` (``except ImportError`` still catches it), so that a
+    command line can tell it from an ImportError raised inside an installed package, which is a
+    broken install, not a missing extra.
+    """
+
+
+def require(module: str, by: str, extra: str | None = None) -> ModuleType:
     """Import ``module`` for the wing ``by``, or raise ImportError saying how to install it.
 
     Parameters
@@ -37,8 +49,8 @@ def require(module: str, by: str, extra: str | None = None):
 
     Raises
     ------
-    ImportError
-        ``"<by> needs <package>: pip install 'twoport[<extra>]'"`` (or
+    MissingExtra
+        (an :class:`ImportError`) ``"<by> needs <package>: pip install 'twoport[<extra>]'"`` (or
         ``pip install <package>`` without an extra) when ``module`` or its
         package is not installed.  An ImportError raised *inside* an
         installed package (a missing dependency of the dependency, a broken
@@ -53,4 +65,4 @@ def require(module: str, by: str, extra: str | None = None):
             raise
         package = parts[0]
         hint = f"pip install 'twoport[{extra}]'" if extra else f"pip install {package}"
-        raise ImportError(f"{by} needs {package}: {hint}", name=package) from exc
+        raise MissingExtra(f"{by} needs {package}: {hint}", name=package) from exc

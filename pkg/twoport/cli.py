@@ -39,7 +39,9 @@ An unbounded value (``b_c_max``, ``m_c = inf``, the ``eta_min`` of a unilateral
 interface) is printed as ``null``: JSON has no infinity.
 An infeasible design exits 0 with ``{"feasible": false, "reason": ...}``.
 Bad input exits 2 with one line on stderr naming the parameter and its
-valid range, and nothing on stdout; so does a flag given twice.
+valid range, and nothing on stdout; so does a flag given twice, and a
+command whose optional package is missing (one line naming the extra, e.g.
+``figures`` without matplotlib: ``pip install 'twoport[figures]'``).
 
 A number on the command line is an ASCII decimal literal: an optional sign,
 digits with an optional decimal point, an optional exponent (``0.1``, ``+1``,
@@ -65,6 +67,7 @@ import numpy as np
 
 from . import __version__
 from . import _validate as v
+from ._optional import MissingExtra
 
 __all__ = ["main", "run"]
 
@@ -459,13 +462,13 @@ def _figures(out):
 
 
 def main(argv=None) -> int:
-    """Entry point; returns the process exit code (0 done, 2 bad input, 1 closed stdout or a
-    bug)."""
+    """Entry point; returns the process exit code (0 done, 2 bad input or a missing extra, 1
+    closed stdout or a bug)."""
     argv = sys.argv[1:] if argv is None else argv
     try:
         result = run(argv)
         text = json.dumps(result, allow_nan=False)
-    except UsageError as e:
+    except (UsageError, MissingExtra) as e:  # bad input; a missing extra (one line naming it)
         print(f"error: {e}", file=sys.stderr)
         return 2
     except SystemExit as e:  # --help (argparse printed it and exits 0)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import _validate as v
+from ._optional import require
 from .discrete import ZOH, tustin, unit_circle
 from .immittance import TwoPort, as_matrix
 
@@ -86,7 +87,7 @@ def device_tf(m: float, b: float, T: float):
     dict
         ``{'Y_dI', 'Z_dI', 'ZOH'}``, each a ``control.TransferFunction`` with ``dt = T``.
     """
-    import control  # optional dependency, imported where it is used
+    control = require("control", "twoport.device_tf", "control")  # imported where it is used
 
     m, b, T = _mbT(m, b, T)
     num = [T, T]

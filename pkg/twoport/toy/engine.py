@@ -140,6 +140,7 @@ class Engine:
     """
 
     def __init__(self, scenario: Scenario):
+        c_api()  # pymunk, or one ImportError naming the extra or the supported versions
         import pymunk
 
         if not isinstance(scenario, Scenario):

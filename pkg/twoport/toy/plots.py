@@ -14,8 +14,11 @@ import io
 import numpy as np
 
 from .. import _validate as v
+from .._optional import require
 from .scene import PROXY_RADIUS, PUSH_FACE_X, WALLS
 from .trace import Trace
+
+require("matplotlib", "twoport.toy.plots", "figures")  # one ImportError naming the extra
 
 __all__ = ["draw_scene", "push_animation", "plot_traces"]
 

@@ -470,7 +470,8 @@ def notebook_toy(scenario: Scenario | None = None, hand_speed: float = 0.5):
     Raises
     ------
     ImportError
-        Without anywidget: ``pip install 'twoport[notebook]'``.
+        Without anywidget or pymunk: ``pip install 'twoport[notebook]'``.
     """
+    require("pymunk", "twoport.toy.notebook_toy", "notebook")  # the engine behind the canvas
     session = ToySession(scenario, hand_speed)
     return _widget_class()(session)

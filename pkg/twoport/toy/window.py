@@ -43,6 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._optional import require
 from . import panels as P
 from .coupling_map import MapWorker
 from .engine import Engine
@@ -464,12 +465,8 @@ def run_window(
         parameter, the sound).
     """
     os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-    try:
-        import pygame
-    except ImportError as exc:  # pragma: no cover
-        raise RuntimeError(
-            "the desktop toy needs pygame (pip install pygame); twoport.toy.run runs without it"
-        ) from exc
+    # twoport.toy.run runs without pygame; the window does not
+    pygame = require("pygame", "the toy's window (twoport.toy.window)", "toy")
     if scenario is None:
         scenario = Scenario(hand=((0.0, -0.02, 0.0),), duration=0.5)
     if not isinstance(scenario, Scenario):
