@@ -65,9 +65,10 @@ ORDER = [
     "figures.atlas_map",
     "figures.output",
     "figures",
-    # the toy: scene -> the one engine -> verdicts -> runs -> the 1-D analysis -> plots, window
-    "toy.scene",
+    # the toy: pymunk's checked C API -> scene -> the one engine -> verdicts -> runs -> the 1-D
+    # analysis -> plots, window
     "toy.chipmunk",
+    "toy.scene",
     "toy.engine",
     "toy.verdict",
     "toy.trace",

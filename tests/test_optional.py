@@ -291,7 +291,8 @@ def test_each_command_prints_one_line_naming_the_extra_and_exits_2(blocked, args
 
 
 def _requires():
-    """Every ``require(module, by, extra)`` call of the package: (top-level package, extra)."""
+    """Every ``require(module, by, extra)`` and ``checked_pymunk(by, extra)`` call of the
+    package: (top-level package, extra)."""
     out = set()
     for path in (PKG / "twoport").rglob("*.py"):
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
@@ -302,6 +303,10 @@ def _requires():
                 and isinstance(node.args[2], ast.Constant)
             ):
                 out.add((node.args[0].value.split(".")[0], node.args[2].value))
+            if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "checked_pymunk":
+                # the toy's pymunk: checked_pymunk(by="twoport.toy", extra="toy")
+                extra = node.args[1].value if len(node.args) == 2 else "toy"
+                out.add(("pymunk", extra))
     return out
 
 

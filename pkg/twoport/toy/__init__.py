@@ -3,14 +3,17 @@ couplings.
 
 One folder, one step per file (each imports only from those before it):
 
+``chipmunk``
+    pymunk, imported through :func:`~twoport.toy.chipmunk.checked_pymunk`
+    (its private C module checked once: one line naming the supported
+    versions otherwise), and its C functions, called directly (the engine's
+    per-period access);
 ``scene``
     the room's walls, the grips (:data:`GRIPS`, the exact loop's
     :class:`~twoport.sampled.Human`) and their force (:func:`grip_force`),
     :class:`Scenario` (one run as plain data) and :func:`push_scenario`, the
     hand's step per frame and the bound's coupling (shared by the window and
     the notebook toy);
-``chipmunk``
-    pymunk's C functions, called directly (the engine's per-period access);
 ``engine``
     :class:`Engine`, the one pymunk loop: the device and the grip in pymunk,
     the controller every ``T`` with a true zero-order hold, the god-object

@@ -7,19 +7,20 @@ same C functions pymunk's properties and queries call, without the Python
 objects (``Vec2d``, query-info tuples, shape look-ups) they build, which cost
 several times the C call at this size.  The numbers are the same bit for bit.
 
-``pymunk._chipmunk`` is private: :func:`c_api` checks, when it first loads it,
-that every C function, C type and private attribute the engine uses is there
-(:data:`FUNCTIONS`, :data:`TYPES`, :data:`ATTRIBUTES`), and otherwise raises one
-:class:`ImportError` naming what is missing and the supported pymunk versions
-(:data:`SUPPORTED`, the range the ``toy`` extra pins; tested with 7.4.0).
+``pymunk._chipmunk`` is private: :func:`checked_pymunk`, through which every
+module of the toy imports pymunk, checks when it first loads it that every C
+function, C type and private attribute the engine uses is there
+(:data:`FUNCTIONS`, :data:`TYPES`, :data:`ATTRIBUTES`), and otherwise raises
+one :class:`ImportError` naming what is missing and the supported pymunk
+versions (:data:`SUPPORTED`, the range the ``toy`` and ``notebook`` extras
+pin; tested with 7.4.0).
 """
 
 from __future__ import annotations
 
 from .._optional import MissingExtra, require
-from .scene import PROXY_RADIUS
 
-__all__ = ["c_api", "SUPPORTED", "FUNCTIONS", "TYPES", "ATTRIBUTES"]
+__all__ = ["checked_pymunk", "c_api", "SUPPORTED", "FUNCTIONS", "TYPES", "ATTRIBUTES"]
 
 #: The pymunk releases the toy supports (pyproject.toml's ``toy`` and ``notebook`` extras).
 SUPPORTED = ">=7,<8"
@@ -43,7 +44,8 @@ TYPES = ("cpShapeFilter *", "cpSegmentQueryInfo *", "cpPointQueryInfo *", "cpSpa
 #: pymunk's private attributes holding the C objects: (class, attribute).
 ATTRIBUTES = (("Space", "_space"), ("Body", "_body"))
 
-_API = None  # (ffi, lib, the point query's callback), made on first use
+_CHECKED = None  # (pymunk, ffi, lib) once checked
+_API = {}  # proxy radius -> (ffi, lib, the point query's callback), made on first use
 
 
 def _unsupported(pymunk, missing):
@@ -56,9 +58,36 @@ def _unsupported(pymunk, missing):
     )
 
 
-def _checked_api():
-    """``(ffi, lib)`` of ``pymunk._chipmunk`` after checking everything the engine uses."""
-    pymunk = require("pymunk", "twoport.toy", "toy")
+def checked_pymunk(by: str = "twoport.toy", extra: str = "toy"):
+    """pymunk, once its private C module is checked to hold everything the engine uses.
+
+    Parameters
+    ----------
+    by : str
+        The part of the toy that needs it (named in the message when pymunk is missing).
+    extra : str
+        The extra that installs it (``'toy'``; ``'notebook'`` for the notebook toy).
+
+    Returns
+    -------
+    module
+        ``pymunk``.
+
+    Raises
+    ------
+    ImportError
+        Without pymunk: ``"<by> needs pymunk: pip install 'twoport[<extra>]'"``; with a pymunk
+        whose private C module lacks a function, type or attribute the engine uses, one line
+        naming them and the supported versions (:data:`SUPPORTED`).
+    """
+    global _CHECKED
+    if _CHECKED is None:
+        _CHECKED = _checked(require("pymunk", by, extra))
+    return _CHECKED[0]
+
+
+def _checked(pymunk):
+    """``(pymunk, ffi, lib)`` after checking everything the engine uses."""
     try:
         chipmunk = require("pymunk._chipmunk", "twoport.toy", "toy")
         ffi, lib = chipmunk.ffi, chipmunk.lib
@@ -78,17 +107,18 @@ def _checked_api():
             missing.append(f"{cls}.{attr}")
     if missing:
         raise _unsupported(pymunk, missing)
-    return ffi, lib
+    return pymunk, ffi, lib
 
 
-def c_api():
+def c_api(radius: float):
     """pymunk's cffi module and a point-query callback that appends ``(q, gradient)``.
 
     The callback is chipmunk's ``cpSpacePointQueryFunc``, called by
     ``cpSpacePointQuery`` for each wall within reach in the order
-    :meth:`pymunk.Space.point_query` reports them (``q = PROXY_RADIUS -
-    distance`` is the proxy's penetration); its ``data`` is a handle to the
-    caller's list, so engines in different threads do not share one.
+    :meth:`pymunk.Space.point_query` reports them (``q = radius - distance``
+    is the penetration of the proxy of that radius, the scene's
+    ``PROXY_RADIUS``); its ``data`` is a handle to the caller's list, so
+    engines in different threads do not share one.
 
     Raises
     ------
@@ -97,13 +127,13 @@ def c_api():
         module lacks a function, type or attribute the engine uses (the message names them
         and the supported versions, :data:`SUPPORTED`).
     """
-    global _API
-    if _API is None:
-        ffi, lib = _checked_api()
+    if radius not in _API:
+        checked_pymunk()
+        _, ffi, lib = _CHECKED
 
         @ffi.callback("cpSpacePointQueryFunc")
         def hits(shape, point, distance, gradient, data):
-            ffi.from_handle(data).append((PROXY_RADIUS - distance, gradient.x, gradient.y))
+            ffi.from_handle(data).append((radius - distance, gradient.x, gradient.y))
 
-        _API = ffi, lib, hits
-    return _API
+        _API[radius] = ffi, lib, hits
+    return _API[radius]

@@ -119,7 +119,7 @@ from __future__ import annotations
 
 import math
 
-from .chipmunk import c_api
+from .chipmunk import c_api, checked_pymunk
 from .scene import PROXY_RADIUS, V_MAX, Scenario, _walls_space, grip_force
 
 __all__ = ["Engine"]
@@ -140,8 +140,7 @@ class Engine:
     """
 
     def __init__(self, scenario: Scenario):
-        c_api()  # pymunk, or one ImportError naming the extra or the supported versions
-        import pymunk
+        pymunk = checked_pymunk()  # or one ImportError naming the extra or supported versions
 
         if not isinstance(scenario, Scenario):
             raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
@@ -160,7 +159,7 @@ class Engine:
         self.space.step(0.0)
         # chipmunk's own functions (module docstring): cpSpaceStep without Space.step's Python
         # bookkeeping (add/remove queues, post-step callbacks, none of which this space uses)
-        ffi, lib, self._hits_cb = c_api()
+        ffi, lib, self._hits_cb = c_api(PROXY_RADIUS)
         self._ffi, self._lib = ffi, lib
         self._cstep, self._cspace = lib.cpSpaceStep, self.space._space
         self._cdevice, self._chand = self.device._body, self.hand._body

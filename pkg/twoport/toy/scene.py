@@ -26,7 +26,7 @@ from dataclasses import asdict, dataclass, replace
 import numpy as np
 
 from .. import _validate as v
-from .._optional import require
+from .chipmunk import checked_pymunk
 from ..defaults import ADMITTANCE as _ADM
 from ..defaults import IMPEDANCE as _DEV
 from ..sampled import GRIPS as _SIM_GRIPS
@@ -375,7 +375,7 @@ def _walls_space():
     """A pymunk space holding the static walls (built once; queries only)."""
     global _WALL_SPACE
     if _WALL_SPACE is None:
-        pymunk = require("pymunk", "twoport.toy", "toy")
+        pymunk = checked_pymunk()
         sp = pymunk.Space()
         for verts in WALLS.values():
             sp.add(pymunk.Poly(sp.static_body, verts))
@@ -384,7 +384,7 @@ def _walls_space():
 
 
 def _overlaps_wall(x, y, r):
-    pymunk = require("pymunk", "twoport.toy", "toy")
+    pymunk = checked_pymunk()
 
     return _walls_space().point_query_nearest((x, y), r, pymunk.ShapeFilter()) is not None
 

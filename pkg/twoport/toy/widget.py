@@ -65,6 +65,7 @@ from importlib import resources
 import numpy as np
 
 from .._optional import require
+from .chipmunk import checked_pymunk
 from .engine import Engine
 from .scene import GRIPS, PROXY_RADIUS, WALLS, Scenario, bound_coupling, clamp_to_room, hand_step
 from .verdict import judge, library_verdict
@@ -472,6 +473,6 @@ def notebook_toy(scenario: Scenario | None = None, hand_speed: float = 0.5):
     ImportError
         Without anywidget or pymunk: ``pip install 'twoport[notebook]'``.
     """
-    require("pymunk", "twoport.toy.notebook_toy", "notebook")  # the engine behind the canvas
+    checked_pymunk("twoport.toy.notebook_toy", "notebook")  # the engine behind the canvas
     session = ToySession(scenario, hand_speed)
     return _widget_class()(session)
