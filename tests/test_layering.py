@@ -52,6 +52,8 @@ ORDER = [
     # the true loop of a general device, then the subpackage
     "general.loop",
     "general",
+    # designs out: the coupling's difference equation (from the sampled controller), C, JSON
+    "export",
     # the true loop's stability atlas (Dask only inside atlas.run's parallel path)
     "atlas.grid",
     "atlas.compute",

@@ -4,6 +4,7 @@ Prints one JSON object on stdout, SI units, frequencies in Hz::
 
     python -m twoport design impedance --m M --b B --T T [--b-c BC]
     python -m twoport design impedance --device FILE --T T [--b-c BC]
+    python -m twoport design impedance|admittance ... --export c|json   (the coupling, for a device)
     python -m twoport design admittance --m M --b B --T T --k-p KP --k-i KI --m-c MC
     python -m twoport check impedance --m M --b B --T T --k-c KC --b-c BC
     python -m twoport check impedance --device FILE --T T --k-c KC --b-c BC
@@ -38,6 +39,12 @@ naming the field.
 An unbounded value (``b_c_max``, ``m_c = inf``, the ``eta_min`` of a unilateral
 interface) is printed as ``null``: JSON has no infinity.
 An infeasible design exits 0 with ``{"feasible": false, "reason": ...}``.
+
+``design ... --export c`` prints, instead of the summary, a C99 header with the
+designed coupling's difference-equation coefficients at ``T`` and a step
+function for a device's control loop (``k_c = k_c_max`` of (12); ``b_c =
+b_c_min`` of (21)); ``--export json`` the same coefficients as JSON
+(:mod:`twoport.export`).  An infeasible design has nothing to export: exit 2.
 Bad input exits 2 with one line on stderr naming the parameter and its
 valid range, and nothing on stdout; so does a flag given twice, and a
 command whose optional package is missing (one line naming the extra, e.g.
@@ -147,6 +154,21 @@ _DEVICE_HELP = (
 )
 
 
+_EXPORT_HELP = (
+    "c or json: print the designed coupling (k_c = k_c_max; b_c = b_c_min) as a C header "
+    "with its difference-equation coefficients at T and a step function, or as JSON, "
+    "instead of the summary"
+)
+
+
+def _export(ns, display, T, **coupling):
+    """The ``--export`` text of a feasible design (:mod:`twoport.export`)."""
+    from . import export
+
+    d = export.coupling_difference_equation(display, T, **coupling)
+    return export.c_header(d) if ns.export == "c" else export.export_json(d)
+
+
 def _device(ns):
     """The device of ``--device FILE`` (UsageError naming the file and the field)."""
     from pathlib import Path
@@ -209,10 +231,12 @@ def _build_parser():
     di = dsub.add_parser("impedance", help="spring-damper coupling, bound (12)")
     opts(di, ["m", "b", "T", "b_c"])
     di.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
-    opts(
-        dsub.add_parser("admittance", help="mass-damper coupling, bound (21)"),
-        ["m", "b", "T", "k_p", "k_i", "m_c"],
-    )
+    da = dsub.add_parser("admittance", help="mass-damper coupling, bound (21)")
+    opts(da, ["m", "b", "T", "k_p", "k_i", "m_c"])
+    for sp in (di, da):
+        sp.add_argument(
+            "--export", default=None, metavar="FORMAT", action=_Once, help=_EXPORT_HELP
+        )
     c = sub.add_parser("check", help="Llewellyn's test (1) for a given coupling")
     csub = c.add_subparsers(dest="display")
     ci = csub.add_parser("impedance")
@@ -247,7 +271,8 @@ def _build_parser():
 
 
 def run(argv):
-    """Parse ``argv`` and return the JSON-ready result (raises :class:`UsageError`)."""
+    """Parse ``argv`` and return the JSON-ready result, or the text of ``--export`` (raises
+    :class:`UsageError`)."""
     from . import design
 
     ns = _build_parser().parse_args(argv)
@@ -265,6 +290,8 @@ def run(argv):
     else:
         T = _value(ns, "T")
         from . import general
+    if getattr(ns, "export", None) not in (None, "c", "json"):
+        raise UsageError(f"--export must be c or json, got {ns.export!r}")
     if ns.command == "design" and ns.display == "impedance":
         b_c = _value(ns, "b_c", required=False)
         if dev is not None:
@@ -280,7 +307,11 @@ def run(argv):
                 else design.design_impedance(m, b, T, b_c)
             )
         if not r.feasible:
+            if ns.export:
+                raise UsageError(f"no coupling to export: {r.reason}")
             return {"feasible": False, "reason": r.reason}
+        if ns.export:
+            return _export(ns, "impedance", T, k_c=r.k_c_max, b_c=r.b_c)
         if b_c is None:
             return {"k_c_max": r.k_c_max, "b_c": r.b_c, "worst_frequency_hz": _hz(r.worst_w)}
         return {
@@ -293,7 +324,11 @@ def run(argv):
         K_p, K_i, m_c = (_value(ns, k) for k in ("k_p", "k_i", "m_c"))
         r = design.design_admittance(m, b, T, K_p, K_i, m_c)
         if not r.feasible:
+            if ns.export:
+                raise UsageError(f"no coupling to export: {r.reason}")
             return {"feasible": False, "reason": r.reason}
+        if ns.export:
+            return _export(ns, "admittance", T, m_c=r.m_c, b_c=r.b_c_min)
         return {
             "b_c_min": r.b_c_min,
             "b_c_max": _num(r.b_c_max),
@@ -467,7 +502,12 @@ def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     try:
         result = run(argv)
-        text = json.dumps(result, allow_nan=False)
+        # the summary as JSON; an --export document as it is
+        text = (
+            result.rstrip("\n")
+            if isinstance(result, str)
+            else json.dumps(result, allow_nan=False)
+        )
     except (UsageError, MissingExtra) as e:  # bad input; a missing extra (one line naming it)
         print(f"error: {e}", file=sys.stderr)
         return 2
