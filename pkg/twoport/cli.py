@@ -101,9 +101,18 @@ class _Once(argparse.Action):
         setattr(namespace, self.dest, values)
 
 
+#: What every --help ends with: how numbers are written and the library's domain.
+_NUMBERS = (
+    "A number is an ASCII decimal literal (0.1, +1, 1e-3) or inf; not nan, "
+    "1_0 or non-ASCII digits. Values: SI units, 0 or magnitudes in "
+    "[1e-20, 1e20]. A flag may be given once."
+)
+
+
 class _Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs):
         kwargs.setdefault("allow_abbrev", False)  # '--m-' must not silently mean '--m-c'
+        kwargs.setdefault("epilog", _NUMBERS)  # every subcommand's help too
         super().__init__(*args, **kwargs)
         # Let values such as -1e-3, -inf or -nan through to the range check
         # (argparse's own pattern takes '-1e-3' for an option).
@@ -128,6 +137,38 @@ _FLAG = {
     "k_i": "--k-i",
     "m_c": "--m-c",
 }
+
+#: What each parameter is, for its flag's help (symbol, unit and range come from _PARAMS).
+_MEANING = {
+    "m": "device mass",
+    "b": "device damping",
+    "T": "sample period",
+    "b_c": "coupling damper",
+    "k_c": "coupling spring",
+    "k_p": "PI velocity loop's proportional gain",
+    "k_i": "PI velocity loop's integral gain",
+    "m_c": "coupling mass (inf: a pure damper)",
+}
+#: Ranges narrower than the library's parameter domain, per (command, display, name).
+_NARROWER = {
+    (command, display, "b_c"): "(0, inf)"
+    for command, display in [
+        ("check", "admittance"),
+        ("atlas", "impedance"),
+        ("atlas", "admittance"),
+    ]
+}
+_NOTE = {("design", "impedance", "b_c"): "; without it, the stiffest coupling's b_c"}
+
+
+def _param_help(name, where=("", ""), grid=False):
+    """A parameter flag's help: the symbol, what it is, its unit and range (the one format)."""
+    check, unit = _PARAMS[name]
+    rng = _NARROWER.get((*where, name), _RANGE[check])
+    symbol = {"k_p": "K_p", "k_i": "K_i"}.get(name, name)
+    values = "a GRID (a number, a list a,b,c or START:STOP:N) of values" if grid else "a value"
+    note = _NOTE.get((*where, name), "")
+    return f"{symbol}, the {_MEANING[name]}: {values} in {rng} {unit}{note}"
 
 
 def _value(ns, name, required=True):
@@ -215,21 +256,25 @@ def _build_parser():
         prog="python -m twoport",
         description="Two-port design of unconditionally stable haptic interfaces "
         "(Adams & Hannaford 1998).",
-        epilog="A number is an ASCII decimal literal (0.1, +1, 1e-3) or inf; not nan, "
-        "1_0 or non-ASCII digits. Values: SI units, 0 or magnitudes in "
-        "[1e-20, 1e20]. A flag may be given once.",
     )
     p.add_argument("--version", action="version", version=f"twoport {__version__}")
     sub = p.add_subparsers(dest="command")
 
-    def opts(sp, names):
+    def opts(sp, names, where=("", "")):
         for n in names:
-            sp.add_argument(_FLAG[n], dest=n, default=None, metavar=n.upper(), action=_Once)
+            sp.add_argument(
+                _FLAG[n],
+                dest=n,
+                default=None,
+                metavar=n.upper(),
+                action=_Once,
+                help=_param_help(n, where),
+            )
 
     d = sub.add_parser("design", help="design a virtual coupling")
     dsub = d.add_subparsers(dest="display")
     di = dsub.add_parser("impedance", help="spring-damper coupling, bound (12)")
-    opts(di, ["m", "b", "T", "b_c"])
+    opts(di, ["m", "b", "T", "b_c"], ("design", "impedance"))
     di.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
     da = dsub.add_parser("admittance", help="mass-damper coupling, bound (21)")
     opts(da, ["m", "b", "T", "k_p", "k_i", "m_c"])
@@ -239,18 +284,31 @@ def _build_parser():
         )
     c = sub.add_parser("check", help="Llewellyn's test (1) for a given coupling")
     csub = c.add_subparsers(dest="display")
-    ci = csub.add_parser("impedance")
+    ci = csub.add_parser("impedance", help="spring-damper coupling: conditions (10)-(11)")
     opts(ci, ["m", "b", "T", "k_c", "b_c"])
     ci.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
-    opts(csub.add_parser("admittance"), ["m", "b", "T", "k_p", "k_i", "m_c", "b_c"])
+    opts(
+        csub.add_parser("admittance", help="mass-damper coupling: conditions (19)-(20)"),
+        ["m", "b", "T", "k_p", "k_i", "m_c", "b_c"],
+        ("check", "admittance"),
+    )
     f = sub.add_parser("figures", help="regenerate every figure as PNG")
-    f.add_argument("--out", default=None, action=_Once, help="output directory (default: figures)")
+    f.add_argument(
+        "--out", default=None, action=_Once, metavar="DIR", help="output directory; default figures"
+    )
     a = sub.add_parser("atlas", help="the true loop's worst-case stability over a grid (Dask)")
     asub = a.add_subparsers(dest="display")
     for display, names in _ATLAS_AXES.items():
-        sp = asub.add_parser(display)
+        sp = asub.add_parser(display, help=f"the true loop of the {display} display")
         for n in names:
-            sp.add_argument(_FLAG[n], dest=n, default=None, metavar="GRID", action=_Once)
+            sp.add_argument(
+                _FLAG[n],
+                dest=n,
+                default=None,
+                metavar="GRID",
+                action=_Once,
+                help=_param_help(n, ("atlas", display), grid=True),
+            )
         for flag, metavar in [
             ("--out", "FILE"),
             ("--delay", "D"),
@@ -259,7 +317,14 @@ def _build_parser():
             ("--workers", "N"),
             ("--model", "MODEL"),
         ]:
-            sp.add_argument(flag, dest=flag[2:], default=None, metavar=metavar, action=_Once)
+            sp.add_argument(
+                flag,
+                dest=flag[2:],
+                default=None,
+                metavar=metavar,
+                action=_Once,
+                help=_ATLAS_HELP[flag],
+            )
         sp.add_argument("--serial", action="store_true", help="compute in this process, no Dask")
         sp.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
         sp.add_argument(
@@ -366,6 +431,17 @@ _ATLAS_AXES = {
     "admittance": ["m", "b", "T", "k_p", "k_i", "m_c", "b_c"],
 }
 _GRID_HELP = "a number, a list a,b,c or START:STOP:N (N an integer >= 2)"
+#: The help of the atlas's other options (what, unit or form, range, default).
+_ATLAS_HELP = {
+    "--out": "the atlas file to write, FILE.npz (finished chunks kept in FILE.npz.parts/)",
+    "--delay": "samples of delay in the loop: 0, 1 or 0,1 (both); default 0",
+    "--chunk": f"cells per chunk, an integer in [1, {v.N_MAX}]; default 64",
+    "--scheduler": "address of a running Dask scheduler, e.g. tcp://HOST:8786",
+    "--workers": f"workers of the embedded Dask cluster, an integer in [1, {v.N_MAX}]; "
+    "default: one per CPU",
+    "--model": "exact (the true sampled-data loop) or paper (Tustin device, hold (5)); "
+    "default exact",
+}
 
 
 def _grid(ns, name):
