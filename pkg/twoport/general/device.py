@@ -31,8 +31,9 @@ The exact zero-order hold (the true sampled-data loop) needs a state-space
 model: :func:`twoport.general.loop.Y_zoh` is ``C (zI - Ad)^-1 Bd`` with ``Ad, Bd`` from
 :func:`twoport.sampled.plant.exact_zoh`; a transfer function is first
 realised in controllable canonical form (:func:`state_space`).
-python-control objects are accepted by :func:`as_device` (imported lazily:
-the library never imports python-control at import time).
+python-control objects (``tf``, ``ss``, ``frd``) and scikit-rf networks are
+accepted by :func:`as_device`, so by every function that takes a device
+(imported lazily: the library never imports either at import time).
 """
 
 from __future__ import annotations
@@ -261,25 +262,75 @@ def two_mass_device(
 # ------------------------------------------------------------- conversions
 
 
-def as_device(obj: Any, name: str = "") -> Device:
-    """A :class:`Device` from a Device, a python-control ``TransferFunction`` or ``StateSpace``
-    (continuous time, SISO), or a dict of the CLI's JSON form.
+def as_device(obj: Any, name: str = "", port: int | None = None) -> Device:
+    """A :class:`Device` from a Device, a python-control ``TransferFunction``, ``StateSpace``
+    (continuous time, SISO) or ``FrequencyResponseData`` (``control.frd``, SISO), a scikit-rf
+    ``Network``, or a dict of the CLI's JSON form.
 
     The dict forms: ``{"admittance": {"num": [...], "den": [...]}}``,
     ``{"state_space": {"A": ..., "B": ..., "C": ..., "D": ...}}`` (``D``
     optional) and ``{"frd": {"f_hz": [...], "re": [...], "im": [...]}}``.
     (The CLI's ``{"frd": "PATH.csv"}`` is read by the CLI.)
+
+    Parameters
+    ----------
+    obj : Device, control.LTI, skrf.Network or dict
+        The device: its admittance ``Y = v/F`` (m/s per N).  A python-control FRD is measured
+        data at its frequencies ``omega`` (rad/s); a scikit-rf network is measured data at its
+        frequencies ``f`` (Hz), with the force as the voltage and the velocity as the current
+        (the impedance analogy), so ``Y`` is the network's admittance parameter of ``port``.
+    name : str
+        A label (default: the network's name for a scikit-rf network).
+    port : int in [0, nports - 1], optional
+        The port of a scikit-rf network (``Y = y[:, port, port]``: the driving-point
+        admittance with no force at the other ports); may be omitted for a one-port.
+
+    Returns
+    -------
+    Device
+
+    Raises
+    ------
+    ValueError
+        A model that is not continuous-time SISO, a multi-port network without ``port``, a
+        port out of range, data outside :func:`admittance_frd`'s domain.
+    ParameterTypeError
+        Any other object (or ``port`` given for something that is not a network).
     """
+    mod = (type(obj).__module__ or "").split(".")[0]
+    if mod == "skrf":
+        return _from_network(obj, name, port)
+    if port is not None:
+        raise v.ParameterTypeError(f"port applies to a scikit-rf Network only, got port={port!r}")
     if isinstance(obj, Device):
         return obj
     if isinstance(obj, dict):
         return _from_dict(obj, name)
-    mod = type(obj).__module__ or ""
-    if mod.split(".")[0] == "control":
+    if mod == "control":
         return _from_control(obj, name)
     raise v.ParameterTypeError(
-        "device must be a twoport.general.Device, a python-control TransferFunction or "
-        f"StateSpace, or a dict, got {type(obj).__name__}"
+        "device must be a twoport.general.Device, a python-control TransferFunction, "
+        f"StateSpace or FRD, a scikit-rf Network, or a dict, got {type(obj).__name__}"
+    )
+
+
+def _from_network(net, name, port):
+    """A measured device from a scikit-rf ``Network``: ``Y = y[:, port, port]`` at ``f`` (Hz)."""
+    from .._optional import require
+
+    skrf = require("skrf", "twoport.general", None)
+    if not isinstance(net, skrf.Network):
+        raise v.ParameterTypeError(
+            f"a scikit-rf device must be a skrf.Network, got {type(net).__name__}"
+        )
+    n = net.nports
+    if port is None:
+        if n != 1:
+            raise ValueError(f"the network has {n} ports: name the device's port (port=0..{n - 1})")
+        port = 0
+    port = v.integer("port", port, 0, n - 1)
+    return admittance_frd(
+        np.asarray(net.f, dtype=float), net.y[:, port, port], name=name or (net.name or "")
     )
 
 
@@ -298,6 +349,14 @@ def _from_control(sys, name):
     if isinstance(sys, control.StateSpace):
         A, B, C, D = control.ssdata(sys)
         return admittance_ss(A, B, C, D, name=name)
+    if isinstance(sys, control.FrequencyResponseData):  # measured data at omega (rad/s)
+        data = sys.frdata if hasattr(sys, "frdata") else sys.fresp  # renamed in 0.10.1
+        return admittance_frd(np.asarray(sys.omega) / (2.0 * math.pi), data[0, 0, :], name=name)
+    if not isinstance(sys, control.TransferFunction):
+        raise v.ParameterTypeError(
+            "a python-control device must be a TransferFunction, StateSpace or "
+            f"FrequencyResponseData, got {type(sys).__name__}"
+        )
     num, den = control.tfdata(sys)
     return admittance_tf(np.ravel(num[0][0]), np.ravel(den[0][0]), name=name)
 
