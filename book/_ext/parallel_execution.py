@@ -92,7 +92,23 @@ def _pre_execute(app, env, docnames):
     # reading it and reports the error with its traceback (and -W fails the build).
 
 
+def _encrypted_kernels():
+    """The build's kernels get CurveZMQ keys from their manager where the kernelspec declares
+    support (``transport_encryption = 'auto'``): ipykernel then does not warn, once per
+    notebook, that it runs over TCP without encryption (issue 27).  nbclient makes a
+    KernelManager per notebook, here and in the forked workers, with no way to configure it
+    through jupyter-cache or myst-nb: the trait's default is set instead (a jupyter_client or
+    pyzmq without Curve support keeps its own default)."""
+    import zmq
+    from jupyter_client.manager import KernelManager
+
+    trait = getattr(KernelManager, "transport_encryption", None)
+    if trait is not None and zmq.has("curve"):
+        trait.default_value = "auto"
+
+
 def setup(app):
+    _encrypted_kernels()
     # After myst-nb's own builder-inited handler has set env.mystnb_config.
     app.connect("env-before-read-docs", _pre_execute, priority=900)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
