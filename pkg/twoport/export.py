@@ -121,6 +121,7 @@ def coupling_difference_equation(
     a = np.poly(A) if n else np.array([1.0])
     b = [float(sum(a[i] * h[k - i] for i in range(k + 1))) for k in range(n + 1)]
     T = float(T)
+    params: dict[str, float | None]
     if display == "impedance":
         params = {"k_c": float(k_c), "b_c": float(b_c)}
         info = {

@@ -44,8 +44,8 @@ TYPES = ("cpShapeFilter *", "cpSegmentQueryInfo *", "cpPointQueryInfo *", "cpSpa
 #: pymunk's private attributes holding the C objects: (class, attribute).
 ATTRIBUTES = (("Space", "_space"), ("Body", "_body"))
 
-_CHECKED = None  # (pymunk, ffi, lib) once checked
-_API = {}  # proxy radius -> (ffi, lib, the point query's callback), made on first use
+_CHECKED: tuple | None = None  # (pymunk, ffi, lib) once checked
+_API: dict[float, tuple] = {}  # proxy radius -> (ffi, lib, the point query's callback)
 
 
 def _unsupported(pymunk, missing):
@@ -129,6 +129,7 @@ def c_api(radius: float):
     """
     if radius not in _API:
         checked_pymunk()
+        assert _CHECKED is not None
         _, ffi, lib = _CHECKED
 
         @ffi.callback("cpSpacePointQueryFunc")
