@@ -323,3 +323,35 @@ def test_each_extra_pulls_in_everything_its_feature_requires():
     assert ("pymunk", "notebook") in found and ("pymunk", "toy") in found  # the walk sees them
     for package, extra in found:
         assert _VIA.get(package, package) in names[extra], (package, extra)
+
+
+#: Everything optional, for "each extra alone runs its feature": block all but the extra's own.
+_ALL_OPTIONAL = {"matplotlib", "schemdraw", "control", "pymunk", "pygame", "dask", "distributed"}
+_ALL_OPTIONAL |= {"anywidget", "ipywidgets", "skrf"}
+
+
+def test_the_toy_extra_alone_runs_the_window(tmp_path):
+    pytest.importorskip("pymunk")
+    pytest.importorskip("pygame")
+    blocked = ",".join(sorted(_ALL_OPTIONAL - {"pymunk", "pygame"}))
+    r = _command_without(blocked, ["-m", "twoport.toy", "--frames", "5"], tmp_path)
+    assert r.returncode == 0 and r.stderr == "", r.stderr
+    assert r.stdout.startswith("5 frames, ")
+
+
+def test_the_notebook_extra_alone_runs_the_notebook_toy(tmp_path):
+    pytest.importorskip("pymunk")
+    pytest.importorskip("anywidget")
+    blocked = ",".join(sorted(_ALL_OPTIONAL - {"pymunk", "anywidget", "ipywidgets"}))
+    r = _run_without(
+        blocked,
+        """
+        from twoport import toy
+        w = toy.notebook_toy()
+        w.session  # the engine behind the canvas
+        print(type(w).__name__)
+    """,
+        tmp_path,
+    )
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "NotebookToy"
