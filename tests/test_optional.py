@@ -322,6 +322,8 @@ def test_each_extra_pulls_in_everything_its_feature_requires():
     found = _requires()
     assert ("pymunk", "notebook") in found and ("pymunk", "toy") in found  # the walk sees them
     for package, extra in found:
+        if extra is None:  # no extra: the caller's own object needs it (a scikit-rf Network)
+            continue
         assert _VIA.get(package, package) in names[extra], (package, extra)
 
 
