@@ -52,6 +52,8 @@ ORDER = [
     "sampled",
     # general devices' subpackage: re-exports the true loop's device-first calls
     "general",
+    # designs out: the coupling's difference equation (from the sampled controller), C, JSON
+    "export",
     # the true loop's stability atlas (Dask only inside atlas.run's parallel path)
     "atlas.grid",
     "atlas.compute",
@@ -65,9 +67,10 @@ ORDER = [
     "figures.atlas_map",
     "figures.output",
     "figures",
-    # the toy: scene -> the one engine -> verdicts -> runs -> the 1-D analysis -> plots, window
-    "toy.scene",
+    # the toy: pymunk's checked C API -> scene -> the one engine -> verdicts -> runs -> the 1-D
+    # analysis -> plots, window
     "toy.chipmunk",
+    "toy.scene",
     "toy.engine",
     "toy.verdict",
     "toy.trace",

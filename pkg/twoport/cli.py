@@ -4,6 +4,7 @@ Prints one JSON object on stdout, SI units, frequencies in Hz::
 
     python -m twoport design impedance --m M --b B --T T [--b-c BC]
     python -m twoport design impedance --device FILE --T T [--b-c BC] [--delay N] [--encoder RES]
+    python -m twoport design impedance|admittance ... --export c|json   (the coupling, for a device)
     python -m twoport design admittance --m M --b B --T T --k-p KP --k-i KI --m-c MC
     python -m twoport design admittance --device FILE --T T --k-p KP --k-i KI --m-c MC
     python -m twoport check impedance --m M --b B --T T --k-c KC --b-c BC
@@ -11,6 +12,7 @@ Prints one JSON object on stdout, SI units, frequencies in Hz::
         [--encoder RES]
     python -m twoport check admittance --m M --b B --T T --k-p KP --k-i KI --m-c MC --b-c BC
     python -m twoport check admittance --device FILE --T T --k-p KP --k-i KI --m-c MC --b-c BC
+    python -m twoport --version
     python -m twoport figures [--out DIR]   (with the toy extra: also the toy chapter's figures)
     python -m twoport atlas impedance --m M --b B --T T --k-c GRID --b-c GRID --out FILE.npz
     python -m twoport atlas impedance --device FILE --T T --k-c GRID --b-c GRID --out FILE.npz
@@ -49,8 +51,16 @@ factor of :mod:`twoport.general.sensing`; with ``--encoder`` the output adds
 An unbounded value (``b_c_max``, ``m_c = inf``, the ``eta_min`` of a unilateral
 interface) is printed as ``null``: JSON has no infinity.
 An infeasible design exits 0 with ``{"feasible": false, "reason": ...}``.
+
+``design ... --export c`` prints, instead of the summary, a C99 header with the
+designed coupling's difference-equation coefficients at ``T`` and a step
+function for a device's control loop (``k_c = k_c_max`` of (12); ``b_c =
+b_c_min`` of (21)); ``--export json`` the same coefficients as JSON
+(:mod:`twoport.export`).  An infeasible design has nothing to export: exit 2.
 Bad input exits 2 with one line on stderr naming the parameter and its
-valid range, and nothing on stdout; so does a flag given twice.
+valid range, and nothing on stdout; so does a flag given twice, and a
+command whose optional package is missing (one line naming the extra, e.g.
+``figures`` without matplotlib: ``pip install 'twoport[figures]'``).
 
 A number on the command line is an ASCII decimal literal: an optional sign,
 digits with an optional decimal point, an optional exponent (``0.1``, ``+1``,
@@ -74,7 +84,9 @@ import sys
 
 import numpy as np
 
+from . import __version__
 from . import _validate as v
+from ._optional import MissingExtra
 
 __all__ = ["main", "run"]
 
@@ -101,9 +113,18 @@ class _Once(argparse.Action):
         setattr(namespace, self.dest, values)
 
 
+#: What every --help ends with: how numbers are written and the library's domain.
+_NUMBERS = (
+    "A number is an ASCII decimal literal (0.1, +1, 1e-3) or inf; not nan, "
+    "1_0 or non-ASCII digits. Values: SI units, 0 or magnitudes in "
+    "[1e-20, 1e20]. A flag may be given once."
+)
+
+
 class _Parser(argparse.ArgumentParser):
     def __init__(self, *args, **kwargs):
         kwargs.setdefault("allow_abbrev", False)  # '--m-' must not silently mean '--m-c'
+        kwargs.setdefault("epilog", _NUMBERS)  # every subcommand's help too
         super().__init__(*args, **kwargs)
         # Let values such as -1e-3, -inf or -nan through to the range check
         # (argparse's own pattern takes '-1e-3' for an option).
@@ -129,6 +150,38 @@ _FLAG = {
     "m_c": "--m-c",
 }
 
+#: What each parameter is, for its flag's help (symbol, unit and range come from _PARAMS).
+_MEANING = {
+    "m": "device mass",
+    "b": "device damping",
+    "T": "sample period",
+    "b_c": "coupling damper",
+    "k_c": "coupling spring",
+    "k_p": "PI velocity loop's proportional gain",
+    "k_i": "PI velocity loop's integral gain",
+    "m_c": "coupling mass (inf: a pure damper)",
+}
+#: Ranges narrower than the library's parameter domain, per (command, display, name).
+_NARROWER = {
+    (command, display, "b_c"): "(0, inf)"
+    for command, display in [
+        ("check", "admittance"),
+        ("atlas", "impedance"),
+        ("atlas", "admittance"),
+    ]
+}
+_NOTE = {("design", "impedance", "b_c"): "; without it, the stiffest coupling's b_c"}
+
+
+def _param_help(name, where=("", ""), grid=False):
+    """A parameter flag's help: the symbol, what it is, its unit and range (the one format)."""
+    check, unit = _PARAMS[name]
+    rng = _NARROWER.get((*where, name), _RANGE[check])
+    symbol = {"k_p": "K_p", "k_i": "K_i"}.get(name, name)
+    values = "a GRID (a number, a list a,b,c or START:STOP:N) of values" if grid else "a value"
+    note = _NOTE.get((*where, name), "")
+    return f"{symbol}, the {_MEANING[name]}: {values} in {rng} {unit}{note}"
+
 
 def _value(ns, name, required=True):
     raw = getattr(ns, name)
@@ -152,6 +205,21 @@ _DEVICE_HELP = (
     "a general device (JSON: admittance num/den, state_space A/B/C/D, or frd CSV path) "
     "instead of --m and --b"
 )
+
+
+_EXPORT_HELP = (
+    "c or json: print the designed coupling (k_c = k_c_max; b_c = b_c_min) as a C header "
+    "with its difference-equation coefficients at T and a step function, or as JSON, "
+    "instead of the summary"
+)
+
+
+def _export(ns, display, T, **coupling):
+    """The ``--export`` text of a feasible design (:mod:`twoport.export`)."""
+    from . import export
+
+    d = export.coupling_difference_equation(display, T, **coupling)
+    return export.c_header(d) if ns.export == "c" else export.export_json(d)
 
 
 def _device(ns):
@@ -235,42 +303,60 @@ def _build_parser():
         prog="python -m twoport",
         description="Two-port design of unconditionally stable haptic interfaces "
         "(Adams & Hannaford 1998).",
-        epilog="A number is an ASCII decimal literal (0.1, +1, 1e-3) or inf; not nan, "
-        "1_0 or non-ASCII digits. Values: SI units, 0 or magnitudes in "
-        "[1e-20, 1e20]. A flag may be given once.",
     )
+    p.add_argument("--version", action="version", version=f"twoport {__version__}")
     sub = p.add_subparsers(dest="command")
 
-    def opts(sp, names):
+    def opts(sp, names, where=("", "")):
         for n in names:
-            sp.add_argument(_FLAG[n], dest=n, default=None, metavar=n.upper(), action=_Once)
+            sp.add_argument(
+                _FLAG[n],
+                dest=n,
+                default=None,
+                metavar=n.upper(),
+                action=_Once,
+                help=_param_help(n, where),
+            )
 
     d = sub.add_parser("design", help="design a virtual coupling")
     dsub = d.add_subparsers(dest="display")
     di = dsub.add_parser("impedance", help="spring-damper coupling, bound (12)")
-    opts(di, ["m", "b", "T", "b_c"])
+    opts(di, ["m", "b", "T", "b_c"], ("design", "impedance"))
     di.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
     _sensing_opts(di)
     da = dsub.add_parser("admittance", help="mass-damper coupling, bound (21)")
     opts(da, ["m", "b", "T", "k_p", "k_i", "m_c"])
     da.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
+    for sp in (di, da):
+        sp.add_argument(
+            "--export", default=None, metavar="FORMAT", action=_Once, help=_EXPORT_HELP
+        )
     c = sub.add_parser("check", help="Llewellyn's test (1) for a given coupling")
     csub = c.add_subparsers(dest="display")
-    ci = csub.add_parser("impedance")
+    ci = csub.add_parser("impedance", help="spring-damper coupling: conditions (10)-(11)")
     opts(ci, ["m", "b", "T", "k_c", "b_c"])
     ci.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
     _sensing_opts(ci)
-    ca = csub.add_parser("admittance")
-    opts(ca, ["m", "b", "T", "k_p", "k_i", "m_c", "b_c"])
+    ca = csub.add_parser("admittance", help="mass-damper coupling: conditions (19)-(20)")
+    opts(ca, ["m", "b", "T", "k_p", "k_i", "m_c", "b_c"], ("check", "admittance"))
     ca.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
     f = sub.add_parser("figures", help="regenerate every figure as PNG")
-    f.add_argument("--out", default=None, action=_Once, help="output directory (default: figures)")
+    f.add_argument(
+        "--out", default=None, action=_Once, metavar="DIR", help="output directory; default figures"
+    )
     a = sub.add_parser("atlas", help="the true loop's worst-case stability over a grid (Dask)")
     asub = a.add_subparsers(dest="display")
     for display, names in _ATLAS_AXES.items():
-        sp = asub.add_parser(display)
+        sp = asub.add_parser(display, help=f"the true loop of the {display} display")
         for n in names:
-            sp.add_argument(_FLAG[n], dest=n, default=None, metavar="GRID", action=_Once)
+            sp.add_argument(
+                _FLAG[n],
+                dest=n,
+                default=None,
+                metavar="GRID",
+                action=_Once,
+                help=_param_help(n, ("atlas", display), grid=True),
+            )
         sp.add_argument("--device", default=None, metavar="FILE", action=_Once, help=_DEVICE_HELP)
         for flag, metavar in [
             ("--out", "FILE"),
@@ -280,7 +366,14 @@ def _build_parser():
             ("--workers", "N"),
             ("--model", "MODEL"),
         ]:
-            sp.add_argument(flag, dest=flag[2:], default=None, metavar=metavar, action=_Once)
+            sp.add_argument(
+                flag,
+                dest=flag[2:],
+                default=None,
+                metavar=metavar,
+                action=_Once,
+                help=_ATLAS_HELP[flag],
+            )
         sp.add_argument("--serial", action="store_true", help="compute in this process, no Dask")
         sp.add_argument("--quiet", action="store_true", help="no progress bar on stderr")
         sp.add_argument(
@@ -292,7 +385,8 @@ def _build_parser():
 
 
 def run(argv):
-    """Parse ``argv`` and return the JSON-ready result (raises :class:`UsageError`)."""
+    """Parse ``argv`` and return the JSON-ready result, or the text of ``--export`` (raises
+    :class:`UsageError`)."""
     from . import design
 
     ns = _build_parser().parse_args(argv)
@@ -316,6 +410,8 @@ def run(argv):
         T = _value(ns, "T")
     if dev is not None:
         from . import general
+    if getattr(ns, "export", None) not in (None, "c", "json"):
+        raise UsageError(f"--export must be c or json, got {ns.export!r}")
     if ns.command == "design" and ns.display == "impedance":
         b_c = _value(ns, "b_c", required=False)
         if dev is not None:
@@ -331,7 +427,11 @@ def run(argv):
                 else design.design_impedance(m, b, T, b_c)
             )
         if not r.feasible:
+            if ns.export:
+                raise UsageError(f"no coupling to export: {r.reason}")
             return {"feasible": False, "reason": r.reason}
+        if ns.export:
+            return _export(ns, "impedance", T, k_c=r.k_c_max, b_c=r.b_c)
         if b_c is None:
             out = {"k_c_max": r.k_c_max, "b_c": r.b_c, "worst_frequency_hz": _hz(r.worst_w)}
         else:
@@ -349,7 +449,11 @@ def run(argv):
         else:
             r = design.design_admittance(m, b, T, K_p, K_i, m_c)
         if not r.feasible:
+            if ns.export:
+                raise UsageError(f"no coupling to export: {r.reason}")
             return {"feasible": False, "reason": r.reason}
+        if ns.export:
+            return _export(ns, "admittance", T, m_c=r.m_c, b_c=r.b_c_min)
         return {
             "b_c_min": r.b_c_min,
             "b_c_max": _num(r.b_c_max),
@@ -402,6 +506,17 @@ _ATLAS_AXES = {
     "admittance": ["m", "b", "T", "k_p", "k_i", "m_c", "b_c"],
 }
 _GRID_HELP = "a number, a list a,b,c or START:STOP:N (N an integer >= 2)"
+#: The help of the atlas's other options (what, unit or form, range, default).
+_ATLAS_HELP = {
+    "--out": "the atlas file to write, FILE.npz (finished chunks kept in FILE.npz.parts/)",
+    "--delay": "samples of delay in the loop: 0, 1 or 0,1 (both); default 0",
+    "--chunk": f"cells per chunk, an integer in [1, {v.N_MAX}]; default 64",
+    "--scheduler": "address of a running Dask scheduler, e.g. tcp://HOST:8786",
+    "--workers": f"workers of the embedded Dask cluster, an integer in [1, {v.N_MAX}]; "
+    "default: one per CPU",
+    "--model": "exact (the true sampled-data loop) or paper (Tustin device, hold (5)); "
+    "default exact",
+}
 
 
 def _grid(ns, name):
@@ -537,13 +652,18 @@ def _figures(out):
 
 
 def main(argv=None) -> int:
-    """Entry point; returns the process exit code (0 done, 2 bad input, 1 closed stdout or a
-    bug)."""
+    """Entry point; returns the process exit code (0 done, 2 bad input or a missing extra, 1
+    closed stdout or a bug)."""
     argv = sys.argv[1:] if argv is None else argv
     try:
         result = run(argv)
-        text = json.dumps(result, allow_nan=False)
-    except UsageError as e:
+        # the summary as JSON; an --export document as it is
+        text = (
+            result.rstrip("\n")
+            if isinstance(result, str)
+            else json.dumps(result, allow_nan=False)
+        )
+    except (UsageError, MissingExtra) as e:  # bad input; a missing extra (one line naming it)
         print(f"error: {e}", file=sys.stderr)
         return 2
     except SystemExit as e:  # --help (argparse printed it and exits 0)
