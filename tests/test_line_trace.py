@@ -32,8 +32,11 @@ GRIPS = {name: (h.m_h, h.b_h, h.k_h) for name, h in sim.GRIPS.items()}
 GRIPS["stiff undamped"] = (0.0, 0.0, sim.GRIPS["stiff"].k_h)
 
 
-def _trace(k_c, grip, hand, duration, k_w=None, b_c=BC, wall=0.0):
-    return line_trace(M_, B_, T_, k_c, b_c, *GRIPS[grip], wall, hand, duration, k_w=k_w)
+def _trace(k_c, grip, hand, duration, k_w=None, b_c=BC, wall=0.0, F_max=math.inf):
+    """The linear loop (no actuator limit) unless ``F_max`` is given."""
+    return line_trace(
+        M_, B_, T_, k_c, b_c, *GRIPS[grip], wall, hand, duration, k_w=k_w, F_max=F_max
+    )
 
 
 def _poles_rate(k_c, grip, k_w=None, b_c=BC):
@@ -164,7 +167,7 @@ def test_still_hand_equals_the_librarys_simulate_loop():
     """Still anchor, rigid wall, in contact from the start: simulate_loop agrees."""
     m_h, b_h, k_h = GRIPS["stiff"]
     x0 = 1e-3  # device at the anchor, 1 mm inside the wall
-    r = line_trace(M_, B_, T_, K, BC, m_h, b_h, k_h, 0.0, [[0.0, x0]], 0.3)
+    r = line_trace(M_, B_, T_, K, BC, m_h, b_h, k_h, 0.0, [[0.0, x0]], 0.3, F_max=math.inf)
     iface = sim.ImpedanceInterface(M_, B_, T_, K, BC)
     ref = sim.simulate_loop(
         iface, sim.Human(m_h, b_h, k_h), sim.Environment.rigid(), 0.3, x0=0.0, xc0=[x0]
@@ -243,3 +246,164 @@ def test_inf_k_w_is_the_rigid_wall():
     b = line_trace(**{**GOOD, "k_w": math.inf})
     for key in a:
         np.testing.assert_array_equal(a[key], b[key])
+
+
+def _direct(m, b, T, k_c, b_c, m_h, b_h, k_h, wall, hand, duration, k_w=None, F_max=10.0):
+    """The module docstring's equations written out here, independently of the library's control
+    law: the coupling (8) against the rigid or the trapezoidal spring wall, term by term, the
+    plant integrated by scipy's expm (an independent exponential)."""
+    from scipy.linalg import expm
+
+    M = m + m_h
+    Ac = np.array([[0.0, 1.0, 0.0], [-k_h / M, -(b + b_h) / M, -1.0 / M], [0.0, 0.0, 0.0]])
+    E = expm(Ac * T)
+    n = int(round(duration / T))
+    t = np.arange(n + 1) * T
+    a = np.interp(t, [h[0] for h in hand], [h[1] for h in hand])
+    x, vel, xh, q = a[0], 0.0, a[0], 0.0
+    out = {k: np.empty(n + 1) for k in ("x_device", "force", "x_proxy")}
+    for k in range(n + 1):
+        u, p = 0.0, xh
+        if wall is not None:
+            q = max(q, 0.0)
+            if q > 0.0 or xh > wall:
+                s = xh - wall - q
+                if k_w is None:
+                    ve = 0.0
+                else:
+                    ve = (k_c * s - k_w * q + b_c * vel) / (b_c + 0.5 * k_w * T)
+                u = min(max(k_c * s + b_c * (vel - ve), -F_max), F_max)
+                p = wall + q
+                q = q + T * ve
+        out["x_device"][k], out["force"][k], out["x_proxy"][k] = x, u, p
+        if k == n:
+            break
+        r = (a[k + 1] - a[k]) / T
+        e, w = E[:2, :2] @ [x - a[k], vel - r] + E[:2, 2] * (u + b * r)
+        xh = xh + T * vel
+        x, vel = e + a[k + 1], w + r
+    return out
+
+
+@pytest.mark.parametrize(
+    "k_c, grip, k_w, F_max",
+    [
+        (0.5 * K, "firm", None, 10.0),
+        (K, "stiff", None, math.inf),
+        (1.2 * K, "stiff undamped", None, math.inf),
+        (K, "light", 1e4, 10.0),
+        (0.5 * K, "firm", 2e3, math.inf),
+    ],
+)
+def test_the_control_law_is_the_librarys_and_the_docstrings(k_c, grip, k_w, F_max):
+    """line_trace runs the rows of sampled.controllers.linear_step; the equations of its docstring,
+    written out here, give the same trace to 1e-12 of its largest value."""
+    hand = [[0.0, -2e-3], [0.2, 3e-3], [0.6, 3e-3], [0.9, -2e-3]]
+    r = _trace(k_c, grip, hand, 1.0, k_w=k_w, F_max=F_max)
+    ref = _direct(M_, B_, T_, k_c, BC, *GRIPS[grip], 0.0, hand, 1.0, k_w=k_w, F_max=F_max)
+    assert np.max(np.abs(r["force"])) > 1.0  # in contact, pushing
+    for key, want in ref.items():
+        err = np.max(np.abs(r[key] - want)) / np.max(np.abs(want))
+        assert err <= 1e-12, f"{key}: {err:.3g}"
+
+
+FAST = [[0.0, -0.01], [0.05, 0.02], [2.0, 0.02]]  # 0.6 m/s into the wall, then held 2 cm deep
+
+
+@pytest.mark.parametrize("k_w", [None, 1e4])
+@pytest.mark.parametrize("f, grip", [(1.0, "firm"), (4.0, "stiff undamped"), (2.0, "light")])
+def test_a_fast_push_keeps_the_force_within_F_max(f, grip, k_w):
+    limited = _trace(f * K, grip, FAST, 2.0, k_w=k_w, F_max=10.0)
+    assert np.all(np.abs(limited["force"]) <= 10.0)
+    assert np.sum(np.abs(limited["force"]) == 10.0) > 10  # it did saturate, not merely stay low
+    assert np.max(np.abs(limited["x_device"])) < 0.05  # the device stays by the wall
+    unlimited = _trace(f * K, grip, FAST, 0.3, k_w=k_w)  # the same push, no limit: far beyond it
+    assert np.max(np.abs(unlimited["force"])) > 15.0
+
+
+def test_the_default_force_limit_is_the_windows():
+    from twoport.toy import Scenario
+
+    a = line_trace(**{**GOOD, "k_c": 4 * K, "hand": FAST, "duration": 1.0})
+    assert np.max(np.abs(a["force"])) == Scenario().F_max == 10.0
+    b = line_trace(**{**GOOD, "k_c": 4 * K, "hand": FAST, "duration": 1.0, "F_max": 10.0})
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key])
+
+
+@pytest.mark.parametrize(
+    "duration, T, periods",
+    [(0.0025, 1e-3, 2), (2.5 * 2**-10, 2**-10, 2), (3.5 * 2**-10, 2**-10, 4), (13.5e-3, 1e-3, 14)],
+)
+def test_half_sample_durations_round_half_to_even(duration, T, periods):
+    """duration/T = k + 1/2 exactly: Python's round (half to even), which the page's twin copies."""
+    assert duration / T % 1.0 == 0.5
+    r = line_trace(**{**GOOD, "T": T, "duration": duration})
+    assert len(r["t"]) == periods + 1
+
+
+def test_half_a_period_is_no_period():
+    with pytest.raises(ValueError, match="duration must cover at least one sample period"):
+        line_trace(**{**GOOD, "T": 2**-10, "duration": 0.5 * 2**-10})
+
+
+@pytest.mark.parametrize(
+    "name, value",
+    [
+        ("k_c", 1e25),
+        ("T", 1e-25),
+        ("wall", 1e300),
+        ("k_h", 1e306),
+        ("k_c", 1e300),
+        ("b_c", 1e300),
+        ("k_h", 1e300),
+        ("F_max", 0.0),
+        ("F_max", -1.0),
+        ("F_max", math.nan),
+        ("F_max", "10"),
+        ("k_w", 1e21),
+        ("hand", [[0.0, "1"]]),
+        ("hand", [[0.0, True]]),
+        ("hand", [[0.0, 1.0, 2.0]]),
+    ],
+)
+def test_values_beyond_the_librarys_domain_are_refused_by_name(name, value):
+    with pytest.raises(ValueError, match=name):
+        line_trace(**{**GOOD, name: value})
+
+
+def test_a_trace_that_leaves_the_doubles_is_a_named_error():
+    from twoport.toy.exact_line import NOT_FINITE
+
+    with pytest.raises(ValueError, match="F_max") as e:
+        _trace(1e20, "stiff undamped", [[0.0, -1e-3], [0.1, 1e-3]], 1.0, b_c=1.0)
+    assert str(e.value) == NOT_FINITE
+    # the same push with the actuator's limit: finite
+    r = _trace(1e20, "stiff undamped", [[0.0, -1e-3], [0.1, 1e-3]], 1.0, b_c=1.0, F_max=10.0)
+    assert np.all(np.isfinite(r["x_device"])) and np.max(np.abs(r["force"])) == 10.0
+
+
+def test_the_sample_cap_is_two_million():
+    ok = line_trace(**{**GOOD, "duration": 2000.0})
+    assert len(ok["t"]) == 2_000_001
+    with pytest.raises(ValueError, match="at most 2000000 samples"):
+        line_trace(**{**GOOD, "duration": 2000.001})
+
+
+def test_a_mode_on_the_unit_circle_is_marginal():
+    """Against a spring wall, the line b_c = k_c T/2 puts a mode at z = -1 (the trapezoidal wall's
+    v_e equation degenerates): the map says 0 there, where the poles sit on the unit circle, and
+    the poles' own rate elsewhere."""
+    k_c = np.array([4000.0, 10000.0, 20000.0])
+    b_c = k_c * T_ / 2
+    rate = stability_map(M_, B_, T_, k_c, b_c, *GRIPS["firm"], k_w=1e4)
+    for j, (kc, bc) in enumerate(zip(k_c, b_c)):
+        poles = sim.closed_loop_poles(
+            sim.ImpedanceInterface(M_, B_, T_, kc, bc),
+            sim.Human(*GRIPS["firm"]),
+            sim.Environment.wall(1e4),
+        ).poles
+        assert np.min(np.abs(poles + 1.0)) < 1e-9  # the oracle: an eigenvalue at z = -1
+        assert rate[j, j] == 0.0
+        off = stability_map(M_, B_, T_, [kc], [1.3 * bc], *GRIPS["firm"], k_w=1e4)[0, 0]
+        assert off != 0.0 and off == pytest.approx(_poles_rate(kc, "firm", 1e4, 1.3 * bc), rel=1e-9)

@@ -1,13 +1,17 @@
 /* twoport_toy.js: the in-page virtual wall of the book (page book/push).
  *
- * The engine is the twin of twoport.toy.line_trace (Python): the same
- * loop, the same arithmetic in the same order, held equal to it by
+ * The engine is the twin of twoport.toy.line_trace (Python,
+ * pkg/twoport/toy/exact_line.py): the same loop, the same arithmetic in the same
+ * order, the same domain checks with the same messages, held equal to it by
  * tests/test_browser_toy.py.  Read the Python module's docstring for the
- * semantics; in short, every T the controller samples the device velocity,
- * updates the coupling (8) by the rectangular rule and holds the force; between
- * samples device and grip are integrated exactly (the library's matrix
- * exponential: scaling and squaring with a degree-16 Taylor polynomial, as
- * twoport.simulate._expm_batch); the hand anchor moves linearly within a period.
+ * semantics; in short, every T the controller samples the device velocity and
+ * runs the coupling (8) against the wall: the library's control law, the rows of
+ * twoport.sampled.controllers.linear_step (read off its step on unit vectors, as
+ * here); the force held is limited to |F| <= F_max; between samples device and
+ * grip are integrated exactly (twoport.sampled.plant.zoh_plant: the matrix
+ * exponential of twoport.sampled.plant.expm, scaling and squaring with a
+ * degree-16 Taylor polynomial carried as exp(X) - I); the hand anchor moves
+ * linearly within a period.
  *
  * Plain JavaScript, no library, no request: the design map is embedded in the
  * page by the notebook (computed by the library at build time).
@@ -17,17 +21,102 @@
 
   // ------------------------------------------------------------------ engine
 
+  //: twoport.toy.exact_line.MAX_SAMPLES, F_MAX and NOT_FINITE
+  var MAX_SAMPLES = 2000000;
+  var F_MAX = 10.0;
+  var NOT_FINITE = "the trace is not finite for these parameters: the loop grew past the doubles" +
+    " (an unlimited actuator, F_max = inf, past the stability limit); a finite F_max bounds it";
+  var HAND = "hand must be a non-empty list of [t, x] waypoints (s, m)";
+
   function fail(msg) { throw new RangeError(msg); }
 
-  function num(name, x, ok, rule) {
-    if (typeof x !== "number" || Number.isNaN(x) || !ok(x)) fail(name + " must be " + rule + ", got " + x);
+  // Python's repr of a float (shortest round trip; scientific below 1e-4 and from 1e16).
+  function pyFloat(x) {
+    if (Number.isNaN(x)) return "nan";
+    if (x === Infinity) return "inf";
+    if (x === -Infinity) return "-inf";
+    if (x === 0) return Object.is(x, -0) ? "-0.0" : "0.0";
+    var ex = x.toExponential(), i = ex.indexOf("e");
+    var mant = ex.slice(0, i), e = parseInt(ex.slice(i + 1), 10);
+    var neg = mant[0] === "-", digits = mant.replace("-", "").replace(".", "");
+    var sign = neg ? "-" : "";
+    if (e < -4 || e >= 16) {
+      var m = digits.length > 1 ? digits[0] + "." + digits.slice(1) : digits;
+      return sign + m + "e" + (e < 0 ? "-" : "+") + (Math.abs(e) < 10 ? "0" : "") + Math.abs(e);
+    }
+    if (e < 0) return sign + "0." + "0".repeat(-e - 1) + digits;
+    if (digits.length <= e + 1) return sign + digits + "0".repeat(e + 1 - digits.length) + ".0";
+    return sign + digits.slice(0, e + 1) + "." + digits.slice(e + 1);
+  }
+
+  // Python's format(x, ".6g").
+  function pyG6(x) {
+    if (!Number.isFinite(x)) return pyFloat(x);
+    if (x === 0) return Object.is(x, -0) ? "-0" : "0";
+    var ex = x.toExponential(5), i = ex.indexOf("e");
+    var mant = ex.slice(0, i), e = parseInt(ex.slice(i + 1), 10);
+    var strip = function (t) { return t.indexOf(".") < 0 ? t : t.replace(/0+$/, "").replace(/\.$/, ""); };
+    if (e < -4 || e >= 6) {
+      return strip(mant) + "e" + (e < 0 ? "-" : "+") + (Math.abs(e) < 10 ? "0" : "") + Math.abs(e);
+    }
+    return strip(x.toFixed(5 - e));
+  }
+
+  // Python's repr of what a JSON value becomes in Python (for the messages of a value not a number).
+  function pyRepr(x) {
+    if (x === null || x === undefined) return "None";
+    if (x === true) return "True";
+    if (x === false) return "False";
+    if (typeof x === "number") return Number.isInteger(x) && Math.abs(x) < 1e16 ? String(x) : pyFloat(x);
+    if (typeof x === "string") {
+      var q = x.indexOf("'") >= 0 && x.indexOf('"') < 0 ? '"' : "'";
+      var body = x.replace(/\\/g, "\\\\").replace(/\n/g, "\\n").replace(/\r/g, "\\r").replace(/\t/g, "\\t");
+      if (q === "'") body = body.replace(/'/g, "\\'");
+      return q + body + q;
+    }
+    if (Array.isArray(x)) return "[" + x.map(pyRepr).join(", ") + "]";
+    return "{" + Object.keys(x).map(function (k) { return pyRepr(k) + ": " + pyRepr(x[k]); }).join(", ") + "}";
+  }
+
+  // twoport._validate: the band [1e-20, 1e20] and its messages.
+  var MAG_MIN = 1e-20, MAG_MAX = 1e20, BAND = "[1e-20, 1e+20]";
+  function inBand(x) { return MAG_MIN <= Math.abs(x) && Math.abs(x) <= MAG_MAX; }
+  var INTERVALS = {
+    "(0, inf)": [function (x) { return x > 0 && inBand(x); }, BAND],
+    "[0, inf)": [function (x) { return x === 0 || (x > 0 && inBand(x)); }, "0 or " + BAND],
+    "(0, inf]": [function (x) { return x === Infinity || (x > 0 && inBand(x)); }, BAND + " or inf"]
+  };
+  function scalar(name, x, rule) {
+    var asNumber = rule === "must be finite" ? "must be a finite real number"
+      : rule.replace("must be", "must be a real number");
+    if (typeof x !== "number") fail(name + " " + asNumber + ", got " + pyRepr(x));
+    if (Number.isNaN(x)) fail(name + " " + rule + ", got NaN");
     return x;
   }
-  function positive(name, x) { return num(name, x, function (y) { return y > 0 && y < Infinity; }, "in (0, inf)"); }
-  function nonnegative(name, x) { return num(name, x, function (y) { return y >= 0 && y < Infinity; }, "in [0, inf)"); }
-  function finite(name, x) { return num(name, x, Number.isFinite, "finite"); }
+  function interval(name, x, iv, unit) {
+    var rule = "must be in " + iv + (unit ? " " + unit : "");
+    scalar(name, x, rule);
+    if (!INTERVALS[iv][0](x)) fail(name + " " + rule + ", got " + pyFloat(x) + " (domain: " + INTERVALS[iv][1] + ")");
+    return x;
+  }
+  function positive(name, x, unit) { return interval(name, x, "(0, inf)", unit); }
+  function nonnegative(name, x, unit) { return interval(name, x, "[0, inf)", unit); }
+  function positiveOrInf(name, x, unit) { return interval(name, x, "(0, inf]", unit); }
+  function finiteReal(name, x) {
+    scalar(name, x, "must be finite");
+    if (!(x === 0 || inBand(x))) fail(name + " must be finite, got " + pyFloat(x) + " (domain: 0 or |x| in " + BAND + ")");
+    return x;
+  }
+  function none(x) { return x === null || x === undefined; }
 
-  // The 3x3 matrix exponential exactly as _expm_batch computes it for one matrix.
+  // Python's round(): half to even (0.0025 s at T = 1 ms is 2.5 periods: 2, three samples).
+  function roundHalfEven(x) {
+    var r = Math.round(x);
+    if (r - x === 0.5 && r % 2 !== 0) r -= 1;
+    return r;
+  }
+
+  // twoport.sampled.plant.expm for one 3x3 matrix: the same operations in the same order.
   function matmul3(P, Q) {
     var R = [[0, 0, 0], [0, 0, 0], [0, 0, 0]];
     for (var i = 0; i < 3; i++) {
@@ -41,27 +130,89 @@
   function expm3(A) {
     var nrm = 0;
     for (var i = 0; i < 3; i++) nrm = Math.max(nrm, Math.abs(A[i][0]) + Math.abs(A[i][1]) + Math.abs(A[i][2]));
+    // unreachable after the domain checks (every entry is then finite): a defence, the page never hangs
+    if (!Number.isFinite(nrm)) fail(NOT_FINITE);
     var s = Math.max(0, Math.ceil(Math.log2(Math.max(nrm, 1e-300) / 0.25)));
     var f = Math.pow(2, s);
     var X = A.map(function (row) { return row.map(function (a) { return a / f; }); });
-    var E = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
-    var term = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
-    for (var k = 1; k <= 16; k++) {
+    var term = X.map(function (row) { return row.slice(); });
+    var R = X.map(function (row) { return row.slice(); });
+    var j;
+    for (var k = 2; k <= 16; k++) {
       term = matmul3(term, X).map(function (row) { return row.map(function (a) { return a / k; }); });
-      for (i = 0; i < 3; i++) for (var j = 0; j < 3; j++) E[i][j] = E[i][j] + term[i][j];
+      for (i = 0; i < 3; i++) for (j = 0; j < 3; j++) R[i][j] = R[i][j] + term[i][j];
     }
-    for (k = 0; k < s; k++) E = matmul3(E, E);
-    return E;
+    for (k = 0; k < s; k++) {
+      var RR = matmul3(R, R);
+      for (i = 0; i < 3; i++) for (j = 0; j < 3; j++) R[i][j] = 2.0 * R[i][j] + RR[i][j];
+    }
+    for (i = 0; i < 3; i++) R[i][i] = R[i][i] + 1.0;
+    return R;
   }
 
-  // Exact ZOH discretisation of device + grip (twoport.simulate._plant_batch), state [x - a, v].
+  // twoport.sampled.plant.zoh_plant for one grip: state [x - a, v], input F_d, the exponential
+  // of [[A, B], [0, 0]] T taken in the coordinates [x, v T, F T^2/M] (exact_zoh's scale).
   function plant(m, b, T, m_h, b_h, k_h) {
-    var M = m + m_h, Bt = b + b_h;
-    var At = [[0, 1, 0], [-k_h * T * T / M, -Bt * T / M, -1], [0, 0, 0]];
-    var E = expm3(At);
-    var sc = [1, 1 / T, M / (T * T)];
+    var M = m + m_h;
+    var A10 = -k_h / M, A11 = -(b + b_h) / M, B1 = -1.0 / M;
+    var sc = [1.0, 1.0 / T, M / (T * T)];
+    var X = [[0.0, 1.0 * T, 0.0], [A10 * T, A11 * T, B1 * T], [0.0, 0.0, 0.0]];
+    for (var i = 0; i < 3; i++) for (var j = 0; j < 3; j++) X[i][j] = X[i][j] / sc[i] * sc[j];
+    var E = expm3(X);
     var e = function (i, j) { return E[i][j] * sc[i] / sc[j]; };
     return {a00: e(0, 0), a01: e(0, 1), a10: e(1, 0), a11: e(1, 1), g0: e(0, 2), g1: e(1, 2)};
+  }
+
+  // twoport.sampled.controllers._impedance_step (velocity sensing), rigid or wall environment:
+  // one sample of the coupling (8) with the wall, from the state [s, q] and the velocity v_d.
+  function couplingStep(k_c, b_c, T, K_e, rigid, s, q, vd) {
+    if (rigid) return {u: k_c * s + b_c * vd, q: 0.0};
+    var Bw = 0.0 + 0.5 * K_e * T;  // trapezoidal spring = rectangular spring + K_e T/2 of damping
+    var ve = (k_c * s - K_e * q + b_c * vd) / (b_c + Bw);
+    var u = k_c * s + b_c * (vd - ve);
+    return {u: u, q: q + T * ve};
+  }
+
+  // linear_step's rows, read off the step on the unit vectors of [s, q] and [x, v] (x: a zero column).
+  function contactRows(k_c, b_c, T, k_w) {
+    var rigid = k_w === Infinity;
+    var unit = [[1, 0, 0], [0, 1, 0], [0, 0, 0], [0, 0, 1]];  // s, q, x, v
+    var r = unit.map(function (u) { return couplingStep(k_c, b_c, T, k_w, rigid, u[0], u[1], u[2]); });
+    if (rigid) return {c: [r[0].u, 0.0, r[2].u, r[3].u], a: [0.0, 0.0, 0.0, 0.0]};
+    return {c: [r[0].u, r[1].u, r[2].u, r[3].u], a: [r[0].q, r[1].q, r[2].q, r[3].q]};
+  }
+
+  // line_trace's checks of everything but the hand and the duration, in its order.
+  function checkParams(p) {
+    var q = {
+      m: positive("m", p.m, "kg"), b: nonnegative("b", p.b, "N s/m"), T: positive("T", p.T, "s"),
+      k_c: nonnegative("k_c", p.k_c, "N/m"), b_c: positive("b_c", p.b_c, "N s/m"),
+      m_h: nonnegative("m_h", p.m_h, "kg"), b_h: nonnegative("b_h", p.b_h, "N s/m"),
+      k_h: nonnegative("k_h", p.k_h, "N/m")
+    };
+    if (none(p.wall)) {
+      if (!none(p.k_w)) fail("k_w applies only with a wall position: without a wall the line is free space");
+      q.wall = null; q.k_w = Infinity;
+    } else {
+      q.wall = finiteReal("wall", p.wall);
+      q.k_w = none(p.k_w) ? Infinity : positiveOrInf("k_w", p.k_w, "N/m");
+    }
+    q.F_max = p.F_max === undefined ? F_MAX : positiveOrInf("F_max", p.F_max, "N");
+    return q;
+  }
+
+  function checkHand(hand) {
+    if (!Array.isArray(hand) || hand.length < 1) fail(HAND);
+    var tw = [], xw = [], i;
+    for (i = 0; i < hand.length; i++) {
+      var h = hand[i];
+      if (!Array.isArray(h) || h.length !== 2) fail(HAND + ": waypoint " + i + " is not a [t, x] pair");
+      if (typeof h[0] !== "number" || typeof h[1] !== "number") fail(HAND + ": waypoint " + i + " must hold two real numbers");
+      tw.push(h[0]); xw.push(h[1]);
+    }
+    for (i = 0; i < hand.length; i++) if (!(Number.isFinite(tw[i]) && Number.isFinite(xw[i]))) fail("hand waypoints must be finite numbers");
+    for (i = 1; i < tw.length; i++) if (!(tw[i] - tw[i - 1] > 0)) fail("hand waypoint times must be strictly increasing");
+    return [tw, xw];
   }
 
   // numpy.interp for one point (the same branches).
@@ -77,50 +228,33 @@
     return slope * (x - xp[lo]) + fp[lo];
   }
 
-  function checkParams(p) {
-    var q = {
-      m: positive("m", p.m), b: nonnegative("b", p.b), T: positive("T", p.T),
-      k_c: nonnegative("k_c", p.k_c), b_c: positive("b_c", p.b_c),
-      m_h: nonnegative("m_h", p.m_h), b_h: nonnegative("b_h", p.b_h), k_h: nonnegative("k_h", p.k_h)
-    };
-    if (p.wall === null || p.wall === undefined) {
-      if (p.k_w !== null && p.k_w !== undefined) fail("k_w applies only with a wall position: wall=null is free space");
-      q.wall = null; q.k_w = Infinity;
-    } else {
-      q.wall = finite("wall", p.wall);
-      q.k_w = (p.k_w === null || p.k_w === undefined) ? Infinity
-        : num("k_w", p.k_w, function (y) { return y > 0; }, "in (0, inf]");
-    }
-    return q;
-  }
-
   // One loop: sample() runs the controller at t_k, advance() integrates to t_{k+1}.
   function Loop(params, x0) {
     var p = checkParams(params);
     this.p = p;
     this.P = plant(p.m, p.b, p.T, p.m_h, p.b_h, p.k_h);
-    this.rigid = p.k_w === Infinity;
-    this.Bw = this.rigid ? 0 : 0.5 * p.k_w * p.T;
+    this.rows = contactRows(p.k_c, p.b_c, p.T, p.k_w);
     this.x = x0; this.v = 0; this.xh = x0; this.q = 0; this.u = 0; this.proxy = x0;
+    this.saturated = false;
   }
   Loop.prototype.sample = function () {
-    var p = this.p, u = 0, ve = this.v, pr;
+    var p = this.p, u = 0, pr, sat = false;
     if (p.wall === null) {
       pr = this.xh;
     } else {
       if (this.q <= 0) this.q = 0;
-      if (this.q > 0 || this.xh > p.wall) {
-        var s = this.xh - p.wall - this.q;
-        if (this.rigid) ve = 0;
-        else ve = (p.k_c * s - p.k_w * this.q + p.b_c * this.v) / (p.b_c + this.Bw);
-        u = p.k_c * s + p.b_c * (this.v - ve);
+      if (this.q > 0 || this.xh > p.wall) {  // in contact (the spring wall holds it while q > 0)
+        var s = this.xh - p.wall - this.q, c = this.rows.c, a = this.rows.a;
+        u = c[0] * s + c[1] * this.q + c[2] * this.x + c[3] * this.v;
         pr = p.wall + this.q;
-        this.q = this.q + p.T * ve;
+        this.q = a[0] * s + a[1] * this.q + a[2] * this.x + a[3] * this.v;
+        if (u > p.F_max) { u = p.F_max; sat = true; }
+        else if (u < -p.F_max) { u = -p.F_max; sat = true; }
       } else {
         pr = this.xh;
       }
     }
-    this.u = u; this.proxy = pr;
+    this.u = u; this.proxy = pr; this.saturated = sat;
     return u;
   };
   Loop.prototype.advance = function (a0, a1) {
@@ -133,22 +267,20 @@
     this.xh = this.xh + T * this.v;
     this.x = e1 + a1;
     this.v = w1 + r;
+    return Number.isFinite(this.x) && Number.isFinite(this.v) && Number.isFinite(this.q);
   };
 
   function simulate(params) {
-    var hand = params.hand;
-    if (!Array.isArray(hand) || hand.length < 1) fail("hand must be a non-empty list of [t, x] waypoints (s, m)");
-    var tw = [], xw = [];
-    hand.forEach(function (h) {
-      if (!Array.isArray(h) || h.length !== 2) fail("hand must be a list of [t, x] waypoints (s, m)");
-      tw.push(finite("hand waypoint t", h[0])); xw.push(finite("hand waypoint x", h[1]));
-    });
-    for (var i = 1; i < tw.length; i++) if (!(tw[i] > tw[i - 1])) fail("hand waypoint times must be strictly increasing");
-    var T = positive("T", params.T);
-    var duration = positive("duration", params.duration);
-    var n = Math.round(duration / T);
-    if (n < 1) fail("duration must cover at least one sample period T");
-    if (n > 2000000) fail("duration must cover at most 2000000 samples");
+    var p = checkParams(params);
+    var hw = checkHand(params.hand), tw = hw[0], xw = hw[1];
+    var T = p.T;
+    var duration = positive("duration", params.duration, "s");
+    var n = roundHalfEven(duration / T);
+    if (n < 1) fail("duration must cover at least one sample period T = " + pyG6(T) + " s, got " + pyFloat(duration));
+    if (n > MAX_SAMPLES) {
+      fail("duration must cover at most " + MAX_SAMPLES + " samples, got " + pyFloat(duration) + " s = " +
+           BigInt(n).toString() + " samples of T = " + pyG6(T) + " s");
+    }
     var t = new Array(n + 1), a = new Array(n + 1);
     for (var k = 0; k <= n; k++) { t[k] = k * T; a[k] = interp(t[k], tw, xw); }
     var loop = new Loop(params, a[0]);
@@ -157,8 +289,9 @@
       loop.sample();
       xd[k] = loop.x; force[k] = loop.u; proxy[k] = loop.proxy;
       if (k === n) break;
-      loop.advance(a[k], a[k + 1]);
+      if (!loop.advance(a[k], a[k + 1])) fail(NOT_FINITE);
     }
+    for (k = 0; k <= n; k++) if (!(Number.isFinite(force[k]) && Number.isFinite(proxy[k]))) fail(NOT_FINITE);
     return {t: t, x_device: xd, force: force, x_proxy: proxy, x_hand: a};
   }
 
@@ -564,7 +697,8 @@
     root.setAttribute("data-ready", "1");
   }
 
-  window.twoportToy = {simulate: simulate, expm3: expm3, plant: plant, Loop: Loop};
+  window.twoportToy = {simulate: simulate, expm3: expm3, plant: plant, Loop: Loop, MAX_SAMPLES: MAX_SAMPLES,
+                       F_MAX: F_MAX, pyFloat: pyFloat, pyG6: pyG6};
   if (document.readyState === "loading") document.addEventListener("DOMContentLoaded", start);
   else start();
 })();
