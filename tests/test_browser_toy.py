@@ -1,9 +1,16 @@
 """The in-page virtual wall (book/push) in headless Chromium, offline.
 
 * ``window.twoportToy.simulate`` (the page's JavaScript engine) equals
-  :func:`twoport.toy.line_trace` computed here, to 1e-6 of the
+  :func:`twoport.toy.line_trace` computed here, in length and to 1e-9 of the
   largest value, on scenarios inside, on and past the bound (12), in free
-  space, against a spring wall and with waypoints off the sample grid.
+  space, against a spring wall, with waypoints off the sample grid, with fast
+  pushes that saturate the actuator (|F| <= F_max at every sample in both) and
+  on half-sample durations (Python's round half to even).
+* Both refuse the same inputs with the same message (values beyond the
+  library's band, text, None, bad waypoints, the sample cap of 2,000,000),
+  and the k_h = 1e306 call that froze the page answers within a second.
+* The design map holds the library's rates (float32, no cap), marginal cells
+  as marginal; clicking the bound's dot selects the bound's own coupling.
 * A scripted drag (Playwright's mouse) pushes the device into the wall: the
   scene's pixels change, the coupling force appears, the verdicts of the
   bound and of the exact loop are shown and follow a click on the design map.
@@ -151,7 +158,18 @@ def _scenarios():
             k_w=k_w,
         )
 
+    fast = [[0.0, -0.01], [0.05, 0.02], [2.0, 0.02]]
     return {
+        "fast push past the bound, saturated": sc(4.0 * K, undamped, 0.0, hand=fast, duration=2.0),
+        "fast push, spring wall, saturated": sc(
+            4.0 * K, firm, 0.0, hand=fast, duration=1.0, k_w=1e4
+        ),
+        "past the bound, no force limit": dict(sc(2.0 * K, undamped, 0.0), F_max=math.inf),
+        "half-sample duration 0.0025 s": sc(K, firm, 0.0, duration=0.0025),
+        "half-sample duration 0.0035 s": sc(K, firm, 0.0, duration=0.0035),
+        "half-sample duration 2.5 T, T = 2^-10 s": sc(
+            K, firm, 0.0, duration=2.5 * 2**-10, T_=2**-10
+        ),
         "inside the bound": sc(0.5 * K, firm, 0.0),
         "on the bound": sc(K, firm, 0.0),
         "past the bound": sc(2.0 * K, undamped, 0.0),
@@ -184,22 +202,109 @@ def test_js_simulate_equals_line_trace(desktop, name):
         assert a.shape == j.shape, key
         scale = max(np.max(np.abs(a)), 1e-300)
         err = np.max(np.abs(a - j)) / scale
-        assert err <= 1e-6, f"{name}: {key} differs by {err:.3g} of its largest value"
-    if name == "past the bound":  # it did grow: the scenario is the unstable one
+        assert err <= 1e-9, f"{name}: {key} differs by {err:.3g} of its largest value"
+    if name.startswith("half-sample"):  # k + 1/2 periods: Python's round, half to even
+        half = params["duration"] / params["T"]
+        assert half % 1.0 == 0.5 and len(py["t"]) == round(half) + 1
+    F_max = params.get("F_max", 10.0)
+    assert np.max(np.abs(js["force"])) <= F_max and np.max(np.abs(py["force"])) <= F_max
+    if "saturated" in name:  # the limit did act
+        assert np.sum(np.abs(np.asarray(js["force"])) == F_max) > 10
+    if name == "past the bound, no force limit":  # it did grow: the scenario is the unstable one
         assert np.max(np.abs(py["force"])) > 50.0 * np.abs(py["force"][300])
     if name == "free space":
         assert np.all(py["force"] == 0)
 
 
-def test_js_rejects_bad_parameters_by_name(desktop):
+#: simulate(p) timed: the length of the trace, or the message and the name of the error.
+_CALL = """p => {
+  const t0 = performance.now();
+  try {
+    const r = window.twoportToy.simulate(p);
+    return {ok: r.t.length, ms: performance.now() - t0};
+  } catch (e) { return {err: e.message, name: e.name, ms: performance.now() - t0}; }
+}"""
+
+ON = SCENARIOS["on the bound"]
+FREEZE = dict(
+    m=1e-3,
+    b=1,
+    T=1,
+    k_c=4000,
+    b_c=10,
+    m_h=0,
+    b_h=1,
+    k_h=1e306,
+    wall=0.01,
+    duration=5,
+    hand=[[0, 0]],
+)
+REFUSED = {
+    "k_c = -1": dict(ON, k_c=-1.0),
+    "k_c = 1e25": dict(ON, k_c=1e25),
+    "T = 1e-25": dict(ON, T=1e-25),
+    "a wall at 1e300": dict(ON, wall=1e300),
+    "k_c = 1e300": dict(ON, k_c=1e300),
+    "b_c = 1e300": dict(ON, b_c=1e300),
+    "k_h = 1e300": dict(ON, k_h=1e300),
+    "the k_h = 1e306 call that froze the page": FREEZE,
+    "k_h as text": dict(ON, k_h="stiff"),
+    "k_h None": dict(ON, k_h=None),
+    "k_h a bool": dict(ON, k_h=True),
+    "m = 0": dict(ON, m=0.0),
+    "b = 1e-25": dict(ON, b=1e-25),
+    "k_w = 0": dict(ON, k_w=0.0),
+    "k_w without a wall": dict(ON, wall=None, k_w=1e4),
+    "F_max = 0": dict(ON, F_max=0.0),
+    "F_max = -10": dict(ON, F_max=-10.0),
+    "F_max as text": dict(ON, F_max="10"),
+    "no waypoint": dict(ON, hand=[]),
+    "hand as text": dict(ON, hand="up"),
+    "a waypoint not a pair": dict(ON, hand=[[0.0, 1.0, 2.0]]),
+    "a waypoint with text": dict(ON, hand=[[0.0, "1"]]),
+    "waypoint times not increasing": dict(ON, hand=[[0.0, 1.0], [0.0, 2.0]]),
+    "half a period": dict(ON, duration=0.0005),
+    "duration 1e6 s": dict(ON, duration=1e6),
+    "1e40 samples": dict(ON, duration=1e20, T=1e-20),
+    "2,000,001 samples": dict(ON, duration=2000.001),
+    "a trace past the doubles (no force limit)": dict(
+        ON,
+        k_c=1e20,
+        b_c=1.0,
+        m_h=0.0,
+        b_h=0.0,
+        k_h=1e4,
+        F_max=math.inf,
+        hand=[[0.0, -1e-3], [0.1, 1e-3]],
+        duration=1.0,
+    ),
+}
+
+
+@pytest.mark.parametrize("name", list(REFUSED))
+def test_js_refuses_what_line_trace_refuses_with_the_same_message(desktop, name):
+    from twoport.toy import line_trace
+
     page, _ = desktop
-    params = dict(SCENARIOS["on the bound"], k_c=-1.0)
-    msg = page.evaluate(
-        "p => { try { window.twoportToy.simulate(p); return ''; }"
-        " catch (e) { return e.message; } }",
-        params,
-    )
-    assert "k_c" in msg
+    params = REFUSED[name]
+    with pytest.raises(ValueError) as e:
+        line_trace(**params)
+    js = page.evaluate(_CALL, params)
+    assert js.get("err") == str(e.value), js
+    assert js["name"] == "RangeError"
+    assert js["ms"] < 1000.0  # an answer within a second: the page never freezes
+
+
+def test_the_sample_cap_is_two_million_in_both(desktop):
+    """2,000,000 periods run (2,000,001 samples) in the page and in the library; one more is
+    refused by both (the message above)."""
+    from twoport.toy import line_trace
+
+    page, _ = desktop
+    params = dict(ON, duration=2000.0)
+    assert page.evaluate(_CALL, params).get("ok") == 2_000_001
+    assert len(line_trace(**params)["t"]) == 2_000_001
+    assert page.evaluate("() => window.twoportToy.MAX_SAMPLES") == 2_000_000
 
 
 def _scene_pixels(page):

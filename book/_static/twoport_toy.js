@@ -298,7 +298,7 @@
   // ---------------------------------------------------------------------- UI
 
   var COLORS = {device: "#1f77b4", proxy: "#ff7f0e", hand: "#555", wall: "#444", force: "#d62728",
-                stable: "#cfe8cf", unstable: "#f3c9c9", bound: "#1f4e9c", grid: "#ddd", text: "#222"};
+                stable: "#cfe8cf", unstable: "#f3c9c9", marginal: "#f2df8a", bound: "#1f4e9c", grid: "#ddd", text: "#222"};
 
   function el(tag, attrs, parent) {
     var e = document.createElement(tag);
@@ -309,15 +309,18 @@
     return e;
   }
 
+  // The map's rates (1/s), packed by the notebook as little-endian float32: the library's values
+  // to 7 digits, a marginal mode exactly 0.
   function decodeRates(b64) {
-    var bin = atob(b64), n = bin.length / 2, out = new Float64Array(n);
-    for (var i = 0; i < n; i++) {
-      var v = bin.charCodeAt(2 * i) | (bin.charCodeAt(2 * i + 1) << 8);
-      if (v >= 32768) v -= 65536;
-      out[i] = v / 10;
-    }
+    var bin = atob(b64), n = bin.length / 4, bytes = new Uint8Array(bin.length), out = new Float64Array(n);
+    for (var i = 0; i < bin.length; i++) bytes[i] = bin.charCodeAt(i);
+    var view = new DataView(bytes.buffer);
+    for (i = 0; i < n; i++) out[i] = view.getFloat32(4 * i, true);
     return out;
   }
+
+  // The exact loop's verdict from a rate: < 0 stable, 0 marginal, > 0 unstable.
+  function rateClass(rate) { return rate < 0 ? "stable" : rate > 0 ? "unstable" : "marginal"; }
 
   function fmt(x, d) {
     if (!Number.isFinite(x)) return String(x);
@@ -333,6 +336,7 @@
     Object.keys(data.maps).forEach(function (key) { self.rates[key] = decodeRates(data.maps[key]); });
     this.iT = data.T_default; this.grip = data.grip_default; this.wall = data.wall_default;
     this.ik = data.op_default[0]; this.ib = data.op_default[1];
+    this.best = false;  // true: the bound's own stiffest coupling (its dot on the map), not a grid cell
     this.paused = false;
     this.build();
     this.reset();
@@ -341,8 +345,9 @@
   }
 
   App.prototype.params = function () {
-    var d = this.data, T = d.T[this.iT], g = d.grips[this.grip];
-    return {m: d.m, b: d.b, T: T, k_c: d.kappa[this.ik] * d.b / T, b_c: d.beta[this.ib] * d.b,
+    var d = this.data, T = d.T[this.iT], g = d.grips[this.grip], bc = d.best_by_T[this.iT];
+    return {m: d.m, b: d.b, T: T, k_c: this.best ? bc.k_c : d.kappa[this.ik] * d.b / T,
+            b_c: this.best ? bc.b_c : d.beta[this.ib] * d.b, F_max: d.F_max,
             m_h: g[0], b_h: g[1], k_h: g[2], wall: 0.0, k_w: d.walls[this.wall]};
   };
 
@@ -365,8 +370,8 @@
       s.addEventListener("input", function () { onchange(parseInt(s.value, 10)); });
       return {input: s, label: span};
     }
-    this.kSlider = slider("k_c", d.kappa.length, this.ik, function (i) { self.ik = i; self.reset(); });
-    this.bSlider = slider("b_c", d.beta.length, this.ib, function (i) { self.ib = i; self.reset(); });
+    this.kSlider = slider("k_c", d.kappa.length, this.ik, function (i) { self.ik = i; self.best = false; self.reset(); });
+    this.bSlider = slider("b_c", d.beta.length, this.ib, function (i) { self.ib = i; self.best = false; self.reset(); });
     select("grip", Object.keys(d.grips).map(function (g) { return [g, g]; }), this.grip,
            function (v) { self.grip = v; self.reset(); });
     select("wall", Object.keys(d.walls).map(function (w) { return [w, w]; }), this.wall,
@@ -453,20 +458,23 @@
 
   App.prototype.updateVerdict = function () {
     var d = this.data, p = this.params(), nk = d.kappa.length;
-    var bound = d.bound[this.iT];
-    var kmin = bound.k_c_min[this.ib], kmax = bound.k_c_max[this.ib];
-    var inBound = bound.ok[this.ib * nk + this.ik] === "1";
-    var rate = this.rates[this.key()][this.ib * nk + this.ik];
+    var bound = d.bound[this.iT], bc = d.best_by_T[this.iT];
+    var kmin = this.best ? bc.k_c_min : bound.k_c_min[this.ib], kmax = this.best ? bc.k_c_max : bound.k_c_max[this.ib];
+    var inBound = this.best ? bc.ok : bound.ok[this.ib * nk + this.ik] === "1";
+    var rate = this.best ? bc.rates[this.key()] : this.rates[this.key()][this.ib * nk + this.ik];
     var b1 = inBound ? "satisfied" : "violated";
     var range = kmax === null ? "no k_c satisfies (12) at this b_c"
       : "it admits " + fmt(kmin) + " \u2264 k_c \u2264 " + fmt(kmax) + " N/m at this b_c";
-    var exact = rate < 0
-      ? "stable: the slowest mode decays at " + fmt(-rate) + " /s"
+    var cls = rateClass(rate);
+    var exact = cls === "stable" ? "stable: the slowest mode decays at " + fmt(-rate) + " /s"
+      : cls === "marginal" ? "marginal: a mode on the unit circle (|z| = 1 within " + fmt(d.marginal) +
+        "), it neither decays nor grows"
       : "unstable: it grows at " + fmt(rate) + " /s (e-fold in " + fmt(1e3 / rate) + " ms)";
     this.verdict.innerHTML = "";
     el("div", {"class": "tp-v " + (inBound ? "tp-ok" : "tp-bad"), "data-verdict": "bound",
                text: "Bound (12): " + b1 + " (" + range + ")."}, this.verdict);
-    el("div", {"class": "tp-v " + (rate < 0 ? "tp-ok" : "tp-bad"), "data-verdict": "exact",
+    el("div", {"class": "tp-v " + (cls === "stable" ? "tp-ok" : cls === "marginal" ? "tp-marginal" : "tp-bad"),
+               "data-verdict": "exact",
                text: "Exact loop in contact (" + this.grip + " grip, " + this.wall + " wall): " + exact + "."}, this.verdict);
     this.status = el("div", {"class": "tp-v tp-status"}, this.verdict);
   };
@@ -474,6 +482,9 @@
   App.prototype.pick = function (ev) {
     var r = this.map.getBoundingClientRect(), g = this.mapGeom();
     var x = ev.clientX - r.left, y = ev.clientY - r.top;
+    var dot = this.bestDot();
+    if (Math.hypot(x - dot[0], y - dot[1]) <= 9) { this.best = true; this.reset(); return; }
+    this.best = false;
     var i = Math.round((x - g.x0) / g.cw - 0.5), j = Math.round((g.y0 - y) / g.ch - 0.5);
     if (i < 0 || j < 0 || i >= this.data.kappa.length || j >= this.data.beta.length) return;
     this.ik = i; this.ib = j; this.reset();
@@ -496,9 +507,10 @@
     this.acc -= n * T;
     if (this.acc > T) this.acc = 0;
     var a0 = this.anchor, a1 = this.target;
-    for (var k = 0; k < n; k++) {
+    var finite = true;
+    for (var k = 0; k < n && finite; k++) {
       var aa = a0 + (a1 - a0) * (k / n), ab = a0 + (a1 - a0) * ((k + 1) / n);
-      this.loop.advance(aa, ab);
+      finite = this.loop.advance(aa, ab);
       this.loop.sample();
       this.t += T;
       this.hist.push([this.t, this.loop.x, this.loop.u]);
@@ -506,9 +518,11 @@
     if (n > 0) this.anchor = a1;
     var keep = 2.0;
     while (this.hist.length && this.hist[0][0] < this.t - keep) this.hist.shift();
-    if (!(Math.abs(this.loop.x) < 1.0)) {
-      this.diverged = true;
-      this.status.textContent = "The loop diverged (|x| > 1 m): reset.";
+    if (!finite || !(Math.abs(this.loop.x) < 1.0)) {  // diverged: start again, and say so
+      var when = this.t;
+      this.reset();
+      this.status.textContent = "The loop diverged (the device passed 1 m from the wall after " + fmt(when) +
+        " s): the toy was reset to the start.";
     }
   };
 
@@ -639,11 +653,33 @@
     g.fillStyle = COLORS.bound; g.fillText("dashed: slope " + fmt(k) + " N/m (rendered stiffness)", A.L, 14);
   };
 
+  // Round tick values in [lo, hi], about n of them.
+  function niceTicks(lo, hi, n) {
+    var raw = (hi - lo) / n, p = Math.pow(10, Math.floor(Math.log10(raw))), r = raw / p;
+    var step = (r <= 1 ? 1 : r <= 2 ? 2 : r <= 5 ? 5 : 10) * p, out = [];
+    for (var v = Math.ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) out.push(v);
+    return out;
+  }
+  function fmtTick(v) { return Math.abs(v) >= 1000 ? (v / 1000) + "k" : String(Math.round(v * 100) / 100); }
+
   App.prototype.mapGeom = function () {
-    var c = this.map, L = 48, B = 30, Tp = 8, R = 8;
+    var c = this.map, L = 52, B = 38, Tp = 8, R = 10;
     var nk = this.data.kappa.length, nb = this.data.beta.length;
     var w = c._w - L - R, h = c._h - Tp - B;
     return {x0: L, y0: Tp + h, cw: w / nk, ch: h / nb, w: w, h: h, Tp: Tp};
+  };
+
+  // Map coordinates (css px) of a coupling in the grid's units (k_c T/b, b_c/b).
+  App.prototype.mapXY = function (kap, bet) {
+    var d = this.data, G = this.mapGeom();
+    var kap0 = d.kappa[0], dk = d.kappa[1] - d.kappa[0], bet0 = d.beta[0], db = d.beta[1] - d.beta[0];
+    return [G.x0 + ((kap - kap0) / dk + 0.5) * G.cw, G.y0 - ((bet - bet0) / db + 0.5) * G.ch];
+  };
+
+  // Where the bound's stiffest coupling is drawn: clicking within 9 px of it selects it.
+  App.prototype.bestDot = function () {
+    var d = this.data, bc = d.best_by_T[this.iT], T = d.T[this.iT];
+    return this.mapXY(bc.k_c * T / d.b, bc.b_c / d.b);
   };
 
   App.prototype.drawMap = function () {
@@ -652,7 +688,7 @@
     var T = d.T[this.iT];
     for (var j = 0; j < nb; j++) {
       for (var i = 0; i < nk; i++) {
-        g.fillStyle = rates[j * nk + i] < 0 ? COLORS.stable : COLORS.unstable;
+        g.fillStyle = COLORS[rateClass(rates[j * nk + i])];
         g.fillRect(G.x0 + i * G.cw, G.y0 - (j + 1) * G.ch, Math.ceil(G.cw), Math.ceil(G.ch));
       }
     }
@@ -673,19 +709,40 @@
     for (i = edge.beta.length - 1; i >= 0; i--) g.lineTo(px(edge.kappa_min[i]), py(edge.beta[i]));
     g.stroke(); g.lineWidth = 1;
     // stiffest coupling of the bound (max_stiffness_coupling)
-    g.fillStyle = COLORS.bound; g.beginPath(); g.arc(px(d.best[0]), py(d.best[1]), 4, 0, 2 * Math.PI); g.fill();
+    var dot = this.bestDot();
+    g.fillStyle = COLORS.bound; g.beginPath(); g.arc(dot[0], dot[1], 5, 0, 2 * Math.PI); g.fill();
     // operating point
-    var ox = G.x0 + (this.ik + 0.5) * G.cw, oy = G.y0 - (this.ib + 0.5) * G.ch;
+    var ox = this.best ? dot[0] : G.x0 + (this.ik + 0.5) * G.cw, oy = this.best ? dot[1] : G.y0 - (this.ib + 0.5) * G.ch;
     g.strokeStyle = "#000"; g.lineWidth = 2; g.beginPath(); g.arc(ox, oy, 6, 0, 2 * Math.PI); g.stroke();
     g.beginPath(); g.moveTo(ox - 9, oy); g.lineTo(ox + 9, oy); g.moveTo(ox, oy - 9); g.lineTo(ox, oy + 9); g.stroke();
     g.lineWidth = 1;
     g.fillStyle = COLORS.text;
-    g.fillText("k_c (N/m): " + fmt(d.kappa[0] * d.b / T) + " .. " + fmt(d.kappa[nk - 1] * d.b / T), G.x0 + 4, c._h - 10);
-    g.save(); g.translate(14, G.y0 - 4); g.rotate(-Math.PI / 2);
-    g.fillText("b_c (N s/m): " + fmt(d.beta[0] * d.b) + " .. " + fmt(d.beta[nb - 1] * d.b), 0, 0); g.restore();
-    g.fillStyle = "#1f4e9c"; g.fillText("blue: bound (12)", G.x0 + 6, G.Tp + 14);
-    g.fillStyle = "#2a7a2a"; g.fillText("green: exact loop stable", G.x0 + 6, G.Tp + 28);
-    g.fillStyle = "#a33"; g.fillText("red: unstable", G.x0 + 6, G.Tp + 42);
+    // ticks: k_c in N/m along the bottom, b_c in N s/m up the left, at round values
+    var self = this, kLo = d.kappa[0] * d.b / T, kHi = d.kappa[nk - 1] * d.b / T;
+    var bLo = d.beta[0] * d.b, bHi = d.beta[nb - 1] * d.b;
+    g.strokeStyle = "#555"; g.textAlign = "center";
+    niceTicks(kLo, kHi, Math.max(2, Math.floor(G.w / 70))).forEach(function (k) {
+      var X = self.mapXY(k * T / d.b, d.beta[0])[0];
+      g.beginPath(); g.moveTo(X, G.y0); g.lineTo(X, G.y0 + 5); g.stroke();
+      g.fillText(fmtTick(k), X, G.y0 + 17);
+    });
+    g.fillText("k_c (N/m)", G.x0 + G.w / 2, c._h - 4);
+    g.textAlign = "right";
+    niceTicks(bLo, bHi, Math.max(2, Math.floor(G.h / 40))).forEach(function (bb) {
+      var Y = self.mapXY(d.kappa[0], bb / d.b)[1];
+      g.beginPath(); g.moveTo(G.x0 - 5, Y); g.lineTo(G.x0, Y); g.stroke();
+      g.fillText(fmtTick(bb), G.x0 - 7, Y + 4);
+    });
+    g.textAlign = "center";
+    g.save(); g.translate(13, G.Tp + G.h / 2); g.rotate(-Math.PI / 2); g.fillText("b_c (N s/m)", 0, 0); g.restore();
+    g.textAlign = "left";
+    // legend, on a white box so that it reads over the cells
+    var legend = [["#1f4e9c", "blue: bound (12)"], ["#2a7a2a", "green: exact loop stable"],
+                  ["#8a6d00", "yellow: marginal (|z| = 1)"], ["#a33", "red: unstable"]];
+    var lw = 0;
+    legend.forEach(function (l) { lw = Math.max(lw, g.measureText(l[1]).width); });
+    g.fillStyle = "rgba(255, 255, 255, 0.85)"; g.fillRect(G.x0 + 3, G.Tp + 3, lw + 8, 16 * legend.length + 4);
+    legend.forEach(function (l, i) { g.fillStyle = l[0]; g.fillText(l[1], G.x0 + 7, G.Tp + 17 + 16 * i); });
   };
 
   function start() {

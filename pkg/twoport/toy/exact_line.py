@@ -182,6 +182,8 @@ def line_trace(m, b, T, k_c, b_c, m_h, b_h, k_h, wall, hand, duration, k_w=None,
 
     Semantics in the module docstring.  Every value is sampled at
     ``t_k = k T``, ``k = 0 .. round(duration/T)`` (Python's ``round``: half to even).
+    Every magnitude lies in the library's band ``[1e-20, 1e20]`` (or is 0 where 0 is
+    allowed), see :mod:`twoport._validate`.
 
     Parameters
     ----------
@@ -208,9 +210,6 @@ def line_trace(m, b, T, k_c, b_c, m_h, b_h, k_h, wall, hand, duration, k_w=None,
     F_max : float in (0, inf]
         The actuator's force limit (N): the force held is the coupling's, limited to
         ``|F_d| <= F_max`` (the window's default, :data:`F_MAX`); inf is no limit.
-
-    Every magnitude lies in the library's band ``[1e-20, 1e20]`` (or is 0 where 0 is
-    allowed), see :mod:`twoport._validate`.
 
     Returns
     -------
