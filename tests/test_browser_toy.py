@@ -66,9 +66,17 @@ def browser():
         server.shutdown()
 
 
+#: Records the font of every text drawn on a canvas (the page's text must be >= 12 px).
+FONTS = """(() => { window.__fonts = new Set();
+  const f = CanvasRenderingContext2D.prototype.fillText;
+  CanvasRenderingContext2D.prototype.fillText = function () {
+    window.__fonts.add(this.font); return f.apply(this, arguments); }; })();"""
+
+
 def _open(browser, **context_kw):
     b, base = browser
     ctx = b.new_context(service_workers="block", **context_kw)
+    ctx.add_init_script(FONTS)
     page = ctx.new_page()
     log = {"outside": [], "failed": [], "console": [], "errors": [], "status": []}
     page.on(
@@ -340,6 +348,7 @@ def test_a_scripted_drag_pushes_into_the_wall(desktop):
     exact = page.locator('[data-verdict="exact"]').inner_text()
     assert bound.startswith("Bound (12): satisfied"), bound
     assert exact.startswith("Exact loop in contact") and "stable" in exact, exact
+    _text_is_readable(page)
     page.screenshot(path=str(SHOTS / "push_1280.png"), full_page=True)
     _clean(log)
 
@@ -371,6 +380,12 @@ def test_clicking_the_map_chooses_the_coupling_and_the_verdicts_follow(desktop):
     _clean(log)
 
 
+def _text_is_readable(page):
+    fonts = page.evaluate("() => [...window.__fonts]")
+    sizes = [float(f.split("px")[0].split()[-1]) for f in fonts]
+    assert fonts and min(sizes) >= 12.0, fonts
+
+
 def test_narrow_touch_screen(browser):
     ctx, page, log = _open(
         browser,
@@ -394,6 +409,7 @@ def test_narrow_touch_screen(browser):
         page.wait_for_timeout(500)
         target1 = page.evaluate("() => window.twoportToy.app.target")
         assert target1 > target0 + 0.01, (target0, target1)
+        _text_is_readable(page)
         page.screenshot(path=str(SHOTS / "push_390.png"), full_page=True)
         _clean(log)
     finally:
@@ -415,3 +431,149 @@ def test_page_with_assets_is_under_2_MB():
     )
     assert size < 2e6, f"{size / 1e6:.2f} MB"
     assert math.isfinite(size)
+
+
+def _click_map(page, kap, bet):
+    """Click the design map where the coupling (k_c T/b, b_c/b) is drawn."""
+    box = page.locator("#twoport-toy canvas.tp-map").bounding_box()
+    x, y = page.evaluate("([k, b]) => window.twoportToy.app.mapXY(k, b)", [kap, bet])
+    page.mouse.click(box["x"] + x, box["y"] + y)
+    page.wait_for_timeout(150)
+
+
+def _set(page, grip="firm", wall="rigid"):
+    page.select_option("#twoport-toy select >> nth=0", grip)
+    page.select_option("#twoport-toy select >> nth=1", wall)
+    page.wait_for_timeout(100)
+
+
+def test_clicking_the_bounds_dot_selects_the_bounds_coupling(desktop):
+    from twoport import max_stiffness_coupling
+
+    page, log = desktop
+    _set(page)
+    d = page.evaluate(
+        "() => { const d = window.twoportToy.app.data; return {m: d.m, b: d.b, T: d.T}; }"
+    )
+    iT = page.evaluate("() => window.twoportToy.app.iT")
+    T = d["T"][iT]
+    best = max_stiffness_coupling(d["m"], d["b"], T)
+    _click_map(page, best.k_c_max * T / d["b"], best.b_c / d["b"])
+    p = page.evaluate("() => window.twoportToy.app.params()")
+    assert p["k_c"] == pytest.approx(best.k_c_max, rel=1e-12)
+    assert p["b_c"] == pytest.approx(best.b_c, rel=1e-12)
+    assert page.locator('[data-verdict="bound"]').inner_text().startswith("Bound (12): satisfied")
+    # the exact verdict is the library's for that coupling
+    from twoport import sampled as sim
+
+    rate = sim.closed_loop_poles(
+        sim.ImpedanceInterface(d["m"], d["b"], T, best.k_c_max, best.b_c),
+        sim.GRIPS["firm"],
+        sim.Environment.rigid(),
+    ).rate
+    exact = page.locator('[data-verdict="exact"]').inner_text()
+    assert rate < 0 and f"decays at {-rate:.1f} /s" in exact, (rate, exact)
+    # a click on a grid cell leaves the bound's coupling again
+    _click_map(page, 2.0, 10.0)
+    assert page.evaluate("() => window.twoportToy.app.best") is False
+    _clean(log)
+
+
+def test_the_map_holds_the_librarys_rates_and_marginal_cells_read_marginal(desktop):
+    from twoport.toy import stability_map
+    from twoport import sampled as sim
+
+    page, log = desktop
+    _set(page, "firm", "spring 10 kN/m")
+    d = page.evaluate(
+        "() => { const a = window.twoportToy.app, d = a.data;"
+        " return {m: d.m, b: d.b, T: d.T[a.iT], kappa: d.kappa, beta: d.beta, key: a.key(),"
+        " rates: Array.from(a.rates[a.key()]), walls: d.walls}; }"
+    )
+    kappa, beta = np.array(d["kappa"]), np.array(d["beta"])
+    g = sim.GRIPS["firm"]
+    lib = stability_map(
+        d["m"], d["b"], d["T"], kappa * d["b"] / d["T"], beta * d["b"], g.m_h, g.b_h, g.k_h, k_w=1e4
+    ).ravel()
+    page_rates = np.array(d["rates"])
+    assert np.array_equal(page_rates == 0, lib == 0) and np.sum(lib == 0) > 0
+    assert np.array_equal(np.sign(page_rates), np.sign(lib))
+    np.testing.assert_allclose(page_rates, lib, rtol=1e-7, atol=0)  # float32: 7 digits, no cap
+    # the fastest map of the page: beyond the old int16 cap of 3277 /s, still the library's
+    top = page.evaluate(
+        "() => { const a = window.twoportToy.app, d = a.data; let best = [null, -1];"
+        " for (const k of Object.keys(a.rates)) { const r = Math.max(...a.rates[k]);"
+        " if (r > best[1]) best = [k, r]; }"
+        " const [iT, grip, wall] = best[0].split('|');"
+        " return {T: d.T[+iT], grip: d.grips[grip], k_w: d.walls[wall],"
+        " rates: Array.from(a.rates[best[0]])}; }"
+    )
+    fast = stability_map(
+        d["m"],
+        d["b"],
+        top["T"],
+        kappa * d["b"] / top["T"],
+        beta * d["b"],
+        *top["grip"],
+        k_w=top["k_w"],
+    ).ravel()
+    assert np.max(fast) > 3277.0
+    np.testing.assert_allclose(top["rates"], fast, rtol=1e-7, atol=0)
+    # a cell on b_c = k_c T/2: the poles put a mode at z = -1 (the oracle), the page says marginal
+    j = 4
+    i = int(np.flatnonzero(kappa == 2 * beta[j])[0])
+    poles = sim.closed_loop_poles(
+        sim.ImpedanceInterface(
+            d["m"], d["b"], d["T"], kappa[i] * d["b"] / d["T"], beta[j] * d["b"]
+        ),
+        g,
+        sim.Environment.wall(1e4),
+    ).poles
+    assert np.min(np.abs(poles + 1.0)) < 1e-9
+    _click_map(page, kappa[i], beta[j])
+    assert "marginal" in page.locator('[data-verdict="exact"]').inner_text()
+    _set(page)
+    _clean(log)
+
+
+def test_a_fast_push_past_the_bound_keeps_the_force_within_F_max(desktop):
+    page, log = desktop
+    _set(page, "stiff undamped")
+    nk = len(page.evaluate("() => window.twoportToy.app.data.kappa"))
+    page.evaluate(
+        f"() => {{ const a = window.twoportToy.app; a.best = false; a.ik = {nk - 1}; a.ib = 20;"
+        " a.reset(); }"
+    )
+    assert "unstable" in page.locator('[data-verdict="exact"]').inner_text()
+    page.evaluate("() => { window.twoportToy.app.target = 0.02; }")  # the hand jumps 5 cm at once
+    page.wait_for_timeout(1500)
+    s = page.evaluate(
+        "() => { const a = window.twoportToy.app;"
+        " return {F: a.hist.map(h => Math.abs(h[2])), x: a.hist.map(h => Math.abs(h[1])),"
+        " F_max: a.data.F_max}; }"
+    )
+    assert s["F_max"] == 10.0 and len(s["F"]) > 100
+    assert max(s["F"]) <= s["F_max"] and max(s["F"]) == s["F_max"]  # saturated, never beyond
+    assert max(s["x"]) < 0.1  # the device stays by the wall
+    _set(page)
+    _clean(log)
+
+
+def test_a_diverged_run_resets_itself_and_says_so(desktop):
+    page, log = desktop
+    _set(page, "stiff undamped")
+    nk = len(page.evaluate("() => window.twoportToy.app.data.kappa"))
+    # no actuator limit (not a choice on the page): the unstable loop grows past 1 m
+    page.evaluate(
+        f"() => {{ const a = window.twoportToy.app; a.data.F_max = Infinity; a.best = false;"
+        f" a.ik = {nk - 1}; a.ib = 20; a.reset(); a.target = 0.02; }}"
+    )
+    page.wait_for_function(
+        "() => /diverged/.test(document.querySelector('#twoport-toy .tp-status').textContent)",
+        timeout=15_000,
+    )
+    state = page.evaluate("() => ({t: window.twoportToy.app.t, x: window.twoportToy.app.loop.x})")
+    assert abs(state["x"]) < 1.0 and state["t"] < 5.0, state
+    page.evaluate("() => { const a = window.twoportToy.app; a.data.F_max = 10.0; a.reset(); }")
+    _set(page)
+    _clean(log)

@@ -393,6 +393,13 @@
     var right = el("div", {"class": "tp-col"}, panels);
     this.strip = el("canvas", {"class": "tp-canvas tp-strip", "aria-label": "penetration and force against time"}, left);
     el("div", {"class": "tp-caption", text: "Design map: click to choose (k_c, b_c)."}, right);
+    var legend = el("div", {"class": "tp-legend"}, right);
+    [["rgba(31, 78, 156, 0.6)", "bound (12) admits"], [COLORS.stable, "exact loop stable"],
+     [COLORS.marginal, "marginal (|z| = 1)"], [COLORS.unstable, "unstable"]].forEach(function (l) {
+      var item = el("span", {"class": "tp-key"}, legend);
+      el("span", {"class": "tp-swatch", style: "background:" + l[0]}, item);
+      el("span", {text: l[1]}, item);
+    });
     this.map = el("canvas", {"class": "tp-canvas tp-map", "aria-label": "design map"}, right);
     this.fx = el("canvas", {"class": "tp-canvas tp-fx", "aria-label": "force against penetration"}, right);
 
@@ -418,9 +425,10 @@
 
   App.prototype.resize = function () {
     var dpr = window.devicePixelRatio || 1;
-    [[this.scene, 0.3], [this.strip, 0.6], [this.map, 0.75], [this.fx, 0.6]].forEach(function (c) {
+    // [canvas, height / width, least height]: the scene keeps room for its readouts above the line
+    [[this.scene, 0.3, 200], [this.strip, 0.6, 150], [this.map, 0.75, 150], [this.fx, 0.6, 150]].forEach(function (c) {
       var w = Math.max(200, c[0].clientWidth || 300);
-      var h = Math.round(Math.max(w * c[1], 150));
+      var h = Math.round(Math.max(w * c[1], c[2]));
       c[0].style.height = h + "px";
       c[0].width = Math.round(w * dpr); c[0].height = Math.round(h * dpr);
       c[0]._w = w; c[0]._h = h; c[0]._dpr = dpr;
@@ -541,7 +549,7 @@
 
   App.prototype.drawScene = function () {
     var c = this.scene, g = ctx2d(c), L = this.loop, self = this;
-    var y = c._h * 0.35, X = function (x) { return self.sceneX(x); };
+    var y = Math.max(c._h * 0.35, 100), X = function (x) { return self.sceneX(x); };  // readouts above y - 50
     // line and wall
     g.strokeStyle = COLORS.grid; g.beginPath(); g.moveTo(10, y); g.lineTo(c._w - 10, y); g.stroke();
     var xw = X(0);
@@ -564,7 +572,7 @@
     g.lineTo(X(this.target), y + 30); g.stroke(); g.setLineDash([]);
     // device
     g.fillStyle = COLORS.device; g.fillRect(xd - 16, y - 14, 16, 28);
-    g.fillStyle = COLORS.text; g.fillText("device", xd - 40, y - 20);
+    g.fillStyle = COLORS.text; g.fillText("device", xd - 40, y - 18);
     // proxy
     g.fillStyle = COLORS.proxy; g.beginPath(); g.arc(X(L.proxy), y, 4, 0, 2 * Math.PI); g.fill();
     // force arrow to scale (on the device, pointing away from the wall for F > 0)
@@ -572,9 +580,9 @@
     len = Math.max(-c._w, Math.min(c._w, len));
     if (Math.abs(len) > 1) {
       g.strokeStyle = COLORS.force; g.fillStyle = COLORS.force; g.lineWidth = 3;
-      g.beginPath(); g.moveTo(xd, y - 30); g.lineTo(xd + len, y - 30); g.stroke();
+      g.beginPath(); g.moveTo(xd, y - 42); g.lineTo(xd + len, y - 42); g.stroke();
       var hd = len > 0 ? 7 : -7;
-      g.beginPath(); g.moveTo(xd + len + hd, y - 30); g.lineTo(xd + len, y - 35); g.lineTo(xd + len, y - 25); g.fill();
+      g.beginPath(); g.moveTo(xd + len + hd, y - 42); g.lineTo(xd + len, y - 47); g.lineTo(xd + len, y - 37); g.fill();
       g.lineWidth = 1;
     }
     g.fillStyle = COLORS.text;
@@ -644,9 +652,9 @@
     var rp = range(pen.concat([0]), 0.5), rf = range(F.concat([0]), 1);
     var A = axes(g, c, rp[0], rp[1], rf[0], rf[1], "penetration (mm)", "force (N)");
     // slope guide: the rendered stiffness k_c (in series with a spring wall)
+    g.save(); g.beginPath(); g.rect(A.L, A.Tp, A.w, A.h); g.clip();
     g.strokeStyle = COLORS.bound; g.setLineDash([4, 3]); g.beginPath();
     g.moveTo(A.fx(rp[0]), A.fy(k * rp[0] * 1e-3)); g.lineTo(A.fx(rp[1]), A.fy(k * rp[1] * 1e-3)); g.stroke(); g.setLineDash([]);
-    g.save(); g.beginPath(); g.rect(A.L, A.Tp, A.w, A.h); g.clip();
     g.strokeStyle = COLORS.force; g.beginPath();
     for (var i = 0; i < H.length; i++) { var x = A.fx(pen[i]), y = A.fy(F[i]); if (i) g.lineTo(x, y); else g.moveTo(x, y); }
     g.stroke(); g.restore();
@@ -736,13 +744,7 @@
     g.textAlign = "center";
     g.save(); g.translate(13, G.Tp + G.h / 2); g.rotate(-Math.PI / 2); g.fillText("b_c (N s/m)", 0, 0); g.restore();
     g.textAlign = "left";
-    // legend, on a white box so that it reads over the cells
-    var legend = [["#1f4e9c", "blue: bound (12)"], ["#2a7a2a", "green: exact loop stable"],
-                  ["#8a6d00", "yellow: marginal (|z| = 1)"], ["#a33", "red: unstable"]];
-    var lw = 0;
-    legend.forEach(function (l) { lw = Math.max(lw, g.measureText(l[1]).width); });
-    g.fillStyle = "rgba(255, 255, 255, 0.85)"; g.fillRect(G.x0 + 3, G.Tp + 3, lw + 8, 16 * legend.length + 4);
-    legend.forEach(function (l, i) { g.fillStyle = l[0]; g.fillText(l[1], G.x0 + 7, G.Tp + 17 + 16 * i); });
+
   };
 
   function start() {
