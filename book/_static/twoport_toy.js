@@ -589,7 +589,7 @@
     g.fillText("F = " + fmt(L.u) + " N", 10, 16);
     g.fillText("arrow: 1 cm = " + fmt(10 / Fs) + " N", 10, 30);
     // zoomed view of the penetration: +-zoom m around the wall
-    var zw = Math.min(170, c._w * 0.45), zh = c._h * 0.3, zx = c._w - zw - 8, zy = c._h - zh - 6;
+    var zw = Math.min(170, c._w * 0.45), zh = 44, zx = c._w - zw - 8, zy = 6;  // top right, clear of the hand
     var Z = this.data.zoom_m;
     var ZX = function (x) { return zx + zw * 0.5 + (x / Z) * zw * 0.5; };
     g.fillStyle = "#fff"; g.fillRect(zx, zy, zw, zh); g.strokeStyle = "#888"; g.strokeRect(zx, zy, zw, zh);
