@@ -66,11 +66,15 @@ def browser():
         server.shutdown()
 
 
-#: Records the font of every text drawn on a canvas (the page's text must be >= 12 px).
+#: Records the font of every text drawn on a canvas (the page's text must be >= 12 px) and the
+#: last texts drawn.
 FONTS = """(() => { window.__fonts = new Set();
   const f = CanvasRenderingContext2D.prototype.fillText;
-  CanvasRenderingContext2D.prototype.fillText = function () {
-    window.__fonts.add(this.font); return f.apply(this, arguments); }; })();"""
+  window.__texts = [];
+  CanvasRenderingContext2D.prototype.fillText = function (text) {
+    window.__fonts.add(this.font); window.__texts.push(String(text));
+    if (window.__texts.length > 400) window.__texts.shift();
+    return f.apply(this, arguments); }; })();"""
 
 
 def _open(browser, **context_kw):
@@ -545,7 +549,8 @@ def test_a_fast_push_past_the_bound_keeps_the_force_within_F_max(desktop):
         " a.reset(); }"
     )
     assert "unstable" in page.locator('[data-verdict="exact"]').inner_text()
-    page.evaluate("() => { window.twoportToy.app.target = 0.02; }")  # the hand jumps 5 cm at once
+    # the hand jumps 3 cm at once, to 0.5 mm inside the wall: the loop buzzes, bang-bang at +-F_max
+    page.evaluate("() => { window.twoportToy.app.target = 5e-4; }")
     page.wait_for_timeout(1500)
     s = page.evaluate(
         "() => { const a = window.twoportToy.app;"
@@ -555,6 +560,9 @@ def test_a_fast_push_past_the_bound_keeps_the_force_within_F_max(desktop):
     assert s["F_max"] == 10.0 and len(s["F"]) > 100
     assert max(s["F"]) <= s["F_max"] and max(s["F"]) == s["F_max"]  # saturated, never beyond
     assert max(s["x"]) < 0.1  # the device stays by the wall
+    # the buzz (about 500 Hz, many samples a frame) is drawn as the band it sweeps in each frame
+    env = page.evaluate("() => window.twoportToy.app.env")
+    assert env[3] - env[2] > 10.0 and env[1] > env[0], env
     _set(page)
     _clean(log)
 
@@ -576,4 +584,20 @@ def test_a_diverged_run_resets_itself_and_says_so(desktop):
     assert abs(state["x"]) < 1.0 and state["t"] < 5.0, state
     page.evaluate("() => { const a = window.twoportToy.app; a.data.F_max = 10.0; a.reset(); }")
     _set(page)
+    _clean(log)
+
+
+def test_a_machine_that_cannot_keep_up_is_marked_slowed_down(desktop):
+    page, log = desktop
+    page.evaluate("() => { window.twoportToy.app.reset(); window.__texts.length = 0; }")
+    page.wait_for_timeout(300)
+    texts = page.evaluate("() => window.__texts.slice()")
+    assert not any("slowed down" in t for t in texts)
+    # one second of wall clock in which only half a second was simulated
+    page.evaluate("() => { window.twoportToy.app.clock = {wall: 0.999, sim: 0.5}; }")
+    page.wait_for_timeout(300)
+    assert page.evaluate("() => window.twoportToy.app.speed") < 0.6
+    texts = page.evaluate("() => window.__texts.slice()")
+    assert any(t.startswith("slowed down: 0.5") for t in texts), texts[-20:]
+    page.evaluate("() => window.twoportToy.app.reset()")
     _clean(log)

@@ -453,6 +453,8 @@
     this.loop = new Loop(this.params(), d.hand_start);
     this.loop.sample();
     this.t = 0; this.acc = 0;
+    this.clock = {wall: 0, sim: 0}; this.speed = 1;
+    this.env = null;  // [x min, x max, F min, F max] over the last frame's samples
     this.hist = [];  // [t, penetration, force]
     this.diverged = false;
     this.kSlider.input.value = this.ik; this.bSlider.input.value = this.ib;
@@ -500,9 +502,21 @@
 
   App.prototype.frame = function (ts) {
     var self = this;
-    var dt = this.last === null ? 0 : Math.min((ts - this.last) / 1000, 0.05);
+    var raw = this.last === null ? 0 : (ts - this.last) / 1000, dt = Math.min(raw, 0.05);
     this.last = ts;
-    if (!this.paused && !this.diverged) this.run(dt);
+    if (!this.paused && !this.diverged) {
+      var t0 = this.t;
+      this.run(dt);
+      // real time: simulated over wall-clock time, per second of running; below 0.95 the scene says so
+      if (raw > 0.5) this.clock = {wall: 0, sim: 0};  // the tab was hidden: not a slow machine
+      else { this.clock.wall += raw; this.clock.sim += this.t - t0; }
+      if (this.clock.wall >= 1.0) {
+        this.speed = this.clock.sim / this.clock.wall;
+        this.clock = {wall: 0, sim: 0};
+      }
+    } else {
+      this.clock = {wall: 0, sim: 0};
+    }
     this.draw();
     requestAnimationFrame(function (t2) { self.frame(t2); });
   };
@@ -515,15 +529,19 @@
     this.acc -= n * T;
     if (this.acc > T) this.acc = 0;
     var a0 = this.anchor, a1 = this.target;
-    var finite = true;
+    var finite = true, env = n > 0 ? [Infinity, -Infinity, Infinity, -Infinity] : this.env;
     for (var k = 0; k < n && finite; k++) {
       var aa = a0 + (a1 - a0) * (k / n), ab = a0 + (a1 - a0) * ((k + 1) / n);
       finite = this.loop.advance(aa, ab);
       this.loop.sample();
+      var xk = this.loop.x, uk = this.loop.u;
+      if (xk < env[0]) env[0] = xk; if (xk > env[1]) env[1] = xk;
+      if (uk < env[2]) env[2] = uk; if (uk > env[3]) env[3] = uk;
       this.t += T;
       this.hist.push([this.t, this.loop.x, this.loop.u]);
     }
     if (n > 0) this.anchor = a1;
+    this.env = env;
     var keep = 2.0;
     while (this.hist.length && this.hist[0][0] < this.t - keep) this.hist.shift();
     if (!finite || !(Math.abs(this.loop.x) < 1.0)) {  // diverged: start again, and say so
@@ -570,6 +588,16 @@
     // target (where the pointer/keys hold the hand)
     g.strokeStyle = COLORS.hand; g.setLineDash([3, 3]); g.beginPath(); g.moveTo(X(this.target), y - 45);
     g.lineTo(X(this.target), y + 30); g.stroke(); g.setLineDash([]);
+    // the range the device and the force swept within this frame (a buzz of hundreds of hertz is
+    // seen as the band it fills, not as an aliased wobble at the frame rate)
+    var E = this.env, Fs0 = this.data.force_scale_px_per_N;
+    if (E && E[1] - E[0] > 0) {
+      g.fillStyle = "rgba(31, 119, 180, 0.3)"; g.fillRect(X(E[0]) - 16, y - 14, X(E[1]) - X(E[0]) + 16, 28);
+    }
+    if (E && E[3] - E[2] > 0) {
+      var f0 = Math.max(-c._w, Math.min(c._w, -E[3] * Fs0)), f1 = Math.max(-c._w, Math.min(c._w, -E[2] * Fs0));
+      g.fillStyle = "rgba(214, 39, 40, 0.3)"; g.fillRect(xd + f0, y - 46, f1 - f0, 8);
+    }
     // device
     g.fillStyle = COLORS.device; g.fillRect(xd - 16, y - 14, 16, 28);
     g.fillStyle = COLORS.text; g.fillText("device", xd - 40, y - 18);
@@ -604,6 +632,10 @@
     g.fillStyle = COLORS.text;
     g.fillText("zoom \u00b1" + fmt(Z * 1e3) + " mm", zx + 3, zy + 13);
     g.fillText("penetration " + fmt(L.x * 1e3, 3) + " mm", 10, 44);
+    if (this.speed < 0.95) {  // the machine cannot keep up: simulated time runs slower than the clock
+      g.fillStyle = COLORS.force;
+      g.fillText("slowed down: " + fmt(this.speed, 2) + "x real time", 10, 58);
+    }
   };
 
   function axes(g, c, x0, x1, y0, y1, labelx, labely) {
