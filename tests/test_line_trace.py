@@ -11,7 +11,16 @@
   holds it at rest; a moving one drags it along, lagging by the damper).
 * One period agrees with :func:`twoport.sampled.simulate_loop` (the library's
   own simulation, scipy's expm) when the hand is still.
-* Bad parameters raise ValueError naming the parameter.
+* The control law is the library's (linear_step's rows): the docstring's equations, written
+  out in the test with scipy's expm, give the same trace to 1e-12.
+* The actuator limit: a fast push past the bound keeps |F| <= F_max (the window's 10 N by
+  default) at every sample, and saturates.
+* Half-sample durations round half to even; the sample cap is 2,000,000 periods.
+* Bad parameters raise ValueError naming the parameter, beyond the library's band too
+  (k_c = 1e25, T = 1e-25, a wall at 1e300, k_h = 1e306); a trace that would leave the doubles
+  (no force limit) is a named error, never NaN.
+* A mode on the unit circle (z = -1 on b_c = k_c T/2 against a spring wall) is marginal in
+  stability_map: exactly 0.
 """
 
 from __future__ import annotations
@@ -407,3 +416,19 @@ def test_a_mode_on_the_unit_circle_is_marginal():
         assert rate[j, j] == 0.0
         off = stability_map(M_, B_, T_, [kc], [1.3 * bc], *GRIPS["firm"], k_w=1e4)[0, 0]
         assert off != 0.0 and off == pytest.approx(_poles_rate(kc, "firm", 1e4, 1.3 * bc), rel=1e-9)
+
+
+def test_past_the_bound_a_gentle_press_buzzes_and_a_hard_one_gives_way():
+    """The page's claims past the bound, stiff undamped grip: pressed 0.5 mm in, the unstable loop
+    buzzes, the device bouncing on the wall (the force hops between 0, out of contact, and +F_max,
+    and stays within F_max); pressed 5 mm in (the grip's force far above
+    F_max), the saturated actuator holds F_max and the hand takes the device to its own depth,
+    less F_max/k_h (the static balance of the grip spring)."""
+    k_h = GRIPS["stiff undamped"][2]
+    gentle = _trace(2.5 * K, "stiff undamped", [[0.0, -0.03], [0.05, 5e-4]], 2.0, F_max=10.0)
+    tail = gentle["force"][-500:]
+    assert np.sum(tail == 10.0) > 100 and np.sum(tail == 0.0) > 100
+    assert np.max(np.abs(tail)) == 10.0
+    hard = _trace(2.5 * K, "stiff undamped", [[0.0, -0.03], [0.05, 5e-3]], 2.0, F_max=10.0)
+    assert np.all(hard["force"][-500:] == 10.0)
+    assert hard["x_device"][-1] == pytest.approx(5e-3 - 10.0 / k_h, rel=1e-6)
