@@ -1,10 +1,12 @@
 """The one fixed matplotlib style of every figure, so the same figure renders to the same bytes on
-every run, and every figure is drawn at the width of the book's column, to be read there."""
+every run, and every figure is drawn at the width of the book's column, to be read there; and the
+one table format (:func:`table`): math headers, formatted numbers, words for booleans, no index."""
 
 from __future__ import annotations
 
 import contextlib
 import functools
+import html
 import math
 
 import matplotlib
@@ -18,9 +20,11 @@ __all__ = [
     "MIN_TEXT_PX",
     "TEXT_PX",
     "TICK_PX",
+    "Table",
     "legend_above",
     "plot_figure",
     "style",
+    "table",
     "text_sizes_px",
 ]
 
@@ -194,3 +198,162 @@ def text_sizes_px(fig) -> list[tuple[float, str]]:
         for t in fig.findobj(Text)
         if t.get_visible() and t.get_text().strip()
     ]
+
+
+# ============================================================ tables
+
+
+_MATH_CLASS = "math notranslate nohighlight"
+
+
+def _math_html(text: str) -> str:
+    """``text`` as HTML, each ``$...$`` span as inline math (MathJax's ``\\( \\)``, in the span
+    Sphinx itself writes for inline math); everything else escaped."""
+    parts = text.split("$")
+    if len(parts) % 2 == 0:
+        raise ValueError(f"text has an unmatched '$': {text!r}")
+    out = []
+    for i, part in enumerate(parts):
+        if i % 2:
+            out.append(f'<span class="{_MATH_CLASS}">\\({html.escape(part)}\\)</span>')
+        else:
+            out.append(html.escape(part))
+    return "".join(out)
+
+
+class Table:
+    """A formatted table (from :func:`table`): shown as HTML in a notebook or a built page and as
+    aligned plain text elsewhere.
+
+    Attributes
+    ----------
+    columns : list of str
+        The column headers, ``$...$`` spans as math.
+    cells : list of list of str
+        The formatted cell texts, one list per row.
+    numeric : list of bool
+        Whether each column holds numbers (right-aligned).
+    """
+
+    def __init__(self, columns, cells, numeric):
+        self.columns = list(columns)
+        self.cells = [list(r) for r in cells]
+        self.numeric = list(numeric)
+
+    def _repr_html_(self) -> str:
+        def align(j):
+            return "right" if self.numeric[j] else "left"
+
+        def row(tag, texts):
+            return "<tr>" + "".join(
+                f'<{tag} style="text-align:{align(j)}">{_math_html(c)}</{tag}>'
+                for j, c in enumerate(texts)
+            ) + "</tr>"
+
+        head = row("th", self.columns)
+        body = "".join(row("td", r) for r in self.cells)
+        return (
+            '<div class="tp-table" style="overflow-x:auto;max-width:100%">'
+            f"<table><thead>{head}</thead><tbody>{body}</tbody></table></div>"
+        )
+
+    def __repr__(self) -> str:
+        rows = [self.columns] + self.cells
+        width = [max(len(r[j]) for r in rows) for j in range(len(self.columns))]
+        lines = [
+            "  ".join(
+                c.rjust(width[j]) if self.numeric[j] else c.ljust(width[j]) for j, c in enumerate(r)
+            ).rstrip()
+            for r in rows
+        ]
+        lines.insert(1, "  ".join("-" * n for n in width))
+        return "\n".join(lines)
+
+
+def _cell(value, fmt, words) -> tuple[str, bool]:
+    """(text, is a number) of one table cell."""
+    if value is None:
+        return "\u2013", False
+    if isinstance(value, (bool, np.bool_)):
+        return (words[0] if value else words[1]), False
+    if isinstance(value, (int, float, np.integer, np.floating)):
+        v = float(value)
+        if math.isnan(v):
+            return "\u2013", False
+        if isinstance(value, (int, np.integer)) and fmt is None:
+            return str(int(value)), True
+        return format(v, fmt or ".4g"), True
+    return str(value), False
+
+
+def table(rows, columns, formats=None, words=("yes", "no")) -> Table:
+    """A table of ``rows`` under ``columns``: math headers, formatted numbers, words for booleans.
+
+    Parameters
+    ----------
+    rows : sequence of sequences
+        One sequence of values per row, as many as ``columns``.  A bool (Python or numpy) is
+        written as a word (``words``), ``None`` or NaN as a dash, another number with its
+        column's format, anything else with ``str``.  There is no index column: a row's label
+        is its first value.
+    columns : sequence of str
+        The headers; ``$...$`` spans are inline math (``"$k_{c,\\max}$ (N/m)"``).
+    formats : sequence of (str or None), or dict {column index: str}, optional
+        A format specification (:func:`format`) per column, e.g. ``".6g"`` or ``".1f"``;
+        ``None`` (the default) writes a float with ``".4g"`` and an integer as it is.
+    words : (str, str), optional
+        The words written for True and for False (``("yes", "no")``).
+
+    Returns
+    -------
+    Table
+        Displayed as an HTML table (numbers right-aligned) by Jupyter and Jupyter Book, and as
+        aligned plain text by ``repr``.
+
+    Raises
+    ------
+    ValueError
+        If a row's length differs from the number of columns, ``formats`` has the wrong length,
+        or a text has an unmatched ``$``.
+
+    Examples
+    --------
+    >>> from twoport.figures import table
+    >>> t = table([["stiffest", 9350.56, True], ["1 % stiffer", 9444.07, False]],
+    ...           ["coupling", "$k_c$ (N/m)", "stable"], formats=[None, ".0f", None])
+    >>> print(repr(t))
+    coupling     $k_c$ (N/m)  stable
+    -----------  -----------  ------
+    stiffest            9351  yes
+    1 % stiffer         9444  no
+    """
+    columns = [str(c) for c in columns]
+    n = len(columns)
+    if isinstance(formats, dict):
+        bad = [k for k in formats if not (isinstance(k, int) and 0 <= k < n)]
+        if bad:
+            raise ValueError(f"formats keys must be column indices in [0, {n - 1}], got {bad!r}")
+        formats = [formats.get(j) for j in range(n)]
+    elif formats is None:
+        formats = [None] * n
+    else:
+        formats = list(formats)
+        if len(formats) != n:
+            raise ValueError(f"formats must have one entry per column ({n}), got {len(formats)}")
+    cells, numeric = [], [False] * n
+    seen = [False] * n
+    for i, row in enumerate(rows):
+        row = list(row)
+        if len(row) != n:
+            raise ValueError(f"rows[{i}] must have {n} values (one per column), got {len(row)}")
+        texts = []
+        for j, value in enumerate(row):
+            text, is_number = _cell(value, formats[j], words)
+            texts.append(text)
+            if text != "\u2013":
+                numeric[j] = (numeric[j] or not seen[j]) and is_number
+                seen[j] = True
+        cells.append(texts)
+    for text in columns + [t for r in cells for t in r]:
+        _math_html(text)  # raises on an unmatched $
+    return Table(columns, cells, numeric)
