@@ -21,7 +21,8 @@ larger family), so the book's corrected text cannot drift back.
 5. The cascade argument of E1: the lower-left entry of (9) is the lower-left
    entry of (7), whatever sign is printed there.
 (4, prose contradicting outputs, is fixed by glueing the numbers into the
-text; the built-book tests check that the glued values are rendered.)
+text; tests/test_claims_book.py reads the values glued into the sampled-data
+chapter from the stored notebook and holds them to an independent computation.)
 """
 
 from __future__ import annotations
