@@ -43,7 +43,8 @@ def _glued(notebook: str) -> dict:
             name = o.get("metadata", {}).get("scrapbook", {}).get("name")
             text = o.get("data", {}).get("application/papermill.record/text/plain")
             if name and text is not None:
-                out[name] = "".join(text) if isinstance(text, list) else text
+                text = "".join(text) if isinstance(text, list) else text
+                out[name] = text.strip("'\"")  # a glued str is stored as its repr
     return out
 
 
@@ -174,3 +175,32 @@ def test_sampled_data_glued_turning_grip_is_where_the_pure_damper_turns():
     scan = max(_free_grip_radius(1e6, m_h) for m_h in hands)
     assert radius_1e6 == pytest.approx(scan, abs=3e-3)
     assert radius_1e6 > 1.05
+
+
+# ------------------------------------------- own_device: what the true loop says about the designs
+
+
+@pytest.fixture(scope="module")
+def own_device_limits():
+    from twoport import general as g
+
+    T = IMP["T"]
+    device = g.two_mass_device(m_1=0.06, b_1=0.5, m_2=0.04, b_2=0.5, k_t=1e4, b_t=0.05)
+    out = {}
+    for delay, velocity in ((0, "ideal"), (1, "ideal"), (0, "backward_difference"),
+                            (1, "backward_difference")):
+        d = g.max_stiffness_coupling(device, T, delay, velocity)
+        out[delay, velocity] = g.max_stable_k_c(device, T, d.b_c, delay, velocity) / d.k_c_max
+    return out
+
+
+def test_own_device_true_loop_is_a_few_per_cent_only_for_the_papers_loop(own_device_limits):
+    r = own_device_limits
+    assert 0.96 < r[0, "ideal"] < 0.97  # "3 to 4 % below the bound"
+    assert 0.6 < r[1, "ideal"] < 0.72  # the delay: about two thirds ("0.67")
+    assert 0.55 < r[0, "backward_difference"] < 0.68  # the encoder ("0.62")
+    assert r[1, "backward_difference"] == 0.0  # both: no stable spring at the design's damping
+    glued = _glued("own_device.ipynb")
+    assert float(glued["own_true_paper"]) == pytest.approx(r[0, "ideal"], abs=0.006)
+    assert float(glued["own_true_delay"]) == pytest.approx(r[1, "ideal"], abs=0.006)
+    assert float(glued["own_true_encoder"]) == pytest.approx(r[0, "backward_difference"], abs=0.006)
