@@ -246,7 +246,7 @@ class Table:
 
         def row(tag, texts):
             return "<tr>" + "".join(
-                f'<{tag} style="text-align:{align(j)}">{_math_html(c)}</{tag}>'
+                f'<{tag} style="text-align:{align(j)};padding:0.15em 0.6em">{_math_html(c)}</{tag}>'
                 for j, c in enumerate(texts)
             ) + "</tr>"
 
