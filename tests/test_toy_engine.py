@@ -1,11 +1,11 @@
 """The toy's engine held to account: the exact energy meter, the four verdicts, the dynamics against
 the exact loop.
 
-Oracles independent of the engine's code: a numpy replica of pymunk's
-semi-implicit substep for a free device (positions with the old velocity,
-then the per-substep damping factor exp(-b h/M), then the force's kick a h),
-a brute-force meter from pymunk's own reported grip impulse, and the exact
-sampled-data poles of twoport.sampled.
+Oracles independent of the engine's code: the continuous device and grip
+integrated by scipy's ODE solver over each held period (the meter's and the
+world's reference), the world's energy computed from its state, the control
+law of twoport.sampled.controllers.step replayed on the engine's record, and
+the exact sampled-data poles of twoport.sampled.
 """
 
 import math
@@ -13,6 +13,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from scipy.integrate import solve_ivp
 
 import twoport as tp
 from twoport import sampled as sim
@@ -28,76 +29,154 @@ PRESSING = ["light", "firm", "stiff", "stiff, undamped"]  # 'none' cannot press
 # meter
 
 
-def test_meter_free_device_bang_bang_at_nyquist():
-    """A free device driven at +-F_max, switching every period (the Nyquist rate): the energy the
-    meter says the
-    actuator supplied equals the damping losses plus the kinetic energy gained, to 1e-6 J (here to
-    rounding).
-    The losses and the velocities come from a numpy replica of pymunk's substep; F dx (the old
-    meter) is off by
-    F^2 T^2/(2 M N) per period."""
-    s = toy.Scenario(m_h=0.0, b_h=0.0, k_h=0.0, hand=((0.0, -0.05, 0.0),), duration=0.5)
+def _exact_period(s, x, v, r0, r1, F):
+    """The oracle: one held period of the continuous device and grip on one axis, by scipy's ODE
+    solver (not the engine's exact hold), from the sampled state ``(x, v)``, the hand moving
+    linearly from ``r0`` to ``r1`` and the held force ``F`` (the device feels ``-F``).  Returns
+    ``x, v`` at the period's end and what the device's and the grip's dampers dissipated."""
+    M, T = s.mass, s.T
+    c = (r1 - r0) / T
+
+    def f(t, z):
+        xx, vv, _ = z
+        g = s.k_h * (r0 + c * t - xx) + s.b_h * (c - vv)
+        return [vv, (g - s.b * vv - F) / M, s.b * vv * vv + s.b_h * (c - vv) ** 2]
+
+    scale = max(abs(x), 1e-3)
+    sol = solve_ivp(f, (0.0, T), [x, v, 0.0], method="DOP853", rtol=1e-12, atol=1e-14 * scale)
+    return sol.y[0, -1], sol.y[1, -1], sol.y[2, -1]
+
+
+def test_meter_at_rest_under_a_held_force_does_not_move():
+    """Issue 24: at rest under a held force the force does no work.  The old meter climbed at
+    |F|^2 T/(2 M N) (62.5 mW at F_max with the stiff undamped grip; 6.8 mW for a 6.6 N push at the
+    bound with the firm grip); now it moves less than 0.1 mJ in 1 s (here: by rounding), and the
+    oracle's displacement of a device at rest is zero."""
+    s = toy.Scenario(
+        m_h=0.0, b_h=0.0, k_h=toy.GRIPS["stiff, undamped"].k_h, hand=((0.0, 0.0, 0.0),)
+    )
     eng = toy.Engine(s)
-    n = 400
-    F = [(s.F_max * (-1) ** k, 0.5 * s.F_max * (-1) ** (k // 3)) for k in range(n)]
-    rec = []
-    eng.advance([-0.05] * (n + 1), [0.0] * (n + 1), rec, forces=F)
-    M, N = s.mass, s.substeps
-    h = s.T / N
-    d = math.exp(-s.b * h / M)
-    v = np.zeros(2)
-    loss = 0.0
-    for k in range(n):
-        np.testing.assert_allclose(rec[k][2:4], v, rtol=1e-9, atol=1e-15)
-        a = -np.array(F[k]) / M
-        for _ in range(N):
-            loss += 0.5 * M * (v @ v) * (1 - d * d)
-            v = d * v + a * h
-    np.testing.assert_allclose(tuple(eng.device.velocity), v, rtol=1e-9)
-    supplied = -eng.energy
-    assert supplied == pytest.approx(loss + 0.5 * M * (v @ v), abs=1e-6)
-    assert abs(supplied - loss - 0.5 * M * (v @ v)) < 1e-12
-    x = np.array([r[0:2] for r in rec] + [tuple(eng.device.position)])
-    old = sum(np.dot(F[k], x[k + 1] - x[k]) for k in range(n))
-    bias = n * sum(f * f for f in F[0]) * s.T**2 / (2 * M * N)
-    assert old - eng.energy == pytest.approx(
-        bias, rel=0.01
-    )  # what F dx missed (to the damping's O(b h/M) share)
-    assert bias > 1e-3
+    F = s.F_max
+    xd = 0.01 - F / s.k_h  # the grip's pull k_h (r - x) balances the held force F
+    eng.set_state((xd, 0.0), (0.0, 0.0), (0.01, 0.0), F=(F, 0.0))
+    n = int(round(1.0 / s.T))
+    eng.advance([0.01] * (n + 1), [0.0] * (n + 1), forces=[(F, 0.0)] * n)
+    assert abs(eng.energy) < 1e-4
+    assert abs(eng.energy) < 1e-12
+    x1, v1, _ = _exact_period(s, xd, 0.0, 0.01, 0.01, F)
+    assert abs(x1 - xd) < 1e-15 and abs(v1) < 1e-12
+    # the closed loop at rest: the scripted 6.6 N push at the bound with the firm grip
+    tr = toy.run(toy.push_scenario("impedance", "firm", "rigid", push_force=6.6, hold=2.5))
+    assert tr.verdict == "stable"
+    i = np.searchsorted(tr.t, tr.t[-1] - 1.0)
+    assert abs(tr.energy[-1] - tr.energy[i]) < 1e-4
 
 
-def test_meter_with_a_damped_grip_matches_pymunks_own_impulses():
-    """With a grip, the meter's closed form (the grip damper's impulses undone along the hand-device
-    line) equals
-    the actuator's work computed substep by substep from the velocity pymunk reports and the grip
-    impulse it
-    reports (DampedSpring.impulse = spring + damper impulse), in a saturated limit cycle."""
-    s = toy.push_scenario("impedance", "light", "rigid", k_c=4 * K, b_c=BC, hold=1.0)
+def test_meter_reads_the_buzz_generation_against_an_exact_hold_oracle():
+    """Issue 24: in the sustained Nyquist buzz at 4 k_c,max (force alternating 0 and F_max) the
+    meter reads energy generated, within 10 % of what the dampers dissipate along the exact
+    trajectory (the oracle: scipy's ODE solver from each sampled state); the engine's next sample
+    is the oracle's, and so the meter's work per period is the oracle's."""
+    s = toy.push_scenario("impedance", "firm", "rigid", k_c=4 * K, b_c=BC)
+    assert s.substeps == toy.Scenario().substeps  # the default
+    tr = toy.run(s)
+    assert tr.verdict == "saturated"
+    k0 = int(np.searchsorted(tr.t, s.t_hold + 1.0))
+    k1 = k0 + 300
+    F = tr.F_device[k0:k1, 0]
+    assert np.all((np.abs(F) < 1e-9) | (np.abs(F - s.F_max) < 1e-9))  # bang-bang
+    assert np.any(np.abs(F) < 1e-9) and np.any(np.abs(F - s.F_max) < 1e-9)
+    diss, work = 0.0, 0.0
+    for k in range(k0, k1):
+        x, v = tr.x_device[k, 0], tr.v_device[k, 0]
+        x1, v1, d = _exact_period(s, x, v, tr.x_hand[k, 0], tr.x_hand[k + 1, 0], F[k - k0])
+        assert x1 == pytest.approx(tr.x_device[k + 1, 0], abs=1e-12)
+        assert v1 == pytest.approx(tr.v_device[k + 1, 0], abs=1e-9)
+        diss += d
+        work += F[k - k0] * (x1 - x)
+    generated = tr.energy[k0] - tr.energy[k1]
+    assert generated > 0
+    assert generated == pytest.approx(-work, rel=1e-6)
+    assert generated == pytest.approx(diss, rel=0.10)
+
+
+@pytest.mark.parametrize("environment", ["rigid", "penalty"])
+@pytest.mark.parametrize("grip", list(toy.GRIPS))
+def test_the_simulated_world_is_passive(grip, environment):
+    """Issue 24: with the controller replaced by a passive force law (a held damper on the sampled
+    velocity, then no force), the world's energy M v^2/2 + k_h (x - r)^2/2 never rises beyond
+    rounding over 10 s, for every grip and wall, at the shipped substeps; and in every period the
+    rise is at most the work the held force supplied (the energy balance of a passive world)."""
+    g = toy.GRIPS[grip]
+    s = toy.Scenario(
+        m_h=g.m_h,
+        b_h=g.b_h,
+        k_h=g.k_h,
+        environment=environment,
+        hand=((0.0, 0.0, 0.0),),
+        duration=10.0,
+    )
     eng = toy.Engine(s)
-    hand = s.hand_at(np.arange(s.n_periods + 1) * s.T)
-    k0 = int(round(1.0 / s.T))
-    eng.advance(hand[: k0 + 1, 0].tolist(), hand[: k0 + 1, 1].tolist())
-    M, h = s.mass, s.T / s.substeps
-    work = [0.0]
-    cstep = eng._cstep
+    eng.set_state((0.004, -0.002), (0.0, 0.0), (0.0, 0.0), v_device=(0.3, 0.2))
+    M = s.mass
 
-    def step(space, dt):
-        cstep(space, dt)
-        v1, p, q, g = eng.device.velocity, eng.device.position, eng.hand.position, eng.space.gravity
-        dx, dy = p.x - q.x, p.y - q.y
-        L = math.hypot(dx, dy)
-        j_damp = eng.grip.impulse + s.k_h * L * dt  # reported impulse minus the spring's -k_h L dt
-        u = (v1.x - g.x * dt - dx / L * j_damp / M, v1.y - g.y * dt - dy / L * j_damp / M)
-        f = (g.x * M, g.y * M)  # the held force on the device
-        work[0] += f[0] * dt * (u[0] + g.x * dt / 2) + f[1] * dt * (u[1] + g.y * dt / 2)
+    def energy():
+        return 0.5 * M * (eng.vx**2 + eng.vy**2) + 0.5 * s.k_h * (eng.xd**2 + eng.yd**2)
 
-    E0 = eng.energy
-    eng._cstep = step
-    for k in range(k0, k0 + 300):
-        eng.advance([hand[k, 0], hand[k + 1, 0]], [hand[k, 1], hand[k + 1, 1]])
-    eng._cstep = cstep
-    assert eng.energy - E0 == pytest.approx(-work[0], rel=1e-9, abs=1e-12)
-    assert h > 0 and eng.saturated is not None
+    E = energy()
+    E0 = E
+    for k in range(int(round(10.0 / s.T))):
+        F = (0.05 * eng.vx, 0.05 * eng.vy) if k < 5000 else (0.0, 0.0)
+        x0, y0 = eng.xd, eng.yd
+        eng.advance([0.0, 0.0], [0.0, 0.0], forces=[F])
+        supplied = -(F[0] * (eng.xd - x0) + F[1] * (eng.yd - y0))
+        E1 = energy()
+        assert E1 <= E + 1e-15 * E0
+        assert E1 - E <= supplied + 1e-15 * E0
+        E = E1
+    assert E < E0
+
+
+def test_the_engine_calls_the_one_control_law():
+    """Issue 24: the engine's forces are twoport.sampled.controllers.step's, to 1e-12, on a run of
+    each display: replayed from the engine's record (the device's samples and the proxy's motion),
+    step with the rigid environment in the proxy's frame gives the same commands."""
+    from twoport.sampled.controllers import step
+
+    for s in (
+        toy.push_scenario("impedance", "firm", "rigid", k_c=K, b_c=BC, hold=0.5),
+        toy.push_scenario("admittance", "firm", "rigid", m_c=5.0, hold=0.5),
+    ):
+        hand = s.hand_at(np.arange(s.n_periods + 1) * s.T)
+        eng = toy.Engine(s)
+        rec = []
+        eng.advance(hand[:, 0].tolist(), hand[:, 1].tolist(), rec)
+        a = np.array(rec, dtype=float)
+        imp = s.display == "impedance"
+        if imp:
+            iface = sim.ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c)
+        else:
+            iface = sim.AdmittanceInterface(s.m, s.b, s.T, s.K_p, s.K_i, s.m_c, s.b_c)
+        rigid = sim.Environment.rigid()
+        n = len(a) - 1
+        xc = np.zeros((1 if imp else 2, 2))
+        Fh_prev = np.zeros(2)
+        for k in range(n):
+            x, v, Fh = a[k, 0:2], a[k, 2:4], a[k, 10:12]
+            ve = (a[k + 1, 4:6] - a[k, 4:6]) / s.T
+            # the force sensor F_h(kT^-) = grip - m_h a(kT^-), a under the previous held force
+            Fm = Fh - s.m_h * (Fh - s.b * v - Fh_prev) / s.mass
+            if imp:
+                xn, u, _ = step(iface, rigid, xc, [x, v - ve, 0.0 * x])
+            else:
+                xn, u, _ = step(iface, rigid, [xc[0], xc[1] - ve], [x, v - ve, Fm])
+                xn[1] = xn[1] + ve
+            un = np.hypot(*u)
+            u = u * (s.F_max / un if un > s.F_max else 1.0)  # the actuator's limit
+            np.testing.assert_allclose(a[k, 8:10], u, rtol=0, atol=1e-12)
+            xc = np.asarray(xn)
+            Fh_prev = a[k, 8:10]
+        assert np.abs(a[:, 8:10]).max() > 1.0  # it pushed
 
 
 def test_saturated_limit_cycle_shows_energy_generated():
@@ -204,7 +283,7 @@ def test_contact_rate_matches_the_exact_poles(grip, environment):
     would fail."""
     s = _contact(grip, environment)
     exact = toy.contact_poles(s).rate
-    got = toy.contact_growth_rate(s)
+    got = toy.contact_growth_rate(s, duration=1.0)  # 1 s: the undamped grip's beat averages out
     assert got == pytest.approx(exact, rel=0.05)
     if s.b_h > 0:
         halved = toy.contact_poles(replace(s, b_h=s.b_h / 2)).rate

@@ -6,6 +6,8 @@ map of a
 released device (sympy), the roots of that 2x2 map, and the exact loop of twoport.sampled.
 """
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -125,8 +127,6 @@ def test_function_validation():
         toy.instability_threshold(s, 1e3, 1e4, method="guess")
     with pytest.raises(ValueError, match="display"):
         toy.contact_poles(toy.Scenario(display="admittance"))
-    with pytest.raises(ValueError, match="b_w"):
-        toy.contact_poles(toy.Scenario(environment="penalty", b_w=1.0))
     with pytest.raises(ValueError, match="k_c"):
         toy.expected_contact_stiffness(0.0)
     with pytest.raises(ValueError, match="push_force"):
@@ -136,17 +136,53 @@ def test_function_validation():
 def test_exact_environment_is_the_walls_model_in_the_exact_loop():
     """Rigid -> Environment.rigid; penalty (k_w, b_w) -> the trapezoidal wall with
     B_e = b_w - k_w T/2, whose impedance at z equals the toy's rectangular-rule wall
-    b_w + k_w T/(z - 1); a wall below b_w = k_w T/2 is refused by the contact poles and
-    by the library verdict alike (one check)."""
+    b_w + k_w T/(z - 1), for a passive wall and for an active one (b_w < k_w T/2) alike: the
+    analysis is of the wall that is simulated."""
     rigid = toy.exact_environment(toy.Scenario(environment="rigid"))
     assert rigid.kind == "rigid"
-    s = toy.Scenario(environment="penalty", k_w=8000.0, b_w=9.0)
-    env = toy.exact_environment(s)
     z = np.exp(1j * np.linspace(0.1, 3.0, 7))
-    trapezoid = env.B_e + env.K_e * (s.T / 2) * (z + 1) / (z - 1)
-    rectangular = s.b_w + s.k_w * s.T / (z - 1)
-    np.testing.assert_allclose(trapezoid, rectangular, rtol=1e-12)
-    soft = toy.Scenario(environment="penalty", k_w=8000.0, b_w=1.0)
-    for call in (toy.exact_environment, toy.contact_poles, toy.library_verdict):
-        with pytest.raises(ValueError, match="b_w must be >= k_w T/2"):
-            call(soft)
+    for b_w in (9.0, 1.0):
+        s = toy.Scenario(environment="penalty", k_w=8000.0, b_w=b_w)
+        env = toy.exact_environment(s)
+        trapezoid = env.B_e + env.K_e * (s.T / 2) * (z + 1) / (z - 1)
+        rectangular = s.b_w + s.k_w * s.T / (z - 1)
+        np.testing.assert_allclose(trapezoid, rectangular, rtol=1e-12)
+        assert toy.wall_is_active(s) is (b_w < 4.0)
+
+
+def _wall_power_at_nyquist(k_w, b_w, T, n=1000):
+    """The average power (W) the penalty wall absorbs from a penetration velocity alternating +-1
+    m/s every sample, computed from its difference equation (F = k_w q + b_w v, q += T v):
+    negative is an active wall.  By hand: b_w - k_w T/2."""
+    q, work = 0.0, 0.0
+    for k in range(n):
+        v = (-1.0) ** k
+        work += (k_w * q + b_w * v) * v * T
+        q += T * v
+    return work / (n * T)
+
+
+@pytest.mark.parametrize("k_w, b_w", [(2e4, 20.0), (76.3e3, 20.0), (4e4, 20.0), (8366.0, 4.0)])
+def test_wall_is_active_where_its_difference_equation_generates(k_w, b_w):
+    """Issue 24: one wall model.  A wall is active exactly where its own difference equation,
+    driven at the Nyquist rate, returns energy (the by-hand passivity of b_w + k_w T/(z - 1))."""
+    s = toy.Scenario(environment="penalty", k_w=k_w, b_w=b_w)
+    power = _wall_power_at_nyquist(k_w, b_w, s.T)
+    assert power == pytest.approx(b_w - k_w * s.T / 2, rel=1e-9, abs=1e-9)
+    assert toy.wall_is_active(s) is bool(power < 0)
+
+
+def test_the_issues_active_wall_reads_active_and_unstable_as_simulated():
+    """Issue 24: the window's case (the bound's coupling, firm grip, penalty wall k_w = 76.3 kN/m,
+    b_w = 20 N s/m) is an active wall; the exact verdict is for that wall, and agrees with the
+    engine, where the actuator bangs between its limits (it used to read 'stable (|z| = 0.98634)',
+    the verdict of a passive wall put in its place)."""
+    s = toy.push_scenario("impedance", "firm", "penalty", k_w=76.3e3, b_w=20.0)
+    assert toy.wall_is_active(s)
+    lv = toy.library_verdict(s)
+    assert lv.active_wall
+    passive = toy.library_verdict(replace(s, b_w=s.k_w * s.T / 2))
+    assert passive.exact and abs(max(passive.contact_radius, passive.free_radius) - 0.98634) < 1e-5
+    tr = toy.run(s)
+    assert not tr.stable
+    assert lv.exact is False and lv.contact_radius > 1

@@ -65,7 +65,9 @@ TABLE = [
     ("admittance", dict(), "stiff, undamped", "penalty", {}, True, True, "stable"),
     # (21) is pessimistic
     ("admittance", dict(b_c=80.0), "firm", "penalty", {}, False, True, "stable"),
-    ("admittance", dict(b_c=40.0), "stiff, undamped", "penalty", {}, False, False, "saturated"),
+    # unstable in free space only (the free loop's radius 1.029, contact 0.965): the push stays in
+    # contact and rests (the pymunk-substepped grip of earlier versions fed it a limit cycle)
+    ("admittance", dict(b_c=40.0), "stiff, undamped", "penalty", {}, False, False, "stable"),
     # E6: (21) infeasible
     ("admittance", dict(b_c=200.0, m_c=0.5), "firm", "penalty", {}, False, True, "stable"),
     ("admittance", dict(b_c=10.0), "firm", "rigid", {}, False, False, "saturated"),
@@ -116,7 +118,11 @@ def test_verdict_table(row):
     # the toy
     tr = ts.run(s)
     assert tr.verdict == toy_verdict, tr.reason
-    assert tr.stable is exact  # the toy agrees with the exact analysis on every row
+    if exact or toy_verdict != "stable":
+        assert tr.stable is exact  # the toy agrees with the exact analysis
+    else:  # unstable in free space only, and the run never leaves the wall
+        assert lv.contact_radius < 1 < lv.free_radius
+        assert np.all(tr.contact[tr.t > s.t_hold])
     assert np.all(np.isfinite(tr.x_device)) and np.all(np.isfinite(tr.energy))
     if toy_verdict != "stable":
         # after the hand has stopped the controller generates energy (the meter falls), or the
@@ -128,20 +134,19 @@ def test_verdict_table(row):
 
 
 def test_disagreements_with_the_bound_are_the_pinned_ones():
-    """The rows where the toy and the bound disagree: one inside the bound that diverges (E13), five
-    outside it that
-    settle for their grip (the bound is a worst case over every passive grip and wall, (21)
-    pessimistic)."""
+    """The rows where the toy and the bound disagree: one inside the bound that diverges (E13), six
+    outside it that settle for their grip (the bound is a worst case over every passive grip and
+    wall, (21) pessimistic; one of them unstable in free space only, where the push never goes)."""
     inside_unstable = [r for r in TABLE if r[5] and r[7] != "stable"]
     outside_stable = [r for r in TABLE if not r[5] and r[7] == "stable"]
     assert [(r[0], r[2]) for r in inside_unstable] == [("impedance", "stiff, undamped")]
-    assert len(outside_stable) == 5
+    assert len(outside_stable) == 6
 
 
 def test_inside_the_bound_but_unstable_grows_at_the_exact_rate():
     """E13 in the toy: the stiff undamped grip on a lossless wall at k_c,max; the toy's envelope
     grows at the rate of
-    the exact poles (pymunk's substeps against the matrix exponential), and the worst termination of
+    the exact poles (the engine against the closed-loop matrix), and the worst termination of
     the family is
     unstable too (so the bound (12) is not a guarantee for the true loop)."""
     s = ts.push_scenario(
@@ -182,12 +187,9 @@ def _free_engine(**kw):
 
 
 def test_released_device_decays_exponentially():
-    """No grip, free space: v(t) = v0 exp(-b t/M) (pymunk's velocity damping exp(-b/M) per second,
-
-    exactly).
-    """
+    """No grip, free space: v(t) = v0 exp(-b t/M), exactly (the engine's exact hold)."""
     s, eng = _free_engine(m_h=0.0, b_h=0.0, k_h=0.0)
-    eng.device.velocity = (0.2, 0.1)
+    eng.vx, eng.vy = 0.2, 0.1
     rec = []
     n = 300
     eng.advance([-0.05] * (n + 1), [0.0] * (n + 1), rec)
@@ -223,7 +225,7 @@ def test_grip_spring_oscillates_at_its_natural_frequency():
     pi) per second.
     """
     s, eng = _free_engine(b=0.0, k_c=K, b_c=BC, m_h=0.0, b_h=0.0, k_h=300.0)
-    eng.device.velocity = (0.1, 0.0)
+    eng.vx, eng.vy = 0.1, 0.0
     rec = []
     n = 2000
     eng.advance([-0.05] * (n + 1), [0.0] * (n + 1), rec)
@@ -232,27 +234,17 @@ def test_grip_spring_oscillates_at_its_natural_frequency():
     assert abs(crossings - 2 * n * T_ * math.sqrt(300.0 / M_) / (2 * math.pi)) <= 2
 
 
-def _pymunk_static_factor(s):
-    """At rest pymunk's step applies the grip spring's impulse k_h d h, then scales the velocity by
-    its damping
-    exp(-b h/M), then adds the held force's -F h/M: so v stays 0 iff F = k_h d exp(-b h/M) (h the
-    substep)."""
-    return math.exp(-s.b * s.T / s.substeps / s.mass)
-
-
 @pytest.mark.parametrize("environment", ["rigid", "penalty"])
 def test_static_push_force_balance(environment):
-    """At rest the actuator force balances the grip's push (to pymunk's O(h) ordering factor), the
-    proxy sits on
+    """At rest the actuator force balances the grip's push (to rounding: the device is integrated
+    exactly), the proxy sits on
     (rigid) or F/k_w inside (penalty) the face, and the device is F/k_c beyond the proxy (to
     O(T^2))."""
     s = ts.push_scenario("impedance", "firm", environment, k_c=K, b_c=BC)
     tr = ts.run(s)
     F = tr.F_device[-1, 0]
     assert tr.stable
-    assert F == pytest.approx(
-        s.k_h * (tr.x_hand[-1, 0] - tr.x_device[-1, 0]) * _pymunk_static_factor(s), rel=1e-9
-    )
+    assert F == pytest.approx(s.k_h * (tr.x_hand[-1, 0] - tr.x_device[-1, 0]), rel=1e-12)
     assert F == pytest.approx(2.0, rel=0.01)
     assert abs(tr.F_device[-1, 1]) < 1e-9
     x_touch = ts.PUSH_FACE_X - ts.PROXY_RADIUS
@@ -267,15 +259,12 @@ def test_static_push_force_balance(environment):
 def test_admittance_static_push_renders_K_i():
     """Admittance display at rest against a rigid wall: the PI integrator holds the force, I =
     F/K_i, so the device
-    sits F/K_i beyond the proxy; the actuator force equals the grip's push (to pymunk's ordering
-    factor)."""
+    sits F/K_i beyond the proxy; the actuator force equals the grip's push (to rounding)."""
     s = ts.push_scenario("admittance", "stiff", "rigid")
     tr = ts.run(s)
     F = tr.F_device[-1, 0]
     assert tr.stable
-    assert F == pytest.approx(
-        s.k_h * (tr.x_hand[-1, 0] - tr.x_device[-1, 0]) * _pymunk_static_factor(s), rel=1e-6
-    )
+    assert F == pytest.approx(s.k_h * (tr.x_hand[-1, 0] - tr.x_device[-1, 0]), rel=1e-9)
     # I is the rectangular rule's sum of sampled velocities: it differs from the true displacement
     # by O(T^2 dF/M)
     assert tr.x_device[-1, 0] - tr.x_proxy[-1, 0] == pytest.approx(F / KI, rel=1e-4)
@@ -422,11 +411,11 @@ def test_scenario_is_plain_data_and_defaults_come_from_the_library():
 
 def test_engine_configure_keeps_the_motion():
     s, eng = _free_engine(m_h=0.0, b_h=0.0, k_h=0.0)
-    eng.device.velocity = (0.1, 0.0)
+    eng.vx, eng.vy = 0.1, 0.0
     eng.advance([-0.05] * 11, [0.0] * 11)
-    v = eng.device.velocity.x
+    v = eng.vx
     eng.configure(replace(s, k_c=2 * K))
-    assert eng.device.velocity.x == v and eng.scenario.k_c == 2 * K
+    assert eng.vx == v and eng.scenario.k_c == 2 * K
     eng.sx = 1e-3
     eng.configure(replace(s, display="admittance", b_c=100.0))
     assert eng.sx == 0.0  # the display changed: the controller starts afresh
@@ -486,8 +475,6 @@ def test_function_validation():
         ts.push_scenario(hold=-0.1)
     with pytest.raises(ValueError, match="gap"):
         ts.push_scenario(gap=0.2)
-    with pytest.raises(ValueError, match="b_w"):
-        ts.library_verdict(ts.Scenario(environment="penalty", k_w=2e4, b_w=1.0))
     with pytest.raises(ValueError, match="k_h"):
         ts.contact_stiffness(ts.Scenario(k_h=0.0))
     tr = ts.run(ts.push_scenario(hold=0.5))

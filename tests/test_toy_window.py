@@ -313,6 +313,23 @@ def test_every_parameter_has_a_key(ch, name):
     assert getattr(down["scenario"], name) == pytest.approx(getattr(s0, name) / 1.25)
 
 
+def test_the_issues_active_wall_reads_active_with_the_simulated_walls_verdict():
+    """Issue 24: 'e', then 'W' six times (k_w = 76.3 kN/m, b_w = 20 N s/m, firm grip): the readout
+    says active wall and gives the exact verdict of that wall (it said 'stable (|z| = 0.98634)', the
+    verdict of a passive wall put in its place, while the actuator banged between 0 and 10 N)."""
+    s0 = ts.Scenario(hand=((0.0, -0.02, 0.0),), duration=0.5)
+    events = [(0, _key("e"))] + [(0, _key("W"))] * 6
+    out = tw.run_window(s0, max_frames=2, events=events, realtime=False)
+    s = out["scenario"]
+    assert s.environment == "penalty" and s.k_w == pytest.approx(76.29e3, rel=1e-3)
+    assert s.b_w == 20.0 and s.b_w < s.k_w * s.T / 2
+    walls, _, lib = out["readout"][:3]
+    assert "active wall" in walls and "active wall" in lib
+    lv = ts.library_verdict(s)
+    r = max(lv.contact_radius, lv.free_radius)
+    assert r > 1 and "UNSTABLE" in lib and f"|z| = {r:.5f}" in lib
+
+
 def test_a_refused_parameter_keeps_the_scenario():
     """T up with the stiff grip: the substep no longer resolves the grip; the window says so."""
     g = ts.GRIPS["stiff"]

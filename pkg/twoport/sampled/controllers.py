@@ -261,3 +261,90 @@ def controller_frequency_response(iface, env: Environment, w, signal: str = "v")
     for idx, zz in np.ndenumerate(z):
         out[idx] = Cc @ np.linalg.solve(zz * np.eye(n) - Ac, Bc) + Dc
     return out
+
+
+#: The environments :func:`free_velocity` and :func:`coupling_step` run :func:`step` with.
+_NO_WALL, _RIGID = Environment.wall(0.0, 0.0), Environment.rigid()
+
+
+def free_velocity(iface, xc, y):
+    """The environment-side velocity at which the coupling exerts no force on its environment.
+
+    :func:`step` against a wall of zero stiffness and damping (impedance display, ``v_d + k_c
+    s/b_c``) or free space (admittance display, ``w + F_meas/b_c``).  For a caller that solves
+    its own environment (the toy's proxy) before :func:`coupling_step`.
+
+    Parameters
+    ----------
+    iface : ImpedanceInterface (sensing='velocity') or AdmittanceInterface
+        The interface (already checked).
+    xc : sequence
+        The controller state in the layout of the rigid environment
+        (:func:`controller_layout`); entries may be arrays (one value per axis).
+    y : sequence
+        ``[x, v, F_meas]`` (m, m/s, N), entries broadcasting with ``xc``'s.
+
+    Returns
+    -------
+    float or ndarray
+        The free velocity (m/s).
+
+    Examples
+    --------
+    >>> from twoport.sampled import ImpedanceInterface
+    >>> iface = ImpedanceInterface(0.1, 1.0, 1e-3, 1000.0, 10.0)
+    >>> float(free_velocity(iface, [0.01], [0.0, 0.5, 0.0]))
+    1.5
+    """
+    if isinstance(iface, ImpedanceInterface):
+        return step(iface, _NO_WALL, [xc[0], 0.0 * xc[0]], y)[2]
+    return step(iface, Environment.free(), xc, y)[2]
+
+
+def coupling_step(iface, xc, y, v_e):
+    """One controller sample with the environment side's velocity ``v_e`` given: ``(xc_next, F_d)``.
+
+    :func:`step` with the rigid environment, seen from the frame that moves
+    with ``v_e``: the coupling (8) and the PI loop (13) act on velocities
+    relative to the environment side (the spring's stretch, the velocity
+    error), and the coupling mass of (17) on its velocity relative to it, so
+    ``v`` and ``w`` are shifted by ``-v_e`` into the rigid step and ``w`` back.
+    For an environment the caller solves itself (the toy's god-object and
+    penalty walls); the difference equations stay those of :func:`step`.
+
+    Parameters
+    ----------
+    iface : ImpedanceInterface (sensing='velocity') or AdmittanceInterface
+        The interface (already checked).
+    xc : sequence
+        The controller state in the rigid environment's layout (:func:`controller_layout`).
+    y : sequence
+        ``[x, v, F_meas]`` (m, m/s, N).
+    v_e : float or ndarray
+        The environment side's velocity over the period (m/s).
+
+    Returns
+    -------
+    xc_next : ndarray
+        The next controller state, same layout.
+    F_d : float or ndarray
+        The actuator command (N).
+
+    Examples
+    --------
+    >>> from twoport.sampled import ImpedanceInterface
+    >>> iface = ImpedanceInterface(0.1, 1.0, 1e-3, 1000.0, 10.0)
+    >>> xn, F = coupling_step(iface, [0.01], [0.0, 0.5, 0.0], 0.2)
+    >>> round(float(F), 12), round(float(xn[0]), 12)
+    (13.0, 0.0103)
+    """
+    x, v, F = y
+    if isinstance(iface, ImpedanceInterface):
+        xn, u, _ = step(iface, _RIGID, xc, [x, v - v_e, F])
+        return xn, u
+    if math.isinf(iface.m_c):
+        xn, u, _ = step(iface, _RIGID, xc, [x, v - v_e, F])
+        return xn, u
+    xn, u, _ = step(iface, _RIGID, [xc[0], xc[1] - v_e], [x, v - v_e, F])
+    xn[1] = xn[1] + v_e
+    return xn, u

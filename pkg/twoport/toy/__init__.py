@@ -6,15 +6,19 @@ One folder, one step per file (each imports only from those before it):
 ``scene``
     the room's walls, the grips (:data:`GRIPS`, the exact loop's
     :class:`~twoport.sampled.Human`) and their force (:func:`grip_force`),
+    the penalty wall's exact counterpart (:func:`penalty_wall`, active for
+    ``b_w < k_w T/2``: :func:`wall_is_active`),
     :class:`Scenario` (one run as plain data) and :func:`push_scenario`, the
     hand's step per frame and the bound's coupling (shared by the window and
     the notebook toy);
 ``chipmunk``
     pymunk's C functions, called directly (the engine's per-period access);
 ``engine``
-    :class:`Engine`, the one pymunk loop: the device and the grip in pymunk,
-    the controller every ``T`` with a true zero-order hold, the god-object
-    or penalty proxy, the exact energy meter;
+    :class:`Engine`, the one loop: the device and the grip integrated
+    exactly (the exact hold of :mod:`twoport.sampled`), the controller of
+    :func:`twoport.sampled.controllers.step` every ``T`` with a true
+    zero-order hold, the god-object or penalty proxy against pymunk's walls,
+    the energy meter at the continuous device's port;
 ``verdict``
     :func:`judge` (stable, saturated, diverged, undetermined) and
     :func:`library_verdict` (the bound (12)/(21) and the exact sampled-data

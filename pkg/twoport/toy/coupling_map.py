@@ -23,8 +23,9 @@ grid of couplings -- ``(k_c, b_c)`` for the impedance display,
 Free space needs no grid for the impedance display: the massless proxy makes
 the coupling force zero there, so the loop is the device and the grip alone
 (one :func:`~twoport.sampled.closed_loop_poles`) plus the proxy's own mode
-``z = 1 - k_c T/b_c`` (a closed form); contact is
-:func:`twoport.toy.stability_map`, one batch.  The admittance grid takes
+``z = 1 - k_c T/b_c`` (a closed form); contact is the whole grid in one batch.
+The wall is the one simulated, :func:`twoport.toy.exact_environment` (an
+active wall for ``b_w < k_w T/2``).  The admittance grid takes
 every ``b_c`` of one ``m_c`` in one batch
 (:func:`~twoport.sampled.controllers.grid_interface`, the matrices of
 :func:`~twoport.sampled.closed_loop_poles` to the last bits), in contact and in
@@ -48,8 +49,7 @@ import numpy as np
 from ..sampled.controllers import grid_interface
 from ..sampled.loop import metrics as loop_metrics
 from ..sampled.loop import phi_batch
-from .exact_line import stability_map
-from .scene import Scenario
+from .scene import Scenario, exact_environment
 
 __all__ = ["CouplingMap", "coupling_map", "map_key", "MapWorker"]
 
@@ -86,14 +86,6 @@ def map_key(s: Scenario) -> tuple:
     wall = ("rigid",) if s.environment == "rigid" else ("penalty", s.k_w, s.b_w)
     common = (s.display, s.m, s.b, s.T, s.m_h, s.b_h, s.k_h) + wall
     return common + ((s.K_p, s.K_i) if s.display == "admittance" else ())
-
-
-def _environment(s, sim):
-    if s.environment == "rigid":
-        return sim.Environment.rigid()
-    # the toy's penalty wall is the trapezoidal wall with B_e = b_w - k_w T/2 (library_verdict);
-    # a wall with less damping is not passive and is drawn with B_e = 0 (as the readout's verdict)
-    return sim.Environment.wall(s.k_w, max(0.0, s.b_w - s.k_w * s.T / 2))
 
 
 def coupling_map(s: Scenario, n_x: int = 40, n_b: int = 32) -> CouplingMap:
@@ -136,9 +128,12 @@ def _impedance_map(s, n_x, n_b, key):
     b_ref = s.b if s.b > 0 else 1.0
     k_c = np.geomspace(0.03, 100.0, n_x) * b_ref / s.T
     b_c = np.geomspace(0.1, 300.0, n_b) * b_ref
-    k_w = None if s.environment == "rigid" else s.k_w
-    B_e = 0.0 if s.environment == "rigid" else max(0.0, s.b_w - s.k_w * s.T / 2)
-    contact = stability_map(s.m, s.b, s.T, k_c, b_c, s.m_h, s.b_h, s.k_h, k_w=k_w, B_e=B_e)
+    kk, bb = np.meshgrid(k_c, b_c)  # row i: b_c[i]; column j: k_c[j]
+    iface = sim.ImpedanceInterface(s.m, s.b, s.T, float(k_c[0]), float(b_c[0]))
+    grid = grid_interface(iface, k_c=kk.ravel(), b_c=bb.ravel())
+    radius = loop_metrics(*phi_batch(grid, exact_environment(s), s.m_h, s.b_h, s.k_h, 0))[0]
+    with np.errstate(divide="ignore"):
+        contact = (np.log(radius) / s.T).reshape(n_b, n_x)
     free = sim.closed_loop_poles(
         sim.ImpedanceInterface(s.m, s.b, s.T, float(k_c[0]), float(b_c[0])),
         s.grip,
@@ -166,7 +161,7 @@ def _admittance_map(s, n_x, n_b, key):
     b_ref = s.b if s.b > 0 else 1.0
     m_c = np.append(np.geomspace(0.01, 100.0, n_x - 1) * s.m, math.inf)
     b_c = np.geomspace(0.3, 3.0e4, n_b) * b_ref
-    env, free = _environment(s, sim), sim.Environment.free()
+    env, free = exact_environment(s), sim.Environment.free()
     rate = np.empty((n_b, n_x))
     g = s.grip
     for j, mc in enumerate(m_c):  # each m_c: every b_c in one batch, in contact and in free space

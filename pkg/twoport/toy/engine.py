@@ -1,51 +1,59 @@
-"""The toy's one engine: the pymunk device and the sampled controller, advanced period by period.
+"""The toy's one engine: the simulated device and the sampled controller, advanced period by period.
 
-:class:`Engine` is the only place that builds a pymunk space for the toy's
-dynamics (the walls' query space is in :mod:`twoport.toy.scene`); the
-headless runs (:func:`twoport.toy.run`), the 1-D analysis
-(:mod:`twoport.toy.line`) and the window all step it.
+:class:`Engine` is the toy's dynamics; the headless runs
+(:func:`twoport.toy.run`), the 1-D analysis (:mod:`twoport.toy.line`), the
+window and the notebook toy all step it.  pymunk holds the virtual walls
+(the proxy's queries, :mod:`twoport.toy.scene`); the device is integrated
+exactly.
 
-The physical world (a pymunk space, ``substeps`` steps of ``h = T/substeps``
-per sample period, so the device behaves like the continuous one)
-    * the **device**: a dynamic body of mass ``M = m + m_h`` (the hand mass
-      ``m_h`` grasps it rigidly) in the plane; its viscous damping ``b``
-      (N s/m) is pymunk's velocity damping ``exp(-b/M)`` per second (exact
-      exponential decay within each substep);
-    * the **hand**: a kinematic body that follows the scripted waypoints (or
-      the mouse); the **grip** ties it to the device, a passive
-      spring-damper, :class:`pymunk.DampedSpring` of rest length 0, stiffness
-      ``k_h`` (N/m) and damping ``b_h`` (N s/m).  Its spring is the linear,
-      isotropic ``k_h (r - x_d)``; its damper acts along the line hand-device
-      (for the straight pushes of the tests and the book that is all of it).
-      Grips from a light touch to a stiff grip: :data:`twoport.toy.GRIPS`;
+The physical world (a continuous, linear, passive device; per axis of the plane)
+    * the **device**: a mass ``M = m + m_h`` (the hand mass ``m_h`` grasps it
+      rigidly) with viscous damping ``b`` (N s/m) to the ground;
+    * the **hand**: follows the scripted waypoints (or the mouse), linearly
+      in time within each period; the **grip** ties it to the device, the
+      linear, isotropic spring-damper ``k_h (r - x) + b_h (dr/dt - v)``
+      (:func:`twoport.toy.grip_force`, the :class:`~twoport.sampled.Human`
+      of the exact loop on each axis).  Grips from a light touch to a stiff
+      grip: :data:`twoport.toy.GRIPS`;
     * the **actuator**: the controller's force ``-F_d[k]`` held constant over
       the period (a true zero-order hold), limited to ``|F_d| <= F_max``
       (a real device saturates: an unstable setting buzzes, bounded,
-      instead of running off to NaN).  It enters pymunk as the uniform
-      acceleration ``space.gravity = -F_d/M`` (the device is the only dynamic
-      body; pymunk does not reset it between substeps).  The substeps call
-      pymunk's ``cpSpaceStep`` directly (the space has no callbacks or
-      add/remove queues for :meth:`pymunk.Space.step` to service), and every
-      per-period call into pymunk goes straight to chipmunk
-      (:mod:`twoport.toy.chipmunk`), the same numbers bit for bit.
+      instead of running off to NaN).
 
-    pymunk's step is semi-implicit Euler: positions first, then the grip's
-    spring impulse, then the velocity damping, then the held force.  Two
-    consequences of order ``h`` (both pinned in the tests): at rest the held
-    force balances the grip's pull ``k_h d`` times ``exp(-b h/M)``, and the
-    loop's poles are those of the exact analysis to a few per cent in the
-    rate.  The controller's integrals (``s``, ``I``) are rectangular sums of
-    sampled velocities, so they differ from true displacements by
-    ``O(T^2)`` while a force ramps (see :func:`twoport.toy.line.expected_contact_stiffness`).
+    Between two samples this world is linear with constant inputs (the held
+    force, the hand's constant velocity), so the engine advances it by its
+    **exact** solution over the period: in the coordinates ``e = x - r``
+    (device relative to the hand) it is the device-and-grip system of
+    :func:`twoport.sampled.plant.continuous_plant` driven by ``F_d + b dr/dt``,
+    whose zero-order-hold equivalent is :func:`twoport.sampled.plant.zoh_plant`
+    (the one exact hold of the package, the same matrices the exact loop
+    analyses).  So the simulated world is passive to rounding: with the
+    controller replaced by a passive force law its energy
+    ``M |v|^2/2 + k_h |x - r|^2/2`` never rises (pinned over 10 s for every
+    grip in ``tests/test_toy_engine.py``).  Earlier versions stepped the
+    device and a :class:`pymunk.DampedSpring` grip with pymunk's
+    semi-implicit Euler substeps, which is not passive: the grip spring's
+    substepped integration against the held force's kicks fed a sustained
+    Nyquist buzz.  ``Scenario.substeps`` no longer changes the dynamics
+    (it is kept, and validated, so that scripts and recordings load).  The
+    controller's integrals (``s``, ``I``) are rectangular sums of sampled
+    velocities, so they differ from true displacements by ``O(T^2)`` while
+    a force ramps (see :func:`twoport.toy.line.expected_contact_stiffness`).
 
 The controller (every ``T``; it samples ``x_d[k]``, ``v_d[k]`` and, for the
 admittance display, the operator force ``F_h[k]`` just before the sample)
+    The coupling's difference equations are those of
+    :func:`twoport.sampled.controllers.step`, called here (through
+    :func:`~twoport.sampled.controllers.free_velocity` and
+    :func:`~twoport.sampled.controllers.coupling_step`, with 2-D vectors), so
+    the toy's linearised contact is the loop
+    :func:`twoport.sampled.closed_loop_poles` analyses exactly:
+
     * impedance display, the spring-damper coupling (8),
       ``Z_cI = b_c + k_c T/(z - 1)``::
 
           F_d[k] = b_c (v_d[k] - v_e[k]) + k_c s[k],   s[k+1] = s[k] + T (v_d[k] - v_e[k])
 
-      (2-D vectors; ``s`` is the coupling spring's stretch);
     * admittance display, the PI velocity loop (13) with
       ``K_PI = K_p + K_i T/(z - 1)`` around the mass-damper coupling (17),
       ``Y_cA = 1/b_c + T/(m_c (z - 1))``, which shunts the node ``v_e``::
@@ -53,11 +61,9 @@ admittance display, the operator force ``F_h[k]`` just before the sample)
           F_c = b_c (v_e - w),   w[k+1] = w[k] + T F_c/m_c          (the coupling mass m_c)
           F_d[k] = K_p (v_d - v_e) + K_i I[k],   I[k+1] = I[k] + T (v_d - v_e)
 
-      (``m_c = inf`` is a pure damper, ``w = 0``).  These are the difference
-      equations of :mod:`twoport.sampled`, so the toy's linearised contact
-      is the loop :func:`twoport.sampled.closed_loop_poles` analyses exactly.
+      (``m_c = inf`` is a pure damper, ``w = 0``).
 
-The virtual environment (a second pymunk space, static walls only: a box,
+The virtual environment (a pymunk space, static walls only: a box,
 an inner block and a slanted wall, :data:`WALLS`)
     The environment side of the coupling is the **proxy**, a massless disc of
     radius :data:`PROXY_RADIUS` at ``x_e`` with velocity ``v_e``.  Each period
@@ -78,34 +84,24 @@ an inner block and a slanted wall, :data:`WALLS`)
       ``v_e`` solves the force balance on the massless proxy,
       ``(b_c I + b_w sum n_i n_i^T) v_e = b_c v_free + k_w sum q_i n_i``.  The
       penetration advances by the rectangular rule like (8); it is the
-      trapezoidal wall :meth:`twoport.sampled.Environment.wall` with
-      ``K_e = k_w``, ``B_e = b_w - k_w T/2`` (passive iff ``b_w >= k_w T/2``).
+      trapezoidal wall :func:`twoport.toy.penalty_wall`, ``K_e = k_w``,
+      ``B_e = b_w - k_w T/2``: passive iff ``b_w >= k_w T/2``, an *active*
+      wall below (:func:`twoport.toy.wall_is_active`), which the verdict
+      analyses as it is.
 
     A proxy faster than :data:`V_MAX` (m/s), and the coupling mass's velocity
     ``w``, are limited to it: this engages only in a run-away (for example
     ``Re Z_cI < 0``) and keeps every state finite.
 
 The energy meter (a passivity observer at the controller port)
-    ``energy`` (J) is the work the device has done on the controller: the
-    negative of the work the held force ``-F_d`` does on the simulated
-    device, computed *as pymunk integrates it*.  pymunk's step is
-    semi-implicit Euler: it moves the positions with the old velocity and
-    then adds the force's ``a h``, so ``F_d . dx`` misses ``|F_d|^2 h^2/(2 M)``
-    per substep (``F^2 T^2/(2 M N)`` per period, 62 mW at 10 N: a bias
-    toward "absorbing" that hides a limit cycle).  The meter instead takes
-    the force stage's own work, ``-F_d . h (u + u')/2`` with ``u, u'`` the
-    velocity just before and after the force's kick.  Summed over a period
-    that is ``F_d . S + N |F_d|^2 h^2/(2 M)`` with
-    ``S = dx + h dv`` (pymunk's ``sum h v_{n+1}``) less the grip damper's
-    impulses, which :class:`pymunk.DampedSpring` applies after the force
-    stage as the exact decay ``1 - c``, ``c = 1 - exp(-b_h h/M)``, of the
-    relative normal velocity; they are undone along the hand-device line
-    in closed form (exact while that line does not turn within a period).
-    So ``-energy`` equals the device's kinetic energy gained plus what its
-    damping and the grip dissipated, to rounding (pinned by
-    ``tests/test_toy_engine.py``).  A passive coupling and environment
-    return at most what they stored; a falling meter is energy the sampled
-    controller generates.
+    ``energy`` (J) is the work the device has done on the controller: over
+    each held period the force ``F_d`` times the continuous device's
+    displacement, ``sum_k F_d[k] . (x_d[k+1] - x_d[k])``, the negative of the
+    work the held force ``-F_d`` does on the device.  The device is
+    integrated exactly, so this is the work at the port of the continuous
+    device, not of an integrator: at rest under a held force it does not
+    move; a falling meter is energy the sampled controller generates (the
+    tests hold it to an independent exact-hold oracle).
 
 A state that is no longer finite stops the engine (``failed`` says when
 and why); nothing downstream ever calls such a run stable.
@@ -119,6 +115,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
+from ..sampled import AdmittanceInterface, ImpedanceInterface
+from ..sampled.controllers import coupling_step, free_velocity
+from ..sampled.plant import zoh_plant
 from .chipmunk import c_api
 from .scene import PROXY_RADIUS, V_MAX, Scenario, _walls_space, grip_force
 
@@ -144,25 +145,12 @@ class Engine:
 
         if not isinstance(scenario, Scenario):
             raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
-        self._pymunk = pymunk
         self.walls = _walls_space()
         self.filter = pymunk.ShapeFilter()
         x0, y0 = scenario.hand[0][1:]
-        self.space = pymunk.Space()
-        self.space.iterations = 1
-        self.device = pymunk.Body(scenario.mass, math.inf)
-        self.device.position = (x0, y0)
-        self.hand = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        self.hand.position = (x0, y0)
-        self.space.add(self.device, self.hand)
-        # pymunk's checks of newly added bodies (a zero step does not move anything)
-        self.space.step(0.0)
-        # chipmunk's own functions (module docstring): cpSpaceStep without Space.step's Python
-        # bookkeeping (add/remove queues, post-step callbacks, none of which this space uses)
+        # chipmunk's query functions (module docstring of twoport.toy.chipmunk)
         ffi, lib, self._hits_cb = c_api()
         self._ffi, self._lib = ffi, lib
-        self._cstep, self._cspace = lib.cpSpaceStep, self.space._space
-        self._cdevice, self._chand = self.device._body, self.hand._body
         self._cwalls = self.walls._space
         self._cfilter = ffi.new("cpShapeFilter *", tuple(self.filter))[0]
         # the swept-disc query's function and arguments, unpacked at once by _sweep
@@ -176,9 +164,9 @@ class Engine:
         self._point_info = ffi.new("cpPointQueryInfo *")
         self._hits = []
         self._hits_data = ffi.new_handle(self._hits)
-        self.grip = None
         self.t = 0.0
         self.k = 0
+        self.xd, self.yd, self.vx, self.vy = x0, y0, 0.0, 0.0  # the device
         self.xp, self.yp = x0, y0
         self.rx, self.ry = x0, y0
         self._hand_v = (0.0, 0.0)
@@ -215,28 +203,33 @@ class Engine:
             self._reset_controller()
         s = scenario
         self.scenario = s
-        self.device.mass = s.mass
-        self.space.damping = math.exp(-s.b / s.mass)
-        if self.grip is not None:
-            self.space.remove(self.grip)
-            self.grip = None
-        if s.k_h > 0 or s.b_h > 0:
-            pm = self._pymunk
-            self.grip = pm.DampedSpring(
-                self.hand, self.device, (0.0, 0.0), (0.0, 0.0), 0.0, s.k_h, s.b_h
-            )
-            self.space.add(self.grip)
+        if s.display == "impedance":
+            self._iface = ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c)
+        else:
+            self._iface = AdmittanceInterface(s.m, s.b, s.T, s.K_p, s.K_i, s.m_c, s.b_c)
+        # the exact hold of device + grip over one period (module docstring)
+        Ad, Bd, _, _, _ = zoh_plant(s.m, s.b, s.T, s.m_h, s.b_h, s.k_h)
+        self._hold = tuple(Ad[0].ravel().tolist()) + tuple(Bd[0].tolist())
+
+    @property
+    def x_device(self):
+        """The device's position ``(x, y)`` (m)."""
+        return (self.xd, self.yd)
+
+    @property
+    def v_device(self):
+        """The device's velocity ``(v_x, v_y)`` (m/s)."""
+        return (self.vx, self.vy)
 
     def state(self):
         """Current sample: dict of device/proxy/hand positions (m), device velocity, held force,
 
         energy.
         """
-        p, vv = self.device.position, self.device.velocity
         return {
             "t": self.t,
-            "x_device": (p.x, p.y),
-            "v_device": (vv.x, vv.y),
+            "x_device": (self.xd, self.yd),
+            "v_device": (self.vx, self.vy),
             "x_proxy": (self.xp, self.yp),
             "x_hand": (self.rx, self.ry),
             "F_device": self.F,
@@ -246,10 +239,10 @@ class Engine:
             "F_hand": grip_force(
                 self.scenario.k_h,
                 self.scenario.b_h,
-                self.rx - p.x,
-                self.ry - p.y,
-                self._hand_v[0] - vv.x,
-                self._hand_v[1] - vv.y,
+                self.rx - self.xd,
+                self.ry - self.yd,
+                self._hand_v[0] - self.vx,
+                self._hand_v[1] - self.vy,
             ),
         }
 
@@ -383,11 +376,9 @@ class Engine:
         ]
         if len(vals) != 16 or not all(math.isfinite(c) for c in vals):
             raise ValueError("set_state takes finite (x, y) pairs")
-        self.device.position = tuple(vals[0:2])
-        self.device.velocity = tuple(vals[6:8])
+        self.xd, self.yd = vals[0:2]
+        self.vx, self.vy = vals[6:8]
         self.xp, self.yp = vals[2:4]
-        self.hand.position = tuple(vals[4:6])
-        self.hand.velocity = (0.0, 0.0)
         self.rx, self.ry = vals[4:6]
         self._hand_v = (0.0, 0.0)
         self.sx, self.sy, self.Ix, self.Iy, self.wx, self.wy = vals[8:14]
@@ -413,27 +404,16 @@ class Engine:
         if self.failed is not None:
             return 0
         s = self.scenario
-        T, N = s.T, s.substeps
-        h = T / N
+        T = s.T
         M, b, m_h = s.mass, s.b, s.m_h
+        iface = self._iface
         imp = s.display == "impedance"
-        k_c = s.k_c if imp else 0.0
-        b_c, m_c, K_p, K_i = s.b_c, s.m_c, s.K_p, s.K_i
-        mc_finite = not math.isinf(m_c)
+        mc_finite = not imp and not math.isinf(s.m_c)
         rigid = s.environment == "rigid"
         F_max, vmax_T = s.F_max, V_MAX * T
         k_h, b_h = s.k_h, s.b_h
-        # the meter: the force stage's kick is h/M per unit force; the grip damper's decay c per
-        # substep
-        kick_E = N * h * h / (2.0 * M)
-        c_grip = -math.expm1(-b_h * h / M) if (b_h > 0.0 and self.grip is not None) else 0.0
-        # chipmunk's functions on the raw pointers (module docstring), looked up once
-        lib = self._lib
-        get_p, get_v = lib.cpBodyGetPosition, lib.cpBodyGetVelocity
-        set_p, set_v, set_g = lib.cpBodySetPosition, lib.cpBodySetVelocity, lib.cpSpaceSetGravity
-        cdev, chand = self._cdevice, self._chand
-        cstep, cspace = self._cstep, self._cspace
-        substeps = range(N)
+        a00, a01, a10, a11, b0, b1 = self._hold  # the exact hold (module docstring)
+        array = np.array
         xp, yp = self.xp, self.yp
         sx, sy, wx, wy, Ix, Iy = self.sx, self.sy, self.wx, self.wy, self.Ix, self.Iy
         Fx, Fy = self.F
@@ -443,43 +423,39 @@ class Engine:
         append = record.append if record is not None else None
         # the grip's force at the sample: recorded, and the admittance display's force sensor
         grip_needed = append is not None or not imp
-        damped = b_h > 0.0
         rigid_move, sweep, penalty = self._rigid, self._sweep, self._penalty
         clear = self._clear
         hypot, isfinite = math.hypot, math.isfinite
         n = len(hx) - 1
         if forces is not None and len(forces) < n:
             raise ValueError(f"forces must hold one (F_x, F_y) per period ({n}), got {len(forces)}")
-        p, vv = get_p(cdev), get_v(cdev)
-        xd, yd, vx, vy = p.x, p.y, vv.x, vv.y
+        xd, yd, vx, vy = self.xd, self.yd, self.vx, self.vy
         ghx = ghy = 0.0
+        zero2 = array((0.0, 0.0))
         done = n
         for k in range(n):
             rx, ry = hx[k], hy[k]
-            if grip_needed:  # grip_force, inline (the same operations in the same order)
-                dx, dy = rx - xd, ry - yd
-                ghx, ghy = k_h * dx, k_h * dy
-                if damped:
-                    L = hypot(dx, dy)
-                    if L > 0.0:
-                        nx, ny = dx / L, dy / L
-                        vr = (hvx - vx) * nx + (hvy - vy) * ny
-                        ghx += b_h * vr * nx
-                        ghy += b_h * vr * ny
+            if grip_needed:  # grip_force: the spring-damper at the sample
+                ghx = k_h * (rx - xd) + b_h * (hvx - vx)
+                ghy = k_h * (ry - yd) + b_h * (hvy - vy)
             if forces is not None:
                 ux, uy = forces[k]
-                vex = vey = 0.0
                 nxp, nyp, contact, sat = xp, yp, False, False
             else:
-                # velocity the proxy would take with no environment
+                # the controller's inputs y = [x, v, F_meas] and state, as 2-vectors
                 if imp:
-                    vfx, vfy = vx + k_c * sx / b_c, vy + k_c * sy / b_c
+                    Fm = zero2
+                    xc = [array((sx, sy))]
                 else:
                     # force sensor: F_h(kT^-) = grip force - m_h a(kT^-), a under the previous held
                     # force
-                    Fmx = ghx - m_h * (ghx - b * vx - Fx) / M
-                    Fmy = ghy - m_h * (ghy - b * vy - Fy) / M
-                    vfx, vfy = wx + Fmx / b_c, wy + Fmy / b_c
+                    Fm = array(
+                        (ghx - m_h * (ghx - b * vx - Fx) / M, ghy - m_h * (ghy - b * vy - Fy) / M)
+                    )
+                    xc = [array((Ix, Iy)), array((wx, wy))] if mc_finite else [array((Ix, Iy))]
+                y = [array((xd, yd)), array((vx, vy)), Fm]
+                # velocity the proxy would take with no environment
+                vfx, vfy = free_velocity(iface, xc, y).tolist()
                 sat = False
                 if rigid:
                     d = T * hypot(vfx, vfy)
@@ -514,23 +490,19 @@ class Engine:
                         sat = True
                     nxp, nyp = xp + T * vex, yp + T * vey
                     clear -= d
-                # the coupling and the actuator command
-                ex, ey = vx - vex, vy - vey
+                # the coupling and the actuator command: twoport.sampled.controllers.step
+                xn, u = coupling_step(iface, xc, y, array((vex, vey)))
+                ux, uy = u.tolist()
                 if imp:
-                    ux, uy = b_c * ex + k_c * sx, b_c * ey + k_c * sy
-                    sx += T * ex
-                    sy += T * ey
+                    sx, sy = xn[0].tolist()
                 else:
+                    Ix, Iy = xn[0].tolist()
                     if mc_finite:
-                        wx += T * b_c * (vex - wx) / m_c
-                        wy += T * b_c * (vey - wy) / m_c
+                        wx, wy = xn[1].tolist()
                         wn = hypot(wx, wy)
                         if wn > V_MAX:
                             wx, wy = wx * V_MAX / wn, wy * V_MAX / wn
                             sat = True
-                    ux, uy = K_p * ex + K_i * Ix, K_p * ey + K_i * Iy
-                    Ix += T * ex
-                    Iy += T * ey
                 un = hypot(ux, uy)
                 if un > F_max:
                     ux, uy = ux * F_max / un, uy * F_max / un
@@ -538,29 +510,18 @@ class Engine:
             Fx, Fy = ux, uy
             if append is not None:
                 append((xd, yd, vx, vy, xp, yp, rx, ry, Fx, Fy, ghx, ghy, E, contact, sat))
-            # hold the force and move the hand over the period
-            set_g(cspace, (-Fx / M, -Fy / M))
-            nvx, nvy = (hx[k + 1] - rx) / T, (hy[k + 1] - ry) / T
-            if nvx != hvx or nvy != hvy:
-                hvx, hvy = nvx, nvy
-                set_p(chand, (rx, ry))
-                set_v(chand, (hvx, hvy))
-            for _ in substeps:
-                cstep(cspace, h)
-            p, vv = get_p(cdev), get_v(cdev)
-            x1, y1, v1x, v1y = p.x, p.y, vv.x, vv.y
-            # the meter (module docstring): S = sum h v_{n+1}, less the grip damper's impulses
-            Sx, Sy = x1 - xd + h * (v1x - vx), y1 - yd + h * (v1y - vy)
-            if c_grip:
-                ax_, ay_ = x1 - hx[k + 1], y1 - hy[k + 1]
-                L = hypot(ax_, ay_)
-                if L > 0.0:
-                    nx, ny = ax_ / L, ay_ / L
-                    sn = Sx * nx + Sy * ny
-                    dn = (sn - c_grip * T * (hvx * nx + hvy * ny)) / (1.0 - c_grip) - sn
-                    Sx += dn * nx
-                    Sy += dn * ny
-            E += Fx * Sx + Fy * Sy + kick_E * (Fx * Fx + Fy * Fy)
+            # hold the force and move the hand over the period: the exact hold, per axis, in the
+            # device's coordinates relative to the hand, driven by F_d + b dr/dt
+            rx1, ry1 = hx[k + 1], hy[k + 1]
+            hvx, hvy = (rx1 - rx) / T, (ry1 - ry) / T
+            ex, ey, evx, evy = xd - rx, yd - ry, vx - hvx, vy - hvy
+            fx, fy = Fx + b * hvx, Fy + b * hvy
+            x1 = a00 * ex + a01 * evx + b0 * fx + rx1
+            y1 = a00 * ey + a01 * evy + b0 * fy + ry1
+            v1x = a10 * ex + a11 * evx + b1 * fx + hvx
+            v1y = a10 * ey + a11 * evy + b1 * fy + hvy
+            # the meter (module docstring): the held force times the device's displacement
+            E += Fx * (x1 - xd) + Fy * (y1 - yd)
             xd, yd, vx, vy = x1, y1, v1x, v1y
             xp, yp = nxp, nyp
             if not isfinite(E + xd + yd + vx + vy + xp + yp + sx + sy + wx + wy + Ix + Iy):
@@ -572,6 +533,7 @@ class Engine:
                 )
                 break
         self._clear = clear
+        self.xd, self.yd, self.vx, self.vy = xd, yd, vx, vy
         self.xp, self.yp = xp, yp
         self.sx, self.sy, self.wx, self.wy, self.Ix, self.Iy = sx, sy, wx, wy, Ix, Iy
         self.F = (Fx, Fy)

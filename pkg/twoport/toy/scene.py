@@ -12,10 +12,9 @@ objects, so the toy and the exact analysis speak of the same grip).
 A :class:`Scenario` holds the device, the coupling of one of the two
 displays, the grip, the virtual environment and the hand's trajectory
 (waypoints); :func:`push_scenario` builds the scripted push into the
-block's face that the tests and the book use.  Parameters that pymunk's
-integrator cannot honour (a grip resonance the substep does not resolve,
-a device damping whose per-second factor underflows) are refused here,
-with the reason, rather than run into NaN.
+block's face that the tests and the book use.  Parameters beyond the toy's
+limits (a grip resonance the substep does not resolve, a device damping
+rate above 700 1/s) are refused here, with the reason.
 """
 
 from __future__ import annotations
@@ -45,6 +44,8 @@ __all__ = [
     "push_scenario",
     "contact_stiffness",
     "exact_environment",
+    "penalty_wall",
+    "wall_is_active",
 ]
 
 #: Radius of the proxy disc (m).
@@ -92,22 +93,13 @@ def bound_coupling(display):
 
 
 def grip_force(k_h, b_h, dx, dy, dvx, dvy):
-    """The grip's force (N) on the device, as pymunk's :class:`~pymunk.DampedSpring` of rest length
-    0 applies it.
+    """The grip's force (N) on the device: the linear, isotropic spring-damper ``k_h d + b_h dv``.
 
     ``(dx, dy)``: hand minus device position (m); ``(dvx, dvy)``: hand minus
-    device velocity (m/s).  The spring ``k_h (dx, dy)``, plus the damper
-    ``b_h`` on the relative velocity along the line hand-device.
+    device velocity (m/s).  The grip of :class:`~twoport.sampled.Human` on
+    each axis, which :class:`~twoport.toy.Engine` integrates exactly.
     """
-    gx, gy = k_h * dx, k_h * dy
-    if b_h > 0.0:
-        L = math.hypot(dx, dy)
-        if L > 0.0:
-            nx, ny = dx / L, dy / L
-            vr = dvx * nx + dvy * ny
-            gx += b_h * vr * nx
-            gy += b_h * vr * ny
-    return gx, gy
+    return k_h * dx + b_h * dvx, k_h * dy + b_h * dvy
 
 
 def hand_step(hand, target, n, T, speed):
@@ -126,18 +118,18 @@ def hand_step(hand, target, n, T, speed):
     f = np.linspace(0.0, 1.0, n + 1)
     return (x0 + f * dx).tolist(), (y0 + f * dy).tolist(), (dx, dy)
 
+
 #: Grips from none to a stiff grip (:class:`twoport.sampled.Human`).  The first four are
 #: :data:`twoport.sampled.GRIPS`; 'stiff, undamped' is the worst grip of
 #: :func:`twoport.sampled.worst_termination` at the bound's stiffest coupling (erratum E13).
 GRIPS = dict(_SIM_GRIPS)
 GRIPS["stiff, undamped"] = Human(0.0, 0.0, _SIM_GRIPS["stiff"].k_h)
-#: Most pymunk substeps per period (10**6 would run for minutes per simulated second).
+#: Most substeps per period (10**6 would run for minutes per simulated second).
 MAX_SUBSTEPS = 1000
 # : Most sample periods in one scenario (a :class:`~twoport.toy.Trace` holds about 20 floats per
 # period).
 MAX_PERIODS = 10**6
-# : pymunk applies the device damping as the per-second factor ``exp(-b/M)``; it underflows beyond
-# this ``b/M`` (1/s).
+# : the toy's largest device damping rate ``b/M`` (1/s).
 _MAX_DAMPING_RATE = 700.0
 # : Largest ``omega_h h`` (grip resonance times substep) accepted: semi-implicit Euler is unstable
 # at 2.
@@ -191,9 +183,11 @@ class Scenario:
         at how the run settles after the hand has stopped; a run with too
         little of that is 'undetermined' (:func:`twoport.toy.judge`).
     substeps : int
-        pymunk steps per period, 1 to :data:`MAX_SUBSTEPS`; the substep
+        Substeps per period, 1 to :data:`MAX_SUBSTEPS`; the substep
         ``h = T/substeps`` must resolve the grip's resonance,
-        ``sqrt(k_h/(m + m_h)) h <= 1``.
+        ``sqrt(k_h/(m + m_h)) h <= 1``.  The engine integrates the device and
+        the grip exactly over the whole period (:class:`~twoport.toy.Engine`),
+        so the dynamics do not depend on it; the limit on the grips is kept.
     F_max : float
         Actuator force limit (N).
     """
@@ -228,8 +222,8 @@ class Scenario:
         s("b", v.nonnegative("b", self.b, "N s/m"))
         if self.b > b_max:
             raise ValueError(
-                f"b must be in [0, {b_max:.6g}] N s/m (700 (m + m_h): pymunk's per-second damping "
-                f"factor exp(-b/(m + m_h)) underflows beyond), got {self.b:.6g}"
+                f"b must be in [0, {b_max:.6g}] N s/m (700 (m + m_h): the toy's largest damping "
+                f"rate b/(m + m_h) is 700 1/s), got {self.b:.6g}"
             )
         s("T", v.positive("T", self.T, "s"))
         s("m_c", v.positive_or_inf("m_c", self.m_c, "kg"))
@@ -284,8 +278,7 @@ class Scenario:
             k_max = _MAX_OMEGA_H**2 * self.mass / h**2
             raise ValueError(
                 f"k_h must be <= (m + m_h)/h^2 = {k_max:.6g} N/m with h = T/substeps = {h:.6g} s "
-                "(pymunk's semi-implicit Euler must resolve the grip's resonance; "
-                "raise substeps), "
+                "(the substep must resolve the grip's resonance; raise substeps), "
                 f"got {self.k_h:.6g}"
             )
         s("F_max", v.positive("F_max", self.F_max, "N"))
@@ -445,26 +438,81 @@ def push_scenario(
     return replace(base, hand=((0.0, x_start, 0.0), (t_end, x_end, 0.0)), duration=duration)
 
 
+def penalty_wall(k_w: float, b_w: float, T: float) -> Environment:
+    """The exact sampled-data loop's counterpart of the toy's penalty wall ``(k_w, b_w)``: the one
+    place it is computed.
+
+    The engine pushes the proxy out with ``k_w q + b_w dq/dt`` and advances
+    the penetration ``q`` by the rectangular rule, like (8); that is the
+    trapezoidal wall :meth:`twoport.sampled.Environment.wall` with
+    ``K_e = k_w`` and ``B_e = b_w - k_w T/2`` (:func:`twoport.sampled.controllers.step`
+    damps the proxy with ``B_e + K_e T/2 = b_w``).  For ``b_w < k_w T/2`` the
+    wall is **active** (``B_e < 0``, :func:`wall_is_active`): it is returned
+    as it is, so that an analysis of it is the analysis of the wall the toy
+    simulates, not of a passive wall put in its place.
+
+    Parameters
+    ----------
+    k_w : float in (0, inf)
+        Wall stiffness (N/m).
+    b_w : float in [0, inf)
+        Wall damping (N s/m).
+    T : float in (0, inf)
+        Sample period (s).
+
+    Returns
+    -------
+    Environment
+        ``kind='wall'``, ``K_e = k_w``, ``B_e = b_w - k_w T/2`` (negative for an active wall).
+
+    Raises
+    ------
+    ValueError
+        A value outside its range (naming it).
+
+    Examples
+    --------
+    >>> penalty_wall(2e4, 20.0, 1e-3).B_e
+    10.0
+    >>> penalty_wall(76.3e3, 20.0, 1e-3).B_e < 0
+    True
+    """
+    k_w = v.positive("k_w", k_w, "N/m")
+    b_w = v.nonnegative("b_w", b_w, "N s/m")
+    T = v.positive("T", T, "s")
+    B_e = b_w - 0.5 * k_w * T
+    env = Environment.wall(k_w, max(B_e, 0.0))
+    if B_e < 0.0:  # the active wall: Environment's constructor admits passive walls only
+        object.__setattr__(env, "B_e", B_e)
+    return env
+
+
+def wall_is_active(s: Scenario) -> bool:
+    """Whether the scenario's wall is active: a penalty wall with ``b_w < k_w T/2``
+    (:func:`penalty_wall`).
+
+    Examples
+    --------
+    >>> wall_is_active(Scenario(environment="penalty", k_w=76.3e3, b_w=20.0))
+    True
+    """
+    if not isinstance(s, Scenario):
+        raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
+    return s.environment == "penalty" and penalty_wall(s.k_w, s.b_w, s.T).B_e < 0.0
+
+
 def exact_environment(s: Scenario) -> Environment:
-    """The exact sampled-data loop's environment for the toy's wall in steady contact.
+    """The exact sampled-data loop's environment for the toy's wall in steady contact: the wall
+    that is simulated.
 
     ``'rigid'``: :meth:`twoport.sampled.Environment.rigid`.  ``'penalty'``:
-    the toy's penalty wall ``(k_w, b_w)`` integrates its penetration by the
-    rectangular rule, which is the trapezoidal wall
-    :meth:`twoport.sampled.Environment.wall` with ``K_e = k_w`` and
-    ``B_e = b_w - k_w T/2``; that wall is passive only for ``b_w >= k_w T/2``,
-    so a wall below it is refused (ValueError naming ``b_w``).
+    :func:`penalty_wall` (an active wall for ``b_w < k_w T/2``, as simulated).
     """
     if not isinstance(s, Scenario):
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
     if s.environment == "rigid":
         return Environment.rigid()
-    if s.b_w < s.k_w * s.T / 2 * (1 - 1e-12):
-        raise ValueError(
-            f"b_w must be >= k_w T/2 = {s.k_w * s.T / 2:.6g} N s/m (a passive wall) "
-            f"for the exact analysis, got {s.b_w:.6g}"
-        )
-    return Environment.wall(s.k_w, max(0.0, s.b_w - s.k_w * s.T / 2))
+    return penalty_wall(s.k_w, s.b_w, s.T)
 
 
 def contact_stiffness(s: Scenario) -> float:

@@ -169,9 +169,8 @@ def contact_run(
     The impedance display only.  The proxy sits on the face (rigid) or
     ``push_force/k_w`` inside it (penalty), the device ``push_force/k_c``
     beyond the proxy with the coupling's stretch ``s`` holding that force,
-    and the hand where the grip balances it as pymunk's step does (the
-    spring's pull times ``exp(-b h/M)``, see ``tests/test_toy_engine.py``);
-    the hand holds still.  The device then gets the velocity ``kick``
+    and the hand where the grip's pull ``k_h (r - x)`` balances it; the
+    hand holds still.  The device then gets the velocity ``kick``
     along x.  While the contact is not lost, this is the linear loop that
     :func:`twoport.sampled.closed_loop_poles` analyses exactly
     (:func:`twoport.toy.line.contact_poles`).  The trace's scenario is
@@ -197,7 +196,7 @@ def contact_run(
     )  # Engine starts in free space
     xp = x_touch - 1e-7 if s.environment == "rigid" else x_touch + F0 / s.k_w
     xd = xp + F0 / s.k_c
-    xh = xd + F0 / (s.k_h * math.exp(-s.b * s.T / s.substeps / s.mass))
+    xh = xd + F0 / s.k_h
     eng = Engine(s)
     eng.set_state(
         (xd, 0.0), (xp, 0.0), (xh, 0.0), v_device=(kick, 0.0), s=(F0 / s.k_c, 0.0), F=(F0, 0.0)

@@ -28,7 +28,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..sampled.timeseries import growth_rate
-from .scene import Scenario, exact_environment
+from .scene import Scenario, exact_environment, wall_is_active
 
 __all__ = ["VERDICTS", "SETTLE_SPEED", "judge", "LibraryVerdict", "library_verdict"]
 
@@ -133,6 +133,9 @@ class LibraryVerdict:
     ``free_radius`` includes.  ``exact_rate = log(max radius)/T`` (1/s).
     ``worst``: :func:`twoport.sampled.worst_termination` over the default
     family of passive terminations (``None`` unless asked for).
+    ``active_wall``: the penalty wall has ``b_w < k_w T/2``
+    (:func:`twoport.toy.wall_is_active`); the exact verdict is then for that
+    active wall, as the engine simulates it.
     """
 
     bound: bool
@@ -142,6 +145,7 @@ class LibraryVerdict:
     free_radius: float
     exact_rate: float
     worst: object = field(default=None)
+    active_wall: bool = False
 
 
 def library_verdict(s: Scenario, worst: bool = False) -> LibraryVerdict:
@@ -149,8 +153,9 @@ def library_verdict(s: Scenario, worst: bool = False) -> LibraryVerdict:
     environment of ``s``.
 
     The toy's penalty wall ``(k_w, b_w)`` is the trapezoidal wall of
-    :mod:`twoport.sampled` with ``K_e = k_w``, ``B_e = b_w - k_w T/2``; it
-    must be passive (``b_w >= k_w T/2``).  ``worst=True`` adds the worst
+    :mod:`twoport.sampled` with ``K_e = k_w``, ``B_e = b_w - k_w T/2``
+    (:func:`twoport.toy.penalty_wall`), analysed as simulated: for
+    ``b_w < k_w T/2`` an active wall (``active_wall``).  ``worst=True`` adds the worst
     termination of the default family (a search, about 0.1-1 s).
     """
     from .. import sampled as sim
@@ -174,5 +179,12 @@ def library_verdict(s: Scenario, worst: bool = False) -> LibraryVerdict:
     rate = math.log(r) / s.T if r > 0 else -math.inf
     wc = sim.worst_termination(iface) if worst else None
     return LibraryVerdict(
-        bool(chk.unconditionally_stable), chk.reason, bool(r < 1.0), r_contact, r_free, rate, wc
+        bool(chk.unconditionally_stable),
+        chk.reason,
+        bool(r < 1.0),
+        r_contact,
+        r_free,
+        rate,
+        wc,
+        wall_is_active(s),
     )

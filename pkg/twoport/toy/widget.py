@@ -176,8 +176,8 @@ class ToySession:
     def _update_verdict(self):
         s = self.scenario
         try:
-            # a penalty wall with b_w < k_w T/2 is not passive; the analysis takes the passive one
-            self.verdict = library_verdict(replace(s, b_w=max(s.b_w, s.k_w * s.T / 2)))
+            # the wall that is simulated (an active one for b_w < k_w T/2)
+            self.verdict = library_verdict(s)
         except ValueError as exc:  # pragma: no cover - a parameter the analysis does not take
             self.verdict = str(exc)
 
@@ -376,6 +376,7 @@ class ToySession:
                 "bound": lv.bound,
                 "exact": lv.exact,
                 "radius": max(lv.contact_radius, lv.free_radius),
+                "active_wall": lv.active_wall,
             }
         verdict, reason = self.run_verdict()
         out = {

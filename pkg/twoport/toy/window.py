@@ -48,7 +48,16 @@ from .coupling_map import MapWorker
 from .engine import Engine
 from .line import expected_contact_stiffness
 from .recording import save_recording
-from .scene import GRIPS, PROXY_RADIUS, WALLS, Scenario, bound_coupling, clamp_to_room, hand_step
+from .scene import (
+    GRIPS,
+    PROXY_RADIUS,
+    WALLS,
+    Scenario,
+    bound_coupling,
+    clamp_to_room,
+    hand_step,
+    wall_is_active,
+)
 from .sound import Sound
 from .verdict import library_verdict
 
@@ -141,8 +150,8 @@ class _Toy:
 
     def _update_verdict(self):
         s = self.scenario
-        # what the library analyses: the penalty wall made passive (b_w >= k_w T/2)
-        self.analysed = replace(s, b_w=max(s.b_w, s.k_w * s.T / 2))
+        # what the library analyses: the wall that is simulated (an active one for b_w < k_w T/2)
+        self.analysed = s
         try:
             self.verdict = library_verdict(self.analysed)
         except ValueError as exc:  # pragma: no cover - a parameter the analysis does not take
@@ -351,6 +360,14 @@ def _draw(screen, font, toy, pygame, fps_now, background):
 
 
 def _readout(screen, font, toy, st, fps_now):
+    for i, line in enumerate(readout_lines(toy, st, fps_now)):
+        if line:
+            P.draw_text(screen, font, line, (10, 4 + 18 * i))
+
+
+def readout_lines(toy, st, fps_now=None):
+    """The readout's lines (the coupling and walls, the grip, the library's verdicts, the meter,
+    the status) for the window state ``toy`` and the engine's sample ``st``."""
     s = toy.scenario
     if s.display == "impedance":
         coupling = f"impedance display (8): k_c = {s.k_c:.4g} N/m, b_c = {s.b_c:.4g} N s/m"
@@ -366,6 +383,7 @@ def _readout(screen, font, toy, st, fps_now):
         "rigid walls"
         if s.environment == "rigid"
         else f"penalty walls k_w = {s.k_w:.3g} N/m, b_w = {s.b_w:.3g} N s/m"
+        + (" (active wall: b_w < k_w T/2)" if wall_is_active(s) else "")
     )
     grip = (
         f"grip '{toy.grip}': m_h = {s.m_h:g} kg, b_h = {s.b_h:g} N s/m, k_h = {s.k_h:g} N/m"
@@ -377,7 +395,8 @@ def _readout(screen, font, toy, st, fps_now):
     else:
         lib = (
             f"bound {bound}: {'unconditionally stable' if lv.bound else 'NOT uncond. stable'}"
-            f" | exact loop, this grip and walls: {'stable' if lv.exact else 'UNSTABLE'} "
+            f" | exact loop, this grip and {'the active wall' if lv.active_wall else 'walls'}: "
+            f"{'stable' if lv.exact else 'UNSTABLE'} "
             f"(|z| = {max(lv.contact_radius, lv.free_radius):.5f})"
         )
     E = st["energy"]
@@ -386,10 +405,7 @@ def _readout(screen, font, toy, st, fps_now):
         f"{math.hypot(*st['F_device']):5.2f} N{' SATURATED' if st['saturated'] else ''} | "
         f"t = {st['t']:6.2f} s" + (f" | {fps_now:4.0f} fps" if fps_now is not None else "")
     )
-    lines = (coupling + " | " + walls, grip, lib, meter, toy.status)
-    for i, line in enumerate(lines):
-        if line:
-            P.draw_text(screen, font, line, (10, 4 + 18 * i))
+    return (coupling + " | " + walls, grip, lib, meter, toy.status)
 
 
 def _action(ev, pygame):
@@ -461,7 +477,7 @@ def run_window(
         ``frames``, ``seconds`` (wall-clock), ``fps`` (frames per wall-clock second),
         ``sim_time`` (s simulated), ``scenario`` (the final parameters), ``state`` (the engine's
         last sample), ``panels`` (which are on), ``status`` (the last message: a refused
-        parameter, the sound).
+        parameter, the sound), ``readout`` (the readout's lines at the end).
     """
     os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
     try:
@@ -561,6 +577,7 @@ def run_window(
             "state": st,
             "panels": dict(toy.panels),
             "status": toy.status,
+            "readout": readout_lines(toy, st),
         }
     finally:
         if toy.sound.ok:

@@ -216,7 +216,7 @@ function render({ model, el }) {
       lib.error ? [lib.error, C.coupling] :
         [`bound ${bound}: ${lib.bound ? "uncond. stable" : "NOT uncond. stable"}`, C.ink],
       lib.error ? ["", C.ink] :
-        [`exact loop: ${lib.exact ? "stable" : "UNSTABLE"} (|z| = ${fmt(lib.radius, 6)})`,
+        [`exact loop${lib.active_wall ? ", active wall" : ""}: ${lib.exact ? "stable" : "UNSTABLE"} (|z| = ${fmt(lib.radius, 6)})`,
           lib.exact ? C.ink : C.coupling],
     ];
     ctx.font = "12px sans-serif";
