@@ -76,6 +76,7 @@ ORDER = [
     "toy.plots",
     "toy.pop_through",
     "toy.coupling_map",
+    "toy.session",
     "toy.recording",
     "toy.panels",
     "toy.sound",

@@ -223,6 +223,22 @@ def test_switching_to_the_admittance_display_takes_the_windows_default_coupling(
         ({"type": "frame", "pointer": [1, "nan"], "dt": 0.01}, r"^pointer must be finite pixels"),
         ({"type": "jump"}, r"^message type must be one of 'frame', "),
         (["frame"], r"^a message must be a JSON object, got list$"),
+        # issue 25: numbers beyond a double, lists where a name belongs, strings where a number
+        # belongs are named errors (they raised OverflowError and TypeError, or were accepted)
+        ({"type": "frame", "pointer": [1, 2], "dt": 10**400}, r"^dt must be a number within a "),
+        ({"type": "frame", "pointer": [10**400, 2], "dt": 0.01}, r"^pointer must be finite "),
+        ({"type": "frame", "pointer": "12", "dt": 0.01}, r"^pointer must be \[px, py\] or null"),
+        ({"type": "frame", "pointer": [1, 2, 3], "dt": 0.01}, r"^pointer must be \[px, py\] or "),
+        ({"type": "set", "name": "k_c", "value": 10**400}, r"^k_c must be a number within a "),
+        ({"type": "set", "name": "k_c", "value": "1_0"}, r"^k_c must be a number, got '1_0'$"),
+        ({"type": "set", "name": "k_c", "value": "\u0661\u0660"}, r"^k_c must be a number, got "),
+        ({"type": "set", "name": "k_c", "value": [1.0]}, r"^k_c must be a number, got \[1.0\]$"),
+        ({"type": "set", "name": "grip", "value": ["firm"]}, r"^grip must be one of \('none', "),
+        ({"type": "set", "name": "display", "value": ["x"]}, r"^display must be "),
+        ({"type": "set", "name": "environment", "value": {}}, r"^environment must be "),
+        ({"type": "set", "name": ["k_c"], "value": 1}, r"^name must be one of \('k_c', "),
+        ({"type": "coupling", "which": ["bound"]}, r"^which must be 'bound' or 'default'"),
+        ({"type": ["frame"]}, r"^message type must be one of 'frame', "),
     ],
 )
 def test_a_refused_message_names_the_parameter_and_changes_nothing(msg, error):
@@ -234,6 +250,29 @@ def test_a_refused_message_names_the_parameter_and_changes_nothing(msg, error):
     assert "Traceback" not in reply["error"]
     assert s.scenario is scenario and s.engine.state() == state and s.target == target
     assert s.handle({"type": "hello"})["error"] is None  # the next reply is clean again
+
+
+def test_changing_T_mid_run_keeps_the_elapsed_time():
+    """Issue 25: 3 s into a run, T = 1 ms -> 1.2 ms: the elapsed time stays 3 s (it became 3.0 x
+    1/1.2 = 2.5 s, or 0.833 s by another path) and then grows by the new periods."""
+    s = toy.ToySession()
+    for _ in range(12):
+        s.handle({"type": "frame", "pointer": [260, 200], "dt": 0.25})
+    assert s.engine.t == pytest.approx(3.0, abs=1e-9)
+    reply = s.handle({"type": "set", "name": "T", "value": 1.2e-3})
+    assert reply["error"] is None and s.scenario.T == 1.2e-3
+    assert reply["t"] == pytest.approx(3.0, abs=1e-9)
+    s.handle({"type": "frame", "pointer": [260, 200], "dt": 0.12})  # 100 periods of 1.2 ms
+    assert s.engine.t == pytest.approx(3.12, abs=1e-9)
+    assert s.scenario.duration == s.scenario.T  # the session's one rule for the run's length
+
+
+def test_the_session_is_the_windows():
+    """One interactive session: the notebook toy and the window are the same class underneath."""
+    from twoport.toy.session import Session
+
+    assert issubclass(toy.ToySession, Session)
+    assert "frame" in vars(toy.ToySession) and "advance" not in vars(toy.ToySession)
 
 
 def test_the_admittance_display_has_no_k_c_to_set():

@@ -330,6 +330,38 @@ def test_the_issues_active_wall_reads_active_with_the_simulated_walls_verdict():
     assert r > 1 and "UNSTABLE" in lib and f"|z| = {r:.5f}" in lib
 
 
+def test_the_window_and_the_notebook_toy_run_one_session():
+    """Issue 24: one interactive session behind both front ends.  The same input (a target, the
+    same frames of 1/60 s, a change of k_c, T and the grip, a reset) gives the same engine state,
+    verdict and run length in the window's state and in the notebook toy's session."""
+    from twoport.toy.session import Session
+
+    assert issubclass(tw._Toy, Session)
+    s0 = ts.Scenario(hand=((0.0, -0.02, 0.0),), duration=0.5)
+    win = tw._Toy(s0, pygame, map_wait=True)
+    nb = ts.ToySession(s0)
+    target = (0.03, 0.0)
+    win.target = nb.target = target
+    for step in range(90):
+        win.frame(60)
+        nb.frame(None, 1 / 60)
+        if step == 30:
+            assert win.set(k_c=1.3 * win.scenario.k_c)
+            nb.set_control("k_c", 1.3 * nb.scenario.k_c)
+        if step == 50:
+            assert win.set(T=1.25e-3)
+            nb.set_control("T", 1.25e-3)
+        if step == 60:
+            win.key("g")
+            nb.set_control("grip", "stiff")
+    assert win.scenario == nb.scenario and win.grip == nb.grip == "stiff"
+    assert win.engine.state() == nb.engine.state()
+    assert win.verdict == nb.verdict and win.run_verdict() == nb.run_verdict()
+    win.reset()
+    nb.reset()
+    assert win.engine.state() == nb.engine.state()
+
+
 def test_a_refused_parameter_keeps_the_scenario():
     """T up with the stiff grip: the substep no longer resolves the grip; the window says so."""
     g = ts.GRIPS["stiff"]

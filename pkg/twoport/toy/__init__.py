@@ -42,6 +42,10 @@ One folder, one step per file (each imports only from those before it):
 ``coupling_map``
     the window's map of couplings: the true loop's stable region for the
     grip and wall, the bound's region, Colgate and Schenkel's limit;
+``session``
+    :class:`~twoport.toy.session.Session`, the one interactive session
+    behind the window and the notebook toy (verdicts, parameters, the hand's
+    step, reset, the run's length when ``T`` changes);
 ``recording``
     a window session as a JSON file (scenario, frame rate, actions per frame);
 ``panels``, ``sound``

@@ -166,6 +166,7 @@ class Engine:
         self._hits_data = ffi.new_handle(self._hits)
         self.t = 0.0
         self.k = 0
+        self._t_base, self._k_base = 0.0, 0  # t = t_base + (k - k_base) T since T last changed
         self.xd, self.yd, self.vx, self.vy = x0, y0, 0.0, 0.0  # the device
         self.xp, self.yp = x0, y0
         self.rx, self.ry = x0, y0
@@ -190,7 +191,9 @@ class Engine:
         """Use the parameters of ``scenario`` from now on (its hand waypoints are not used here).
 
         The controller state is reset when the display or the environment type
-        changes (or ``reset_controller=True``); the device keeps moving.
+        changes (or ``reset_controller=True``); the device keeps moving, and
+        the elapsed time ``t`` goes on from where it was (a new ``T`` counts
+        the periods from now on).
         """
         if not isinstance(scenario, Scenario):
             raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
@@ -202,6 +205,8 @@ class Engine:
         if reset_controller:
             self._reset_controller()
         s = scenario
+        if old is not None and old.T != s.T:  # elapsed time is kept, not rescaled by the new T
+            self._t_base, self._k_base = self.t, self.k
         self.scenario = s
         if s.display == "impedance":
             self._iface = ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c)
@@ -528,7 +533,7 @@ class Engine:
                 done = k + 1
                 self.failed = (
                     f"the state stopped being finite in the period starting at "
-                    f"t = {(self.k + k) * T:.6g} s "
+                    f"t = {self._t_base + (self.k + k - self._k_base) * T:.6g} s "
                     f"(overflow or NaN); the run stopped"
                 )
                 break
@@ -542,5 +547,5 @@ class Engine:
         self.contact, self.saturated = contact, sat
         self.rx, self.ry = hx[done], hy[done]
         self.k += done
-        self.t = self.k * T
+        self.t = self._t_base + (self.k - self._k_base) * T
         return done

@@ -7,8 +7,9 @@ notebook as an `anywidget <https://anywidget.dev>`_ widget.  The split is
 the window's: Python owns every number, the browser only draws and
 listens.
 
-* :class:`ToySession` (plain Python, no widget library) holds the
-  :class:`~twoport.toy.Engine`, the one pymunk loop, and answers messages:
+* :class:`ToySession` (plain Python, no widget library) is the toy's one
+  interactive session (:class:`twoport.toy.session.Session`, the window's
+  too) and answers messages:
   each message in gives one state dict out.  The tests drive it, and the
   widget's handler, with synthetic messages (no browser).
 * The front end (``data/widget.js``, an ES module shipped in the package:
@@ -34,7 +35,7 @@ Messages from the browser (``model.send``), one reply each (``send``)
         validated by :class:`~twoport.toy.Scenario`.  The motion goes on.
     ``{"type": "coupling", "which": "bound" | "default"}``
         the bound's coupling ((12) or (21)) or the window's default
-        (:func:`twoport.toy.window.default_coupling`).
+        (:func:`twoport.toy.session.default_coupling`).
     ``{"type": "reset"}``, ``{"type": "hello"}``
         a new engine at the hand's position; the state without advancing.
 
@@ -57,24 +58,19 @@ anywidget nor ipywidgets, so ``import twoport.toy`` does not.
 from __future__ import annotations
 
 import math
-import types
-from collections import deque
-from dataclasses import replace
+import re
 from importlib import resources
 
 import numpy as np
 
 from .._optional import require
-from .engine import Engine
-from .scene import GRIPS, PROXY_RADIUS, WALLS, Scenario, bound_coupling, clamp_to_room, hand_step
-from .verdict import judge, library_verdict
+from .scene import GRIPS, PROXY_RADIUS, WALLS, Scenario, clamp_to_room
+from .session import MAX_FRAME_PERIODS, Session
 
 __all__ = ["CONTROLS", "MAX_FRAME_PERIODS", "to_metres", "ToySession", "notebook_toy"]
 
 #: The numeric controls of a ``{"type": "set"}`` message (the Scenario's fields).
 CONTROLS = ("k_c", "b_c", "m_c", "K_p", "K_i", "k_w", "b_w", "T", "F_max")
-#: Most sample periods one frame message advances.
-MAX_FRAME_PERIODS = 2000
 
 # The front end's geometry (pixels), sent to it once as the ``view`` trait: the scene is the box
 # (0.24 m x 0.16 m, walls included) at 2500 px/m, the inset 40 times closer.
@@ -84,7 +80,6 @@ _INSET_SCALE = 100000.0  # px/m of the contact inset (2 mm across its 200 px)
 _ARROW_PX_PER_N = 6.0  # the force arrow
 _STRIP_FRAMES = 240  # frames the strip chart keeps (4 s at 60 fps)
 _MAX_DT = 0.25  # s: the longest frame a message may ask for
-_JUDGE_SPAN = 1.0  # s of the run the live verdict looks at
 _TRAIL_POINTS = 64  # device positions per frame sent for the trail (every k-th period)
 _SET_NAMES = CONTROLS + ("grip", "display", "environment")
 
@@ -115,17 +110,44 @@ def _plain(x):
     return x
 
 
-def _number(name, value):
-    """A control's value as a float: a number, or its text as typed (``"inf"``)."""
+def _short(value, n=60):
+    """``repr(value)``, cut to ``n`` characters (a message may carry anything)."""
+    r = repr(value)
+    return r if len(r) <= n else r[: n - 3] + "..."
+
+
+#: A number as typed: decimal digits (ASCII only), an optional point and exponent, or inf.
+_NUMBER_TEXT = re.compile(
+    r"[+-]?(?:(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?|inf|infinity|nan)"
+)
+
+
+def _number(name, value, finite=False):
+    """A control's value as a float: a number within a double's range, or its text as typed
+    (ASCII decimal digits, ``"inf"``), as the command line takes it.
+
+    Raises ValueError naming ``name`` for anything else: a bool, a list, a string that is not a
+    number (``"1_0"``, other scripts' digits), an integer beyond a double (``10**400``), and
+    (``finite``) an infinity or NaN; a NaN otherwise goes on to the Scenario's range check.
+    """
     if isinstance(value, bool) or not isinstance(value, (int, float, str)):
-        raise ValueError(f"{name} must be a number, got {value!r}")
+        raise ValueError(f"{name} must be a number, got {_short(value)}")
+    if isinstance(value, str):
+        if len(value) > 100 or not _NUMBER_TEXT.fullmatch(value.strip().lower()):
+            raise ValueError(f"{name} must be a number, got {_short(value)}")
+        value = value.strip()
     try:
-        return float(value)
-    except ValueError:
-        raise ValueError(f"{name} must be a number, got {value!r}") from None
+        x = float(value)
+    except (OverflowError, ValueError):
+        raise ValueError(
+            f"{name} must be a number within a double's range (|x| < 1.8e308), got {_short(value)}"
+        ) from None
+    if finite and not math.isfinite(x):
+        raise ValueError(f"{name} must be a finite number, got {_short(value)}")
+    return x
 
 
-class ToySession:
+class ToySession(Session):
     """The Python side of the notebook toy: the engine and the controls, driven by messages.
 
     :meth:`handle` takes one message (the protocol is in the docstring of
@@ -146,45 +168,11 @@ class ToySession:
     def __init__(self, scenario: Scenario | None = None, hand_speed: float = 0.5):
         if scenario is None:
             scenario = Scenario(hand=((0.0, -0.02, 0.0),), duration=0.5)
-        if not isinstance(scenario, Scenario):
-            raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
-        if not (
-            isinstance(hand_speed, (int, float))
-            and not isinstance(hand_speed, bool)
-            and 0 < hand_speed < math.inf
-        ):
-            raise ValueError(f"hand_speed must be in (0, inf) m/s, got {hand_speed!r}")
-        # the session runs as long as frames come: one waypoint, and a duration of one period
-        # (a valid Scenario for every T; judge and the library's verdict do not read it)
-        scenario = replace(scenario, hand=(scenario.hand[0],), duration=scenario.T)
-        self.base = scenario
-        self.scenario = scenario
-        self.hand_speed = float(hand_speed)
-        self.grip = next((n for n, g in GRIPS.items() if g == scenario.grip), "custom")
-        self._start(scenario)
-        self._update_verdict()
+        super().__init__(scenario, hand_speed)
 
-    # -- state ------------------------------------------------------------------------------
     def _start(self, s):
-        self.engine = Engine(s)
-        self.hand = self.target = s.hand[0][1:]
-        self.carry = 0.0
-        self.t_still = 0.0  # engine time since which the hand has not moved
-        self._recent = deque()  # the last _JUDGE_SPAN s of (t, v_x, v_y, contact, saturated)
+        super()._start(s)
         self._frame = None  # the last frame's strip envelopes and trail
-
-    def _update_verdict(self):
-        s = self.scenario
-        try:
-            # the wall that is simulated (an active one for b_w < k_w T/2)
-            self.verdict = library_verdict(s)
-        except ValueError as exc:  # pragma: no cover - a parameter the analysis does not take
-            self.verdict = str(exc)
-
-    def _penetration(self, xd, yd):
-        """How far (m) the device's disc (the proxy's radius, at the device) is inside a wall."""
-        d = self.engine.nearest_wall(xd, yd, 2 * PROXY_RADIUS)  # the window's query, in C
-        return max(PROXY_RADIUS - d, 0.0) if d is not None else 0.0
 
     # -- messages -----------------------------------------------------------------------------
     def handle(self, content) -> dict:
@@ -195,18 +183,26 @@ class ToySession:
             if not isinstance(content, dict):
                 raise ValueError(f"a message must be a JSON object, got {type(content).__name__}")
             kind = content.get("type")
+            if not isinstance(kind, str):
+                raise ValueError(
+                    f"message type must be one of 'frame', 'set', 'coupling', 'reset', 'hello', "
+                    f"got {_short(kind)}"
+                )
             if kind == "frame":
                 self.frame(content.get("pointer"), content.get("dt", 1 / 60))
             elif kind == "set":
                 self.set_control(content.get("name"), content.get("value"))
             elif kind == "coupling":
-                self.coupling(content.get("which"))
+                which = content.get("which")
+                if not isinstance(which, str) or which not in ("bound", "default"):
+                    raise ValueError(f"which must be 'bound' or 'default', got {_short(which)}")
+                self.coupling(which)
             elif kind == "reset":
                 self.reset()
             elif kind != "hello":
                 raise ValueError(
                     f"message type must be one of 'frame', 'set', 'coupling', 'reset', 'hello', "
-                    f"got {kind!r}"
+                    f"got {_short(kind)}"
                 )
         except ValueError as exc:
             error = str(exc)
@@ -218,40 +214,21 @@ class ToySession:
         if not 0.0 <= dt <= _MAX_DT:
             raise ValueError(f"dt must be in [0, {_MAX_DT}] s, got {dt!r}")
         if pointer is not None:
+            if not isinstance(pointer, (list, tuple)) or len(pointer) != 2:
+                raise ValueError(f"pointer must be [px, py] or null, got {pointer!r}")
             try:
-                px, py = (float(c) for c in pointer)
-            except (TypeError, ValueError):
-                raise ValueError(f"pointer must be [px, py] or null, got {pointer!r}") from None
-            if not (math.isfinite(px) and math.isfinite(py)):
-                raise ValueError(f"pointer must be finite pixels, got {pointer!r}")
+                px, py = (_number("pointer", c, finite=True) for c in pointer)
+            except ValueError:
+                raise ValueError(f"pointer must be finite pixels, got {_short(pointer)}") from None
             if 0 <= px <= _SCENE[0] and 0 <= py <= _SCENE[1]:
                 self.target = clamp_to_room(*to_metres(px, py))
-        T = self.scenario.T
-        self.carry += dt / T
-        n = int(self.carry + 1e-9)
-        self.carry -= n
-        if n > MAX_FRAME_PERIODS:
-            n, self.carry = MAX_FRAME_PERIODS, 0.0
         self._frame = None
-        if n == 0 or self.engine.failed is not None:
+        out = self.advance(dt)
+        if out is None:
             return
-        x0, y0 = self.hand
-        xs, ys, (dx, dy) = hand_step(self.hand, self.target, n, T, self.hand_speed)
-        rec = []
-        t0 = self.engine.t
-        done = self.engine.advance(xs, ys, record=rec)
-        self.hand = (x0 + dx * done / n, y0 + dy * done / n) if done < n else (x0 + dx, y0 + dy)
-        if dx != 0.0 or dy != 0.0:
-            self.t_still = self.engine.t
-        if not rec:
-            return
-        a = np.array(rec, dtype=float)
-        pen = np.array([self._penetration(xd, yd) for xd, yd in a[:, 0:2]])
+        _, a = out
+        pen = np.array([self.penetration(xd, yd) for xd, yd in a[:, 0:2]])
         F = np.hypot(a[:, 8], a[:, 9])
-        t = t0 + T * np.arange(len(a))
-        self._recent.append((t, a[:, 2:4], a[:, 13] > 0, a[:, 14] > 0))
-        while self._recent and self._recent[0][0][-1] < self.engine.t - _JUDGE_SPAN:
-            self._recent.popleft()
         step = max(1, -(-len(a) // _TRAIL_POINTS))
         self._frame = {
             "periods": len(a),
@@ -265,30 +242,14 @@ class ToySession:
         """Set the control ``name`` (:data:`CONTROLS`, ``'grip'``, ``'display'``,
         ``'environment'``) to ``value``; a refused value raises ValueError and changes nothing."""
         s = self.scenario
-        if name not in _SET_NAMES:
-            raise ValueError(f"name must be one of {_SET_NAMES}, got {name!r}")
+        if not isinstance(name, str) or name not in _SET_NAMES:
+            raise ValueError(f"name must be one of {_SET_NAMES}, got {_short(name)}")
         if name == "grip":
-            if value not in GRIPS:
-                raise ValueError(f"grip must be one of {tuple(GRIPS)}, got {value!r}")
-            g = GRIPS[value]
-            self._apply(m_h=g.m_h, b_h=g.b_h, k_h=g.k_h)
-            self.grip = value
+            self.set_grip(value)
         elif name == "display":
-            if value not in ("impedance", "admittance"):
-                raise ValueError(f"display must be 'impedance' or 'admittance', got {value!r}")
-            if value != s.display:
-                if value == "impedance":
-                    self._apply(display=value, k_c=None, b_c=None)
-                else:
-                    from .window import default_coupling
-
-                    self._apply(
-                        display=value, **default_coupling(replace(s, display=value, b_c=1.0))
-                    )
+            self.set_display(value)
         elif name == "environment":
-            if value not in ("rigid", "penalty"):
-                raise ValueError(f"environment must be 'rigid' or 'penalty', got {value!r}")
-            self._apply(environment=value)
+            self.set_environment(value)
         else:
             x = _number(name, value)
             if name == "k_c" and s.display != "impedance":
@@ -301,54 +262,9 @@ class ToySession:
                     "m_c is the admittance display's coupling mass (17); "
                     "the impedance display has none"
                 )
-            self._apply(**({name: x, "duration": x} if name == "T" else {name: x}))
-
-    def coupling(self, which):
-        """The bound's coupling (``'bound'``) or the window's default (``'default'``)."""
-        s = self.scenario
-        if which == "bound":
-            self._apply(**bound_coupling(s.display))
-        elif which == "default":
-            from .window import default_coupling
-
-            self._apply(**default_coupling(s))
-        else:
-            raise ValueError(f"which must be 'bound' or 'default', got {which!r}")
-
-    def _apply(self, **kw):
-        try:
-            s = replace(self.scenario, **kw)
-        except ValueError as exc:
-            raise ValueError(f"refused: {exc}") from None
-        self.scenario = s
-        self.engine.configure(s)
-        self._update_verdict()
-
-    def reset(self):
-        """A new engine with the current parameters, at rest at the hand (or where it started)."""
-        x, y = self.hand
-        try:
-            start = replace(self.scenario, hand=((0.0, x, y),))
-        except ValueError:  # the hand is over a wall: start again where the session started
-            start = replace(self.scenario, hand=self.base.hand)
-        self._start(start)
+            self.apply(**{name: x})
 
     # -- what goes back -----------------------------------------------------------------------
-    def run_verdict(self):
-        """What the run does: :func:`~twoport.toy.judge` on the last second since the hand held
-        still, ``(verdict, reason)``."""
-        failed = self.engine.failed
-        if failed is not None or not self._recent:
-            return judge(self.scenario, [], np.zeros((0, 2)), [], [], failed)[::2]
-        t = np.concatenate([r[0] for r in self._recent])
-        vel = np.concatenate([r[1] for r in self._recent])
-        contact = np.concatenate([r[2] for r in self._recent])
-        sat = np.concatenate([r[3] for r in self._recent])
-        # judge reads only the time from which the hand holds still (Scenario.t_hold)
-        held = types.SimpleNamespace(t_hold=self.t_still)
-        verdict, _, reason = judge(held, t, vel, contact, sat)
-        return verdict, reason
-
     def params(self) -> dict:
         """The current parameters (the controls' values)."""
         s = self.scenario
@@ -383,7 +299,7 @@ class ToySession:
             "type": "state",
             **st,  # every field of Engine.state()
             "target": self.target,
-            "penetration": self._penetration(xd, yd),
+            "penetration": self.penetration(xd, yd),
             "force": math.hypot(*st["F_device"]),
             "failed": self.engine.failed,
             "wall": (

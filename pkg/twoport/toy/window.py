@@ -1,10 +1,11 @@
 """The desktop toy: ``python -m twoport.toy`` opens a pygame window; the mouse is the hand.
 
 The physics and the controller are :class:`twoport.toy.Engine`, the same
-code :func:`twoport.toy.run` runs headless; this module moves the hand,
-handles the keys and draws (pixels exist only here and in
-:mod:`twoport.toy.panels`).  Each frame simulates ``1/fps`` s of the 1 kHz
-loop (about 17 periods) and then draws the scene and the panels.  A frame
+code :func:`twoport.toy.run` runs headless, in the toy's one interactive
+session :class:`twoport.toy.session.Session` (the notebook toy's too); this
+module turns the mouse and the keys into the session's input and draws
+(pixels exist only here and in :mod:`twoport.toy.panels`).  Each frame
+simulates ``1/fps`` s of the 1 kHz loop (about 17 periods) and then draws the scene and the panels.  A frame
 always simulates ``1/fps`` s, however long it took to draw, so a session is
 a deterministic function of its actions per frame: it can be recorded
 (``--record FILE``) and replayed headless (``--replay FILE``,
@@ -34,32 +35,20 @@ window-less run.
 
 from __future__ import annotations
 
-import functools
 import math
 import os
 import time
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 
 from . import panels as P
 from .coupling_map import MapWorker
-from .engine import Engine
 from .line import expected_contact_stiffness
 from .recording import save_recording
-from .scene import (
-    GRIPS,
-    PROXY_RADIUS,
-    WALLS,
-    Scenario,
-    bound_coupling,
-    clamp_to_room,
-    hand_step,
-    wall_is_active,
-)
+from .scene import PROXY_RADIUS, WALLS, Scenario, clamp_to_room, wall_is_active
+from .session import Session, default_coupling
 from .sound import Sound
-from .verdict import library_verdict
 
 __all__ = [
     "SIZE",
@@ -104,32 +93,12 @@ def to_metres(px: float, py: float) -> tuple[float, float]:
     return (px - P.SCENE[2] / 2) / SCALE, (P.SCENE[3] / 2 - py) / SCALE
 
 
-@functools.lru_cache(maxsize=16)
-def _true_loop_b_c(m, b, T, K_p, K_i, m_c):
-    from ..sampled import min_stable_b_c
+class _Toy(Session):
+    """State of the window: the toy's one session (:class:`~twoport.toy.session.Session`), and the
+    window's own panels, maps, sound and status line."""
 
-    return 1.25 * min_stable_b_c(m, b, T, K_p, K_i, m_c).value
-
-
-def default_coupling(s: Scenario) -> dict:
-    """The window's default coupling for the display of ``s`` (see the module docstring)."""
-    if s.display == "impedance":
-        return bound_coupling("impedance")
-    return {"b_c": _true_loop_b_c(s.m, s.b, s.T, s.K_p, s.K_i, s.m_c), "m_c": s.m_c}
-
-
-class _Toy:
-    """State of the window: the scenario, the engine, both displays' couplings, the panels."""
-
-    def __init__(self, scenario, pygame, map_wait=False):
-        self.base = scenario
-        self.couplings = {"impedance": None, "admittance": None}
-        self.scenario = scenario
-        self.couplings[scenario.display] = self._coupling_of(scenario)
-        self.engine = Engine(scenario)
-        self.hand = self.target = scenario.hand[0][1:]
-        self.carry = 0.0
-        self.grip = next((n for n, g in GRIPS.items() if g == scenario.grip), "custom")
+    def __init__(self, scenario, pygame, map_wait=False, hand_speed=0.5):
+        super().__init__(scenario, hand_speed)
         self.panels = dict.fromkeys(P.PANELS, True)
         self.hist = P.History()
         self.maps = MapWorker()
@@ -140,54 +109,24 @@ class _Toy:
         self.status = ""
         self.last = None  # the last frame's periods (engine records)
         self.running = True
-        self._update_verdict()
-
-    @staticmethod
-    def _coupling_of(s):
-        if s.display == "impedance":
-            return {"k_c": s.k_c, "b_c": s.b_c}
-        return {"m_c": s.m_c, "b_c": s.b_c}
-
-    def _update_verdict(self):
-        s = self.scenario
-        # what the library analyses: the wall that is simulated (an active one for b_w < k_w T/2)
-        self.analysed = s
-        try:
-            self.verdict = library_verdict(self.analysed)
-        except ValueError as exc:  # pragma: no cover - a parameter the analysis does not take
-            self.verdict = str(exc)
 
     def coupling_map(self):
         worker = self.maps if self.scenario.display == "impedance" else self.maps_small
-        return worker.get(self.analysed, wait=self.map_wait)
+        return worker.get(self.scenario, wait=self.map_wait)
 
-    def set(self, reset=False, **kw):
-        """Change scenario parameters (validated by Scenario); keep the motion unless ``reset``."""
-        if "T" in kw:
-            kw["duration"] = kw["T"] * max(1, round(0.5 / kw["T"]))
+    def _try(self, change, *args, **kw):
+        """A session change; a refused one sets the status line instead (and changes nothing)."""
         try:
-            s = replace(self.scenario, **kw)
+            change(*args, **kw)
         except ValueError as exc:
-            self.status = f"refused: {exc}"
+            self.status = str(exc)
             return False
-        self.scenario, self.status = s, ""
-        self.couplings[s.display] = self._coupling_of(s)
-        if reset:
-            self.reset()
-        else:
-            self.engine.configure(s)
-        self._update_verdict()
+        self.status = ""
         return True
 
-    def reset(self):
-        x, y = self.hand
-        d = max(self.scenario.duration, 0.5)
-        try:
-            start = replace(self.scenario, hand=((0.0, x, y),), duration=d)
-        except ValueError:  # the hand is over a wall: start again where the scenario started
-            start = replace(self.scenario, hand=(self.base.hand[0],), duration=d)
-            self.hand = self.target = start.hand[0][1:]
-        self.engine = Engine(start)
+    def set(self, **kw):
+        """Change scenario parameters (validated by Scenario); the motion goes on."""
+        return self._try(self.apply, **kw)
 
     def act(self, action):
         """Apply one action: ``('motion', px, py)``, ``('click', px, py)``, ``('key', ch)``."""
@@ -230,29 +169,15 @@ class _Toy:
                 m_c = math.inf if s.m_c >= 64.0 else s.m_c * 2
             self.set(m_c=m_c)
         elif ch == "g":
-            names = list(GRIPS)
-            self.grip = (
-                names[(names.index(self.grip) + 1) % len(names)] if self.grip in names else names[0]
-            )
-            g = GRIPS[self.grip]
-            self.set(m_h=g.m_h, b_h=g.b_h, k_h=g.k_h)
+            self._try(self.next_grip)
         elif ch == "d":
-            new = "admittance" if s.display == "impedance" else "impedance"
-            c = self.couplings[new] or (
-                bound_coupling(new)
-                if new == "impedance"
-                else default_coupling(replace(s, display=new, b_c=1.0))
-            )
-            if new == "impedance":
-                self.set(display=new, k_c=c.get("k_c"), b_c=c.get("b_c"))
-            else:
-                self.set(display=new, b_c=c.get("b_c"), m_c=c.get("m_c", math.inf))
+            self._try(self.set_display, "admittance" if s.display == "impedance" else "impedance")
         elif ch == "e":
-            self.set(environment="penalty" if s.environment == "rigid" else "rigid")
+            self._try(self.set_environment, "penalty" if s.environment == "rigid" else "rigid")
         elif ch == "b":
-            self.set(**bound_coupling(s.display))
+            self._try(self.coupling, "bound")
         elif ch == "n":
-            self.set(**default_coupling(s))
+            self._try(self.coupling, "default")
         elif ch == "r":
             self.reset()
         elif ch in "123456" and len(ch) == 1:
@@ -261,33 +186,19 @@ class _Toy:
         elif ch == "s":
             self.status = self.sound.toggle()
 
-    def frame(self, fps, hand_speed, trace=None):
-        """Simulate one frame (1/fps s): the hand moves toward the mouse, at most ``hand_speed``
-        m/s; the frame's periods go to the panels (and to ``trace``, a list, if given)."""
+    def frame(self, fps, trace=None):
+        """Simulate one frame (1/fps s): the hand moves toward the mouse; the frame's periods go
+        to the panels (and to ``trace``, a list, if given)."""
+        out = self.advance(1.0 / fps)
+        if out is None:
+            return
+        t0, a = out
         T = self.scenario.T
-        self.carry += 1.0 / (fps * T)
-        n = int(self.carry + 1e-9)
-        self.carry -= n
-        if n == 0:
-            return
-        x0, y0 = self.hand
-        xs, ys, (dx, dy) = hand_step(self.hand, self.target, n, T, hand_speed)
-        rec = []
-        t0 = self.engine.t
-        self.engine.advance(xs, ys, record=rec)
-        self.hand = (x0 + dx, y0 + dy)
-        if not rec:
-            return
         if trace is not None:
-            trace.extend((t0 + k * T,) + r for k, r in enumerate(rec))
-        a = np.array(rec, dtype=float)
-        nearest = self.engine.nearest_wall
-        pen = np.empty(len(a))
-        for k, r in enumerate(rec):
-            d = nearest(r[0], r[1], 2 * PROXY_RADIUS)
-            pen[k] = PROXY_RADIUS - d if d is not None else -PROXY_RADIUS
+            trace.extend((t0 + k * T,) + tuple(r) for k, r in enumerate(a.tolist()))
+        pen = np.array([self.penetration(xd, yd) for xd, yd in a[:, 0:2]])
         F = np.hypot(a[:, 8], a[:, 9])
-        self.hist.add(np.maximum(pen, 0.0), F, a[:, 12], a[:, 13] > 0)
+        self.hist.add(pen, F, a[:, 12], a[:, 13] > 0)
         self.last = a
         self.sound.feed(a[:, 8], T)
 
@@ -513,7 +424,7 @@ def run_window(
         scheduled.setdefault(int(frame), []).append(ev)
     for a in actions:
         planned.setdefault(int(a[0]), []).append(tuple(a[1:]))
-    toy = _Toy(scenario, pygame, map_wait=not realtime)
+    toy = _Toy(scenario, pygame, map_wait=not realtime, hand_speed=hand_speed)
     log, periods = [], ([] if trace is not None else None)
     try:
         try:
@@ -543,7 +454,7 @@ def run_window(
             for a in todo:
                 log.append((frames,) + a)
                 toy.act(a)
-            toy.frame(fps, hand_speed, periods)
+            toy.frame(fps, periods)
             _draw(screen, font, toy, pygame, fps_now, background)
             pygame.display.flip()
             frames += 1
