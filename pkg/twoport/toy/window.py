@@ -6,9 +6,9 @@ session :class:`twoport.toy.session.Session` (the notebook toy's too); this
 module turns the mouse and the keys into the session's input and draws
 (pixels exist only here and in :mod:`twoport.toy.panels`).  Each frame
 simulates ``1/fps`` s of the 1 kHz loop (about 17 periods) and then draws
-the scene and the panels.  A frame always simulates ``1/fps`` s, however long it took to draw, so a session is
-a deterministic function of its actions per frame: it can be recorded
-(``--record FILE``) and replayed headless (``--replay FILE``,
+the scene and the panels.  A frame always simulates ``1/fps`` s, however
+long it took to draw, so a session is a deterministic function of its
+actions per frame: it can be recorded (``--record FILE``) and replayed headless (``--replay FILE``,
 :func:`twoport.toy.replay.replay`).
 
 Keys (the help lines at the bottom list them)
