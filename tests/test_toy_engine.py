@@ -151,7 +151,7 @@ def test_the_engine_calls_the_one_control_law():
         eng = toy.Engine(s)
         rec = []
         eng.advance(hand[:, 0].tolist(), hand[:, 1].tolist(), rec)
-        a = np.array(rec, dtype=float)
+        a = toy.record_array(rec)
         imp = s.display == "impedance"
         if imp:
             iface = sim.ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c)
@@ -160,12 +160,12 @@ def test_the_engine_calls_the_one_control_law():
         rigid = sim.Environment.rigid()
         n = len(a) - 1
         xc = np.zeros((1 if imp else 2, 2))
-        Fh_prev = np.zeros(2)
+        F_prev = np.zeros(2)
         for k in range(n):
-            x, v, Fh = a[k, 0:2], a[k, 2:4], a[k, 10:12]
-            ve = (a[k + 1, 4:6] - a[k, 4:6]) / s.T
+            x, v, Fh = a["x_device"][k], a["v_device"][k], a["F_hand"][k]
+            ve = (a["x_proxy"][k + 1] - a["x_proxy"][k]) / s.T
             # the force sensor F_h(kT^-) = grip - m_h a(kT^-), a under the previous held force
-            Fm = Fh - s.m_h * (Fh - s.b * v - Fh_prev) / s.mass
+            Fm = Fh - s.m_h * (Fh - s.b * v - F_prev) / s.mass
             if imp:
                 xn, u, _ = step(iface, rigid, xc, [x, v - ve, 0.0 * x])
             else:
@@ -173,10 +173,10 @@ def test_the_engine_calls_the_one_control_law():
                 xn[1] = xn[1] + ve
             un = np.hypot(*u)
             u = u * (s.F_max / un if un > s.F_max else 1.0)  # the actuator's limit
-            np.testing.assert_allclose(a[k, 8:10], u, rtol=0, atol=1e-12)
+            np.testing.assert_allclose(a["F_device"][k], u, rtol=0, atol=1e-12)
             xc = np.asarray(xn)
-            Fh_prev = a[k, 8:10]
-        assert np.abs(a[:, 8:10]).max() > 1.0  # it pushed
+            F_prev = a["F_device"][k]
+        assert np.abs(a["F_device"]).max() > 1.0  # it pushed
 
 
 def test_saturated_limit_cycle_shows_energy_generated():

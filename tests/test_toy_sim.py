@@ -193,13 +193,12 @@ def test_released_device_decays_exponentially():
     rec = []
     n = 300
     eng.advance([-0.05] * (n + 1), [0.0] * (n + 1), rec)
-    v = np.array([(r[2], r[3]) for r in rec])
+    a = ts.record_array(rec)
+    v = a["v_device"]
     t = np.arange(n) * T_
     np.testing.assert_allclose(v[:, 0], 0.2 * np.exp(-B_ * t / M_), rtol=1e-9)
     np.testing.assert_allclose(v[:, 1], 0.1 * np.exp(-B_ * t / M_), rtol=1e-9)
-    assert np.all(
-        np.array([r[8:10] for r in rec]) == pytest.approx(0.0, abs=1e-12)
-    )  # the proxy follows: no force
+    assert np.all(a["F_device"] == pytest.approx(0.0, abs=1e-12))  # the proxy follows: no force
 
 
 def test_free_proxy_follows_the_zero_of_Z_cI():
@@ -229,7 +228,7 @@ def test_grip_spring_oscillates_at_its_natural_frequency():
     rec = []
     n = 2000
     eng.advance([-0.05] * (n + 1), [0.0] * (n + 1), rec)
-    x = np.array([r[0] for r in rec]) + 0.05
+    x = ts.record_array(rec)["x_device"][:, 0] + 0.05
     crossings = np.count_nonzero(np.diff(np.sign(x[1:])) != 0)
     assert abs(crossings - 2 * n * T_ * math.sqrt(300.0 / M_) / (2 * math.pi)) <= 2
 

@@ -123,7 +123,36 @@ from ..sampled.plant import zoh_plant
 from .chipmunk import c_api
 from .scene import PROXY_RADIUS, V_MAX, Scenario, _walls_space, grip_force
 
-__all__ = ["Engine"]
+__all__ = ["Engine", "RECORD", "record_array"]
+
+_PAIRS = ("x_device", "v_device", "x_proxy", "x_hand", "F_device", "F_hand")
+_SCALARS = ("energy", "contact", "saturated")
+
+#: The engine's per-period record (:meth:`Engine.advance`) as a numpy structured dtype: the
+#: sample at the period's start, with the names of :meth:`Engine.state` (pairs are ``(2,)``
+#: fields: ``x_device``, ``v_device``, ``x_proxy``, ``x_hand``, ``F_device`` (the force held over
+#: the period), ``F_hand``; then ``energy``, and ``contact``, ``saturated`` as 0.0 or 1.0).
+RECORD = np.dtype(
+    [(name, np.float64, (2,)) for name in _PAIRS] + [(name, np.float64) for name in _SCALARS]
+)
+
+
+def record_array(rec) -> np.ndarray:
+    """The records an :meth:`Engine.advance` appended to ``rec``, as a structured array of
+    :data:`RECORD` (one entry per period; ``a["x_device"]`` is ``(n, 2)``).
+
+    Parameters
+    ----------
+    rec : list of tuple
+        The engine's flat records (15 numbers each).
+
+    Returns
+    -------
+    ndarray of RECORD, shape (n,)
+    """
+    a = np.array(rec, dtype=np.float64).reshape(-1, len(_PAIRS) * 2 + len(_SCALARS))
+    return np.ascontiguousarray(a).view(RECORD)[:, 0]
+
 
 _EPS = 1e-7  # the god-object proxy stops this far (m) before a wall
 _CLEAR_MAX = 0.01  # clearance (m) looked for around the proxy; beyond it no query is needed
@@ -398,9 +427,8 @@ class Engine:
 
         ``hx[0], hy[0]`` must be the current hand position; the hand moves
         linearly within each period.  When ``record`` is a list, one tuple per
-        period is appended: ``(x_d, y_d, v_x, v_y, x_e, y_e, r_x, r_y, F_x,
-        F_y, Fh_x, Fh_y, energy, contact, saturated)`` at the period's start
-        (``F`` is the force held over it).  ``forces`` (a sequence of
+        period is appended, the sample at the period's start: read them with
+        :func:`record_array` (the fields of :data:`RECORD`).  ``forces`` (a sequence of
         ``(F_x, F_y)``, one per period): hold these instead of the
         controller's (open loop: tests of the physics and of the meter).
         Returns the number of periods simulated: fewer when the state stops

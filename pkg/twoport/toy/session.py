@@ -29,7 +29,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from .engine import Engine
+from .engine import Engine, record_array
 from .scene import GRIPS, PROXY_RADIUS, Scenario, bound_coupling, hand_step
 from .verdict import judge, library_verdict
 
@@ -197,7 +197,8 @@ class Session:
         """Simulate ``dt`` s (the fraction of a period carried to the next call; at most
         :data:`MAX_FRAME_PERIODS` periods): the hand moves toward :attr:`target` at most
         :attr:`hand_speed`, linearly over the periods.  Returns ``(t0, a)``: the time of the
-        first period and the engine's records ``(n, 15)``, or ``None`` when no period ran."""
+        first period and the engine's records (:func:`~twoport.toy.record_array`), or ``None``
+        when no period ran."""
         T = self.scenario.T
         self.carry += dt / T
         n = int(self.carry + 1e-9)
@@ -216,9 +217,9 @@ class Session:
             self.t_still = self.engine.t
         if not rec:
             return None
-        a = np.array(rec, dtype=float)
+        a = record_array(rec)
         t = t0 + T * np.arange(len(a))
-        self._recent.append((t, a[:, 2:4], a[:, 13] > 0, a[:, 14] > 0))
+        self._recent.append((t, a["v_device"], a["contact"] > 0, a["saturated"] > 0))
         while self._recent and self._recent[0][0][-1] < self.engine.t - _JUDGE_SPAN:
             self._recent.popleft()
         return t0, a

@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .. import _validate as v
-from .engine import Engine
+from .engine import Engine, record_array
 from .scene import PROXY_RADIUS, PUSH_FACE_X, Scenario
 from .verdict import judge
 
@@ -118,24 +118,24 @@ def _trace(s, eng, rec, t0=0.0):
         + st["F_hand"]
         + (st["energy"], st["contact"], st["saturated"])
     )
-    a = np.array(rec, dtype=float)
+    a = record_array(rec)
     if eng.failed is not None:  # keep the finite samples only
-        ok = np.all(np.isfinite(a), axis=1)
+        ok = np.all(np.isfinite(np.array(rec, dtype=float)), axis=1)
         a = a[: int(np.argmin(ok)) if not np.all(ok) else len(a)]
     t = t0 + np.arange(len(a)) * s.T
-    contact = a[:, 13] != 0
-    sat = a[:, 14] != 0
-    verdict, growth, reason = judge(s, t, a[:, 2:4], contact, sat, eng.failed)
+    contact = a["contact"] != 0
+    sat = a["saturated"] != 0
+    verdict, growth, reason = judge(s, t, a["v_device"], contact, sat, eng.failed)
     return Trace(
         s,
         t,
-        a[:, 0:2],
-        a[:, 2:4],
-        a[:, 4:6],
-        a[:, 6:8],
-        a[:, 8:10],
-        a[:, 10:12],
-        a[:, 12],
+        a["x_device"],
+        a["v_device"],
+        a["x_proxy"],
+        a["x_hand"],
+        a["F_device"],
+        a["F_hand"],
+        a["energy"],
         contact,
         sat,
         verdict,

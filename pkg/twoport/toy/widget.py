@@ -227,15 +227,15 @@ class ToySession(Session):
         if out is None:
             return
         _, a = out
-        pen = np.array([self.penetration(xd, yd) for xd, yd in a[:, 0:2]])
-        F = np.hypot(a[:, 8], a[:, 9])
+        pen = np.array([self.penetration(xd, yd) for xd, yd in a["x_device"]])
+        F = np.hypot(*a["F_device"].T)
         step = max(1, -(-len(a) // _TRAIL_POINTS))
         self._frame = {
             "periods": len(a),
             "penetration": [pen.min(), pen.max()],
             "force": [F.min(), F.max()],
-            "energy": [a[:, 12].min(), a[:, 12].max()],
-            "trail": a[::step, 0:2].tolist() + [list(self.engine.state()["x_device"])],
+            "energy": [a["energy"].min(), a["energy"].max()],
+            "trail": a["x_device"][::step].tolist() + [list(self.engine.state()["x_device"])],
         }
 
     def set_control(self, name, value):

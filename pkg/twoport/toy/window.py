@@ -195,12 +195,13 @@ class _Toy(Session):
         t0, a = out
         T = self.scenario.T
         if trace is not None:
-            trace.extend((t0 + k * T,) + tuple(r) for k, r in enumerate(a.tolist()))
-        pen = np.array([self.penetration(xd, yd) for xd, yd in a[:, 0:2]])
-        F = np.hypot(a[:, 8], a[:, 9])
-        self.hist.add(pen, F, a[:, 12], a[:, 13] > 0)
+            flat = a.view(np.float64).reshape(len(a), -1)  # the engine's 15 columns
+            trace.extend((t0 + k * T,) + tuple(r) for k, r in enumerate(flat.tolist()))
+        pen = np.array([self.penetration(xd, yd) for xd, yd in a["x_device"]])
+        F = np.hypot(*a["F_device"].T)
+        self.hist.add(pen, F, a["energy"], a["contact"] > 0)
         self.last = a
-        self.sound.feed(a[:, 8], T)
+        self.sound.feed(a["F_device"][:, 0], T)
 
 
 def _inset_geometry(toy, st):
@@ -210,7 +211,7 @@ def _inset_geometry(toy, st):
         focus, n = (q.point.x, q.point.y), (-q.gradient.x, -q.gradient.y)
     else:
         focus, n = xd, (1.0, 0.0)
-    pos = toy.last[:, 0:2] if toy.last is not None else np.array([xd])
+    pos = toy.last["x_device"] if toy.last is not None else np.array([xd])
     along = pos @ np.array(n)
     return focus, n, xp, xd, tuple(pos[np.argmin(along)]), tuple(pos[np.argmax(along)])
 
@@ -230,7 +231,7 @@ def _draw(screen, font, toy, pygame, fps_now, background):
     st = toy.engine.state()
     dev, prx, hand = (to_pixels(*st[k]) for k in ("x_device", "x_proxy", "x_hand"))
     if toy.panels["band"] and toy.last is not None:  # the device's positions over the frame
-        pts = [to_pixels(x, y) for x, y in toy.last[:, 0:2].tolist()]
+        pts = [to_pixels(x, y) for x, y in toy.last["x_device"].tolist()]
         if len(pts) >= 2:
             pygame.draw.lines(screen, C["band"], False, pts, 5)
     pygame.draw.line(screen, C["hand"], hand, dev, 2)
