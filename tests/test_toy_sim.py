@@ -479,3 +479,34 @@ def test_function_validation():
     tr = ts.run(ts.push_scenario(hold=0.5))
     with pytest.raises(ValueError, match="t0"):
         tr.energy_generated(10.0)
+
+
+def test_the_scenarios_wall_check_is_pymunks_query_in_plain_geometry():
+    """Issue 24: a Scenario is plain data, built without pymunk; its check that the hand starts
+    clear of the walls (plain geometry) equals pymunk's own nearest-point query (the oracle) on
+    20,000 seeded random points: overlap with the proxy's disc, and the signed distance."""
+    import pymunk
+
+    from twoport.toy import scene
+
+    space, flt = scene._walls_space(), pymunk.ShapeFilter()
+    rng = np.random.default_rng(24)
+    for x, y in rng.uniform([-0.13, -0.09], [0.13, 0.09], (20000, 2)):
+        hit = space.point_query_nearest((x, y), ts.PROXY_RADIUS, flt) is not None
+        assert scene._overlaps_wall(x, y, ts.PROXY_RADIUS) is hit
+        d = space.point_query_nearest((x, y), 1.0, flt).distance
+        assert min(scene._wall_distance(x, y, w) for w in ts.WALLS.values()) == pytest.approx(
+            d, abs=1e-12
+        )
+
+
+def test_a_scenario_is_built_without_pymunk():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, twoport.toy as t; t.Scenario(); t.push_scenario('impedance', 'firm'); "
+        "print('pymunk' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"

@@ -376,10 +376,25 @@ def _walls_space():
     return _WALL_SPACE
 
 
-def _overlaps_wall(x, y, r):
-    import pymunk
+def _wall_distance(x, y, verts):
+    """Signed distance (m) from ``(x, y)`` to the convex polygon ``verts`` (negative inside)."""
+    n = len(verts)
+    d_edge, inside = math.inf, True
+    for i in range(n):
+        (ax, ay), (bx, by) = verts[i], verts[(i + 1) % n]
+        ex, ey = bx - ax, by - ay
+        t = ((x - ax) * ex + (y - ay) * ey) / (ex * ex + ey * ey)
+        t = min(max(t, 0.0), 1.0)
+        d_edge = min(d_edge, math.hypot(x - ax - t * ex, y - ay - t * ey))
+        if ex * (y - ay) - ey * (x - ax) < 0.0:  # right of a counter-clockwise edge: outside
+            inside = False
+    return -d_edge if inside else d_edge
 
-    return _walls_space().point_query_nearest((x, y), r, pymunk.ShapeFilter()) is not None
+
+def _overlaps_wall(x, y, r):
+    """Whether a disc of radius ``r`` (m) at ``(x, y)`` touches a wall (plain geometry: a
+    Scenario is plain data and needs no pymunk)."""
+    return any(_wall_distance(x, y, verts) < r for verts in WALLS.values())
 
 
 def push_scenario(
