@@ -348,3 +348,45 @@ def coupling_step(iface, xc, y, v_e):
     xn, u, _ = step(iface, _RIGID, [xc[0], xc[1] - v_e], [x, v - v_e, F])
     xn[1] = xn[1] + v_e
     return xn, u
+
+
+def coupling_matrices(iface):
+    """:func:`coupling_step` and :func:`free_velocity` as matrices, read off by linearity (as
+    :func:`linear_step` reads :func:`step`): for a caller that runs them every sample.
+
+    With the input ``u = [x, v, F_meas, v_e]``: ``xc_next = A xc + B u``,
+    ``F_d = C xc + D u`` and ``v_free = E xc + G u`` (``G[3] = 0``), ``xc`` in
+    the rigid environment's layout (:func:`controller_layout`).
+
+    Parameters
+    ----------
+    iface : ImpedanceInterface (sensing='velocity') or AdmittanceInterface
+        The interface (already checked).
+
+    Returns
+    -------
+    dict
+        ``A (n, n)``, ``B (n, 4)``, ``C (n,)``, ``D (4,)``, ``E (n,)``, ``G (4,)``.
+
+    Examples
+    --------
+    >>> from twoport.sampled import ImpedanceInterface
+    >>> m = coupling_matrices(ImpedanceInterface(0.1, 1.0, 1e-3, 1000.0, 10.0))
+    >>> m["C"].tolist(), m["D"].tolist()  # F_d = k_c s + b_c (v - v_e)
+    ([1000.0], [0.0, 10.0, 0.0, -10.0])
+    """
+    n = len(controller_layout(iface, _RIGID))
+    units = np.eye(n + 4)
+    xc, y, v_e = list(units[:n]), list(units[n : n + 3]), units[n + 3]
+    xn, u = coupling_step(iface, xc, y, v_e)
+    vf = np.broadcast_to(free_velocity(iface, xc, y), (n + 4,))
+    xn = np.broadcast_to(xn, (n, n + 4))
+    u = np.broadcast_to(u, (n + 4,))
+    return {
+        "A": xn[:, :n].copy(),
+        "B": xn[:, n:].copy(),
+        "C": u[:n].copy(),
+        "D": u[n:].copy(),
+        "E": vf[:n].copy(),
+        "G": vf[n:].copy(),
+    }

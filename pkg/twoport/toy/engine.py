@@ -43,11 +43,14 @@ The physical world (a continuous, linear, passive device; per axis of the plane)
 The controller (every ``T``; it samples ``x_d[k]``, ``v_d[k]`` and, for the
 admittance display, the operator force ``F_h[k]`` just before the sample)
     The coupling's difference equations are those of
-    :func:`twoport.sampled.controllers.step`, called here (through
-    :func:`~twoport.sampled.controllers.free_velocity` and
-    :func:`~twoport.sampled.controllers.coupling_step`, with 2-D vectors), so
-    the toy's linearised contact is the loop
-    :func:`twoport.sampled.closed_loop_poles` analyses exactly:
+    :func:`twoport.sampled.controllers.step`: the engine applies, on each
+    axis, the matrices :func:`~twoport.sampled.controllers.coupling_matrices`
+    reads off :func:`~twoport.sampled.controllers.coupling_step` and
+    :func:`~twoport.sampled.controllers.free_velocity` by linearity (the
+    step with the rigid environment, in the frame of the proxy), so the toy's
+    linearised contact is the loop :func:`twoport.sampled.closed_loop_poles`
+    analyses exactly (``tests/test_toy_engine.py`` replays a run through
+    ``step`` itself: the same forces to 1e-12):
 
     * impedance display, the spring-damper coupling (8),
       ``Z_cI = b_c + k_c T/(z - 1)``::
@@ -118,7 +121,7 @@ import math
 import numpy as np
 
 from ..sampled import AdmittanceInterface, ImpedanceInterface
-from ..sampled.controllers import coupling_step, free_velocity
+from ..sampled.controllers import coupling_matrices
 from ..sampled.plant import zoh_plant
 from .chipmunk import c_api
 from .scene import PROXY_RADIUS, V_MAX, Scenario, _walls_space, grip_force
@@ -241,6 +244,15 @@ class Engine:
             self._iface = ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c)
         else:
             self._iface = AdmittanceInterface(s.m, s.b, s.T, s.K_p, s.K_i, s.m_c, s.b_c)
+        # the control law: sampled.controllers.step, as the matrices of coupling_step and
+        # free_velocity (read off by linearity), with u = [x, v, F_meas, v_e]
+        c = coupling_matrices(self._iface)
+        self._law = tuple(tuple(map(tuple, c[k].reshape(len(c[k]), -1).tolist())) for k in "AB") + (
+            tuple(c["C"].tolist()),
+            tuple(c["D"].tolist()),
+            tuple(c["E"].tolist()),
+            tuple(c["G"].tolist()),
+        )
         # the exact hold of device + grip over one period (module docstring)
         Ad, Bd, _, _, _ = zoh_plant(s.m, s.b, s.T, s.m_h, s.b_h, s.k_h)
         self._hold = tuple(Ad[0].ravel().tolist()) + tuple(Bd[0].tolist())
@@ -439,16 +451,17 @@ class Engine:
         s = self.scenario
         T = s.T
         M, b, m_h = s.mass, s.b, s.m_h
-        iface = self._iface
         imp = s.display == "impedance"
+        A, B, C, D, Ev, G = self._law
+        rows = tuple(zip(A, B))  # (A_j, B_j): the next state's j-th entry
+        d0, d1, d2, d3 = D
+        g0, g1, g2, _ = G
         mc_finite = not imp and not math.isinf(s.m_c)
         rigid = s.environment == "rigid"
         F_max, vmax_T = s.F_max, V_MAX * T
         k_h, b_h = s.k_h, s.b_h
         a00, a01, a10, a11, b0, b1 = self._hold  # the exact hold (module docstring)
-        array = np.array
         xp, yp = self.xp, self.yp
-        sx, sy, wx, wy, Ix, Iy = self.sx, self.sy, self.wx, self.wy, self.Ix, self.Iy
         Fx, Fy = self.F
         E = self.energy
         hvx, hvy = self._hand_v
@@ -464,7 +477,15 @@ class Engine:
             raise ValueError(f"forces must hold one (F_x, F_y) per period ({n}), got {len(forces)}")
         xd, yd, vx, vy = self.xd, self.yd, self.vx, self.vy
         ghx = ghy = 0.0
-        zero2 = array((0.0, 0.0))
+        # the controller state, per axis, in the layout of coupling_matrices
+        if imp:
+            cx, cy = [self.sx], [self.sy]
+        else:
+            cx, cy = [self.Ix], [self.Iy]
+            if mc_finite:
+                cx.append(self.wx)
+                cy.append(self.wy)
+        Fmx = Fmy = 0.0
         done = n
         for k in range(n):
             rx, ry = hx[k], hy[k]
@@ -475,20 +496,18 @@ class Engine:
                 ux, uy = forces[k]
                 nxp, nyp, contact, sat = xp, yp, False, False
             else:
-                # the controller's inputs y = [x, v, F_meas] and state, as 2-vectors
-                if imp:
-                    Fm = zero2
-                    xc = [array((sx, sy))]
-                else:
+                # the controller's inputs u = [x, v, F_meas, v_e], per axis
+                if not imp:
                     # force sensor: F_h(kT^-) = grip force - m_h a(kT^-), a under the previous held
                     # force
-                    Fm = array(
-                        (ghx - m_h * (ghx - b * vx - Fx) / M, ghy - m_h * (ghy - b * vy - Fy) / M)
-                    )
-                    xc = [array((Ix, Iy)), array((wx, wy))] if mc_finite else [array((Ix, Iy))]
-                y = [array((xd, yd)), array((vx, vy)), Fm]
-                # velocity the proxy would take with no environment
-                vfx, vfy = free_velocity(iface, xc, y).tolist()
+                    Fmx = ghx - m_h * (ghx - b * vx - Fx) / M
+                    Fmy = ghy - m_h * (ghy - b * vy - Fy) / M
+                # velocity the proxy would take with no environment: v_free = E xc + G u
+                vfx = g0 * xd + g1 * vx + g2 * Fmx
+                vfy = g0 * yd + g1 * vy + g2 * Fmy
+                for e, a, b_ in zip(Ev, cx, cy):
+                    vfx += e * a
+                    vfy += e * b_
                 sat = False
                 if rigid:
                     d = T * hypot(vfx, vfy)
@@ -523,19 +542,28 @@ class Engine:
                         sat = True
                     nxp, nyp = xp + T * vex, yp + T * vey
                     clear -= d
-                # the coupling and the actuator command: twoport.sampled.controllers.step
-                xn, u = coupling_step(iface, xc, y, array((vex, vey)))
-                ux, uy = u.tolist()
-                if imp:
-                    sx, sy = xn[0].tolist()
-                else:
-                    Ix, Iy = xn[0].tolist()
-                    if mc_finite:
-                        wx, wy = xn[1].tolist()
-                        wn = hypot(wx, wy)
-                        if wn > V_MAX:
-                            wx, wy = wx * V_MAX / wn, wy * V_MAX / wn
-                            sat = True
+                # the coupling and the actuator command (twoport.sampled.controllers.step):
+                # F_d = C xc + D u, xc' = A xc + B u
+                ux = d0 * xd + d1 * vx + d2 * Fmx + d3 * vex
+                uy = d0 * yd + d1 * vy + d2 * Fmy + d3 * vey
+                for c_, a, b_ in zip(C, cx, cy):
+                    ux += c_ * a
+                    uy += c_ * b_
+                nx_, ny_ = [], []
+                for Aj, (b0_, b1_, b2_, b3_) in rows:
+                    sx_ = b0_ * xd + b1_ * vx + b2_ * Fmx + b3_ * vex
+                    sy_ = b0_ * yd + b1_ * vy + b2_ * Fmy + b3_ * vey
+                    for a_, a, b_ in zip(Aj, cx, cy):
+                        sx_ += a_ * a
+                        sy_ += a_ * b_
+                    nx_.append(sx_)
+                    ny_.append(sy_)
+                cx, cy = nx_, ny_
+                if mc_finite:  # the coupling mass's speed limit
+                    wn = hypot(cx[1], cy[1])
+                    if wn > V_MAX:
+                        cx[1], cy[1] = cx[1] * V_MAX / wn, cy[1] * V_MAX / wn
+                        sat = True
                 un = hypot(ux, uy)
                 if un > F_max:
                     ux, uy = ux * F_max / un, uy * F_max / un
@@ -557,7 +585,7 @@ class Engine:
             E += Fx * (x1 - xd) + Fy * (y1 - yd)
             xd, yd, vx, vy = x1, y1, v1x, v1y
             xp, yp = nxp, nyp
-            if not isfinite(E + xd + yd + vx + vy + xp + yp + sx + sy + wx + wy + Ix + Iy):
+            if not isfinite(E + xd + yd + vx + vy + xp + yp + sum(cx) + sum(cy)):
                 done = k + 1
                 self.failed = (
                     f"the state stopped being finite in the period starting at "
@@ -568,7 +596,12 @@ class Engine:
         self._clear = clear
         self.xd, self.yd, self.vx, self.vy = xd, yd, vx, vy
         self.xp, self.yp = xp, yp
-        self.sx, self.sy, self.wx, self.wy, self.Ix, self.Iy = sx, sy, wx, wy, Ix, Iy
+        if imp:
+            self.sx, self.sy = cx[0], cy[0]
+        else:
+            self.Ix, self.Iy = cx[0], cy[0]
+            if mc_finite:
+                self.wx, self.wy = cx[1], cy[1]
         self.F = (Fx, Fy)
         self.energy = E
         self._hand_v = (hvx, hvy)
