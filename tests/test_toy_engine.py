@@ -97,7 +97,8 @@ def test_meter_reads_the_buzz_generation_against_an_exact_hold_oracle():
     generated = tr.energy[k0] - tr.energy[k1]
     assert generated > 0
     assert generated == pytest.approx(-work, rel=1e-6)
-    assert generated == pytest.approx(diss, rel=0.10)
+    assert generated == pytest.approx(diss, rel=0.10)  # the criterion
+    assert generated == pytest.approx(diss, rel=1e-3)  # here 1e-4: the world is exact
 
 
 @pytest.mark.parametrize("environment", ["rigid", "penalty"])
