@@ -397,15 +397,24 @@ def test_grips_are_the_simulation_chapters_plus_a_stiff_undamped_one():
 
 
 def test_scenario_is_plain_data_and_defaults_come_from_the_library():
+    """Issue 24: the constructor designs nothing (None stays None); the coupling that runs is the
+    library's, filled in by designed() (which the engine, the runs and the verdicts call)."""
     s = ts.Scenario()
-    assert (s.k_c, s.b_c) == (STIFF.k_c_max, STIFF.b_c)
+    assert (s.k_c, s.b_c) == (None, None) and not s.is_designed
+    assert (s.designed().k_c, s.designed().b_c) == (STIFF.k_c_max, STIFF.b_c)
+    assert ts.Engine(s).scenario == s.designed()
+    assert ts.run(replace(s, duration=0.01)).scenario == replace(s, duration=0.01).designed()
     a = ts.Scenario(display="admittance")
-    assert a.b_c == pytest.approx(
+    assert a.b_c is None
+    assert a.designed().b_c == pytest.approx(
         tp.bound_21_nyquist_limit(M_, B_, T_, KP, KI), rel=1e-3
     )  # E7: 3950 N s/m
-    d = s.to_dict()
-    assert ts.Scenario(**d) == s
-    assert all(isinstance(v, (int, float, str, tuple)) for v in d.values())
+    for sc in (s, s.designed()):
+        d = sc.to_dict()
+        assert ts.Scenario(**d) == sc
+        assert all(v is None or isinstance(v, (int, float, str, tuple)) for v in d.values())
+    with pytest.raises(ValueError, match="k_c and b_c must be given together"):
+        ts.Scenario(k_c=1000.0)
 
 
 def test_engine_configure_keeps_the_motion():
@@ -413,7 +422,7 @@ def test_engine_configure_keeps_the_motion():
     eng.vx, eng.vy = 0.1, 0.0
     eng.advance([-0.05] * 11, [0.0] * 11)
     v = eng.vx
-    eng.configure(replace(s, k_c=2 * K))
+    eng.configure(replace(s.designed(), k_c=2 * K))
     assert eng.vx == v and eng.scenario.k_c == 2 * K
     eng.sx = 1e-3
     eng.configure(replace(s, display="admittance", b_c=100.0))

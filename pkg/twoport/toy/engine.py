@@ -229,6 +229,7 @@ class Engine:
         """
         if not isinstance(scenario, Scenario):
             raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
+        scenario = scenario.designed()  # the library's coupling where it says None
         old = self.scenario
         if reset_controller is None:
             reset_controller = old is not None and (

@@ -85,7 +85,7 @@ def contact_poles(s: Scenario):
 
     The impedance display with the scenario's coupling, its grip, and its
     wall in contact (rigid: ``v_e = 0``; penalty: the trapezoidal wall
-    ``K_e = k_w``, ``B_e = b_w - k_w T/2``, which needs ``b_w >= k_w T/2``).
+    ``K_e = k_w``, ``B_e = b_w - k_w T/2``: for ``b_w < k_w T/2`` the active wall, as simulated).
     Returns :class:`twoport.sampled.ClosedLoopPoles` (``radius``, ``rate``).
     """
     from .. import sampled as sim
@@ -94,6 +94,7 @@ def contact_poles(s: Scenario):
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
     if s.display != "impedance":
         raise ValueError(f"s.display must be 'impedance' for the contact poles, got {s.display!r}")
+    s = s.designed()
     env = exact_environment(s)
     return sim.closed_loop_poles(sim.ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c), s.grip, env)
 
@@ -182,6 +183,9 @@ def instability_threshold(
     (exact).  ``k_lo`` must be stable and ``k_hi`` unstable; assumes one
     crossing in between.
     """
+    if not isinstance(s, Scenario):
+        raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
+    s = s.designed()  # its b_c: the library's where it says None
     k_lo = v.positive("k_lo", k_lo, "N/m")
     k_hi = v.positive("k_hi", k_hi, "N/m")
     rel_tol = v.positive("rel_tol", rel_tol)

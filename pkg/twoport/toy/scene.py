@@ -158,7 +158,8 @@ class Scenario:
         :data:`twoport.defaults.IMPEDANCE`.
     k_c, b_c : float or None
         Coupling spring (N/m, impedance display only) and damper (N s/m) of
-        the chosen display.  ``None``: the library's design -- the stiffest
+        the chosen display.  ``None``: the library's design, made when the
+        scenario runs (:meth:`designed`; the constructor designs nothing) -- the stiffest
         coupling of the bound (12) (:func:`twoport.max_stiffness_coupling`)
         for the impedance display; for the admittance display ``b_c`` from
         the bound (21) (:func:`twoport.design_admittance`, the pure damper's
@@ -230,36 +231,14 @@ class Scenario:
         s("K_p", v.nonnegative("K_p", self.K_p, "N s/m"))
         s("K_i", v.nonnegative("K_i", self.K_i, "N/m"))
         if self.display == "impedance":
-            if self.k_c is None or self.b_c is None:
-                if self.k_c is not None or self.b_c is not None:
-                    raise ValueError(
-                        "k_c and b_c must be given together "
-                        "(or both None: the library's stiffest coupling of (12))"
-                    )
-                from ..design import max_stiffness_coupling
-
-                d = max_stiffness_coupling(self.m, self.b, self.T)
-                if not d.feasible:
-                    raise ValueError(
-                        f"k_c and b_c must be given: no coupling satisfies (12) here ({d.reason})"
-                    )
-                s("k_c", float(d.k_c_max))
-                s("b_c", float(d.b_c))
-            s("k_c", v.nonnegative("k_c", self.k_c, "N/m"))
-            s("b_c", v.positive("b_c", self.b_c, "N s/m"))
-        else:
-            if self.b_c is None:
-                from ..design import design_admittance
-
-                d = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, self.m_c)
-                if not d.feasible:
-                    d = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, math.inf)
-                if not d.feasible:
-                    raise ValueError(f"b_c must be given: (21) is infeasible here ({d.reason})")
-                s("b_c", float(d.b_c_min))
-            s("b_c", v.positive("b_c", self.b_c, "N s/m"))
-            if self.k_c is not None:
-                s("k_c", v.nonnegative("k_c", self.k_c, "N/m"))
+            if (self.k_c is None) != (self.b_c is None):
+                raise ValueError(
+                    "k_c and b_c must be given together "
+                    "(or both None: the library's stiffest coupling of (12))"
+                )
+        for name, unit, check in (("k_c", "N/m", v.nonnegative), ("b_c", "N s/m", v.positive)):
+            if getattr(self, name) is not None:
+                s(name, check(name, getattr(self, name), unit))
         s("b_h", v.nonnegative("b_h", self.b_h, "N s/m"))
         s("k_h", v.nonnegative("k_h", self.k_h, "N/m"))
         if self.environment not in _ENVIRONMENTS:
@@ -359,6 +338,53 @@ class Scenario:
         """The scenario as a plain dict (``Scenario(**d)`` rebuilds it)."""
         return asdict(self)
 
+    @property
+    def is_designed(self) -> bool:
+        """Whether the coupling is given (no ``None`` left for :meth:`designed` to fill)."""
+        return self.b_c is not None and (self.display != "impedance" or self.k_c is not None)
+
+    def designed(self) -> Scenario:
+        """This scenario with the library's coupling where it says ``None``: what runs.
+
+        The impedance display's ``k_c = b_c = None`` is the stiffest coupling
+        of (12) (:func:`twoport.max_stiffness_coupling`); the admittance
+        display's ``b_c = None`` is ``b_c,min`` of (21)
+        (:func:`twoport.design_admittance`) or, where (21) is infeasible for
+        ``m_c`` (finding E6), the pure damper's.  The constructor designs
+        nothing (a Scenario is plain data); the engine, the runs and the
+        verdicts call this.  Returns ``self`` when the coupling is given.
+
+        Raises
+        ------
+        ValueError
+            No coupling satisfies the bound here (naming ``k_c``/``b_c``).
+
+        Examples
+        --------
+        >>> s = Scenario()
+        >>> s.k_c is None, round(s.designed().k_c)
+        (True, 9351)
+        """
+        if self.is_designed:
+            return self
+        if self.display == "impedance":
+            from ..design import max_stiffness_coupling
+
+            d = max_stiffness_coupling(self.m, self.b, self.T)
+            if not d.feasible:
+                raise ValueError(
+                    f"k_c and b_c must be given: no coupling satisfies (12) here ({d.reason})"
+                )
+            return replace(self, k_c=float(d.k_c_max), b_c=float(d.b_c))
+        from ..design import design_admittance
+
+        d = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, self.m_c)
+        if not d.feasible:
+            d = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, math.inf)
+        if not d.feasible:
+            raise ValueError(f"b_c must be given: (21) is infeasible here ({d.reason})")
+        return replace(self, b_c=float(d.b_c_min))
+
 
 _WALL_SPACE = None
 
@@ -434,7 +460,9 @@ def push_scenario(
     F0 = v.positive("push_force", push_force, "N")
     hold = v.positive("hold", hold, "s")
     m_h, b_h, k_h = g.m_h, g.b_h, g.k_h
-    base = Scenario(display=display, environment=environment, m_h=m_h, b_h=b_h, k_h=k_h, **params)
+    base = Scenario(
+        display=display, environment=environment, m_h=m_h, b_h=b_h, k_h=k_h, **params
+    ).designed()
     imp = base.display == "impedance"
     if speed is None:
         speed = 0.05 if imp else min(0.05, 2.0 * F0 / base.b_c)
@@ -541,6 +569,7 @@ def contact_stiffness(s: Scenario) -> float:
     """
     if not isinstance(s, Scenario):
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
+    s = s.designed()
     k_r = s.k_c if s.display == "impedance" else s.K_i
     if s.k_h == 0 or k_r == 0:
         raise ValueError(

@@ -89,7 +89,7 @@ class Session:
             and 0 < hand_speed < math.inf
         ):
             raise ValueError(f"hand_speed must be in (0, inf) m/s, got {hand_speed!r}")
-        scenario = replace(scenario, hand=(scenario.hand[0],), duration=scenario.T)
+        scenario = replace(scenario, hand=(scenario.hand[0],), duration=scenario.T).designed()
         self.base = scenario
         self.scenario = scenario
         self.hand_speed = float(hand_speed)
@@ -127,7 +127,7 @@ class Session:
         if "T" in kw:  # the one rule for the run's length (module docstring)
             kw["duration"] = kw["T"]
         try:
-            s = replace(self.scenario, **kw)
+            s = replace(self.scenario, **kw).designed()
         except ValueError as exc:
             raise ValueError(f"refused: {exc}") from None
         self.scenario = s

@@ -151,7 +151,7 @@ def run(scenario: Scenario) -> Trace:
     """
     if not isinstance(scenario, Scenario):
         raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
-    s = scenario
+    s = scenario.designed()  # the library's coupling where it says None
     t = np.arange(s.n_periods + 1) * s.T
     hand = s.hand_at(t)
     eng = Engine(s)
@@ -182,6 +182,7 @@ def contact_run(
         raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
     F0 = v.positive("push_force", push_force, "N")
     kick = v.finite_real("kick", kick)
+    scenario = scenario.designed()
     if scenario.display != "impedance":
         raise ValueError(
             f"scenario.display must be 'impedance' for a contact run, got {scenario.display!r}"

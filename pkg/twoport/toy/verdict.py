@@ -163,6 +163,7 @@ def library_verdict(s: Scenario, worst: bool = False) -> LibraryVerdict:
 
     if not isinstance(s, Scenario):
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
+    s = s.designed()
     if s.display == "impedance":
         chk = check_impedance(s.m, s.b, s.T, s.k_c, s.b_c)
         iface = sim.ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c)
