@@ -1,9 +1,9 @@
 """pymunk's C functions, called directly: the engine's per-period access to chipmunk.
 
-:class:`~twoport.toy.Engine` steps its space with chipmunk's ``cpSpaceStep`` and
-reads and writes the device's position and velocity, the held force, the hand
-and the walls' queries through pymunk's cffi module ``pymunk._chipmunk``: the
-same C functions pymunk's properties and queries call, without the Python
+:class:`~twoport.toy.Engine` makes the walls' queries (the proxy's swept disc
+and point queries, the nearest wall) through pymunk's cffi module
+``pymunk._chipmunk`` (the device itself it integrates exactly, without pymunk): the
+same C functions pymunk's queries call, without the Python
 objects (``Vec2d``, query-info tuples, shape look-ups) they build, which cost
 several times the C call at this size.  The numbers are the same bit for bit.
 ``pymunk._chipmunk`` is part of every pymunk since version 5 (the pin is 7.4.0).
