@@ -67,7 +67,7 @@ class Space:
         self._space = object()
 class Body:
     def __init__(self, mass=0.0, moment=0.0, body_type=0):
-        pass  # no _body: the private attribute a future release renamed
+        pass  # the engine uses no private Body attribute (it integrates the device itself)
 '''
 
 _FAKE_CHIPMUNK = '''
@@ -75,7 +75,7 @@ class _Lib:
     pass
 lib = _Lib()
 for _name in {functions!r}:
-    if _name != "cpSpaceStep":
+    if _name != "cpSpaceSegmentQueryFirst":
         setattr(lib, _name, print)
 class ffi:
     @staticmethod
@@ -95,7 +95,7 @@ def test_a_pymunk_with_another_private_api_is_refused_in_one_line(tmp_path):
     env["PYTHONPATH"] = os.pathsep.join([str(tmp_path), str(ROOT / "pkg")])
     want = (
         "twoport.toy supports pymunk >=7,<8 (found 8.0.0, whose private C module lacks "
-        "cpSpaceStep, cpSpacePointQueryFunc, Body._body): pip install 'pymunk>=7,<8'"
+        "cpSpaceSegmentQueryFirst, cpSpacePointQueryFunc): pip install 'pymunk>=7,<8'"
     )
     r = subprocess.run(
         [sys.executable, "-m", "twoport.toy", "--frames", "2"],

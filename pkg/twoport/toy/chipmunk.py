@@ -1,9 +1,9 @@
 """pymunk's C functions, called directly: the engine's per-period access to chipmunk.
 
-:class:`~twoport.toy.Engine` steps its space with chipmunk's ``cpSpaceStep`` and
-reads and writes the device's position and velocity, the held force, the hand
-and the walls' queries through pymunk's cffi module ``pymunk._chipmunk``: the
-same C functions pymunk's properties and queries call, without the Python
+:class:`~twoport.toy.Engine` makes the walls' queries (the proxy's swept disc
+and point queries, the nearest wall) through pymunk's cffi module
+``pymunk._chipmunk`` (the device itself it integrates exactly, without pymunk): the
+same C functions pymunk's queries call, without the Python
 objects (``Vec2d``, query-info tuples, shape look-ups) they build, which cost
 several times the C call at this size.  The numbers are the same bit for bit.
 
@@ -27,22 +27,16 @@ SUPPORTED = ">=7,<8"
 
 #: chipmunk's C functions the engine calls through ``pymunk._chipmunk.lib``.
 FUNCTIONS = (
-    "cpSpaceStep",
-    "cpSpaceSetGravity",
     "cpSpacePointQuery",
     "cpSpacePointQueryNearest",
     "cpSpaceSegmentQueryFirst",
-    "cpBodyGetPosition",
-    "cpBodySetPosition",
-    "cpBodyGetVelocity",
-    "cpBodySetVelocity",
 )
 
 #: The C types it builds or passes (``ffi.new``, ``ffi.callback``).
 TYPES = ("cpShapeFilter *", "cpSegmentQueryInfo *", "cpPointQueryInfo *", "cpSpacePointQueryFunc")
 
 #: pymunk's private attributes holding the C objects: (class, attribute).
-ATTRIBUTES = (("Space", "_space"), ("Body", "_body"))
+ATTRIBUTES = (("Space", "_space"),)
 
 _CHECKED: tuple | None = None  # (pymunk, ffi, lib) once checked
 _API: dict[float, tuple] = {}  # proxy radius -> (ffi, lib, the point query's callback)

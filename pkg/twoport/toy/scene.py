@@ -12,10 +12,9 @@ objects, so the toy and the exact analysis speak of the same grip).
 A :class:`Scenario` holds the device, the coupling of one of the two
 displays, the grip, the virtual environment and the hand's trajectory
 (waypoints); :func:`push_scenario` builds the scripted push into the
-block's face that the tests and the book use.  Parameters that pymunk's
-integrator cannot honour (a grip resonance the substep does not resolve,
-a device damping whose per-second factor underflows) are refused here,
-with the reason, rather than run into NaN.
+block's face that the tests and the book use.  Parameters beyond the toy's
+limits (a grip resonance the substep does not resolve, a device damping
+rate above 700 1/s) are refused here, with the reason.
 """
 
 from __future__ import annotations
@@ -46,6 +45,8 @@ __all__ = [
     "push_scenario",
     "contact_stiffness",
     "exact_environment",
+    "penalty_wall",
+    "wall_is_active",
 ]
 
 #: Radius of the proxy disc (m).
@@ -93,22 +94,13 @@ def bound_coupling(display):
 
 
 def grip_force(k_h, b_h, dx, dy, dvx, dvy):
-    """The grip's force (N) on the device, as pymunk's :class:`~pymunk.DampedSpring` of rest length
-    0 applies it.
+    """The grip's force (N) on the device: the linear, isotropic spring-damper ``k_h d + b_h dv``.
 
     ``(dx, dy)``: hand minus device position (m); ``(dvx, dvy)``: hand minus
-    device velocity (m/s).  The spring ``k_h (dx, dy)``, plus the damper
-    ``b_h`` on the relative velocity along the line hand-device.
+    device velocity (m/s).  The grip of :class:`~twoport.sampled.Human` on
+    each axis, which :class:`~twoport.toy.Engine` integrates exactly.
     """
-    gx, gy = k_h * dx, k_h * dy
-    if b_h > 0.0:
-        L = math.hypot(dx, dy)
-        if L > 0.0:
-            nx, ny = dx / L, dy / L
-            vr = dvx * nx + dvy * ny
-            gx += b_h * vr * nx
-            gy += b_h * vr * ny
-    return gx, gy
+    return k_h * dx + b_h * dvx, k_h * dy + b_h * dvy
 
 
 def hand_step(hand, target, n, T, speed):
@@ -127,18 +119,18 @@ def hand_step(hand, target, n, T, speed):
     f = np.linspace(0.0, 1.0, n + 1)
     return (x0 + f * dx).tolist(), (y0 + f * dy).tolist(), (dx, dy)
 
+
 #: Grips from none to a stiff grip (:class:`twoport.sampled.Human`).  The first four are
 #: :data:`twoport.sampled.GRIPS`; 'stiff, undamped' is the worst grip of
 #: :func:`twoport.sampled.worst_termination` at the bound's stiffest coupling (erratum E13).
 GRIPS = dict(_SIM_GRIPS)
 GRIPS["stiff, undamped"] = Human(0.0, 0.0, _SIM_GRIPS["stiff"].k_h)
-#: Most pymunk substeps per period (10**6 would run for minutes per simulated second).
+#: Most substeps per period (10**6 would run for minutes per simulated second).
 MAX_SUBSTEPS = 1000
 # : Most sample periods in one scenario (a :class:`~twoport.toy.Trace` holds about 20 floats per
 # period).
 MAX_PERIODS = 10**6
-# : pymunk applies the device damping as the per-second factor ``exp(-b/M)``; it underflows beyond
-# this ``b/M`` (1/s).
+# : the toy's largest device damping rate ``b/M`` (1/s).
 _MAX_DAMPING_RATE = 700.0
 # : Largest ``omega_h h`` (grip resonance times substep) accepted: semi-implicit Euler is unstable
 # at 2.
@@ -167,7 +159,8 @@ class Scenario:
         :data:`twoport.defaults.IMPEDANCE`.
     k_c, b_c : float or None
         Coupling spring (N/m, impedance display only) and damper (N s/m) of
-        the chosen display.  ``None``: the library's design -- the stiffest
+        the chosen display.  ``None``: the library's design, made when the
+        scenario runs (:meth:`designed`; the constructor designs nothing) -- the stiffest
         coupling of the bound (12) (:func:`twoport.max_stiffness_coupling`)
         for the impedance display; for the admittance display ``b_c`` from
         the bound (21) (:func:`twoport.design_admittance`, the pure damper's
@@ -192,9 +185,11 @@ class Scenario:
         at how the run settles after the hand has stopped; a run with too
         little of that is 'undetermined' (:func:`twoport.toy.judge`).
     substeps : int
-        pymunk steps per period, 1 to :data:`MAX_SUBSTEPS`; the substep
+        Substeps per period, 1 to :data:`MAX_SUBSTEPS`; the substep
         ``h = T/substeps`` must resolve the grip's resonance,
-        ``sqrt(k_h/(m + m_h)) h <= 1``.
+        ``sqrt(k_h/(m + m_h)) h <= 1``.  The engine integrates the device and
+        the grip exactly over the whole period (:class:`~twoport.toy.Engine`),
+        so the dynamics do not depend on it; the limit on the grips is kept.
     F_max : float
         Actuator force limit (N).
     """
@@ -229,44 +224,22 @@ class Scenario:
         s("b", v.nonnegative("b", self.b, "N s/m"))
         if self.b > b_max:
             raise ValueError(
-                f"b must be in [0, {b_max:.6g}] N s/m (700 (m + m_h): pymunk's per-second damping "
-                f"factor exp(-b/(m + m_h)) underflows beyond), got {self.b:.6g}"
+                f"b must be in [0, {b_max:.6g}] N s/m (700 (m + m_h): the toy's largest damping "
+                f"rate b/(m + m_h) is 700 1/s), got {self.b:.6g}"
             )
         s("T", v.positive("T", self.T, "s"))
         s("m_c", v.positive_or_inf("m_c", self.m_c, "kg"))
         s("K_p", v.nonnegative("K_p", self.K_p, "N s/m"))
         s("K_i", v.nonnegative("K_i", self.K_i, "N/m"))
         if self.display == "impedance":
-            if self.k_c is None or self.b_c is None:
-                if self.k_c is not None or self.b_c is not None:
-                    raise ValueError(
-                        "k_c and b_c must be given together "
-                        "(or both None: the library's stiffest coupling of (12))"
-                    )
-                from ..design import max_stiffness_coupling
-
-                d = max_stiffness_coupling(self.m, self.b, self.T)
-                if not d.feasible:
-                    raise ValueError(
-                        f"k_c and b_c must be given: no coupling satisfies (12) here ({d.reason})"
-                    )
-                s("k_c", float(d.k_c_max))
-                s("b_c", float(d.b_c))
-            s("k_c", v.nonnegative("k_c", self.k_c, "N/m"))
-            s("b_c", v.positive("b_c", self.b_c, "N s/m"))
-        else:
-            if self.b_c is None:
-                from ..design import design_admittance
-
-                d = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, self.m_c)
-                if not d.feasible:
-                    d = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, math.inf)
-                if not d.feasible:
-                    raise ValueError(f"b_c must be given: (21) is infeasible here ({d.reason})")
-                s("b_c", float(d.b_c_min))
-            s("b_c", v.positive("b_c", self.b_c, "N s/m"))
-            if self.k_c is not None:
-                s("k_c", v.nonnegative("k_c", self.k_c, "N/m"))
+            if (self.k_c is None) != (self.b_c is None):
+                raise ValueError(
+                    "k_c and b_c must be given together "
+                    "(or both None: the library's stiffest coupling of (12))"
+                )
+        for name, unit, check in (("k_c", "N/m", v.nonnegative), ("b_c", "N s/m", v.positive)):
+            if getattr(self, name) is not None:
+                s(name, check(name, getattr(self, name), unit))
         s("b_h", v.nonnegative("b_h", self.b_h, "N s/m"))
         s("k_h", v.nonnegative("k_h", self.k_h, "N/m"))
         if self.environment not in _ENVIRONMENTS:
@@ -285,8 +258,7 @@ class Scenario:
             k_max = _MAX_OMEGA_H**2 * self.mass / h**2
             raise ValueError(
                 f"k_h must be <= (m + m_h)/h^2 = {k_max:.6g} N/m with h = T/substeps = {h:.6g} s "
-                "(pymunk's semi-implicit Euler must resolve the grip's resonance; "
-                "raise substeps), "
+                "(the substep must resolve the grip's resonance; raise substeps), "
                 f"got {self.k_h:.6g}"
             )
         s("F_max", v.positive("F_max", self.F_max, "N"))
@@ -367,6 +339,53 @@ class Scenario:
         """The scenario as a plain dict (``Scenario(**d)`` rebuilds it)."""
         return asdict(self)
 
+    @property
+    def is_designed(self) -> bool:
+        """Whether the coupling is given (no ``None`` left for :meth:`designed` to fill)."""
+        return self.b_c is not None and (self.display != "impedance" or self.k_c is not None)
+
+    def designed(self) -> Scenario:
+        """This scenario with the library's coupling where it says ``None``: what runs.
+
+        The impedance display's ``k_c = b_c = None`` is the stiffest coupling
+        of (12) (:func:`twoport.max_stiffness_coupling`); the admittance
+        display's ``b_c = None`` is ``b_c,min`` of (21)
+        (:func:`twoport.design_admittance`) or, where (21) is infeasible for
+        ``m_c`` (finding E6), the pure damper's.  The constructor designs
+        nothing (a Scenario is plain data); the engine, the runs and the
+        verdicts call this.  Returns ``self`` when the coupling is given.
+
+        Raises
+        ------
+        ValueError
+            No coupling satisfies the bound here (naming ``k_c``/``b_c``).
+
+        Examples
+        --------
+        >>> s = Scenario()
+        >>> s.k_c is None, round(s.designed().k_c)
+        (True, 9351)
+        """
+        if self.is_designed:
+            return self
+        if self.display == "impedance":
+            from ..design import max_stiffness_coupling
+
+            d = max_stiffness_coupling(self.m, self.b, self.T)
+            if not d.feasible:
+                raise ValueError(
+                    f"k_c and b_c must be given: no coupling satisfies (12) here ({d.reason})"
+                )
+            return replace(self, k_c=float(d.k_c_max), b_c=float(d.b_c))
+        from ..design import design_admittance
+
+        d = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, self.m_c)
+        if not d.feasible:
+            d = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, math.inf)
+        if not d.feasible:
+            raise ValueError(f"b_c must be given: (21) is infeasible here ({d.reason})")
+        return replace(self, b_c=float(d.b_c_min))
+
 
 _WALL_SPACE = None
 
@@ -383,10 +402,25 @@ def _walls_space():
     return _WALL_SPACE
 
 
-def _overlaps_wall(x, y, r):
-    pymunk = checked_pymunk()
+def _wall_distance(x, y, verts):
+    """Signed distance (m) from ``(x, y)`` to the convex polygon ``verts`` (negative inside)."""
+    n = len(verts)
+    d_edge, inside = math.inf, True
+    for i in range(n):
+        (ax, ay), (bx, by) = verts[i], verts[(i + 1) % n]
+        ex, ey = bx - ax, by - ay
+        t = ((x - ax) * ex + (y - ay) * ey) / (ex * ex + ey * ey)
+        t = min(max(t, 0.0), 1.0)
+        d_edge = min(d_edge, math.hypot(x - ax - t * ex, y - ay - t * ey))
+        if ex * (y - ay) - ey * (x - ax) < 0.0:  # right of a counter-clockwise edge: outside
+            inside = False
+    return -d_edge if inside else d_edge
 
-    return _walls_space().point_query_nearest((x, y), r, pymunk.ShapeFilter()) is not None
+
+def _overlaps_wall(x, y, r):
+    """Whether a disc of radius ``r`` (m) at ``(x, y)`` touches a wall (plain geometry: a
+    Scenario is plain data and needs no pymunk)."""
+    return any(_wall_distance(x, y, verts) < r for verts in WALLS.values())
 
 
 def push_scenario(
@@ -426,7 +460,9 @@ def push_scenario(
     F0 = v.positive("push_force", push_force, "N")
     hold = v.positive("hold", hold, "s")
     m_h, b_h, k_h = g.m_h, g.b_h, g.k_h
-    base = Scenario(display=display, environment=environment, m_h=m_h, b_h=b_h, k_h=k_h, **params)
+    base = Scenario(
+        display=display, environment=environment, m_h=m_h, b_h=b_h, k_h=k_h, **params
+    ).designed()
     imp = base.display == "impedance"
     if speed is None:
         speed = 0.05 if imp else min(0.05, 2.0 * F0 / base.b_c)
@@ -445,26 +481,81 @@ def push_scenario(
     return replace(base, hand=((0.0, x_start, 0.0), (t_end, x_end, 0.0)), duration=duration)
 
 
+def penalty_wall(k_w: float, b_w: float, T: float) -> Environment:
+    """The exact sampled-data loop's counterpart of the toy's penalty wall ``(k_w, b_w)``: the one
+    place it is computed.
+
+    The engine pushes the proxy out with ``k_w q + b_w dq/dt`` and advances
+    the penetration ``q`` by the rectangular rule, like (8); that is the
+    trapezoidal wall :meth:`twoport.sampled.Environment.wall` with
+    ``K_e = k_w`` and ``B_e = b_w - k_w T/2`` (:func:`twoport.sampled.controllers.step`
+    damps the proxy with ``B_e + K_e T/2 = b_w``).  For ``b_w < k_w T/2`` the
+    wall is **active** (``B_e < 0``, :func:`wall_is_active`): it is returned
+    as it is, so that an analysis of it is the analysis of the wall the toy
+    simulates, not of a passive wall put in its place.
+
+    Parameters
+    ----------
+    k_w : float in (0, inf)
+        Wall stiffness (N/m).
+    b_w : float in [0, inf)
+        Wall damping (N s/m).
+    T : float in (0, inf)
+        Sample period (s).
+
+    Returns
+    -------
+    Environment
+        ``kind='wall'``, ``K_e = k_w``, ``B_e = b_w - k_w T/2`` (negative for an active wall).
+
+    Raises
+    ------
+    ValueError
+        A value outside its range (naming it).
+
+    Examples
+    --------
+    >>> penalty_wall(2e4, 20.0, 1e-3).B_e
+    10.0
+    >>> penalty_wall(76.3e3, 20.0, 1e-3).B_e < 0
+    True
+    """
+    k_w = v.positive("k_w", k_w, "N/m")
+    b_w = v.nonnegative("b_w", b_w, "N s/m")
+    T = v.positive("T", T, "s")
+    B_e = b_w - 0.5 * k_w * T
+    env = Environment.wall(k_w, max(B_e, 0.0))
+    if B_e < 0.0:  # the active wall: Environment's constructor admits passive walls only
+        object.__setattr__(env, "B_e", B_e)
+    return env
+
+
+def wall_is_active(s: Scenario) -> bool:
+    """Whether the scenario's wall is active: a penalty wall with ``b_w < k_w T/2``
+    (:func:`penalty_wall`).
+
+    Examples
+    --------
+    >>> wall_is_active(Scenario(environment="penalty", k_w=76.3e3, b_w=20.0))
+    True
+    """
+    if not isinstance(s, Scenario):
+        raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
+    return s.environment == "penalty" and penalty_wall(s.k_w, s.b_w, s.T).B_e < 0.0
+
+
 def exact_environment(s: Scenario) -> Environment:
-    """The exact sampled-data loop's environment for the toy's wall in steady contact.
+    """The exact sampled-data loop's environment for the toy's wall in steady contact: the wall
+    that is simulated.
 
     ``'rigid'``: :meth:`twoport.sampled.Environment.rigid`.  ``'penalty'``:
-    the toy's penalty wall ``(k_w, b_w)`` integrates its penetration by the
-    rectangular rule, which is the trapezoidal wall
-    :meth:`twoport.sampled.Environment.wall` with ``K_e = k_w`` and
-    ``B_e = b_w - k_w T/2``; that wall is passive only for ``b_w >= k_w T/2``,
-    so a wall below it is refused (ValueError naming ``b_w``).
+    :func:`penalty_wall` (an active wall for ``b_w < k_w T/2``, as simulated).
     """
     if not isinstance(s, Scenario):
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
     if s.environment == "rigid":
         return Environment.rigid()
-    if s.b_w < s.k_w * s.T / 2 * (1 - 1e-12):
-        raise ValueError(
-            f"b_w must be >= k_w T/2 = {s.k_w * s.T / 2:.6g} N s/m (a passive wall) "
-            f"for the exact analysis, got {s.b_w:.6g}"
-        )
-    return Environment.wall(s.k_w, max(0.0, s.b_w - s.k_w * s.T / 2))
+    return penalty_wall(s.k_w, s.b_w, s.T)
 
 
 def contact_stiffness(s: Scenario) -> float:
@@ -478,6 +569,7 @@ def contact_stiffness(s: Scenario) -> float:
     """
     if not isinstance(s, Scenario):
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
+    s = s.designed()
     k_r = s.k_c if s.display == "impedance" else s.K_i
     if s.k_h == 0 or k_r == 0:
         raise ValueError(

@@ -11,7 +11,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from .. import _validate as v
-from .engine import Engine
+from .engine import Engine, record_array
 from .scene import PROXY_RADIUS, PUSH_FACE_X, Scenario
 from .verdict import judge
 
@@ -118,24 +118,24 @@ def _trace(s, eng, rec, t0=0.0):
         + st["F_hand"]
         + (st["energy"], st["contact"], st["saturated"])
     )
-    a = np.array(rec, dtype=float)
+    a = record_array(rec)
     if eng.failed is not None:  # keep the finite samples only
-        ok = np.all(np.isfinite(a), axis=1)
+        ok = np.all(np.isfinite(np.array(rec, dtype=float)), axis=1)
         a = a[: int(np.argmin(ok)) if not np.all(ok) else len(a)]
     t = t0 + np.arange(len(a)) * s.T
-    contact = a[:, 13] != 0
-    sat = a[:, 14] != 0
-    verdict, growth, reason = judge(s, t, a[:, 2:4], contact, sat, eng.failed)
+    contact = a["contact"] != 0
+    sat = a["saturated"] != 0
+    verdict, growth, reason = judge(s, t, a["v_device"], contact, sat, eng.failed)
     return Trace(
         s,
         t,
-        a[:, 0:2],
-        a[:, 2:4],
-        a[:, 4:6],
-        a[:, 6:8],
-        a[:, 8:10],
-        a[:, 10:12],
-        a[:, 12],
+        a["x_device"],
+        a["v_device"],
+        a["x_proxy"],
+        a["x_hand"],
+        a["F_device"],
+        a["F_hand"],
+        a["energy"],
         contact,
         sat,
         verdict,
@@ -151,7 +151,7 @@ def run(scenario: Scenario) -> Trace:
     """
     if not isinstance(scenario, Scenario):
         raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
-    s = scenario
+    s = scenario.designed()  # the library's coupling where it says None
     t = np.arange(s.n_periods + 1) * s.T
     hand = s.hand_at(t)
     eng = Engine(s)
@@ -169,9 +169,8 @@ def contact_run(
     The impedance display only.  The proxy sits on the face (rigid) or
     ``push_force/k_w`` inside it (penalty), the device ``push_force/k_c``
     beyond the proxy with the coupling's stretch ``s`` holding that force,
-    and the hand where the grip balances it as pymunk's step does (the
-    spring's pull times ``exp(-b h/M)``, see ``tests/test_toy_engine.py``);
-    the hand holds still.  The device then gets the velocity ``kick``
+    and the hand where the grip's pull ``k_h (r - x)`` balances it; the
+    hand holds still.  The device then gets the velocity ``kick``
     along x.  While the contact is not lost, this is the linear loop that
     :func:`twoport.sampled.closed_loop_poles` analyses exactly
     (:func:`twoport.toy.line.contact_poles`).  The trace's scenario is
@@ -183,6 +182,7 @@ def contact_run(
         raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
     F0 = v.positive("push_force", push_force, "N")
     kick = v.finite_real("kick", kick)
+    scenario = scenario.designed()
     if scenario.display != "impedance":
         raise ValueError(
             f"scenario.display must be 'impedance' for a contact run, got {scenario.display!r}"
@@ -197,7 +197,7 @@ def contact_run(
     )  # Engine starts in free space
     xp = x_touch - 1e-7 if s.environment == "rigid" else x_touch + F0 / s.k_w
     xd = xp + F0 / s.k_c
-    xh = xd + F0 / (s.k_h * math.exp(-s.b * s.T / s.substeps / s.mass))
+    xh = xd + F0 / s.k_h
     eng = Engine(s)
     eng.set_state(
         (xd, 0.0), (xp, 0.0), (xh, 0.0), v_device=(kick, 0.0), s=(F0 / s.k_c, 0.0), F=(F0, 0.0)
