@@ -50,7 +50,7 @@ from ..discrete import w_grid
 from ..immittance import TwoPort, as_matrix
 from ..impedance import Z_cI
 from ..llewellyn import llewellyn_eta, llewellyn_ratio
-from .device import Device, _rational, as_device, resonances
+from .device import Device, _rational, as_device, check_device, resonances
 from .sensing import _exponents, actuator_path, check_sensing, phase_loss, velocity_filter
 
 __all__ = [
@@ -282,6 +282,9 @@ def design_impedance(
     device, T, delay, velocity = _args(device, T, delay, velocity)
     b_c = v.nonnegative("b_c", b_c, "N s/m")
     n = v.integer("n", n, 2, v.N_MAX)
+    unstable = check_device(device, T)  # poles, overflow, unusable data (general/device.py)
+    if unstable:
+        return ImpedanceDesign(False, b_c, reason="infeasible: " + unstable)
     model = _Model(device, T, delay, velocity)
     u = design_grid(device, T, n)
     if math.isinf(model.rho0):
@@ -349,6 +352,9 @@ def max_stiffness_coupling(
     """
     device, T, delay, velocity = _args(device, T, delay, velocity)
     n = v.integer("n", n, 2, v.N_MAX)
+    unstable = check_device(device, T)  # poles, overflow, unusable data (general/device.py)
+    if unstable:
+        return ImpedanceDesign(False, 0.0, reason="infeasible: " + unstable)
     model = _Model(device, T, delay, velocity)
     u_all = design_grid(device, T, n)
     rho_all = model.rho(u_all)
@@ -425,6 +431,9 @@ def check_impedance(
     device, T, delay, velocity = _args(device, T, delay, velocity)
     k_c, b_c = v.nonnegative("k_c", k_c, "N/m"), v.nonnegative("b_c", b_c, "N s/m")
     n = v.integer("n", n, 2, v.N_MAX)
+    unstable = check_device(device, T)  # poles, overflow, unusable data (general/device.py)
+    if unstable:
+        return CheckResult(False, -math.inf, -math.inf, 0.0, "not stable: " + unstable)
     if device.kind == "frd":
         u = design_grid(device, T)
         w = np.sort(2.0 * np.arccos(u) / T)

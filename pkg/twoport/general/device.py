@@ -66,6 +66,10 @@ __all__ = [
     "Z_dI",
     "re_Z_dI",
     "resonances",
+    "poles",
+    "instability",
+    "check_device",
+    "frd_band",
 ]
 
 _KINDS = ("tf", "ss", "frd")
@@ -152,8 +156,10 @@ def _matrix(name, a, shape):
     a = a.reshape(shape) if a.size == math.prod(shape) and a.ndim <= 2 else a
     if a.shape != shape:
         raise ValueError(f"{name} must have shape {shape}, got {a.shape}")
-    if np.any(np.abs(a) > v.MAG_MAX):
-        raise ValueError(f"{name} entries must have magnitude <= {v.MAG_MAX:g}")
+    if np.any((a != 0) & ((np.abs(a) < v.MAG_MIN) | (np.abs(a) > v.MAG_MAX))):
+        raise ValueError(
+            f"{name} entries must be 0 or of magnitude in [{v.MAG_MIN:g}, {v.MAG_MAX:g}]"
+        )
     return a
 
 
@@ -255,7 +261,14 @@ def two_mass_device(
         [b_t / m_2, -(b_2 + b_t) / m_2, k_t / m_2],
         [1.0, -1.0, 0.0],
     ]
-    return admittance_ss(A, [1.0 / m_1, 0.0, 0.0], [1.0, 0.0, 0.0], 0.0, name="two-mass")
+    try:
+        return admittance_ss(A, [1.0 / m_1, 0.0, 0.0], [1.0, 0.0, 0.0], 0.0, name="two-mass")
+    except ValueError:
+        raise ValueError(
+            "two_mass_device: the ratios k_t/m_1, k_t/m_2, b/m_1, b/m_2 and 1/m_1 must each be 0 "
+            f"or of magnitude in [{v.MAG_MIN:g}, {v.MAG_MAX:g}], got m_1 = {m_1:g} kg, "
+            f"m_2 = {m_2:g} kg, k_t = {k_t:g} N/m (the scales are too far apart)"
+        ) from None
 
 
 # ------------------------------------------------------------- conversions
@@ -575,3 +588,112 @@ def resonances(device: Device) -> np.ndarray:
     roots = roots[(roots.imag > 0) & np.isfinite(roots)]
     mag = np.abs(roots)
     return np.column_stack([mag, -roots.real / mag]) if roots.size else np.zeros((0, 2))
+
+
+# ------------------------------------------------------------ is it a device at all?
+
+#: Relative distance from the imaginary axis (and from s = 0) below which a pole counts as on it:
+#: ``|Re p| <= _AXIS_TOL * scale``, ``scale`` the largest pole magnitude (rounding of the roots
+#: and eigenvalues is about ``1e-16 * scale``; a double root spreads to ``1e-8 * scale``).
+_AXIS_TOL = 1e-9
+
+
+def poles(device: Device) -> np.ndarray:
+    """The poles of a rational device: the roots of the denominator (tf), the eigenvalues of
+    ``A`` (ss, every mode, observable or not).  Empty for measured data (no model)."""
+    device = as_device(device)
+    if device.kind == "tf":
+        return np.roots(device.den) if len(device.den) > 1 else np.zeros(0, complex)
+    if device.kind == "ss":
+        return np.linalg.eigvals(device.A)
+    return np.zeros(0, complex)
+
+
+def instability(device: Device) -> str:
+    """Why ``device`` is not a stable device ("" when it is).
+
+    Allowed: every pole in the open left half plane, plus at most one *simple* pole at
+    ``s = 0`` (a free mass: the velocity under a constant force is bounded, the position is
+    not, which the coupling's spring handles).  Refused: a pole with ``Re p > 0``, a pole on
+    the imaginary axis away from 0 (an undamped resonance) and a repeated pole at 0 (the
+    velocity grows without bound).  "On the axis" means ``|Re p| <= 1e-9 * max|p|``.
+    Llewellyn's criterion (1) presupposes a two-port without such poles: the design and the
+    check of an unstable device would call an unstable loop stable.  Measured data has no
+    poles to check (its band is reported instead, :func:`frd_band`).
+    """
+    p = poles(device)
+    if p.size == 0:
+        return ""
+    scale = float(np.max(np.abs(p)))
+    tol = _AXIS_TOL * scale
+    at_zero = np.abs(p) <= tol
+    bad = ""
+    if np.count_nonzero(at_zero) > 1:
+        bad = f"a repeated pole at s = 0 ({np.count_nonzero(at_zero)} of them)"
+    else:
+        rest = p[~at_zero]
+        worst = rest[np.argmax(rest.real)] if rest.size else None
+        if worst is not None and worst.real > -tol:
+            where = "on the imaginary axis" if worst.real <= tol else "in the right half plane"
+            bad = f"a pole {where} at s = {worst.real:.6g}{worst.imag:+.6g}j rad/s"
+    if not bad:
+        return ""
+    return (
+        f"the device itself is unstable ({bad}); a stable device has its poles in "
+        "the open left half plane, or one simple pole at s = 0 (a free mass)"
+    )
+
+
+def frd_band(device: Device, T: float) -> tuple:
+    """``(f_lo, f_hi, f_nyquist)`` in Hz: the part of ``(0, 1/(2T))`` of the unit circle that the
+    measured data of ``device`` cover (its lowest and highest frequencies mapped by Tustin's
+    rule), and the Nyquist frequency."""
+    device = as_device(device)
+    T = v.positive("T", T, "s")
+    if device.kind != "frd":
+        raise ValueError(f"frd_band needs measured data, got a {device.kind} device")
+    lo, hi = unwarped_frequency(2 * math.pi * device.f_hz[[0, -1]], T) / (2 * math.pi)
+    return float(lo), float(hi), 0.5 / T
+
+
+def check_device(device: Device, T: float) -> str:
+    """Checks before a design or a check for ``device`` at the sample period ``T``.
+
+    Returns the reason why the device is unstable (:func:`instability`, "" if it is not).
+    Raises ValueError naming the field when the device cannot be evaluated at ``T``: a
+    model whose response overflows or is singular on the unit circle, measured data whose
+    frequencies are too low for ``T`` to tell apart from 0 Hz (``f T`` below about 1e-8) or
+    from each other.
+    """
+    device = as_device(device)
+    T = v.positive("T", T, "s")
+    if device.kind == "frd":
+        w = unwarped_frequency(2 * math.pi * device.f_hz, T)
+        u = np.cos(0.5 * w * T)
+        if np.any(u >= 1.0) or np.any(np.diff(u) >= 0):
+            i = int(np.argmax((u >= 1.0) | np.append(np.diff(u) >= 0, False)))
+            raise ValueError(
+                f"frd f_hz: the measured frequency {device.f_hz[i]:.6g} Hz is indistinguishable "
+                f"from 0 Hz or from its neighbour at T = {T:g} s (f T = {device.f_hz[i] * T:.3g});"
+                " measure at f T above 1e-8"
+            )
+        return ""
+    why = instability(device)
+    if why:
+        return why
+    # the response must be finite on the axis: sample it (a log grid up to far above 1/T)
+    Om = np.geomspace(1e-7 / T, 1e9 / T, 97)
+    with np.errstate(all="ignore"):
+        try:
+            Y = _rational(device, 1j * Om, "Y")
+            Z = _rational(device, 1j * Om, "Z")
+        except np.linalg.LinAlgError:
+            Y = Z = np.array([np.nan])
+    if not (np.all(np.isfinite(Y)) and np.all(np.isfinite(Z))):
+        field = "den" if device.kind == "tf" else "A"
+        raise ValueError(
+            f"device {device.name or device.kind!r}: its admittance over- or underflows on the "
+            f"frequency axis at T = {T:g} s (the {field} coefficients' scales are too far apart "
+            "for double precision)"
+        )
+    return ""
