@@ -136,10 +136,16 @@ def conditions_19_20(w, m, b, T, K_p, K_i, m_c, b_c):
     zc = Z_cA(z, m_c, b_c, T)
     zda, t = _display(z, m, b, T, K_p, K_i)
     yd = 1.0 / zda
+    num, mag = 2.0 * zc.real * yd.real, np.abs(t)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        # T(z) = 0 (no path back): (20) holds whenever (19) does, as llewellyn's unilateral case
+        ratio = np.where(
+            mag > 0, num / np.where(mag > 0, mag, 1.0), np.where(num >= 0, np.inf, -np.inf)
+        )
     return {
         "re_Z_cA": zc.real,
         "re_Y_dA": yd.real,
-        "lhs_20": np.cos(np.angle(t)) + 2.0 * zc.real * yd.real / np.abs(t),
+        "lhs_20": np.cos(np.angle(t)) + ratio,
     }
 
 

@@ -144,35 +144,17 @@ _DEVICE_HELP = (
 
 def _device(ns):
     """The device of ``--device FILE`` (UsageError naming the file and the field)."""
-    from pathlib import Path
-
-    from .general import as_device, read_frd_csv
+    from .general import read_device_json
 
     for name in ("m", "b"):
         if getattr(ns, name) is not None:
             raise UsageError(
                 f"--device replaces --m and --b: give either, not both ({_FLAG[name]})"
             )
-    path = Path(ns.device)
-    where = f"--device {ns.device}"
-    try:
-        spec = json.loads(path.read_text(encoding="utf-8"))
-    except OSError as e:
-        raise UsageError(f"{where}: cannot be read: {e.strerror}") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise UsageError(f"{where}: not valid JSON: {str(e).splitlines()[0]}") from None
-    if not isinstance(spec, dict):
-        raise UsageError(
-            f"{where}: the JSON must be an object with one of admittance, state_space, frd"
-        )
-    try:
-        if "frd" in spec and len(spec) == 1:
-            if not isinstance(spec["frd"], str) or not spec["frd"].strip():
-                raise ValueError("frd must be the path of a CSV file (f_hz, re, im)")
-            return read_frd_csv(path.parent / spec["frd"])
-        return as_device(spec, name=path.stem)
+    try:  # a regular file under a size limit, JSON limits, no duplicate key (general/device.py)
+        return read_device_json(ns.device, what="--device")
     except ValueError as e:  # ParameterTypeError is a ValueError too
-        raise UsageError(f"{where}: {str(e).splitlines()[0]}") from None
+        raise UsageError(str(e).splitlines()[0]) from None
 
 
 def _hz(w):

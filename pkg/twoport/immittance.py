@@ -204,7 +204,8 @@ def to_abcd(p, form: str):
     hybrid form: ``ABCD = -[[det H, h11], [h22, 1]] / h21``.
     """
     h = convert(p, v.choice("form", form, FORMS), "h")
-    det = h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0]
+    with np.errstate(over="ignore", invalid="ignore"):  # a non-finite result is refused below
+        det = h[0, 0] * h[1, 1] - h[0, 1] * h[1, 0]
     return -_divide(np.array([[det, h[0, 0]], [h[1, 1], np.ones_like(det)]]), h[1, 0], "h21")
 
 
@@ -212,7 +213,8 @@ def from_abcd(t, form: str):
     """Inverse of :func:`to_abcd`: ``H = [[B, det T], [-1, C]] / D``, then to ``form``."""
     v.choice("form", form, FORMS)
     t = v.two_port("t", t)
-    det = t[0, 0] * t[1, 1] - t[0, 1] * t[1, 0]
+    with np.errstate(over="ignore", invalid="ignore"):  # a non-finite result is refused below
+        det = t[0, 0] * t[1, 1] - t[0, 1] * t[1, 0]
     h = _divide(np.array([[t[0, 1], det], [-np.ones_like(det), t[1, 0]]]), t[1, 1], "D")
     return convert(h, "h", form)
 

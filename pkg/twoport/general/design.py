@@ -385,6 +385,8 @@ def max_stiffness_coupling(
     scale = 2.0 * rho * a1
     if np.all(margin >= -1e-9 * scale):
         b_c = a1 + K1
+        if not v.MAG_MIN <= b_c <= v.MAG_MAX:  # a value the user never gave: say what it means
+            return ImpedanceDesign(False, 0.0, reason=_b_c_out_of_range(b_c))
         interval = design_impedance(device, T, b_c, delay, velocity, n)
         return ImpedanceDesign(True, b_c, interval.k_c_min, 2.0 * K1 / T, 2.0 * x1 / T)
     # two frequencies are tight: every admissible a satisfies q a <= 2 rho, so b_c <= a_max + K_1
@@ -393,10 +395,20 @@ def max_stiffness_coupling(
     return _max_over_b_c(device, T, delay, velocity, n, a_max + K1)
 
 
+def _b_c_out_of_range(b_c):
+    return (
+        f"infeasible: the stiffest coupling would need b_c = {b_c:.3g} N s/m, outside "
+        f"[{v.MAG_MIN:g}, {v.MAG_MAX:g}]: the device's damping Re Z_dI is beyond double "
+        "precision's range here (rescale the device's units)"
+    )
+
+
 def _max_over_b_c(device, T, delay, velocity, n, a_max):
     """Two frequencies tight at the optimum: maximise ``k_c_max(b_c)`` over ``b_c``."""
 
     def kmax(lb):
+        if not v.MAG_MIN <= math.exp(lb) <= v.MAG_MAX:
+            return 0.0
         d = design_impedance(device, T, math.exp(lb), delay, velocity, n)
         return d.k_c_max if d.feasible else 0.0
 
@@ -410,6 +422,8 @@ def _max_over_b_c(device, T, delay, velocity, n, a_max):
         lambda g: -kmax(g), bounds=(lo, hi), method="bounded", options={"xatol": 1e-10}
     )
     lb = float(res.x) if -res.fun > vals[j] else float(grid[j])
+    if not v.MAG_MIN <= math.exp(lb) <= v.MAG_MAX:
+        return ImpedanceDesign(False, 0.0, reason=_b_c_out_of_range(math.exp(lb)))
     return design_impedance(device, T, math.exp(lb), delay, velocity, n)
 
 

@@ -38,7 +38,10 @@ the library never imports python-control at import time).
 from __future__ import annotations
 
 import csv
+import json
 import math
+import os
+import stat
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -56,6 +59,8 @@ __all__ = [
     "two_mass_device",
     "as_device",
     "read_frd_csv",
+    "read_device_json",
+    "MAX_FILE_BYTES",
     "write_frd_csv",
     "state_space",
     "warped_frequency",
@@ -354,17 +359,173 @@ def _from_dict(d, name):
         raise type(e)(msg if msg.startswith(key) else f"{key}: {msg}") from None
 
 
+#: Largest device or data file read (bytes): 64 MiB, about a million CSV lines.
+MAX_FILE_BYTES = 64 * 2**20
+#: Deepest nesting of a device JSON file (the forms need 3 levels).
+MAX_JSON_DEPTH = 16
+#: Longest number literal in a device JSON file (a double needs at most about 25 characters).
+MAX_JSON_DIGITS = 100
+
+
+def _read_text(path, what: str, max_bytes: int = MAX_FILE_BYTES) -> str:
+    """The UTF-8 text of the *regular* file ``path`` of at most ``max_bytes`` bytes.
+
+    Never blocks and never reads without bound: a FIFO, a device (``/dev/zero``), a
+    directory or a socket is refused from its ``stat`` before it is opened (and the file is
+    opened non-blocking and checked again, in case it was swapped in between).  ValueError
+    naming ``what`` (the flag or the file field) otherwise.
+    """
+    if str(path).strip() == "":
+        raise ValueError(f"{what}: empty path (give the path of a file)")
+    path = Path(path)
+    try:
+        st = os.stat(path)
+    except OSError as e:
+        raise ValueError(f"{what} {str(path)!r} cannot be read: {e.strerror}") from None
+    kinds = [
+        (stat.S_ISDIR, "a directory"),
+        (stat.S_ISFIFO, "a FIFO (named pipe)"),
+        (stat.S_ISCHR, "a character device"),
+        (stat.S_ISBLK, "a block device"),
+        (stat.S_ISSOCK, "a socket"),
+    ]
+    for test, kind in kinds:
+        if test(st.st_mode):
+            raise ValueError(f"{what} {str(path)!r} is {kind}, not a regular file")
+    if not stat.S_ISREG(st.st_mode):
+        raise ValueError(f"{what} {str(path)!r} is not a regular file")
+    if st.st_size > max_bytes:
+        raise ValueError(
+            f"{what} {str(path)!r} has {st.st_size} bytes, more than the limit of {max_bytes}"
+        )
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except OSError as e:
+        raise ValueError(f"{what} {str(path)!r} cannot be read: {e.strerror}") from None
+    with os.fdopen(fd, "rb") as f:
+        if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
+            raise ValueError(f"{what} {str(path)!r} is not a regular file")
+        data = f.read(max_bytes + 1)
+    if len(data) > max_bytes:
+        raise ValueError(f"{what} {str(path)!r} is larger than the limit of {max_bytes} bytes")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ValueError(
+            f"{what} {str(path)!r} is not UTF-8 text (byte 0x{data[e.start]:02x} at offset "
+            f"{e.start})"
+        ) from None
+
+
+class _Number(str):
+    """A JSON number literal, kept as text until its field is known."""
+
+
+def _json_depth_offset(text: str, limit: int) -> int:
+    """The offset where ``text`` nests deeper than ``limit`` brackets (-1 if it never does)."""
+    depth, in_str, esc = 0, False, False
+    for i, ch in enumerate(text):
+        if in_str:
+            if esc:
+                esc = False
+            elif ch == "\\":
+                esc = True
+            elif ch == '"':
+                in_str = False
+        elif ch == '"':
+            in_str = True
+        elif ch in "[{":
+            depth += 1
+            if depth > limit:
+                return i
+        elif ch in "]}":
+            depth -= 1
+    return -1
+
+
+def _no_duplicates(pairs):
+    out = {}
+    for k, val in pairs:
+        if k in out:
+            raise ValueError(f"the key {k!r} is given twice (JSON would silently use the last)")
+        out[k] = val
+    return out
+
+
+def _numbers(x, where):
+    """Replace every number literal in the parsed JSON ``x`` by a float, naming the field of a
+    literal longer than :data:`MAX_JSON_DIGITS`."""
+    if isinstance(x, dict):
+        return {k: _numbers(val, f"{where}.{k}" if where else k) for k, val in x.items()}
+    if isinstance(x, list):
+        return [_numbers(val, f"{where}[{i}]") for i, val in enumerate(x)]
+    if isinstance(x, _Number):
+        if len(x) > MAX_JSON_DIGITS:
+            raise ValueError(
+                f"{where}: a number of {len(x)} characters, more than {MAX_JSON_DIGITS} "
+                "(a coefficient is a double: at most 17 significant digits matter)"
+            )
+        return float(x)
+    return x
+
+
+def read_device_json(path: str | Path, what: str = "device file") -> Device:
+    """A device from a JSON file: one of the forms of :func:`as_device`, or
+    ``{"frd": "PATH.csv"}`` (the CSV path relative to the JSON file, :func:`read_frd_csv`).
+
+    The file must be a regular file of at most :data:`MAX_FILE_BYTES` bytes, nested at most
+    :data:`MAX_JSON_DEPTH` deep, with number literals of at most :data:`MAX_JSON_DIGITS`
+    characters and no key given twice; each error is a ValueError naming ``what`` (the CLI
+    passes ``--device FILE``) and, where there is one, the field.
+    """
+    path = Path(path) if str(path).strip() else path
+    text = _read_text(path, what)
+    where = f"{what} {str(path)!r}"
+    deep = _json_depth_offset(text, MAX_JSON_DEPTH)
+    if deep >= 0:
+        line = text.count("\n", 0, deep) + 1
+        raise ValueError(
+            f"{where}: nested deeper than {MAX_JSON_DEPTH} levels (line {line}, character "
+            f"{deep + 1}); a device needs 3"
+        )
+    try:
+        raw = json.loads(
+            text,
+            object_pairs_hook=_no_duplicates,
+            parse_int=_Number,
+            parse_float=_Number,
+            parse_constant=lambda c: (_ for _ in ()).throw(
+                ValueError(f"{c} is not a number a device can have")
+            ),
+        )
+        spec = _numbers(raw, "")
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{where}: not valid JSON: {str(e).splitlines()[0]}") from None
+    except ValueError as e:
+        raise ValueError(f"{where}: {e}") from None
+    if not isinstance(spec, dict):
+        raise ValueError(f"{where}: the JSON must be an object with one of admittance, "
+                         "state_space, frd")
+    try:
+        if "frd" in spec and len(spec) == 1:
+            if not isinstance(spec["frd"], str) or not spec["frd"].strip():
+                raise ValueError("frd must be the path of a CSV file (f_hz, re, im)")
+            return read_frd_csv(Path(path).parent / spec["frd"])
+        return as_device(spec, name=Path(path).stem)
+    except ValueError as e:  # ParameterTypeError is a ValueError too
+        raise ValueError(f"{where}: {str(e).splitlines()[0]}") from None
+
+
 def read_frd_csv(path: str | Path, name: str = "") -> Device:
     """Read measured data from a CSV file: columns frequency (Hz), Re Y, Im Y (m/s per N).
 
     A first line that is not numeric is a header and is skipped; lines
     starting with ``#`` are comments.  Errors name the file and the line.
+    The file must be a regular UTF-8 file of at most :data:`MAX_FILE_BYTES` bytes (a FIFO or
+    a device such as ``/dev/zero`` is refused before it is read).
     """
+    text = _read_text(path, "frd file")
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as e:
-        raise ValueError(f"frd file {str(path)!r} cannot be read: {e.strerror}") from None
     rows = []
     header_allowed = True
     for i, row in enumerate(csv.reader(text.splitlines()), start=1):
@@ -689,6 +850,12 @@ def check_device(device: Device, T: float) -> str:
             Z = _rational(device, 1j * Om, "Z")
         except np.linalg.LinAlgError:
             Y = Z = np.array([np.nan])
+    if np.all(Y == 0):
+        field = "num" if device.kind == "tf" else "C and D"
+        raise ValueError(
+            f"device {device.name or device.kind!r}: its admittance is 0 at every frequency "
+            f"(no force moves the handle): check {field}"
+        )
     if not (np.all(np.isfinite(Y)) and np.all(np.isfinite(Z))):
         field = "den" if device.kind == "tf" else "A"
         raise ValueError(
