@@ -10,6 +10,7 @@ from __future__ import annotations
 import io
 import json
 import math
+import os
 import shlex
 import subprocess
 import sys
@@ -408,3 +409,341 @@ def test_figure_from_the_stored_atlas(tmp_path, monkeypatch):
     best = design.max_stiffness_coupling(0.1, 1.0, 1e-3)
     assert lines["stiffest"].get_data()[1][0] == pytest.approx(best.k_c_max / 1e3)
     assert any(c.get_gid() == "true_boundary" for c in ax.collections)
+
+
+# ------------------------------------------------------------ the store owns only what it made
+# (issue 25): foreign folders and files refused with nothing deleted, checksums, the lock, every
+# store error naming the file; interrupts, schedulers, Clients, labelled results (issue 27).
+
+
+def _partial_store(tmp_path, spec, fail_at=7):
+    """A store with the chunks before the one holding cell ``fail_at``, as a crash leaves it."""
+    out = tmp_path / "a.npz"
+    real = A.compute.cell
+
+    def failing(s, flat):
+        if flat == fail_at:
+            raise RuntimeError("made to fail")
+        return real(s, flat)
+
+    A.compute.cell = failing
+    try:
+        with pytest.raises(A.ChunkFailed):
+            A.run_atlas(spec, out, serial=True, progress=False)
+    finally:
+        A.compute.cell = real
+    return out
+
+
+def _cli_one_line(argv, code=2, timeout=120):
+    run = subprocess.run(
+        [sys.executable, "-m", "twoport", *argv], capture_output=True, text=True, timeout=timeout
+    )
+    assert run.returncode == code, (run.returncode, run.stderr)
+    lines = run.stderr.splitlines()
+    assert len(lines) == 1, run.stderr
+    assert "internal error" not in run.stderr and "Traceback" not in run.stderr
+    return run, lines[0]
+
+
+def test_a_foreign_parts_folder_is_refused_and_left_intact(tmp_path):
+    out = tmp_path / "R.npz"
+    parts = A.parts_dir(out)
+    parts.mkdir()
+    (parts / "important.txt").write_text("text\n")
+    argv = shlex.split(ARGS.format(out=out)) + ["--serial", "--quiet"]
+    _, line = _cli_one_line(argv)
+    assert "has no spec.json" in line and "nothing was touched" in line
+    assert sorted(p.name for p in parts.iterdir()) == ["important.txt"]  # not even a lock
+    assert (parts / "important.txt").read_text() == "text\n" and not out.exists()
+
+
+def test_a_store_with_a_foreign_file_is_refused_at_the_end_too(tmp_path):
+    spec = small_spec(family=FAM_GRID)
+    out = _partial_store(tmp_path, spec)
+    (A.parts_dir(out) / "notes.txt").write_text("mine")
+    with pytest.raises(A.StoreError, match=r"holds files it did not make \(notes.txt\)"):
+        A.run_atlas(spec, out, serial=True, progress=False)
+    assert (A.parts_dir(out) / "notes.txt").read_text() == "mine"
+
+
+def test_a_store_whose_spec_was_deleted_is_not_adopted(tmp_path):
+    """The issue's case: a b = 1 store without its spec.json rerun with b = 5 must not report
+    the b = 1 chunks as the b = 5 atlas."""
+    spec1 = small_spec(family=FAM_GRID)
+    out = _partial_store(tmp_path, spec1)
+    chunks = sorted(p.name for p in A.parts_dir(out).glob("chunk_*.npz"))
+    assert chunks == ["chunk_000000.npz", "chunk_000001.npz"]
+    (A.parts_dir(out) / "spec.json").unlink()
+    spec5 = A.impedance_atlas(
+        0.1, 5.0, 1e-3, [0.0, 6000.0, 12000.0, 20000.0], [1.0, 6.0, 11.0], family=FAM_GRID,
+        chunk=3,
+    )
+    with pytest.raises(A.StoreError, match="has no spec.json"):
+        A.run_atlas(spec5, out, serial=True, progress=False)
+    with pytest.raises(A.StoreError, match="has no spec.json"):
+        A.finished_chunks(spec5, out)
+    assert sorted(p.name for p in A.parts_dir(out).glob("chunk_*.npz")) == chunks
+
+
+def test_a_chunk_carries_a_checksum_of_its_contents_and_spec(tmp_path):
+    spec = small_spec(family=FAM_GRID)
+    out = _partial_store(tmp_path, spec)
+    store = A.parts_dir(out)
+    path = store / "chunk_000001.npz"
+    with np.load(path) as f:
+        arrays = {k: f[k] for k in f.files}
+    assert set(arrays) == {*A.FIELDS, "checksum"}
+    # an oracle of the checksum: SHA-256 over the spec's hash and each field, written here
+    import hashlib
+
+    h = hashlib.sha256(spec.hash.encode())
+    for name in A.FIELDS:
+        a = np.ascontiguousarray(arrays[name])
+        h.update(f"{name}:{a.dtype.str}:{a.shape}:".encode())
+        h.update(a.tobytes())
+    assert str(arrays["checksum"]) == h.hexdigest()
+    # edited: a value changed, the old checksum kept
+    edited = dict(arrays)
+    edited["radius"] = arrays["radius"] * 0.5
+    np.savez(path, **edited)
+    with pytest.raises(A.StoreError, match=r"chunk_000001.npz'.*checksum does not match.*safe"):
+        A.run_atlas(spec, out, serial=True, progress=False)
+    # the same chunk of a store of other parameters (right shape): its checksum names the spec
+    other = small_spec(family=FAM_GRID, b_c=(1.0, 6.0, 12.0))
+    assert other.shape == spec.shape and other.hash != spec.hash
+    np.savez(path, **arrays)  # the genuine chunk again: accepted
+    assert A.finished_chunks(spec, out) == {0, 1}
+    s_other = A.ChunkStore(tmp_path / "other", other)
+    import shutil
+
+    shutil.copy(path, s_other.path / "chunk_000001.npz")
+    with pytest.raises(A.StoreError, match="checksum does not match"):
+        s_other.done()
+
+
+@pytest.mark.parametrize("damage", ["truncated", "empty", "directory", "fields"])
+def test_a_damaged_chunk_is_named_and_safe_to_delete(tmp_path, damage):
+    spec = small_spec(family=FAM_GRID)
+    out = _partial_store(tmp_path, spec)
+    path = A.parts_dir(out) / "chunk_000000.npz"
+    if damage == "truncated":
+        path.write_bytes(path.read_bytes()[:100])
+    elif damage == "empty":
+        path.write_bytes(b"")
+    elif damage == "directory":
+        path.unlink()
+        path.mkdir()
+    else:
+        np.savez(path, radius=np.zeros(3))
+    with pytest.raises(A.StoreError, match=r"chunk_000000.npz'.*deleting it is safe"):
+        A.finished_chunks(spec, out)
+    with pytest.raises(A.StoreError, match=r"chunk_000000.npz'.*deleting it is safe"):
+        A.run_atlas(spec, out, serial=True, progress=False)
+    assert os.path.lexists(path)  # nothing deleted
+    path.unlink() if not path.is_dir() else path.rmdir()  # deleting it is safe: it is recomputed
+    r = A.run_atlas(spec, out, serial=True, progress=False)
+    assert 0 in r.computed
+
+
+@pytest.mark.parametrize("kind", ["list", "directory", "not json"])
+def test_a_bad_spec_json_is_named(tmp_path, kind):
+    out = tmp_path / "R.npz"
+    parts = A.parts_dir(out)
+    parts.mkdir()
+    meta = parts / "spec.json"
+    if kind == "list":
+        meta.write_text("[1, 2]")
+    elif kind == "directory":
+        meta.mkdir()
+    else:
+        meta.write_text("{not json")
+    argv = shlex.split(ARGS.format(out=out)) + ["--serial", "--quiet"]
+    _, line = _cli_one_line(argv)
+    assert "spec.json' is not a store's spec" in line and "deleting the folder is safe" in line
+    assert meta.exists()
+
+
+@pytest.mark.parametrize("target", ["dir", "/dev/null"])
+def test_out_that_is_not_a_file_is_refused(tmp_path, target):
+    out = tmp_path if target == "dir" else Path(target)
+    argv = shlex.split(ARGS.format(out=out)) + ["--serial", "--quiet"]
+    _, line = _cli_one_line(argv)
+    assert f"--out {str(out)!r} is " in line and "nothing was touched" in line
+
+
+def test_a_read_only_folder_is_named(tmp_path):
+    if os.geteuid() == 0:
+        pytest.skip("root writes into read-only folders")
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o555)
+    try:
+        argv = shlex.split(ARGS.format(out=ro / "R.npz")) + ["--serial", "--quiet"]
+        _, line = _cli_one_line(argv)
+        assert "ro/R.npz.parts" in line
+    finally:
+        ro.chmod(0o755)
+
+
+def test_a_second_run_on_the_same_out_is_refused_by_the_lock(tmp_path):
+    spec = small_spec(family=FAM_GRID)
+    out = tmp_path / "a.npz"
+    with A.ChunkStore(A.parts_dir(out), spec, lock=True):  # a first run, in progress
+        with pytest.raises(A.StoreBusy, match="another run is computing this atlas"):
+            A.run_atlas(spec, out, serial=True, progress=False)
+        assert A.finished_chunks(spec, out) == set()  # --plan does not need the lock
+    r = A.run_atlas(spec, out, serial=True, progress=False)  # released: it runs
+    assert len(r.computed) == spec.n_chunks and not A.parts_dir(out).exists()
+
+
+def test_two_concurrent_cli_runs_one_computes_the_other_says_so(tmp_path):
+    out = tmp_path / "a.npz"
+    argv = shlex.split(ARGS.format(out=out)) + ["--serial", "--quiet", "--chunk", "1"]
+    first = subprocess.Popen(
+        [sys.executable, "-m", "twoport", *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        _wait_for_chunks(A.parts_dir(out), 1, first)
+        _, line = _cli_one_line(argv)
+        assert "another run is computing this atlas" in line
+    finally:
+        stdout, stderr = first.communicate(timeout=300)
+    assert first.returncode == 0, stderr
+    assert json.loads(stdout)["computed"] == 6
+
+
+def _wait_for_chunks(parts, n, proc, timeout=120.0):
+    import time
+
+    t0 = time.monotonic()
+    while len(list(parts.glob("chunk_*.npz"))) < n:
+        assert proc.poll() is None, proc.communicate()
+        assert time.monotonic() - t0 < timeout
+        time.sleep(0.05)
+
+
+@pytest.mark.parametrize("signame, code", [("SIGINT", 130), ("SIGTERM", 143)])
+def test_an_interrupted_cli_run_keeps_its_chunks_and_says_how_to_resume(tmp_path, signame, code):
+    import signal
+
+    out = tmp_path / "a.npz"
+    argv = shlex.split(ARGS.format(out=out)) + ["--serial", "--quiet", "--chunk", "1"]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "twoport", *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        text=True,
+    )
+    _wait_for_chunks(A.parts_dir(out), 1, proc)
+    proc.send_signal(getattr(signal, signame))
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == code, stderr
+    assert stdout == "" and "Traceback" not in stderr
+    (line,) = stderr.splitlines()
+    stored = len(list(A.parts_dir(out).glob("chunk_*.npz")))
+    assert 1 <= stored < 6
+    assert line == (
+        f"interrupted by {signame}: {stored} of 6 chunks are stored in "
+        f"{str(A.parts_dir(out))!r}; run the same command again to resume"
+    )
+    run = subprocess.run([sys.executable, "-m", "twoport", *argv], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    summary = json.loads(run.stdout)
+    assert summary["computed"] == 6 - stored and summary["skipped"] == stored
+
+
+def test_plan_refuses_an_oversized_grid_from_the_axis_lengths():
+    argv = shlex.split(
+        "atlas impedance --m 0.1 --b 1 --T 0.001 --k-c 0:1:10000000 --b-c 0.1:1:10000000 "
+        "--out x.npz --plan"
+    )
+    with pytest.raises(cli.UsageError, match=r"1e\+14 cells .* at most 10000000"):
+        cli.run(argv)  # from the lengths: building a 1e7 axis alone would take a minute
+    argv[argv.index("--b-c") + 1] = "0.1:1:" + "9" * 5000
+    with pytest.raises(cli.UsageError, match="cells"):
+        cli.run(argv)
+
+
+def test_a_long_axis_is_checked_like_a_short_one(monkeypatch):
+    """The fast check of a long axis (O(1) calls of the domain check) refuses exactly what the
+    per-value check refuses, naming the index."""
+    fn, unit = A.grid._CHECKS["k_c"]
+    calls = []
+
+    def counting(*args):
+        calls.append(args)
+        return fn(*args)
+
+    monkeypatch.setitem(A.grid._CHECKS, "k_c", (counting, unit))
+    good = [0.0] + list(np.geomspace(1e-20, 1e20, 99))
+    assert A.axis_values("k_c", good) == tuple(good)
+    assert len(calls) <= 5  # the fast path ran
+    for i, bad in [(5, 1e-30), (50, -1.0), (99, 1e30), (7, float("nan")), (3, float("inf"))]:
+        vals = list(good)
+        vals[i] = bad
+        with pytest.raises(ValueError, match=rf"k_c\[{i}\] must be in \[0, inf\)"):
+            A.axis_values("k_c", vals)
+        with pytest.raises(ValueError, match=r"k_c must be in \[0, inf\)"):
+            A.axis_values("k_c", [bad])  # the per-value path: the same rule
+
+
+def test_a_bad_scheduler_address_fails_fast_with_one_line():
+    pytest.importorskip("distributed")
+    assert A.run.CONNECT_TIMEOUT <= 5
+    for address in ("tcp://127.0.0.1:1", "tls://127.0.0.1:1", "ucx://127.0.0.1:1", "nonsense"):
+        argv = shlex.split(ARGS.format(out="unused.npz")) + ["--scheduler", address, "--quiet"]
+        run, line = _cli_one_line(argv, timeout=30)
+        assert line.startswith(f"error: cannot use the Dask scheduler {address!r}"), line
+
+
+def test_a_client_is_accepted_and_left_open(serial):
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0"
+    ) as cluster, distributed.Client(cluster) as client:
+        r = A.run_atlas(small_spec(), scheduler=client, progress=False)
+        assert client.status == "running"  # the caller's client: not closed
+        assert client.submit(lambda: 41 + 1).result() == 42
+    _assert_equal(r.atlas, serial.atlas)
+
+
+def test_the_local_cluster_is_sized_by_dask_cpu_count(monkeypatch):
+    distributed = pytest.importorskip("distributed")
+    import dask.system
+
+    seen = {}
+
+    class Stop(Exception):
+        pass
+
+    def fake_cluster(**kwargs):
+        seen.update(kwargs)
+        raise Stop
+
+    monkeypatch.setattr(dask.system, "CPU_COUNT", 7)
+    monkeypatch.setattr(distributed, "LocalCluster", fake_cluster)
+    with pytest.raises(Stop):
+        A.run_atlas(small_spec(family=FAM_GRID), progress=False)
+    assert seen["n_workers"] == 7 and seen["threads_per_worker"] == 1
+
+
+def test_to_xarray_labels_the_axes(serial):
+    xr = pytest.importorskip("xarray")
+    at = serial.atlas
+    ds = at.to_xarray()
+    assert isinstance(ds, xr.Dataset)
+    assert tuple(ds["radius"].dims) == at.spec.names
+    for n in at.spec.names:
+        assert tuple(ds[n].values.tolist()) == at.spec.values(n)
+    k, b = at.spec.values("k_c")[2], at.spec.values("b_c")[1]
+    cell = ds["radius"].sel(k_c=k, b_c=b).values.item()
+    want = worst_termination(ImpedanceInterface(0.1, 1.0, 1e-3, k, b), FAM).radius
+    assert cell == want
+    assert ds.attrs["hash"] == at.spec.hash
+    assert bool(ds["stable"].sel(k_c=k, b_c=b)) == (want < 1)
+
+
+def test_to_xarray_without_xarray_says_one_line(serial, monkeypatch):
+    monkeypatch.setitem(sys.modules, "xarray", None)
+    with pytest.raises(ImportError, match=r"^Atlas.to_xarray needs xarray: pip install xarray$"):
+        serial.atlas.to_xarray()

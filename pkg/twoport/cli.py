@@ -342,10 +342,27 @@ def _grid(ns, name):
         raise UsageError(str(e)) from None
 
 
+def _grid_length(raw):
+    """The number of values of a GRID option, from its text alone (1 if it is malformed: the
+    axis's own check reports that)."""
+    if raw is None:
+        return 1
+    parts = raw.split(":")
+    if len(parts) == 3 and re.fullmatch(r"[0-9]+", parts[2], re.ASCII):
+        return int(parts[2]) if len(parts[2]) < 40 else 10**40  # more than any limit
+    return raw.count(",") + 1 if len(parts) == 1 else 1
+
+
 def _atlas(ns):
     """``python -m twoport atlas ...``: run the atlas, return its JSON summary."""
     from . import atlas
 
+    # the grid's size from the axis lengths, before any axis is built (atlas/grid.py)
+    lengths = [_grid_length(getattr(ns, n)) for n in _ATLAS_AXES[ns.display]]
+    try:
+        atlas.check_grid_size(lengths + [len((ns.delay or "0").split(","))])
+    except ValueError as e:
+        raise UsageError(str(e)) from None
     grids = {n: _grid(ns, n) for n in _ATLAS_AXES[ns.display]}
     if ns.out is None or not ns.out.strip():
         raise UsageError("missing option --out, the atlas file to write (FILE.npz)")
@@ -393,6 +410,9 @@ def _atlas(ns):
         )
     except ImportError as e:
         raise UsageError(f"{e} (or run with --serial)") from None
+    except atlas.Interrupted as e:  # Ctrl-C, SIGTERM: the chunks are kept; one line, 130/143
+        print(f"{e}", file=sys.stderr)
+        raise SystemExit(e.exit_code) from None
     return {
         **summary,
         "computed": len(r.computed),

@@ -20,6 +20,7 @@ __all__ = [
     "impedance_atlas",
     "admittance_atlas",
     "axis_values",
+    "check_grid_size",
 ]
 
 #: Version of the cell computation and of the store layout; part of the hash, so that a store
@@ -44,6 +45,40 @@ AXES = {
 }
 
 
+def check_grid_size(lengths) -> int:
+    """The number of cells of a grid with axes of ``lengths`` values; ValueError if it exceeds
+    :data:`MAX_CELLS` (checked from the lengths alone, before any axis is built)."""
+    n = math.prod(int(k) for k in lengths)
+    if n > MAX_CELLS:
+        raise ValueError(
+            f"the grid has {n:.3g} cells ({' x '.join(str(int(k)) for k in lengths)}); "
+            f"at most {MAX_CELLS} are allowed"
+        )
+    return n
+
+
+def _fast_axis(seq, fn, label, unit):
+    """A long axis of plain numbers checked in O(1) calls of ``fn`` (None: use the loop).
+
+    Each domain is ``{0 or inf, where allowed} U [MAG_MIN, MAG_MAX]``, so a value outside it
+    makes one of these fail: the smallest, the largest, the smallest positive, the largest
+    finite value, or a NaN.  ``fn`` is then called on that value, with its index in the label.
+    """
+    if seq.size < 64 or not {type(x) for x in seq} <= {float, int, np.float64}:
+        return None
+    a = seq.astype(float)
+    idx = [int(np.argmin(a)), int(np.argmax(a))]
+    pos, fin = np.flatnonzero(a > 0), np.flatnonzero(np.isfinite(a))
+    if pos.size:
+        idx.append(int(pos[np.argmin(a[pos])]))
+    if fin.size:
+        idx.append(int(fin[np.argmax(a[fin])]))
+    idx += [int(i) for i in np.flatnonzero(np.isnan(a))[:1]]
+    for i in idx:
+        fn(f"{label}[{i}]", seq[i], unit)  # raises, naming the index, if it is outside
+    return a.tolist()
+
+
 def axis_values(name, values, sensing="velocity", label=None):
     """``values`` (a number or a sequence of numbers) as a tuple of distinct floats in the domain
     of the axis ``name``; errors name ``label`` (default ``name``), with the index of a bad
@@ -55,9 +90,13 @@ def axis_values(name, values, sensing="velocity", label=None):
     fn, unit = _CHECKS[name]
     if name == "b_c" and sensing == "position":
         fn = check.nonnegative
-    out = []
-    for i, x in enumerate(seq):
-        out.append(fn(label if seq.size == 1 else f"{label}[{i}]", x, unit))
+    fast = _fast_axis(seq, fn, label, unit)
+    if fast is not None:
+        out = fast
+    else:
+        out = []
+        for i, x in enumerate(seq):
+            out.append(fn(label if seq.size == 1 else f"{label}[{i}]", x, unit))
     if len(set(out)) != len(out):
         raise ValueError(f"{label} must not repeat a value, got {tuple(out)}")
     return tuple(out)
@@ -200,10 +239,8 @@ def _spec(display, named, fams, delays, model, sensing, chunk):
             axes.append((n, delays))
         else:
             axes.append((n, named[n]))
-    spec = AtlasSpec(display, tuple(axes), fams, model, sensing, chunk)
-    if spec.n_cells > MAX_CELLS:
-        raise ValueError(f"the grid has {spec.n_cells} cells; at most {MAX_CELLS} are allowed")
-    return spec
+    check_grid_size([len(v) for _, v in axes])
+    return AtlasSpec(display, tuple(axes), fams, model, sensing, chunk)
 
 
 def impedance_atlas(

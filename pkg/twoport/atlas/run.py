@@ -2,24 +2,92 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
+import signal
+import stat
 import sys
+import threading
 import time
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from .._optional import require
 from .compute import FIELDS, compute_chunk
 from .grid import AtlasSpec
-from .store import Atlas, ChunkStore, StoreMismatch, load_atlas, parts_dir, save_atlas
+from .store import (
+    Atlas,
+    ChunkStore,
+    StoreError,
+    StoreMismatch,
+    load_atlas,
+    parts_dir,
+    save_atlas,
+)
 
-__all__ = ["ChunkFailed", "AtlasRun", "Progress", "finished_chunks", "run_atlas"]
+__all__ = [
+    "ChunkFailed",
+    "Interrupted",
+    "SchedulerError",
+    "AtlasRun",
+    "Progress",
+    "finished_chunks",
+    "run_atlas",
+]
+
+#: Seconds to wait for a ``scheduler`` address to answer before giving up.
+CONNECT_TIMEOUT = 5.0
 
 
 class ChunkFailed(RuntimeError):
     """A chunk raised: the run stopped; the chunks finished before it are in the store."""
+
+
+class SchedulerError(ValueError):
+    """The Dask scheduler given cannot be used (bad address, nobody answering in time)."""
+
+
+class Interrupted(Exception):
+    """The run was stopped by SIGINT (Ctrl-C) or SIGTERM; the finished chunks are kept.
+
+    ``signal`` is the signal's name, ``exit_code`` the shell's convention (130, 143),
+    ``stored`` and ``total`` the chunks in the store and in the atlas.
+    """
+
+    def __init__(self, signame: str, stored: int, total: int, store):
+        self.signal, self.stored, self.total, self.store = signame, stored, total, store
+        self.exit_code = 128 + (signal.SIGTERM if signame == "SIGTERM" else signal.SIGINT)
+        where = f" in {str(store)!r}" if store is not None else " (in memory: nothing kept)"
+        resume = "; run the same command again to resume" if store is not None else ""
+        super().__init__(
+            f"interrupted by {signame}: {stored} of {total} chunks are stored{where}{resume}"
+        )
+
+
+class _Terminated(BaseException):
+    """SIGTERM turned into an exception in the main thread (so that ``finally`` blocks run)."""
+
+
+@contextlib.contextmanager
+def _sigterm_raises():
+    """Within the block, SIGTERM raises :class:`_Terminated` (main thread only; restored)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        raise _Terminated()
+
+    try:
+        old = signal.signal(signal.SIGTERM, handler)
+    except (ValueError, OSError):  # not allowed here (an embedded interpreter)
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
 
 
 @dataclass(frozen=True)
@@ -98,22 +166,44 @@ def _serial(spec, todo, sink):
         sink(i, result)
 
 
+def _connect(distributed, scheduler):
+    """A Client for ``scheduler`` (an address), or SchedulerError within CONNECT_TIMEOUT."""
+    if not isinstance(scheduler, str) or not scheduler.strip():
+        raise SchedulerError(
+            "scheduler must be a dask.distributed.Client or an address such as "
+            f"'tcp://host:8786', got {scheduler!r}"
+        )
+    try:
+        return distributed.Client(scheduler, timeout=CONNECT_TIMEOUT)
+    except Exception as e:  # OSError, TimeoutError, ValueError of an unknown scheme, ...
+        why = str(e).splitlines()[0] if str(e) else type(e).__name__
+        raise SchedulerError(
+            f"cannot use the Dask scheduler {scheduler!r}: {why} (gave up after at most "
+            f"{CONNECT_TIMEOUT:g} s)"
+        ) from None
+
+
 def _dask(spec, todo, sink, scheduler, n_workers):
     require("dask", "twoport.atlas (parallel mode; --serial needs no Dask)", "atlas")
     distributed = require(
         "distributed", "twoport.atlas (parallel mode; --serial needs no Dask)", "atlas"
     )
-    cluster = None
-    if scheduler is None:
+    cluster, own = None, True
+    if isinstance(scheduler, distributed.Client):
+        client, own = scheduler, False  # the caller's: used, never closed
+    elif scheduler is None:
+        from dask.system import CPU_COUNT  # the container's CPU limit, not os.cpu_count()
+
         cluster = distributed.LocalCluster(
-            n_workers=n_workers or os.cpu_count() or 1,
+            n_workers=n_workers or CPU_COUNT or 1,
             threads_per_worker=1,  # the cells are numpy/scipy bound: one process a core
             processes=True,
             dashboard_address=":0",  # a free port: never a clash with a running cluster
         )
         client = distributed.Client(cluster)
     else:
-        client = distributed.Client(scheduler)
+        client = _connect(distributed, scheduler)
+    futures = {}
     try:
         futures = {
             client.submit(compute_chunk, spec, i, key=f"twoport-atlas-{spec.hash[:16]}-{i}"): i
@@ -124,21 +214,34 @@ def _dask(spec, todo, sink, scheduler, n_workers):
             try:
                 result = fut.result()
             except Exception as e:
-                for other in futures:
-                    other.cancel()
                 raise ChunkFailed(f"chunk {i} failed: {type(e).__name__}: {e}") from e
             sink(i, result)
             fut.release()
     finally:
-        client.close()
+        for other in futures:
+            with contextlib.suppress(Exception):
+                other.cancel()
+        if own:
+            client.close()
         if cluster is not None:
             cluster.close()
 
 
 def _check_final(spec, out):
-    """The atlas in the final file ``out`` (None if there is none); StoreMismatch if another."""
-    if out is None or not Path(out).exists():
+    """The atlas in the final file ``out`` (None if there is none); StoreMismatch if another,
+    StoreError if ``out`` is not a regular file."""
+    if out is None or not os.path.lexists(out):
         return None
+    try:
+        mode = os.stat(out).st_mode
+    except OSError as e:
+        raise StoreError(f"--out {str(out)!r} cannot be read: {e.strerror}") from None
+    if not stat.S_ISREG(mode):
+        kind = "a directory" if stat.S_ISDIR(mode) else "not a regular file"
+        raise StoreError(
+            f"--out {str(out)!r} is {kind}: the atlas is written to a file (FILE.npz); nothing "
+            "was touched"
+        )
     atlas = load_atlas(out)
     if atlas.spec.hash != spec.hash:
         raise StoreMismatch(
@@ -155,9 +258,9 @@ def finished_chunks(spec: AtlasSpec, out) -> set:
     if _check_final(spec, out) is not None:
         return set(range(spec.n_chunks))
     store = parts_dir(out)
-    if not (store / "spec.json").exists():
+    if not os.path.lexists(store):
         return set()
-    return ChunkStore(store, spec).done()
+    return ChunkStore(store, spec).done()  # refuses a folder that is not this atlas's store
 
 
 def run_atlas(
@@ -184,11 +287,14 @@ def run_atlas(
         (nothing resumable).
     serial : bool
         Compute in this process, without Dask (small maps, tests).
-    scheduler : str, optional
-        Address of a running Dask scheduler (``'tcp://host:8786'``); its
-        workers need this library installed.  Default: an embedded
-        ``LocalCluster`` of ``n_workers`` processes (default: the machine's
-        cores), one thread each, shut down at the end.
+    scheduler : str or dask.distributed.Client, optional
+        Address of a running Dask scheduler (``'tcp://host:8786'``; one that
+        does not answer within :data:`CONNECT_TIMEOUT` s raises
+        :class:`SchedulerError`), or a ``Client`` you made (used, not closed);
+        the workers need this library installed.  Default: an embedded
+        ``LocalCluster`` of ``n_workers`` processes (default:
+        ``dask.system.CPU_COUNT``, which honours a container's CPU limit), one
+        thread each, shut down at the end.
     progress : bool
         Draw :class:`Progress` on ``stream`` (default stderr).
 
@@ -196,6 +302,17 @@ def run_atlas(
     ------
     StoreMismatch
         ``out`` or its store holds an atlas of other parameters.
+    StoreError
+        ``out`` or its store is not this library's (a folder with foreign files or no
+        spec, a damaged chunk, a directory as ``out``, ...): the message names the file and
+        says whether deleting it is safe; nothing is deleted.
+    StoreBusy
+        Another run holds the store's lock.
+    Interrupted
+        SIGINT (Ctrl-C) or SIGTERM: the chunks finished so far are kept in the store, the
+        same call resumes.
+    SchedulerError
+        ``scheduler`` cannot be used.
     ChunkFailed
         A chunk raised; the chunks finished before are kept, a rerun resumes.
     ImportError
@@ -216,7 +333,16 @@ def run_atlas(
         return AtlasRun(atlas, (), all_chunks, time.monotonic() - t0)
 
     results = {}
-    store = ChunkStore(parts_dir(out), spec) if out is not None else None
+    store = ChunkStore(parts_dir(out), spec, lock=True) if out is not None else None
+    try:
+        return _run(spec, out, serial, scheduler, n_workers, progress, stream, store, results, t0)
+    finally:
+        if store is not None:
+            store.close()
+
+
+def _run(spec, out, serial, scheduler, n_workers, progress, stream, store, results, t0):
+    all_chunks = tuple(range(spec.n_chunks))
     done = store.done() if store is not None else set()
     todo = [i for i in all_chunks if i not in done]
     bar = Progress(spec.n_chunks, len(done), stream) if progress else None
@@ -232,10 +358,20 @@ def run_atlas(
             bar.update()
 
     if todo:
-        if serial:
-            _serial(spec, todo, sink)
-        else:
-            _dask(spec, todo, sink, scheduler, n_workers)
+        try:
+            with _sigterm_raises():
+                if serial:
+                    _serial(spec, todo, sink)
+                else:
+                    _dask(spec, todo, sink, scheduler, n_workers)
+        except (KeyboardInterrupt, _Terminated) as e:
+            if bar is not None and bar.tty:
+                bar.stream.write("\n")
+            name = "SIGTERM" if isinstance(e, _Terminated) else "SIGINT"
+            stored = len(done) + len(computed) if store is not None else 0
+            raise Interrupted(
+                name, stored, spec.n_chunks, store.path if store is not None else None
+            ) from None
     if store is not None:
         atlas = store.assemble()
         save_atlas(out, atlas)
