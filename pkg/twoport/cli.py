@@ -157,6 +157,16 @@ def _device(ns):
         raise UsageError(str(e).splitlines()[0]) from None
 
 
+def _band(lo_hi_nyq):
+    lo, hi, nyq = lo_hi_nyq
+    return {
+        "measured_band_hz": [lo, hi],
+        "nyquist_hz": nyq,
+        "band_note": "measured data: the design holds on the measured band only (between its "
+        "points Re Z_dI is the smaller measured neighbour); outside it nothing is known",
+    }
+
+
 def _hz(w):
     return float(w) / (2.0 * math.pi)
 
@@ -241,6 +251,8 @@ def run(argv):
     else:
         T = _value(ns, "T")
         from . import general
+    # measured data: which part of (0, Nyquist) its points cover (general/device.py)
+    band = {} if dev is None or dev.kind != "frd" else _band(general.frd_band(dev, T))
     if ns.command == "design" and ns.display == "impedance":
         b_c = _value(ns, "b_c", required=False)
         if dev is not None:
@@ -256,14 +268,17 @@ def run(argv):
                 else design.design_impedance(m, b, T, b_c)
             )
         if not r.feasible:
-            return {"feasible": False, "reason": r.reason}
+            return {"feasible": False, "reason": r.reason, **band}
         if b_c is None:
-            return {"k_c_max": r.k_c_max, "b_c": r.b_c, "worst_frequency_hz": _hz(r.worst_w)}
+            return {
+                "k_c_max": r.k_c_max, "b_c": r.b_c, "worst_frequency_hz": _hz(r.worst_w), **band
+            }
         return {
             "k_c_min": r.k_c_min,
             "k_c_max": r.k_c_max,
             "b_c": r.b_c,
             "worst_frequency_hz": _hz(r.worst_w),
+            **band,
         }
     if ns.command == "design":
         K_p, K_i, m_c = (_value(ns, k) for k in ("k_p", "k_i", "m_c"))
@@ -298,6 +313,8 @@ def run(argv):
     }
     if r.reason:
         out["reason"] = r.reason
+    if ns.display == "impedance":
+        out.update(band)
     return out
 
 

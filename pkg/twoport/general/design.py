@@ -32,8 +32,11 @@ optimum is found by maximising the interval's upper end over ``b_c``.
 Grid.  Uniform in ``u = cos x`` (4001 points, as the benchmark design), plus
 clusters of points around every complex pole and zero of ``Y(s)``
 (transmission resonances), where ``rho`` changes on the scale of the damping
-ratio.  Measured data is used at its own points only (no interpolation
-beyond them, no refinement): the design then holds on the measured band.
+ratio.  Measured data: the same uniform grid over the measured band plus the
+measured points, with ``Re Z_dI`` between points the smaller of its two
+neighbours (:func:`twoport.general.device.frd_re_Z`: a margin that covers the
+gaps for any device whose damping is monotone between samples); the design
+holds on the measured band.
 """
 
 from __future__ import annotations
@@ -50,7 +53,15 @@ from ..discrete import w_grid
 from ..immittance import TwoPort, as_matrix
 from ..impedance import Z_cI
 from ..llewellyn import llewellyn_eta, llewellyn_ratio
-from .device import Device, _rational, as_device, check_device, resonances
+from .device import (
+    Device,
+    _rational,
+    as_device,
+    check_device,
+    frd_design_u,
+    frd_re_Z,
+    resonances,
+)
 from .sensing import _exponents, actuator_path, check_sensing, phase_loss, velocity_filter
 
 __all__ = [
@@ -153,8 +164,8 @@ def design_grid(device: Device, T: float, n: int = _N_GRID) -> np.ndarray:
     device = as_device(device)
     T = v.positive("T", T, "s")
     n = v.integer("n", n, 2, v.N_MAX)
-    if device.kind == "frd":
-        return np.sort(_u_of_Omega(2 * math.pi * device.f_hz, T))
+    if device.kind == "frd":  # dense over the measured band (general/device.py)
+        return frd_design_u(device, T, n)
     u = [np.linspace(0.0, 1.0, n)[1:]]
     t = np.linspace(-30.0, 30.0, 241)
     for Om, zeta in resonances(device):
@@ -195,8 +206,8 @@ class _Model:
             s = 1j * (2.0 / self.T) * np.tan(x)
             if self.device.rational:
                 out[~dc] = _rational(self.device, s, "Z").real
-            else:
-                out[~dc] = np.interp(u[~dc], self.u_data, self.rho_data)
+            else:  # the lower envelope between measured points (general/device.py)
+                out[~dc] = frd_re_Z(self.device, u[~dc], self.T)
         return out
 
     def coefficients(self, u, b_c):
@@ -302,12 +313,9 @@ def design_impedance(
     def roots(uu):
         return _quadratic_roots(*model.coefficients(uu, b_c)[:3])
 
-    if device.rational:
-        u_hi, K_hi = _refine(lambda x: float(roots(x)[1][0]), u, hi, "min")
-        _, K_lo = _refine(lambda x: float(roots(x)[0][0]), u, lo, "max")
-    else:
-        i = int(np.argmin(hi))
-        u_hi, K_hi, K_lo = float(u[i]), float(hi[i]), float(np.max(lo))
+    # refined between grid points for measured data too (its Re Z_dI is the lower envelope)
+    u_hi, K_hi = _refine(lambda x: float(roots(x)[1][0]), u, hi, "min")
+    _, K_lo = _refine(lambda x: float(roots(x)[0][0]), u, lo, "max")
     K_hi = min(K_hi, b_c)  # Re Z_cI = b_c - K > 0 (implied by the DC end when it is present)
     K_lo = max(K_lo, 0.0)
     if K_lo > K_hi * (1 + 1e-12):
@@ -366,9 +374,9 @@ def max_stiffness_coupling(
     Fx = model.F(x)
     i = int(np.argmin(Fx))
     x1, K1 = float(x[i]), float(Fx[i])
-    if device.rational and 0 < i < len(x) - 1:
+    if 0 < i < len(x) - 1:  # measured data too: refined between its grid points (Brent)
         lo, hi = sorted((float(x[i - 1]), float(x[i + 1])))
-        g_lo, g_hi = model.dlogF(lo), model.dlogF(hi)
+        g_lo, g_hi = (model.dlogF(lo), model.dlogF(hi)) if device.rational else (0.0, 0.0)
         if g_lo < 0 < g_hi:
             x1 = brentq(model.dlogF, lo, hi, xtol=1e-15 * hi, rtol=4 * np.finfo(float).eps)
         else:

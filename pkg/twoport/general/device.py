@@ -23,9 +23,11 @@ is its continuous response at the *warped* frequency
 ``Omega = (2/T) tan(w T/2)``: ``Y_dI(exp(j w T)) = Y(j Omega)``.  So
 ``Re Z_dI(w) = Re(1/Y(j Omega))``, which for the benchmark is exactly ``b``.
 For measured data the same map sends each measured frequency to one point of
-the unit circle, ``w = (2/T) arctan(Omega T/2)``; between measured points the
-admittance is interpolated linearly in log frequency, and nothing is known
-outside the measured band (evaluating there is an error).
+the unit circle, ``w = (2/T) arctan(Omega T/2)``; between measured points
+``Re Z_dI`` is the smaller of its two neighbouring measured values (a margin
+that covers the gaps, :func:`frd_re_Z`) and ``Im Z_dI`` is linear in log
+frequency, and nothing is known outside the measured band (evaluating there
+is an error; :func:`frd_band` says which part of ``(0, Nyquist)`` it is).
 
 The exact zero-order hold (the true sampled-data loop) needs a state-space
 model: :func:`twoport.general.loop.Y_zoh` is ``C (zI - Ad)^-1 Bd`` with ``Ad, Bd`` from
@@ -75,6 +77,8 @@ __all__ = [
     "instability",
     "check_device",
     "frd_band",
+    "frd_re_Z",
+    "frd_design_u",
 ]
 
 _KINDS = ("tf", "ss", "frd")
@@ -671,8 +675,65 @@ def Z_continuous(device: Device, s) -> np.ndarray:
     return _finite("Z(s)", _rational(device, v.complex_array("s", s), "Z"), device)
 
 
+def _u_nodes(device, T):
+    """``u = cos(w T/2)`` of the measured frequencies under Tustin's map, increasing (the
+    formula :func:`twoport.general.design.design_grid` uses for rational devices too)."""
+    u = 1.0 / np.sqrt(1.0 + (math.pi * device.f_hz * T) ** 2)
+    return u[::-1], (1.0 / device.Y[::-1])
+
+
+def frd_re_Z(device: Device, u, T: float) -> np.ndarray:
+    """``Re Z_dI`` of measured data at points ``u = cos(w T/2)`` of the measured band: the
+    measured value at a measured point, and between two neighbouring points the *smaller* of
+    their two values.
+
+    This is the margin that covers the gaps (no interpolation is trusted): the design
+    (:func:`twoport.general.design.design_impedance`) and the check depend on the device only
+    through ``Re Z_dI``, and decrease with it, so a coupling designed with this lower envelope
+    holds for every device whose ``Re Z_dI`` between two measured points is not below the
+    smaller of the two -- in particular for every device whose ``Re Z_dI`` is monotone between
+    neighbouring samples (the benchmark device, a damper, any device sampled finely enough to
+    resolve its resonances).  The phase loss and ``tan(w T/2)`` are known at every frequency
+    and are evaluated on a dense grid (not at the measured points only), so the design from 3
+    samples of the benchmark is the design of the benchmark (tests/test_frd_gaps.py).  Where
+    ``Re Z_dI`` dips between samples (an unresolved resonance) nothing measured can bound it:
+    measure more densely there.  Outside the measured band nothing is known: the design holds
+    on the band (:func:`frd_band`), which the CLI reports.
+    """
+    u = np.atleast_1d(np.asarray(u, dtype=float))
+    un, Zn = _u_nodes(device, T)
+    rho = Zn.real
+    lo, hi = un[0], un[-1]
+    if np.any(u < lo * (1 - 1e-12)) or np.any(u > hi * (1 + 1e-12)):
+        raise ValueError(
+            f"u must lie in the measured band of device {device.name!r} ({device.f_hz[0]:.6g} to "
+            f"{device.f_hz[-1]:.6g} Hz)"
+        )
+    uc = np.clip(u, lo, hi)
+    j = np.clip(np.searchsorted(un, uc, side="right") - 1, 0, len(un) - 2)  # interval [j, j+1]
+    out = np.minimum(rho[j], rho[j + 1])
+    at_node = np.isclose(uc, un[j], rtol=1e-13, atol=0.0)
+    out[at_node] = rho[j][at_node]
+    at_next = np.isclose(uc, un[j + 1], rtol=1e-13, atol=0.0)
+    out[at_next] = rho[j + 1][at_next]
+    return out
+
+
+def frd_design_u(device: Device, T: float, n: int) -> np.ndarray:
+    """The design grid of measured data: ``n`` points uniform in ``u`` over the measured band,
+    plus the measured points and their neighbours at 1e-9 relative (where :func:`frd_re_Z`
+    steps), increasing."""
+    un, _ = _u_nodes(device, T)
+    lo, hi = un[0], un[-1]
+    near = np.concatenate([un * (1 - 1e-9), un, un * (1 + 1e-9)])
+    u = np.concatenate([np.linspace(lo, hi, max(int(n), 2)), near])
+    u = np.unique(u[(u >= lo) & (u <= hi) & (u < 1.0)])
+    return u
+
+
 def _frd_interp(device, w, T):
-    """Measured ``Y`` at the unit-circle frequencies ``w``: linear in log(Omega) between points."""
+    """Measured ``Y`` at the unit-circle frequencies ``w``: ``1/Z`` with ``Re Z`` from
+    :func:`frd_re_Z` (the lower envelope) and ``Im Z`` linear in log(Omega) between points."""
     Om = (2.0 / T) * np.tan(0.5 * w * T)
     lo, hi = 2 * math.pi * device.f_hz[0], 2 * math.pi * device.f_hz[-1]
     if np.any(Om < lo * (1 - 1e-9)) or np.any(Om > hi * (1 + 1e-9)):
@@ -682,9 +743,11 @@ def _frd_interp(device, w, T):
             f"[{unwarped_frequency([lo], T)[0]:.6g}, {unwarped_frequency([hi], T)[0]:.6g}] rad/s "
             "under Tustin's map"
         )
+    Om = np.clip(Om, lo, hi)
+    u = 1.0 / np.sqrt(1.0 + (0.5 * Om * T) ** 2)
     lx = np.log(2 * math.pi * device.f_hz)
-    lw = np.log(np.clip(Om, lo, hi))
-    return np.interp(lw, lx, device.Y.real) + 1j * np.interp(lw, lx, device.Y.imag)
+    im = np.interp(np.log(Om), lx, (1.0 / device.Y).imag)
+    return 1.0 / (frd_re_Z(device, u, T) + 1j * im)
 
 
 def Y_dI(device: Device, w, T: float) -> np.ndarray:
