@@ -689,7 +689,7 @@ def test_a_long_axis_is_checked_like_a_short_one(monkeypatch):
 
 def test_a_bad_scheduler_address_fails_fast_with_one_line():
     pytest.importorskip("distributed")
-    assert A.run.CONNECT_TIMEOUT <= 5
+    assert A.run.CONNECT_TIMEOUT <= 5  # plus start-up: within 10 s
     for address in ("tcp://127.0.0.1:1", "tls://127.0.0.1:1", "ucx://127.0.0.1:1", "nonsense"):
         argv = shlex.split(ARGS.format(out="unused.npz")) + ["--scheduler", address, "--quiet"]
         run, line = _cli_one_line(argv, timeout=30)

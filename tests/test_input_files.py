@@ -84,6 +84,8 @@ def test_json_limits_name_the_field(tmp_path):
     deep = tmp_path / "deep.json"
     deep.write_text("[" * 100_000 + "]" * 100_000)
     one_error_line(*design_device(deep), "deep.json", "nested deeper than 16 levels")
+    deep.write_text('{"admittance": {"num": [1, ' + "[" * 30 + "]" * 30 + '], "den": [1, 1]}}')
+    one_error_line(*design_device(deep), ": admittance.num[1][0]", "nested deeper than 16")
     dig = tmp_path / "dig.json"
     dig.write_text('{"admittance": {"num": [1], "den": [1' + "0" * 5000 + ", 1]}}")
     one_error_line(*design_device(dig), "admittance.den[0]", "a number of 5001 characters")

@@ -24,16 +24,21 @@ The cells, in C order, are cut into chunks of ``chunk`` cells;
 :func:`compute_chunk` is a pure function of ``(spec, index)``.
 :func:`run_atlas` computes the chunks not yet on disk: serially in the
 caller (no Dask), on an embedded ``dask.distributed.LocalCluster`` (one
-single-threaded process per core, the default), or on an existing cluster
-(``scheduler=ADDRESS``).  Dask is an optional extra (``pip install
+single-threaded process per CPU that dask counts, ``dask.system.CPU_COUNT``,
+the default), or on an existing cluster (``scheduler=ADDRESS`` or a
+``dask.distributed.Client``).  Ctrl-C or SIGTERM stops a run cleanly
+(:class:`Interrupted`): the finished chunks stay in the store and the same
+call resumes.  Dask is an optional extra (``pip install
 'twoport[atlas]'``), imported only when a parallel run starts.  The driver
 alone writes to disk, so remote workers need no shared filesystem.
 
 Store
 -----
 :mod:`twoport.atlas.store`: a folder of one ``.npz`` per finished chunk,
-written atomically, named by the SHA-256 of the parameters; a rerun resumes,
-a store of other parameters is refused.  The finished atlas is one
+written atomically, named by the SHA-256 of the parameters, each chunk with a
+checksum, locked while a run writes it; a rerun resumes, a store of other
+parameters or a folder that is not a store is refused with nothing deleted.
+:meth:`Atlas.to_xarray` gives labelled arrays (xarray optional).  The finished atlas is one
 byte-stable ``.npz`` (:func:`save_atlas`, :func:`load_atlas`).  The CLI is
 ``python -m twoport atlas impedance|admittance ...``.
 

@@ -37,7 +37,7 @@ __all__ = [
 ]
 
 #: Seconds to wait for a ``scheduler`` address to answer before giving up.
-CONNECT_TIMEOUT = 5.0
+CONNECT_TIMEOUT = 3.0
 
 
 class ChunkFailed(RuntimeError):

@@ -425,9 +425,11 @@ class _Number(str):
     """A JSON number literal, kept as text until its field is known."""
 
 
-def _json_depth_offset(text: str, limit: int) -> int:
-    """The offset where ``text`` nests deeper than ``limit`` brackets (-1 if it never does)."""
-    depth, in_str, esc = 0, False, False
+def _json_too_deep(text: str, limit: int):
+    """``(offset, field)`` where ``text`` nests deeper than ``limit`` brackets (None if it never
+    does); ``field`` is the path there (``admittance.num[0][0]``), read without parsing."""
+    stack = []  # per open bracket: [kind, key or index]
+    depth, in_str, esc, start, last = 0, False, False, 0, None
     for i, ch in enumerate(text):
         if in_str:
             if esc:
@@ -435,16 +437,29 @@ def _json_depth_offset(text: str, limit: int) -> int:
             elif ch == "\\":
                 esc = True
             elif ch == '"':
-                in_str = False
+                in_str, last = False, text[start + 1 : i]
         elif ch == '"':
-            in_str = True
+            in_str, start = True, i
+        elif ch == ":" and stack and stack[-1][0] == "{":
+            stack[-1][1] = last
+        elif ch == "," and stack and stack[-1][0] == "[":
+            stack[-1][1] += 1
         elif ch in "[{":
             depth += 1
             if depth > limit:
-                return i
+                field = ""
+                for kind, key in stack:
+                    if kind == "{":
+                        field += f".{key}" if field else str(key)
+                    else:
+                        field += f"[{key}]"
+                return i, field or "(top level)"
+            stack.append([ch, 0 if ch == "[" else None])
         elif ch in "]}":
             depth -= 1
-    return -1
+            if stack:
+                stack.pop()
+    return None
 
 
 def _no_duplicates(pairs):
@@ -485,12 +500,13 @@ def read_device_json(path: str | Path, what: str = "device file") -> Device:
     path = Path(path) if str(path).strip() else path
     text = _read_text(path, what)
     where = f"{what} {str(path)!r}"
-    deep = _json_depth_offset(text, MAX_JSON_DEPTH)
-    if deep >= 0:
-        line = text.count("\n", 0, deep) + 1
+    deep = _json_too_deep(text, MAX_JSON_DEPTH)
+    if deep is not None:
+        offset, field = deep
+        line = text.count("\n", 0, offset) + 1
         raise ValueError(
-            f"{where}: nested deeper than {MAX_JSON_DEPTH} levels (line {line}, character "
-            f"{deep + 1}); a device needs 3"
+            f"{where}: {field[:200]}: nested deeper than {MAX_JSON_DEPTH} levels (line {line}, "
+            f"character {offset + 1}); a device needs 3"
         )
     try:
         raw = json.loads(
