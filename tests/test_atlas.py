@@ -687,13 +687,15 @@ def test_a_long_axis_is_checked_like_a_short_one(monkeypatch):
             A.axis_values("k_c", [bad])  # the per-value path: the same rule
 
 
-def test_a_bad_scheduler_address_fails_fast_with_one_line():
+def test_a_bad_scheduler_address_fails_fast_with_one_line(tmp_path):
     pytest.importorskip("distributed")
     assert A.run.CONNECT_TIMEOUT <= 5  # plus start-up: within 10 s
+    out = tmp_path / "a.npz"
     for address in ("tcp://127.0.0.1:1", "tls://127.0.0.1:1", "ucx://127.0.0.1:1", "nonsense"):
-        argv = shlex.split(ARGS.format(out="unused.npz")) + ["--scheduler", address, "--quiet"]
+        argv = shlex.split(ARGS.format(out=out)) + ["--scheduler", address, "--quiet"]
         run, line = _cli_one_line(argv, timeout=30)
         assert line.startswith(f"error: cannot use the Dask scheduler {address!r}"), line
+        assert not list(tmp_path.iterdir())  # the store it made is gone again
 
 
 def test_a_client_is_accepted_and_left_open(serial):

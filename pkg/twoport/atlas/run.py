@@ -336,6 +336,12 @@ def run_atlas(
     store = ChunkStore(parts_dir(out), spec, lock=True) if out is not None else None
     try:
         return _run(spec, out, serial, scheduler, n_workers, progress, stream, store, results, t0)
+    except BaseException:
+        # a run that failed before storing anything (a bad scheduler, no Dask) leaves no folder
+        if store is not None and store.created and os.path.isdir(store.path):
+            if not any(store.path.glob("chunk_*.npz")):
+                store.remove()
+        raise
     finally:
         if store is not None:
             store.close()

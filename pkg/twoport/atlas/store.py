@@ -211,6 +211,7 @@ class ChunkStore:
         self.path = Path(path)
         self.spec = spec
         self._lock_fd = None
+        self.created = False  # True when this object made the folder
         meta = self.path / "spec.json"
         if os.path.lexists(self.path):
             if not self.path.is_dir():
@@ -233,6 +234,7 @@ class ChunkStore:
                 raise StoreError(
                     f"cannot create the store folder {str(self.path)!r}: {e.strerror or e}"
                 ) from None
+            self.created = True
             if lock:
                 self._lock()
             doc = {"hash": spec.hash, "spec": json.loads(spec.to_json())}
