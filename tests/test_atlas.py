@@ -624,12 +624,19 @@ def _wait_for_chunks(parts, n, proc, timeout=120.0):
         time.sleep(0.05)
 
 
-@pytest.mark.parametrize("signame, code", [("SIGINT", 130), ("SIGTERM", 143)])
-def test_an_interrupted_cli_run_keeps_its_chunks_and_says_how_to_resume(tmp_path, signame, code):
+@pytest.mark.parametrize(
+    "signame, code, mode",
+    [("SIGINT", 130, "--serial"), ("SIGTERM", 143, "--serial"), ("SIGTERM", 143, "--workers=2")],
+)
+def test_an_interrupted_cli_run_keeps_its_chunks_and_says_how_to_resume(
+    tmp_path, signame, code, mode
+):
     import signal
 
+    if mode != "--serial":
+        pytest.importorskip("distributed")
     out = tmp_path / "a.npz"
-    argv = shlex.split(ARGS.format(out=out)) + ["--serial", "--quiet", "--chunk", "1"]
+    argv = shlex.split(ARGS.format(out=out)) + [mode, "--quiet", "--chunk", "1"]
     proc = subprocess.Popen(
         [sys.executable, "-m", "twoport", *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
         text=True,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import logging
 import os
 import signal
 import stat
@@ -199,6 +200,7 @@ def _dask(spec, todo, sink, scheduler, n_workers):
             threads_per_worker=1,  # the cells are numpy/scipy bound: one process a core
             processes=True,
             dashboard_address=":0",  # a free port: never a clash with a running cluster
+            silence_logs=logging.ERROR,  # no worker warnings (cancelled tasks on Ctrl-C)
         )
         client = distributed.Client(cluster)
     else:
