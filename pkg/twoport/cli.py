@@ -224,35 +224,27 @@ def _export(ns, display, T, **coupling):
 
 def _device(ns):
     """The device of ``--device FILE`` (UsageError naming the file and the field)."""
-    from pathlib import Path
-
-    from .general import as_device, read_frd_csv
+    from .general import read_device_json
 
     for name in ("m", "b"):
         if getattr(ns, name) is not None:
             raise UsageError(
                 f"--device replaces --m and --b: give either, not both ({_FLAG[name]})"
             )
-    path = Path(ns.device)
-    where = f"--device {ns.device}"
-    try:
-        spec = json.loads(path.read_text(encoding="utf-8"))
-    except OSError as e:
-        raise UsageError(f"{where}: cannot be read: {e.strerror}") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise UsageError(f"{where}: not valid JSON: {str(e).splitlines()[0]}") from None
-    if not isinstance(spec, dict):
-        raise UsageError(
-            f"{where}: the JSON must be an object with one of admittance, state_space, frd"
-        )
-    try:
-        if "frd" in spec and len(spec) == 1:
-            if not isinstance(spec["frd"], str) or not spec["frd"].strip():
-                raise ValueError("frd must be the path of a CSV file (f_hz, re, im)")
-            return read_frd_csv(path.parent / spec["frd"])
-        return as_device(spec, name=path.stem)
+    try:  # a regular file under a size limit, JSON limits, no duplicate key (general/device.py)
+        return read_device_json(ns.device, what="--device")
     except ValueError as e:  # ParameterTypeError is a ValueError too
-        raise UsageError(f"{where}: {str(e).splitlines()[0]}") from None
+        raise UsageError(str(e).splitlines()[0]) from None
+
+
+def _band(lo_hi_nyq):
+    lo, hi, nyq = lo_hi_nyq
+    return {
+        "measured_band_hz": [lo, hi],
+        "nyquist_hz": nyq,
+        "band_note": "measured data: the design holds on the measured band only (between its "
+        "points Re Z_dI is the smaller measured neighbour); outside it nothing is known",
+    }
 
 
 _SENSING_HELP = {
@@ -412,6 +404,8 @@ def run(argv):
         from . import general
     if getattr(ns, "export", None) not in (None, "c", "json"):
         raise UsageError(f"--export must be c or json, got {ns.export!r}")
+    # measured data: which part of (0, Nyquist) its points cover (general/device.py)
+    band = {} if dev is None or dev.kind != "frd" else _band(general.frd_band(dev, T))
     if ns.command == "design" and ns.display == "impedance":
         b_c = _value(ns, "b_c", required=False)
         if dev is not None:
@@ -429,7 +423,7 @@ def run(argv):
         if not r.feasible:
             if ns.export:
                 raise UsageError(f"no coupling to export: {r.reason}")
-            return {"feasible": False, "reason": r.reason}
+            return {"feasible": False, "reason": r.reason, **band}
         if ns.export:
             return _export(ns, "impedance", T, k_c=r.k_c_max, b_c=r.b_c)
         if b_c is None:
@@ -441,6 +435,7 @@ def run(argv):
                 "b_c": r.b_c,
                 "worst_frequency_hz": _hz(r.worst_w),
             }
+        out.update(band)
         return _ripple(out, counts, T, r.k_c_max, r.b_c)
     if ns.command == "design":
         K_p, K_i, m_c = (_value(ns, k) for k in ("k_p", "k_i", "m_c"))
@@ -486,6 +481,7 @@ def run(argv):
     if r.reason:
         out["reason"] = r.reason
     if ns.display == "impedance":
+        out.update(band)
         return _ripple(out, counts, T, k_c, b_c)
     return out
 
@@ -552,12 +548,29 @@ def _grid(ns, name):
         raise UsageError(str(e)) from None
 
 
+def _grid_length(raw):
+    """The number of values of a GRID option, from its text alone (1 if it is malformed: the
+    axis's own check reports that)."""
+    if raw is None:
+        return 1
+    parts = raw.split(":")
+    if len(parts) == 3 and re.fullmatch(r"[0-9]+", parts[2], re.ASCII):
+        return int(parts[2]) if len(parts[2]) < 40 else 10**40  # more than any limit
+    return raw.count(",") + 1 if len(parts) == 1 else 1
+
+
 def _atlas(ns):
     """``python -m twoport atlas ...``: run the atlas, return its JSON summary."""
     from . import atlas
 
     dev = _device(ns) if ns.device is not None else None
     axes = [n for n in _ATLAS_AXES[ns.display] if dev is None or n not in ("m", "b")]
+    # the grid's size from the axis lengths, before any axis is built (atlas/grid.py)
+    lengths = [_grid_length(getattr(ns, n)) for n in axes]
+    try:
+        atlas.check_grid_size(lengths + [len((ns.delay or "0").split(","))])
+    except ValueError as e:
+        raise UsageError(str(e)) from None
     grids = {n: _grid(ns, n) for n in axes}
     if dev is not None:
         grids["m"] = grids["b"] = None
@@ -607,6 +620,9 @@ def _atlas(ns):
         )
     except ImportError as e:
         raise UsageError(f"{e} (or run with --serial)") from None
+    except atlas.Interrupted as e:  # Ctrl-C, SIGTERM: the chunks are kept; one line, 130/143
+        print(f"{e}", file=sys.stderr)
+        raise SystemExit(e.exit_code) from None
     return {
         **summary,
         "computed": len(r.computed),

@@ -32,8 +32,11 @@ optimum is found by maximising the interval's upper end over ``b_c``.
 Grid.  Uniform in ``u = cos x`` (4001 points, as the benchmark design), plus
 clusters of points around every complex pole and zero of ``Y(s)``
 (transmission resonances), where ``rho`` changes on the scale of the damping
-ratio.  Measured data is used at its own points only (no interpolation
-beyond them, no refinement): the design then holds on the measured band.
+ratio.  Measured data: the same uniform grid over the measured band plus the
+measured points, with ``Re Z_dI`` between points the smaller of its two
+neighbours (:func:`twoport.general.device.frd_re_Z`: a margin that covers the
+gaps for any device whose damping is monotone between samples); the design
+holds on the measured band.
 """
 
 from __future__ import annotations
@@ -62,7 +65,16 @@ from ..scalar import _bounded_minimum, _refine, _root
 from ..discrete import unit_circle, w_grid
 from ..immittance import TwoPort, as_matrix
 from ..impedance import Z_cI
-from .device import Device, _rational, as_device, resonances, state_space
+from .device import (
+    Device,
+    _rational,
+    as_device,
+    check_device,
+    frd_design_u,
+    frd_re_Z,
+    resonances,
+    state_space,
+)
 from .sensing import _exponents, actuator_path, check_sensing, phase_loss, velocity_filter
 
 __all__ = [
@@ -174,8 +186,8 @@ def design_grid(device: Device, T: float, n: int = _N_GRID) -> np.ndarray:
     device = as_device(device)
     T = v.positive("T", T, "s")
     n = v.integer("n", n, 2, v.N_MAX)
-    if device.kind == "frd":
-        return np.sort(_u_of_Omega(2 * math.pi * device.f_hz, T))
+    if device.kind == "frd":  # dense over the measured band (general/device.py)
+        return frd_design_u(device, T, n)
     u = [np.linspace(0.0, 1.0, n)[1:]]
     t = np.linspace(-30.0, 30.0, 241)
     for Om, zeta in resonances(device):
@@ -216,8 +228,8 @@ class _Model:
             s = 1j * (2.0 / self.T) * np.tan(x)
             if self.device.rational:
                 out[~dc] = _rational(self.device, s, "Z").real
-            else:
-                out[~dc] = np.interp(u[~dc], self.u_data, self.rho_data)
+            else:  # the lower envelope between measured points (general/device.py)
+                out[~dc] = frd_re_Z(self.device, u[~dc], self.T)
         return out
 
     def coefficients(self, u, b_c):
@@ -308,6 +320,9 @@ def design_impedance(
     device, T, delay, velocity = _args(device, T, delay, velocity)
     b_c = v.nonnegative("b_c", b_c, "N s/m")
     n = v.integer("n", n, 2, v.N_MAX)
+    unstable = check_device(device, T)  # poles, overflow, unusable data (general/device.py)
+    if unstable:
+        return ImpedanceDesign(False, b_c, reason="infeasible: " + unstable)
     model = _Model(device, T, delay, velocity)
     u = design_grid(device, T, n)
     if math.isinf(model.rho0):
@@ -325,12 +340,9 @@ def design_impedance(
     def roots(uu):
         return _quadratic_roots(*model.coefficients(uu, b_c)[:3])
 
-    if device.rational:
-        u_hi, K_hi = _refine(lambda x: float(roots(x)[1][0]), u, hi, "min")
-        _, K_lo = _refine(lambda x: float(roots(x)[0][0]), u, lo, "max")
-    else:
-        i = int(np.argmin(hi))
-        u_hi, K_hi, K_lo = float(u[i]), float(hi[i]), float(np.max(lo))
+    # refined between grid points for measured data too (its Re Z_dI is the lower envelope)
+    u_hi, K_hi = _refine(lambda x: float(roots(x)[1][0]), u, hi, "min")
+    _, K_lo = _refine(lambda x: float(roots(x)[0][0]), u, lo, "max")
     K_hi = min(K_hi, b_c)  # Re Z_cI = b_c - K > 0 (implied by the DC end when it is present)
     K_lo = max(K_lo, 0.0)
     if K_lo > K_hi * (1 + 1e-12):
@@ -375,6 +387,9 @@ def max_stiffness_coupling(
     """
     device, T, delay, velocity = _args(device, T, delay, velocity)
     n = v.integer("n", n, 2, v.N_MAX)
+    unstable = check_device(device, T)  # poles, overflow, unusable data (general/device.py)
+    if unstable:
+        return ImpedanceDesign(False, 0.0, reason="infeasible: " + unstable)
     model = _Model(device, T, delay, velocity)
     u_all = design_grid(device, T, n)
     rho_all = model.rho(u_all)
@@ -386,9 +401,9 @@ def max_stiffness_coupling(
     Fx = model.F(x)
     i = int(np.argmin(Fx))
     x1, K1 = float(x[i]), float(Fx[i])
-    if device.rational and 0 < i < len(x) - 1:
+    if 0 < i < len(x) - 1:  # measured data too: refined between its grid points (Brent)
         lo, hi = sorted((float(x[i - 1]), float(x[i + 1])))
-        g_lo, g_hi = model.dlogF(lo), model.dlogF(hi)
+        g_lo, g_hi = (model.dlogF(lo), model.dlogF(hi)) if device.rational else (0.0, 0.0)
         if g_lo < 0 < g_hi:
             x1 = _root(model.dlogF, lo, hi, xtol=1e-15 * hi, rtol=4 * np.finfo(float).eps)
         else:
@@ -405,6 +420,8 @@ def max_stiffness_coupling(
     scale = 2.0 * rho * a1
     if np.all(margin >= -1e-9 * scale):
         b_c = a1 + K1
+        if not v.MAG_MIN <= b_c <= v.MAG_MAX:  # a value the user never gave: say what it means
+            return ImpedanceDesign(False, 0.0, reason=_b_c_out_of_range(b_c))
         interval = design_impedance(device, T, b_c, delay, velocity, n)
         return ImpedanceDesign(True, b_c, interval.k_c_min, 2.0 * K1 / T, 2.0 * x1 / T)
     # two frequencies are tight: every admissible a satisfies q a <= 2 rho, so b_c <= a_max + K_1
@@ -413,10 +430,20 @@ def max_stiffness_coupling(
     return _max_over_b_c(device, T, delay, velocity, n, a_max + K1)
 
 
+def _b_c_out_of_range(b_c):
+    return (
+        f"infeasible: the stiffest coupling would need b_c = {b_c:.3g} N s/m, outside "
+        f"[{v.MAG_MIN:g}, {v.MAG_MAX:g}]: the device's damping Re Z_dI is beyond double "
+        "precision's range here (rescale the device's units)"
+    )
+
+
 def _max_over_b_c(device, T, delay, velocity, n, a_max):
     """Two frequencies tight at the optimum: maximise ``k_c_max(b_c)`` over ``b_c``."""
 
     def kmax(lb):
+        if not v.MAG_MIN <= math.exp(lb) <= v.MAG_MAX:
+            return 0.0
         d = design_impedance(device, T, math.exp(lb), delay, velocity, n)
         return d.k_c_max if d.feasible else 0.0
 
@@ -428,6 +455,8 @@ def _max_over_b_c(device, T, delay, velocity, n, a_max):
     lo, hi = grid[max(j - 1, 0)], grid[min(j + 1, len(grid) - 1)]
     x, fx = _bounded_minimum(lambda g: -kmax(g), lo, hi, 1e-10)
     lb = float(x) if -fx > vals[j] else float(grid[j])
+    if not v.MAG_MIN <= math.exp(lb) <= v.MAG_MAX:
+        return ImpedanceDesign(False, 0.0, reason=_b_c_out_of_range(math.exp(lb)))
     return design_impedance(device, T, math.exp(lb), delay, velocity, n)
 
 
@@ -454,6 +483,9 @@ def check_impedance(
     device, T, delay, velocity = _args(device, T, delay, velocity)
     k_c, b_c = v.nonnegative("k_c", k_c, "N/m"), v.nonnegative("b_c", b_c, "N s/m")
     n = v.integer("n", n, 2, v.N_MAX)
+    unstable = check_device(device, T)  # poles, overflow, unusable data (general/device.py)
+    if unstable:
+        return CheckResult(False, -math.inf, -math.inf, 0.0, "not stable: " + unstable)
     w = _check_grid(device, T, n)
 
     def build(ww):

@@ -23,9 +23,11 @@ is its continuous response at the *warped* frequency
 ``Omega = (2/T) tan(w T/2)``: ``Y_dI(exp(j w T)) = Y(j Omega)``.  So
 ``Re Z_dI(w) = Re(1/Y(j Omega))``, which for the benchmark is exactly ``b``.
 For measured data the same map sends each measured frequency to one point of
-the unit circle, ``w = (2/T) arctan(Omega T/2)``; between measured points the
-admittance is interpolated linearly in log frequency, and nothing is known
-outside the measured band (evaluating there is an error).
+the unit circle, ``w = (2/T) arctan(Omega T/2)``; between measured points
+``Re Z_dI`` is the smaller of its two neighbouring measured values (a margin
+that covers the gaps, :func:`frd_re_Z`) and ``Im Z_dI`` is linear in log
+frequency, and nothing is known outside the measured band (evaluating there
+is an error; :func:`frd_band` says which part of ``(0, Nyquist)`` it is).
 
 The exact zero-order hold (the true sampled-data loop) needs a state-space
 model: :func:`twoport.general.Y_zoh` is ``C (zI - Ad)^-1 Bd`` with ``Ad, Bd`` from
@@ -39,7 +41,10 @@ accepted by :func:`as_device`, so by every function that takes a device
 from __future__ import annotations
 
 import csv
+import json
 import math
+import os
+import stat
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -57,6 +62,8 @@ __all__ = [
     "two_mass_device",
     "as_device",
     "read_frd_csv",
+    "read_device_json",
+    "MAX_FILE_BYTES",
     "write_frd_csv",
     "state_space",
     "warped_frequency",
@@ -67,6 +74,12 @@ __all__ = [
     "Z_dI",
     "re_Z_dI",
     "resonances",
+    "poles",
+    "instability",
+    "check_device",
+    "frd_band",
+    "frd_re_Z",
+    "frd_design_u",
 ]
 
 _KINDS = ("tf", "ss", "frd")
@@ -153,8 +166,10 @@ def _matrix(name, a, shape):
     a = a.reshape(shape) if a.size == math.prod(shape) and a.ndim <= 2 else a
     if a.shape != shape:
         raise ValueError(f"{name} must have shape {shape}, got {a.shape}")
-    if np.any(np.abs(a) > v.MAG_MAX):
-        raise ValueError(f"{name} entries must have magnitude <= {v.MAG_MAX:g}")
+    if np.any((a != 0) & ((np.abs(a) < v.MAG_MIN) | (np.abs(a) > v.MAG_MAX))):
+        raise ValueError(
+            f"{name} entries must be 0 or of magnitude in [{v.MAG_MIN:g}, {v.MAG_MAX:g}]"
+        )
     return a
 
 
@@ -256,7 +271,14 @@ def two_mass_device(
         [b_t / m_2, -(b_2 + b_t) / m_2, k_t / m_2],
         [1.0, -1.0, 0.0],
     ]
-    return admittance_ss(A, [1.0 / m_1, 0.0, 0.0], [1.0, 0.0, 0.0], 0.0, name="two-mass")
+    try:
+        return admittance_ss(A, [1.0 / m_1, 0.0, 0.0], [1.0, 0.0, 0.0], 0.0, name="two-mass")
+    except ValueError:
+        raise ValueError(
+            "two_mass_device: the ratios k_t/m_1, k_t/m_2, b/m_1, b/m_2 and 1/m_1 must each be 0 "
+            f"or of magnitude in [{v.MAG_MIN:g}, {v.MAG_MAX:g}], got m_1 = {m_1:g} kg, "
+            f"m_2 = {m_2:g} kg, k_t = {k_t:g} N/m (the scales are too far apart)"
+        ) from None
 
 
 # ------------------------------------------------------------- conversions
@@ -400,17 +422,189 @@ def _from_dict(d, name):
         raise type(e)(msg if msg.startswith(key) else f"{key}: {msg}") from None
 
 
+#: Largest device or data file read (bytes): 64 MiB, about a million CSV lines.
+MAX_FILE_BYTES = 64 * 2**20
+#: Deepest nesting of a device JSON file (the forms need 3 levels).
+MAX_JSON_DEPTH = 16
+#: Longest number literal in a device JSON file (a double needs at most about 25 characters).
+MAX_JSON_DIGITS = 100
+
+
+def _read_text(path, what: str, max_bytes: int = MAX_FILE_BYTES) -> str:
+    """The UTF-8 text of the *regular* file ``path`` of at most ``max_bytes`` bytes.
+
+    Never blocks and never reads without bound: a FIFO, a device (``/dev/zero``), a
+    directory or a socket is refused from its ``stat`` before it is opened (and the file is
+    opened non-blocking and checked again, in case it was swapped in between).  ValueError
+    naming ``what`` (the flag or the file field) otherwise.
+    """
+    if str(path).strip() == "":
+        raise ValueError(f"{what}: empty path (give the path of a file)")
+    path = Path(path)
+    try:
+        st = os.stat(path)
+    except OSError as e:
+        raise ValueError(f"{what} {str(path)!r} cannot be read: {e.strerror}") from None
+    kinds = [
+        (stat.S_ISDIR, "a directory"),
+        (stat.S_ISFIFO, "a FIFO (named pipe)"),
+        (stat.S_ISCHR, "a character device"),
+        (stat.S_ISBLK, "a block device"),
+        (stat.S_ISSOCK, "a socket"),
+    ]
+    for test, kind in kinds:
+        if test(st.st_mode):
+            raise ValueError(f"{what} {str(path)!r} is {kind}, not a regular file")
+    if not stat.S_ISREG(st.st_mode):
+        raise ValueError(f"{what} {str(path)!r} is not a regular file")
+    if st.st_size > max_bytes:
+        raise ValueError(
+            f"{what} {str(path)!r} has {st.st_size} bytes, more than the limit of {max_bytes}"
+        )
+    try:
+        fd = os.open(path, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0))
+    except OSError as e:
+        raise ValueError(f"{what} {str(path)!r} cannot be read: {e.strerror}") from None
+    with os.fdopen(fd, "rb") as f:
+        if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
+            raise ValueError(f"{what} {str(path)!r} is not a regular file")
+        data = f.read(max_bytes + 1)
+    if len(data) > max_bytes:
+        raise ValueError(f"{what} {str(path)!r} is larger than the limit of {max_bytes} bytes")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ValueError(
+            f"{what} {str(path)!r} is not UTF-8 text (byte 0x{data[e.start]:02x} at offset "
+            f"{e.start})"
+        ) from None
+
+
+class _Number(str):
+    """A JSON number literal, kept as text until its field is known."""
+
+
+def _json_too_deep(text: str, limit: int):
+    """``(offset, field)`` where ``text`` nests deeper than ``limit`` brackets (None if it never
+    does); ``field`` is the path there (``admittance.num[0][0]``), read without parsing."""
+    stack = []  # per open bracket: [kind, key or index]
+    depth, in_str, esc, start, last = 0, False, False, 0, None
+    for i, ch in enumerate(text):
+        if in_str:
+            if esc:
+                esc = False
+            elif ch == "\\":
+                esc = True
+            elif ch == '"':
+                in_str, last = False, text[start + 1 : i]
+        elif ch == '"':
+            in_str, start = True, i
+        elif ch == ":" and stack and stack[-1][0] == "{":
+            stack[-1][1] = last
+        elif ch == "," and stack and stack[-1][0] == "[":
+            stack[-1][1] += 1
+        elif ch in "[{":
+            depth += 1
+            if depth > limit:
+                field = ""
+                for kind, key in stack:
+                    if kind == "{":
+                        field += f".{key}" if field else str(key)
+                    else:
+                        field += f"[{key}]"
+                return i, field or "(top level)"
+            stack.append([ch, 0 if ch == "[" else None])
+        elif ch in "]}":
+            depth -= 1
+            if stack:
+                stack.pop()
+    return None
+
+
+def _no_duplicates(pairs):
+    out = {}
+    for k, val in pairs:
+        if k in out:
+            raise ValueError(f"the key {k!r} is given twice (JSON would silently use the last)")
+        out[k] = val
+    return out
+
+
+def _numbers(x, where):
+    """Replace every number literal in the parsed JSON ``x`` by a float, naming the field of a
+    literal longer than :data:`MAX_JSON_DIGITS`."""
+    if isinstance(x, dict):
+        return {k: _numbers(val, f"{where}.{k}" if where else k) for k, val in x.items()}
+    if isinstance(x, list):
+        return [_numbers(val, f"{where}[{i}]") for i, val in enumerate(x)]
+    if isinstance(x, _Number):
+        if len(x) > MAX_JSON_DIGITS:
+            raise ValueError(
+                f"{where}: a number of {len(x)} characters, more than {MAX_JSON_DIGITS} "
+                "(a coefficient is a double: at most 17 significant digits matter)"
+            )
+        return float(x)
+    return x
+
+
+def read_device_json(path: str | Path, what: str = "device file") -> Device:
+    """A device from a JSON file: one of the forms of :func:`as_device`, or
+    ``{"frd": "PATH.csv"}`` (the CSV path relative to the JSON file, :func:`read_frd_csv`).
+
+    The file must be a regular file of at most :data:`MAX_FILE_BYTES` bytes, nested at most
+    :data:`MAX_JSON_DEPTH` deep, with number literals of at most :data:`MAX_JSON_DIGITS`
+    characters and no key given twice; each error is a ValueError naming ``what`` (the CLI
+    passes ``--device FILE``) and, where there is one, the field.
+    """
+    path = Path(path) if str(path).strip() else path
+    text = _read_text(path, what)
+    where = f"{what} {str(path)!r}"
+    deep = _json_too_deep(text, MAX_JSON_DEPTH)
+    if deep is not None:
+        offset, field = deep
+        line = text.count("\n", 0, offset) + 1
+        raise ValueError(
+            f"{where}: {field[:200]}: nested deeper than {MAX_JSON_DEPTH} levels (line {line}, "
+            f"character {offset + 1}); a device needs 3"
+        )
+    try:
+        raw = json.loads(
+            text,
+            object_pairs_hook=_no_duplicates,
+            parse_int=_Number,
+            parse_float=_Number,
+            parse_constant=lambda c: (_ for _ in ()).throw(
+                ValueError(f"{c} is not a number a device can have")
+            ),
+        )
+        spec = _numbers(raw, "")
+    except json.JSONDecodeError as e:
+        raise ValueError(f"{where}: not valid JSON: {str(e).splitlines()[0]}") from None
+    except ValueError as e:
+        raise ValueError(f"{where}: {e}") from None
+    if not isinstance(spec, dict):
+        raise ValueError(f"{where}: the JSON must be an object with one of admittance, "
+                         "state_space, frd")
+    try:
+        if "frd" in spec and len(spec) == 1:
+            if not isinstance(spec["frd"], str) or not spec["frd"].strip():
+                raise ValueError("frd must be the path of a CSV file (f_hz, re, im)")
+            return read_frd_csv(Path(path).parent / spec["frd"])
+        return as_device(spec, name=Path(path).stem)
+    except ValueError as e:  # ParameterTypeError is a ValueError too
+        raise ValueError(f"{where}: {str(e).splitlines()[0]}") from None
+
+
 def read_frd_csv(path: str | Path, name: str = "") -> Device:
     """Read measured data from a CSV file: columns frequency (Hz), Re Y, Im Y (m/s per N).
 
     A first line that is not numeric is a header and is skipped; lines
     starting with ``#`` are comments.  Errors name the file and the line.
+    The file must be a regular UTF-8 file of at most :data:`MAX_FILE_BYTES` bytes (a FIFO or
+    a device such as ``/dev/zero`` is refused before it is read).
     """
+    text = _read_text(path, "frd file")
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as e:
-        raise ValueError(f"frd file {str(path)!r} cannot be read: {e.strerror}") from None
     rows = []
     header_allowed = True
     for i, row in enumerate(csv.reader(text.splitlines()), start=1):
@@ -556,8 +750,65 @@ def Z_continuous(device: Device, s) -> np.ndarray:
     return _finite("Z(s)", _rational(device, v.complex_array("s", s), "Z"), device)
 
 
+def _u_nodes(device, T):
+    """``u = cos(w T/2)`` of the measured frequencies under Tustin's map, increasing (the
+    formula :func:`twoport.general.design.design_grid` uses for rational devices too)."""
+    u = 1.0 / np.sqrt(1.0 + (math.pi * device.f_hz * T) ** 2)
+    return u[::-1], (1.0 / device.Y[::-1])
+
+
+def frd_re_Z(device: Device, u, T: float) -> np.ndarray:
+    """``Re Z_dI`` of measured data at points ``u = cos(w T/2)`` of the measured band: the
+    measured value at a measured point, and between two neighbouring points the *smaller* of
+    their two values.
+
+    This is the margin that covers the gaps (no interpolation is trusted): the design
+    (:func:`twoport.general.design.design_impedance`) and the check depend on the device only
+    through ``Re Z_dI``, and decrease with it, so a coupling designed with this lower envelope
+    holds for every device whose ``Re Z_dI`` between two measured points is not below the
+    smaller of the two -- in particular for every device whose ``Re Z_dI`` is monotone between
+    neighbouring samples (the benchmark device, a damper, any device sampled finely enough to
+    resolve its resonances).  The phase loss and ``tan(w T/2)`` are known at every frequency
+    and are evaluated on a dense grid (not at the measured points only), so the design from 3
+    samples of the benchmark is the design of the benchmark (tests/test_frd_gaps.py).  Where
+    ``Re Z_dI`` dips between samples (an unresolved resonance) nothing measured can bound it:
+    measure more densely there.  Outside the measured band nothing is known: the design holds
+    on the band (:func:`frd_band`), which the CLI reports.
+    """
+    u = np.atleast_1d(np.asarray(u, dtype=float))
+    un, Zn = _u_nodes(device, T)
+    rho = Zn.real
+    lo, hi = un[0], un[-1]
+    if np.any(u < lo * (1 - 1e-12)) or np.any(u > hi * (1 + 1e-12)):
+        raise ValueError(
+            f"u must lie in the measured band of device {device.name!r} ({device.f_hz[0]:.6g} to "
+            f"{device.f_hz[-1]:.6g} Hz)"
+        )
+    uc = np.clip(u, lo, hi)
+    j = np.clip(np.searchsorted(un, uc, side="right") - 1, 0, len(un) - 2)  # interval [j, j+1]
+    out = np.minimum(rho[j], rho[j + 1])
+    at_node = np.isclose(uc, un[j], rtol=1e-13, atol=0.0)
+    out[at_node] = rho[j][at_node]
+    at_next = np.isclose(uc, un[j + 1], rtol=1e-13, atol=0.0)
+    out[at_next] = rho[j + 1][at_next]
+    return out
+
+
+def frd_design_u(device: Device, T: float, n: int) -> np.ndarray:
+    """The design grid of measured data: ``n`` points uniform in ``u`` over the measured band,
+    plus the measured points and their neighbours at 1e-9 relative (where :func:`frd_re_Z`
+    steps), increasing."""
+    un, _ = _u_nodes(device, T)
+    lo, hi = un[0], un[-1]
+    near = np.concatenate([un * (1 - 1e-9), un, un * (1 + 1e-9)])
+    u = np.concatenate([np.linspace(lo, hi, max(int(n), 2)), near])
+    u = np.unique(u[(u >= lo) & (u <= hi) & (u < 1.0)])
+    return u
+
+
 def _frd_interp(device, w, T):
-    """Measured ``Y`` at the unit-circle frequencies ``w``: linear in log(Omega) between points."""
+    """Measured ``Y`` at the unit-circle frequencies ``w``: ``1/Z`` with ``Re Z`` from
+    :func:`frd_re_Z` (the lower envelope) and ``Im Z`` linear in log(Omega) between points."""
     Om = (2.0 / T) * np.tan(0.5 * w * T)
     lo, hi = 2 * math.pi * device.f_hz[0], 2 * math.pi * device.f_hz[-1]
     if np.any(Om < lo * (1 - 1e-9)) or np.any(Om > hi * (1 + 1e-9)):
@@ -567,9 +818,11 @@ def _frd_interp(device, w, T):
             f"[{unwarped_frequency([lo], T)[0]:.6g}, {unwarped_frequency([hi], T)[0]:.6g}] rad/s "
             "under Tustin's map"
         )
+    Om = np.clip(Om, lo, hi)
+    u = 1.0 / np.sqrt(1.0 + (0.5 * Om * T) ** 2)
     lx = np.log(2 * math.pi * device.f_hz)
-    lw = np.log(np.clip(Om, lo, hi))
-    return np.interp(lw, lx, device.Y.real) + 1j * np.interp(lw, lx, device.Y.imag)
+    im = np.interp(np.log(Om), lx, (1.0 / device.Y).imag)
+    return 1.0 / (frd_re_Z(device, u, T) + 1j * im)
 
 
 def Y_dI(device: Device, w, T: float) -> np.ndarray:
@@ -634,3 +887,118 @@ def resonances(device: Device) -> np.ndarray:
     roots = roots[(roots.imag > 0) & np.isfinite(roots)]
     mag = np.abs(roots)
     return np.column_stack([mag, -roots.real / mag]) if roots.size else np.zeros((0, 2))
+
+
+# ------------------------------------------------------------ is it a device at all?
+
+#: Relative distance from the imaginary axis (and from s = 0) below which a pole counts as on it:
+#: ``|Re p| <= _AXIS_TOL * scale``, ``scale`` the largest pole magnitude (rounding of the roots
+#: and eigenvalues is about ``1e-16 * scale``; a double root spreads to ``1e-8 * scale``).
+_AXIS_TOL = 1e-9
+
+
+def poles(device: Device) -> np.ndarray:
+    """The poles of a rational device: the roots of the denominator (tf), the eigenvalues of
+    ``A`` (ss, every mode, observable or not).  Empty for measured data (no model)."""
+    device = as_device(device)
+    if device.kind == "tf":
+        return np.roots(device.den) if len(device.den) > 1 else np.zeros(0, complex)
+    if device.kind == "ss":
+        return np.linalg.eigvals(device.A)
+    return np.zeros(0, complex)
+
+
+def instability(device: Device) -> str:
+    """Why ``device`` is not a stable device ("" when it is).
+
+    Allowed: every pole in the open left half plane, plus at most one *simple* pole at
+    ``s = 0`` (a free mass: the velocity under a constant force is bounded, the position is
+    not, which the coupling's spring handles).  Refused: a pole with ``Re p > 0``, a pole on
+    the imaginary axis away from 0 (an undamped resonance) and a repeated pole at 0 (the
+    velocity grows without bound).  "On the axis" means ``|Re p| <= 1e-9 * max|p|``.
+    Llewellyn's criterion (1) presupposes a two-port without such poles: the design and the
+    check of an unstable device would call an unstable loop stable.  Measured data has no
+    poles to check (its band is reported instead, :func:`frd_band`).
+    """
+    p = poles(device)
+    if p.size == 0:
+        return ""
+    scale = float(np.max(np.abs(p)))
+    tol = _AXIS_TOL * scale
+    at_zero = np.abs(p) <= tol
+    bad = ""
+    if np.count_nonzero(at_zero) > 1:
+        bad = f"a repeated pole at s = 0 ({np.count_nonzero(at_zero)} of them)"
+    else:
+        rest = p[~at_zero]
+        worst = rest[np.argmax(rest.real)] if rest.size else None
+        if worst is not None and worst.real > -tol:
+            where = "on the imaginary axis" if worst.real <= tol else "in the right half plane"
+            bad = f"a pole {where} at s = {worst.real:.6g}{worst.imag:+.6g}j rad/s"
+    if not bad:
+        return ""
+    return (
+        f"the device itself is unstable ({bad}); a stable device has its poles in "
+        "the open left half plane, or one simple pole at s = 0 (a free mass)"
+    )
+
+
+def frd_band(device: Device, T: float) -> tuple:
+    """``(f_lo, f_hi, f_nyquist)`` in Hz: the part of ``(0, 1/(2T))`` of the unit circle that the
+    measured data of ``device`` cover (its lowest and highest frequencies mapped by Tustin's
+    rule), and the Nyquist frequency."""
+    device = as_device(device)
+    T = v.positive("T", T, "s")
+    if device.kind != "frd":
+        raise ValueError(f"frd_band needs measured data, got a {device.kind} device")
+    lo, hi = unwarped_frequency(2 * math.pi * device.f_hz[[0, -1]], T) / (2 * math.pi)
+    return float(lo), float(hi), 0.5 / T
+
+
+def check_device(device: Device, T: float) -> str:
+    """Checks before a design or a check for ``device`` at the sample period ``T``.
+
+    Returns the reason why the device is unstable (:func:`instability`, "" if it is not).
+    Raises ValueError naming the field when the device cannot be evaluated at ``T``: a
+    model whose response overflows or is singular on the unit circle, measured data whose
+    frequencies are too low for ``T`` to tell apart from 0 Hz (``f T`` below about 1e-8) or
+    from each other.
+    """
+    device = as_device(device)
+    T = v.positive("T", T, "s")
+    if device.kind == "frd":
+        w = unwarped_frequency(2 * math.pi * device.f_hz, T)
+        u = np.cos(0.5 * w * T)
+        if np.any(u >= 1.0) or np.any(np.diff(u) >= 0):
+            i = int(np.argmax((u >= 1.0) | np.append(np.diff(u) >= 0, False)))
+            raise ValueError(
+                f"frd f_hz: the measured frequency {device.f_hz[i]:.6g} Hz is indistinguishable "
+                f"from 0 Hz or from its neighbour at T = {T:g} s (f T = {device.f_hz[i] * T:.3g});"
+                " measure at f T above 1e-8"
+            )
+        return ""
+    why = instability(device)
+    if why:
+        return why
+    # the response must be finite on the axis: sample it (a log grid up to far above 1/T)
+    Om = np.geomspace(1e-7 / T, 1e9 / T, 97)
+    with np.errstate(all="ignore"):
+        try:
+            Y = _rational(device, 1j * Om, "Y")
+            Z = _rational(device, 1j * Om, "Z")
+        except np.linalg.LinAlgError:
+            Y = Z = np.array([np.nan])
+    if np.all(Y == 0):
+        field = "num" if device.kind == "tf" else "C and D"
+        raise ValueError(
+            f"device {device.name or device.kind!r}: its admittance is 0 at every frequency "
+            f"(no force moves the handle): check {field}"
+        )
+    if not (np.all(np.isfinite(Y)) and np.all(np.isfinite(Z))):
+        field = "den" if device.kind == "tf" else "A"
+        raise ValueError(
+            f"device {device.name or device.kind!r}: its admittance over- or underflows on the "
+            f"frequency axis at T = {T:g} s (the {field} coefficients' scales are too far apart "
+            "for double precision)"
+        )
+    return ""
