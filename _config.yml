@@ -40,6 +40,10 @@ sphinx:
     api_data: book/_ext
     # every tp.NAME written as inline code links to its API entry
     api_links: book/_ext
+    # no console error: each <script> once (sphinx-thebe's is added twice), a theme mode
+    quiet_console: book/_ext
+    # launch buttons and install cells only when repository: url: below is set
+    launch: book/_ext
   extra_extensions:
     - sphinx_exercise
     # the API reference (book/api.md) from the docstrings, numpy style
@@ -83,14 +87,18 @@ sphinx:
     html_sidebars:
       "**": ["navbar-logo.html", "icon-links.html", "sbt-sidebar-nav.html"]
 
-# Where the book lives online: the launch buttons (Binder, Colab) and the
-# notebooks' guarded install cell point here.  The one place to change it.
+# Where the book lives online: the one place to set it.  While `url` is empty (the
+# repository is not published yet) the built book shows no launch buttons (Binder, Colab)
+# and no install cell (book/_ext/launch.py); set it to the published address, e.g.
+# https://github.com/OWNER/twoport-haptics, and both appear, pointing there.
 repository:
-  url: https://github.com/twoport-haptics/twoport-haptics
+  url: ""
   path_to_book: ""
   branch: main
 
 html:
+  # a page's own icon: without one the browser asks for /favicon.ico, a 404 on every visit
+  favicon: book/_static/favicon.svg
   use_issues_button: false
   use_repository_button: false
   home_page_in_navbar: true

@@ -22,5 +22,14 @@ parts:
       - file: book/errata
       - file: book/equation_index
       - file: book/api
+        sections:
+          - file: book/api_core
+          - file: book/api_displays
+          - file: book/api_sampled
+          - file: book/api_general
+          - file: book/api_toy
+          - file: book/api_atlas
+          - file: book/api_figures
+          - file: book/api_cli
       - file: book/bibliography
       - file: book/reproducing

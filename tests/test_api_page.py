@@ -1,20 +1,19 @@
-"""The built API reference (book/api.md): an anchor ``twoport.NAME`` for every public name.
+"""The built API reference (book/api*.md): an anchor ``twoport.NAME`` for every public name,
+on the page of its part, and no page too long to read.
 
 Skipped when the book has not been built, unless ``TWOPORT_REQUIRE_BOOK=1``
 (`make check-book`): then a missing build fails.
 """
 
+import importlib
 import os
 import re
 from pathlib import Path
 
 import pytest
 
-import twoport
-import twoport.general
-import twoport.sampled
-
-PAGE = Path(__file__).resolve().parents[1] / "_build" / "html" / "book" / "api.html"
+BOOK = Path(__file__).resolve().parents[1] / "_build" / "html" / "book"
+PAGE = BOOK / "api.html"
 _BUILT = PAGE.exists()
 if not _BUILT and os.environ.get("TWOPORT_REQUIRE_BOOK") == "1":
     raise RuntimeError("TWOPORT_REQUIRE_BOOK=1 but the API page is not built")
@@ -23,22 +22,47 @@ pytestmark = [
     pytest.mark.skipif(not _BUILT, reason="book not built: run `make book` first"),
 ]
 
+#: Each part of the library and the API page that documents it (the core spans two pages).
+PARTS = {
+    "twoport": ("api_core", "api_displays"),
+    "twoport.sampled": ("api_sampled",),
+    "twoport.general": ("api_general",),
+    "twoport.toy": ("api_toy",),
+    "twoport.atlas": ("api_atlas",),
+    "twoport.figures": ("api_figures",),
+    "twoport.cli": ("api_cli",),
+}
+
+
+def _ids(page):
+    return set(re.findall(r'id="([^"]+)"', (BOOK / f"{page}.html").read_text(encoding="utf-8")))
+
 
 def _modules():
-    mods = [
-        ("twoport", twoport),
-        ("twoport.sampled", twoport.sampled),
-        ("twoport.general", twoport.general),
-    ]
-    try:
-        import twoport.toy as toy
-    except ImportError:  # the toy extra is not installed
-        return mods
-    return mods + [("twoport.toy", toy)]
+    for prefix in PARTS:
+        if prefix == "twoport.cli":
+            continue
+        try:
+            yield prefix, importlib.import_module(prefix)
+        except ImportError:  # an extra (toy, atlas, figures) is not installed
+            continue
 
 
-@pytest.mark.parametrize("prefix,module", _modules(), ids=lambda x: x if isinstance(x, str) else "")
-def test_every_public_name_has_an_anchor(prefix, module):
-    ids = set(re.findall(r'id="([^"]+)"', PAGE.read_text(encoding="utf-8")))
+@pytest.mark.parametrize(
+    "prefix,module", list(_modules()), ids=lambda x: x if isinstance(x, str) else ""
+)
+def test_every_public_name_has_an_anchor_on_its_part_page(prefix, module):
+    ids = set().union(*(_ids(p) for p in PARTS[prefix]))
     missing = [n for n in module.__all__ if f"{prefix}.{n}" not in ids]
     assert not missing, f"{prefix}: no API entry for {missing}"
+
+
+def test_the_cli_has_its_page():
+    assert {"twoport.cli.main", "twoport.cli.run"} <= _ids("api_cli")
+
+
+def test_the_overview_links_every_part_page():
+    html = PAGE.read_text(encoding="utf-8")
+    pages = {p for ps in PARTS.values() for p in ps}
+    missing = [p for p in sorted(pages) if f'href="{p}.html"' not in html]
+    assert not missing, f"api.html links no {missing}"

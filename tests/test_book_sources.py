@@ -7,8 +7,10 @@
   does nothing where ``twoport`` imports, and otherwise ``%pip install``\\ s the
   library with the book's extras from the repository configured in
   ``_config.yml``, the same address the Binder and Colab launch buttons use.
-  The cell is tagged ``hide-output`` and stored without output.
-* ``_config.yml`` enables the launch buttons, keeps thebe off, and serves
+  The cell is tagged ``hide-output`` and stored without output.  While that address is
+  empty (not published), the built book drops the install cells and the launch buttons
+  (``book/_ext/launch.py``), so the address the cells carry is not shown to anyone.
+* ``_config.yml`` configures the launch buttons, keeps thebe off, and serves
   MathJax from the book (``sphinx-mathjax-offline``).
 """
 
@@ -29,7 +31,7 @@ ROOT = Path(__file__).resolve().parents[1]
 BOOK = ROOT / "book"
 NOTEBOOKS = sorted(BOOK.glob("*.ipynb"))
 CONFIG = yaml.safe_load((ROOT / "_config.yml").read_text(encoding="utf-8"))
-REPO = CONFIG["repository"]["url"]
+REPO = CONFIG["repository"]["url"] or ""
 CONTROL = re.compile(r"[\x00-\x08\x0b\x0c\x0e-\x1f\x7f]")
 
 
@@ -37,6 +39,15 @@ def _install_cell(path):
     nb = nbformat.read(path, as_version=4)
     code = [c for c in nb.cells if c.cell_type == "code"]
     return code[0]
+
+
+def _cell_repo(source):
+    """The address an install cell installs from: the configured one once it is set."""
+    if REPO:
+        return REPO
+    m = re.search(r'REPO = "(https://github\.com/[\w.-]+/[\w.-]+)"', source)
+    assert m, "the install cell names no repository"
+    return m.group(1)
 
 
 SOURCES = (
@@ -62,7 +73,8 @@ def test_no_control_characters(path):
 
 
 def test_config_launch_buttons_and_offline_mathjax():
-    assert re.fullmatch(r"https://github\.com/[\w.-]+/[\w.-]+", REPO), REPO
+    # empty until the repository is published (then no launch button is drawn)
+    assert REPO == "" or re.fullmatch(r"https://github\.com/[\w.-]+/[\w.-]+", REPO), REPO
     assert CONFIG["repository"]["branch"] == "main"
     buttons = CONFIG["launch_buttons"]
     assert buttons["binderhub_url"] == "https://mybinder.org"
@@ -83,7 +95,7 @@ def test_first_code_cell_is_the_guarded_install(path):
     code = [line for line in lines if not line.lstrip().startswith("#")]
     assert code[:2] == ["try:", "    import twoport"]
     assert code[2] == "except ImportError:"
-    assert f'REPO = "{REPO}"' in cell.source
+    assert f'REPO = "{_cell_repo(cell.source)}"' in cell.source
     assert '%pip install --quiet "twoport[figures,control,toy] @ git+{REPO}"' in cell.source
 
 
@@ -105,7 +117,8 @@ def test_install_cell_runs_pip_only_when_twoport_is_missing():
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
     result = json.loads(out.stdout.strip().splitlines()[-1])
     assert result["ok"] == [True, True]
-    assert result["calls"] == [f'install --quiet "twoport[figures,control,toy] @ git+{REPO}"']
+    repo = _cell_repo(source)
+    assert result["calls"] == [f'install --quiet "twoport[figures,control,toy] @ git+{repo}"']
 
 
 def test_extras_named_by_the_install_cell_exist():

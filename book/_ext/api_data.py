@@ -1,4 +1,14 @@
-"""``.. autodata-all:: MODULE``: an entry for every constant in ``MODULE.__all__``.
+"""The API pages' generated entries: ``autodata-all`` and ``api-part``.
+
+``.. api-part:: PACKAGE`` with ``:modules: A B ...``: an entry, under the package's own
+dotted name (``twoport.design_impedance``), for every function and class of
+``PACKAGE.__all__`` defined in one of the modules named, in ``__all__``'s order.  The core
+re-exports about a hundred names from a dozen modules; one page per group of modules keeps
+each page short, and the lists follow the code (a new name of ``__all__`` appears on the page
+of the module that defines it; ``tests/test_api_page.py`` checks that every public name has
+an entry).
+
+``.. autodata-all:: MODULE``: an entry for every constant in ``MODULE.__all__``.
 
 autodoc's ``automodule :members:`` documents the classes and functions a
 package re-exports, but not its re-exported constants (a float or a dict
@@ -15,6 +25,7 @@ import re
 import sys
 
 from docutils import nodes
+from docutils.parsers.rst import directives
 from docutils.statemachine import StringList
 from sphinx.pycode import ModuleAnalyzer
 from sphinx.util.docutils import SphinxDirective
@@ -58,6 +69,33 @@ class AutodataAll(SphinxDirective):
         return container.children
 
 
+def _defined_in(obj, modules):
+    home = getattr(obj, "__module__", "") or ""
+    return any(home == m or home.startswith(m + ".") for m in modules)
+
+
+class ApiPart(SphinxDirective):
+    required_arguments = 1
+    option_spec = {"modules": directives.unchanged_required}
+
+    def run(self):
+        name = self.arguments[0]
+        mod = importlib.import_module(name)
+        wanted = self.options["modules"].split()
+        lines = [f".. currentmodule:: {name}", ""]
+        for attr in getattr(mod, "__all__", []):
+            obj = getattr(mod, attr)
+            if not _defined_in(obj, wanted):
+                continue
+            if inspect.isclass(obj):
+                lines += [f".. autoclass:: {attr}", "   :members:", "   :undoc-members:", ""]
+            elif inspect.isroutine(obj):
+                lines += [f".. autofunction:: {attr}", ""]
+        container = nodes.container()
+        self.state.nested_parse(StringList(lines, source=f"api-part {name}"), 0, container)
+        return container.children
+
+
 #: An erratum's name in a docstring ("E7", "erratum E13"), outside inline literals.
 _ERRATUM = re.compile(r"(?<![\w`<-])E(1[0-3]|[1-9])(?![\w`>])")
 
@@ -84,4 +122,5 @@ def _erratum_links(line):
 def setup(app):
     app.connect("autodoc-process-docstring", _link_errata)
     app.add_directive("autodata-all", AutodataAll)
+    app.add_directive("api-part", ApiPart)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

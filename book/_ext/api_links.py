@@ -16,8 +16,9 @@ import re
 
 from docutils import nodes
 
-#: The API page; it carries a plain anchor ``twoport.NAME`` for each module in ``__all__``.
-API_PAGE = "book/api"
+#: The core's API page; it carries a plain anchor ``twoport.defaults`` (a module of
+#: ``twoport.__all__`` without an automodule entry of its own; the others have theirs).
+API_PAGE = "book/api_core"
 
 
 def _modules_in_all():
