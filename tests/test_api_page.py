@@ -53,6 +53,9 @@ def _modules():
 )
 def test_every_public_name_has_an_anchor_on_its_part_page(prefix, module):
     ids = set().union(*(_ids(p) for p in PARTS[prefix]))
+    # a subpackage named in __all__ (twoport.sampled) has its anchor on its own part's page
+    subpackages = {f"{prefix}.{n}" for n in module.__all__ if f"{prefix}.{n}" in PARTS}
+    ids |= {name for name in subpackages if name in _ids(PARTS[name][0])}
     missing = [n for n in module.__all__ if f"{prefix}.{n}" not in ids]
     assert not missing, f"{prefix}: no API entry for {missing}"
 

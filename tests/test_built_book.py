@@ -104,21 +104,37 @@ def test_reproducing_page_has_the_execution_table():
     assert re.search(r"all \d+ pins of requirements.txt match the installed versions", text)
 
 
-def test_launch_buttons_point_at_the_repository_notebooks():
+def test_launch_buttons_and_install_cells_only_with_a_published_address():
+    """With ``repository: url:`` set, every notebook page's Binder and Colab buttons point at
+    that repository's notebook; while it is empty (not published), no page has a launch button
+    or shows an install cell (book/_ext/launch.py; tests/test_launch.py builds both ways)."""
     import yaml
+    from bs4 import BeautifulSoup
 
-    repo = yaml.safe_load((ROOT / "_config.yml").read_text())["repository"]["url"]
-    slug = repo.removeprefix("https://github.com/")
+    repo = yaml.safe_load((ROOT / "_config.yml").read_text())["repository"]["url"] or ""
     pages = _pages()
-    for name in NOTEBOOKS:
-        text = pages[name]
-        assert (
-            f'href="https://mybinder.org/v2/gh/{slug}/main?urlpath=tree/book/{name}.ipynb"' in text
-        ), name
-        assert (
-            f'href="https://colab.research.google.com/github/{slug}/blob/main/book/{name}.ipynb"'
-            in text
-        ), name
+    if repo:
+        slug = repo.removeprefix("https://github.com/")
+        for name in NOTEBOOKS:
+            text = pages[name]
+            assert (
+                f'href="https://mybinder.org/v2/gh/{slug}/main?urlpath=tree/book/{name}.ipynb"'
+                in text
+            ), name
+            assert (
+                f'href="https://colab.research.google.com/github/{slug}/blob/main/book/{name}.ipynb"'
+                in text
+            ), name
+        return
+    bad = []
+    for name, text in pages.items():
+        if "mybinder.org" in text or "colab.research.google.com" in text:
+            bad.append(f"{name}: a launch button")
+        soup = BeautifulSoup(text, "html.parser")
+        for pre in soup.select("div.cell_input pre"):
+            if re.search(r"^\s*[%!]\s*pip\s+install\b", pre.get_text(), re.MULTILINE):
+                bad.append(f"{name}: an install cell")
+    assert not bad, bad
 
 
 _ASSET = re.compile(
