@@ -1,6 +1,9 @@
 format: jb-book
 root: book/intro
 parts:
+  - caption: Start here
+    chapters:
+      - file: book/design
   - caption: The paper, chapter by chapter
     numbered: true
     chapters:

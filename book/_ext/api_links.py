@@ -27,11 +27,17 @@ def _modules_in_all():
     return {f"twoport.{n}" for n in twoport.__all__ if inspect.ismodule(getattr(twoport, n))}
 
 #: The chapters' import names: ``import twoport as tp``, ``from twoport import sampled as sim``,
-#: ``from twoport import toy``.
-ALIASES = {"tp": "twoport", "twoport": "twoport", "sim": "twoport.sampled", "toy": "twoport.toy"}
+#: ``from twoport import general as g``, ``from twoport import toy``.
+ALIASES = {
+    "tp": "twoport",
+    "twoport": "twoport",
+    "sim": "twoport.sampled",
+    "g": "twoport.general",
+    "toy": "twoport.toy",
+}
 
 #: ``alias.NAME`` or ``alias.sub.NAME``, optionally called and read: ``tp.f(...).feasible``.
-_NAME = re.compile(r"^(tp|twoport|sim|toy)\.([A-Za-z_][\w.]*?)(?:\(.*\)(?:\.\w+)*)?$")
+_NAME = re.compile(r"^(tp|twoport|sim|g|toy)\.([A-Za-z_][\w.]*?)(?:\(.*\)(?:\.\w+)*)?$")
 
 
 def _link_names(app, doctree, docname):
