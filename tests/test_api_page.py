@@ -69,3 +69,25 @@ def test_the_overview_links_every_part_page():
     pages = {p for ps in PARTS.values() for p in ps}
     missing = [p for p in sorted(pages) if f'href="{p}.html"' not in html]
     assert not missing, f"api.html links no {missing}"
+
+
+#: Attribute entries the API pages still show without a description: fields that neither have
+#: a docstring of their own nor are named in their class's description (book/_ext/api_data.py
+#: fills the others from it).  They need a line in pkg's docstrings; lower this as they get one.
+MAX_BARE_ATTRIBUTES = 67
+
+
+def test_attributes_are_described():
+    from bs4 import BeautifulSoup
+
+    bare, total = [], 0
+    for pages in PARTS.values():
+        for page in pages:
+            soup = BeautifulSoup((BOOK / f"{page}.html").read_text(encoding="utf-8"), "html.parser")
+            for dl in soup.select("dl.py.attribute, dl.py.property"):
+                total += 1
+                dd = dl.find("dd")
+                if not (dd and dd.get_text(strip=True)):
+                    bare.append(dl.find("dt").get("id"))
+    assert total >= 150, total
+    assert len(bare) <= MAX_BARE_ATTRIBUTES, f"{len(bare)} of {total} bare: {bare}"

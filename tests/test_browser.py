@@ -32,7 +32,16 @@ And, as a reader sees the page (issue 16):
 * no figure is shown below 70 % of the size it was drawn at;
 * no test machinery is visible (``NBVAL``, ``assert``, lines ending ``: True``);
 * every mention of an erratum (``E1`` ... ``E13``) is a link;
-* no raw Markdown table text (``| --- |``) is shown as a paragraph.
+* no raw Markdown table text (``| --- |``) is shown as a paragraph;
+
+and (issue 26):
+
+* no page scrolls sideways at 390 px (the document is no wider than the window);
+* no page logs a console error or throws an uncaught exception;
+* no page is taller than 30,000 px at 1280 px;
+* no visible text names a test file (``tests/...``, ``test_x.py``) or says "Pinned by";
+* no heading is numbered twice ("7.3. 1. The impedance display");
+* no plain "finding N" (a numbering that no longer exists).
 
 The counts of each kind, per page, are written to ``_build/layout-report.json``.
 
@@ -82,6 +91,34 @@ OPEN = {
     "figures": set(),
     "markers": set(),  # result cells that still print a check ("...: True") among their results
 }
+
+
+#: The tallest a page may be at 1280 px (CSS px): about 33 screens.
+MAX_HEIGHT = 30_000
+
+#: Pages that fail a check of issue 26 only because of their notebook, whose fix is the work of
+#: the notebook branch (another helper's): reported as xfail with what was found.  When the
+#: branches are merged, remove a page from its set; an empty set means the check holds
+#: everywhere.  (Measured on the bookinfra branch's build.)
+NOTEBOOK_BRANCH: dict[str, set[str]] = {
+    "pageWide": set(),
+    # the toy names tests/test_toy_sim.py, test_toy_line.py, test_toy_pop_through.py in its
+    # prose; own_device names tests/test_general.py
+    "testNames": {"book/toy.html", "book/own_device.html"},
+    "findings": {"book/toy.html"},  # "(finding 4)", twice
+    # "## 1. The impedance display ..." .. "## 4. Colgate and Schenkel's ...": numbered by hand
+    "doubled": {"book/sampled_data.html"},
+    "console": set(),
+    "tall": set(),
+}
+
+
+def _notebook_branch(check, name, problems):
+    if problems and name in NOTEBOOK_BRANCH.get(check, ()):
+        pytest.xfail(
+            f"the notebook branch fixes this page ({check}): "
+            + "; ".join(str(p) for p in problems)[:2000]
+        )
 
 
 def _open(check, name, problems, lines):
@@ -188,10 +225,46 @@ window.__twoportLayout = async () => {
     const m = n.textContent.match(/\\bE1?\\d\\b/g);
     if (m) unlinked.push(`${m.join(", ")} ${where(p)}: ${n.textContent.trim().slice(0, 70)}`);
   }
+  // what a reader must not read: a test file or "Pinned by", a plain "finding N"
+  const testNames = [], findings = [];
+  const tw2 = document.createTreeWalker(article, NodeFilter.SHOW_TEXT);
+  for (let n = tw2.nextNode(); n; n = tw2.nextNode()) {
+    const p = n.parentElement;
+    if (!p || !shown(p) || p.closest("script, style")) continue;
+    const t = n.textContent;
+    const m = t.match(/\\btests\\/\\w+\\.py|\\btest_\\w+\\.py\\b|\\bPinned by\\b/);
+    if (m) testNames.push(`${where(p)}: ${t.trim().slice(0, 90)}`);
+    const f = t.match(/\\bfindings? \\d+\\b/i);
+    if (f) findings.push(`${where(p)}: ${t.trim().slice(0, 90)}`);
+  }
+  // a heading numbered twice: the book's section number, then the heading's own ("7.3. 1. ...")
+  const doubled = [];
+  for (const h of article.querySelectorAll("h1, h2, h3, h4, h5, h6")) {
+    const num = h.querySelector(".section-number");
+    if (!num) continue;
+    const own = (h.textContent || "").slice(num.textContent.length);
+    if (/^\\s*\\d+[.)]\\s/.test(own))
+      doubled.push((h.textContent || "").replace(/\\s+/g, " ").replace(/#$/, "").trim());
+  }
+  // the page itself scrolls sideways: what sticks out on the right
+  const doc = document.documentElement;
+  const pageWide = [];
+  if (doc.scrollWidth > doc.clientWidth + 1) {
+    pageWide.push(`page ${doc.scrollWidth} px wide in ${doc.clientWidth} px`);
+    for (const e of article.querySelectorAll("*")) {
+      if (pageWide.length > 6) break;
+      if (!shown(e)) continue;
+      const r = e.getBoundingClientRect();
+      if (r.right > doc.clientWidth + 1 && !e.closest("mjx-container, div.math"))
+        pageWide.push(`${e.tagName.toLowerCase()} ${where(e)} to ${Math.round(r.right)} px: `
+                      + snippet(e));
+    }
+  }
   const rawTables = Array.from(article.querySelectorAll("p"))
       .filter(p => shown(p) && /\\|\\s*:?(-{3,}|[\\u2013\\u2014]+):?\\s*\\|/.test(p.textContent))
       .map(snippet);
-  return {wide, cutLeft, small, markers, unlinked, rawTables, width: window.innerWidth};
+  return {wide, cutLeft, small, markers, unlinked, rawTables, testNames, findings, doubled,
+          pageWide, height: doc.scrollHeight, width: window.innerWidth};
 };
 """.replace("__MIN_SCALE__", repr(MIN_FIGURE_SCALE))
 
@@ -275,7 +348,12 @@ def walk():
             (SHOTS / str(NARROW)).mkdir()
             for name in PAGES:
                 page = context.new_page()
-                failed, outside, bad_status = [], [], []
+                failed, outside, bad_status, console = [], [], [], []
+                page.on(
+                    "console",
+                    lambda m, c=console: c.append(m.text) if m.type == "error" else None,
+                )
+                page.on("pageerror", lambda e, c=console: c.append(f"uncaught: {e}"))
                 page.on("requestfailed", lambda r, f=failed: f.append(f"{r.url} ({r.failure})"))
                 page.on(
                     "request",
@@ -308,7 +386,13 @@ def walk():
                 page.wait_for_timeout(100)
                 report["narrow"] = page.evaluate("window.__twoportLayout()")
                 _screenshot(page, SHOTS / str(NARROW) / shot)
-                report.update(failed=failed, outside=outside, bad_status=bad_status, url=page.url)
+                report.update(
+                    failed=failed,
+                    outside=outside,
+                    bad_status=bad_status,
+                    console=console,
+                    url=page.url,
+                )
                 reports[name] = report
                 page.close()
             context.close()
@@ -333,6 +417,12 @@ def _write_layout_report(reports):
             "test_markers": lay["markers"],
             "unlinked_errata": lay["unlinked"],
             "raw_tables": lay["rawTables"],
+            "page_wide_at_390": nar["pageWide"],
+            "test_names": lay["testNames"],
+            "plain_findings": lay["findings"],
+            "doubled_numbers": lay["doubled"],
+            "console_errors": r["console"],
+            "taller_than_30000_at_1280": [lay["height"]] if lay["height"] > MAX_HEIGHT else [],
         }
     totals = {k: sum(len(v[k]) for v in out.values()) for k in next(iter(out.values()), {})}
     (ROOT / "_build" / "layout-report.json").write_text(
@@ -446,6 +536,15 @@ NOT_SEEN = {
     "no_test_machinery_is_visible": ("layout", "markers", "visible test lines"),
     "erratum_mentions_are_links": ("layout", "unlinked", "erratum mentions without a link"),
     "no_raw_markdown_table_text": ("layout", "rawTables", "raw Markdown tables shown as text"),
+    # issue 26
+    "no_page_scrolls_sideways_at_390": ("narrow", "pageWide", f"page wider than {NARROW} px"),
+    "no_test_file_or_pinned_by_is_visible": (
+        "layout",
+        "testNames",
+        'visible test names or "Pinned by"',
+    ),
+    "no_plain_finding_n": ("layout", "findings", 'plain "finding N" (a numbering that is gone)'),
+    "no_doubled_section_number": ("layout", "doubled", "headings numbered twice"),
 }
 
 
@@ -456,4 +555,22 @@ def test_what_a_reader_must_not_see(walk, name, check):
     found = walk["pages"][name][width][key]
     _pending(name, found)
     _open(key, name, found, [str(f) for f in found])
+    _notebook_branch(key, name, found)
     assert not found, f"{len(found)} {what}:\n" + "\n".join(str(f) for f in found)
+
+
+@pytest.mark.parametrize("name", PAGES)
+def test_no_console_error(walk, name):
+    """Nothing the page's scripts log as an error, nothing thrown and not caught (issue 26:
+    sphinx-thebe's script included twice, book/_ext/quiet_console.py)."""
+    errors = walk["pages"][name]["console"]
+    _notebook_branch("console", name, errors)
+    assert not errors, "\n".join(errors)
+
+
+@pytest.mark.parametrize("name", PAGES)
+def test_no_page_taller_than_30000_px_at_1280(walk, name):
+    """A page a reader can find things in: the API reference is split per part (issue 26)."""
+    height = walk["pages"][name]["layout"]["height"]
+    _notebook_branch("tall", name, [height] if height > MAX_HEIGHT else [])
+    assert height <= MAX_HEIGHT, f"{height} px tall at {WIDE} px"

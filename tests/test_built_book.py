@@ -29,6 +29,15 @@ CHAPTERS = [
     "reproducing",
 ]
 NOTEBOOKS = sorted(p.stem for p in (ROOT / "book").glob("*.ipynb"))
+#: Pages the build executes: the notebooks and the MyST text notebooks (``file_format: mystnb``).
+EXECUTED = sorted(
+    NOTEBOOKS
+    + [
+        p.stem
+        for p in (ROOT / "book").glob("*.md")
+        if p.read_text(encoding="utf-8").startswith("---\nfile_format: mystnb")
+    ]
+)
 
 _BUILT = (HTML / "book" / "intro.html").exists()
 if not _BUILT and os.environ.get("TWOPORT_REQUIRE_BOOK") == "1":
@@ -97,7 +106,7 @@ def test_reproducing_page_has_the_execution_table():
         r"<td><p>[^<]*</p></td>\s*<td><p>(\w+)</p></td>\s*<td><p>([0-9.]+)</p></td>\s*<td><p>([^<]*)</p></td>",
         text,
     )
-    assert sorted(r[0] for r in rows) == NOTEBOOKS
+    assert sorted(r[0] for r in rows) == EXECUTED
     assert all(
         r[1] in ("cache", "force", "auto") and float(r[2]) > 0 and r[3] == "\u2705" for r in rows
     ), rows
