@@ -72,6 +72,8 @@ SHOTS = ROOT / "_build" / "screenshots"
 TAKE_SHOTS = os.environ.get("TWOPORT_SCREENSHOTS") == "1"
 
 
+#: How long a page may take to load (ms).
+NAVIGATION_TIMEOUT = 180_000
 #: How long MathJax may take to typeset one page (ms).
 MATHJAX_TIMEOUT = 60_000
 
@@ -344,6 +346,10 @@ def walk():
                 viewport={"width": WIDE, "height": 900},
                 service_workers="block",
             )
+            # a loaded machine (CI, or 2 cores shared by several builds) can take longer than
+            # Playwright's default 30 s to load a long page with its MathJax
+            context.set_default_navigation_timeout(NAVIGATION_TIMEOUT)
+            context.set_default_timeout(NAVIGATION_TIMEOUT)
             context.add_init_script(_LAYOUT)
             (SHOTS / str(NARROW)).mkdir()
             for name in PAGES:
