@@ -1,6 +1,9 @@
 format: jb-book
 root: book/intro
 parts:
+  - caption: Start here
+    chapters:
+      - file: book/design
   - caption: The paper, chapter by chapter
     numbered: true
     chapters:
@@ -22,5 +25,14 @@ parts:
       - file: book/errata
       - file: book/equation_index
       - file: book/api
+        sections:
+          - file: book/api_core
+          - file: book/api_displays
+          - file: book/api_sampled
+          - file: book/api_general
+          - file: book/api_toy
+          - file: book/api_atlas
+          - file: book/api_figures
+          - file: book/api_cli
       - file: book/bibliography
       - file: book/reproducing

@@ -29,6 +29,15 @@ CHAPTERS = [
     "reproducing",
 ]
 NOTEBOOKS = sorted(p.stem for p in (ROOT / "book").glob("*.ipynb"))
+#: Pages the build executes: the notebooks and the MyST text notebooks (``file_format: mystnb``).
+EXECUTED = sorted(
+    NOTEBOOKS
+    + [
+        p.stem
+        for p in (ROOT / "book").glob("*.md")
+        if p.read_text(encoding="utf-8").startswith("---\nfile_format: mystnb")
+    ]
+)
 
 _BUILT = (HTML / "book" / "intro.html").exists()
 if not _BUILT and os.environ.get("TWOPORT_REQUIRE_BOOK") == "1":
@@ -97,28 +106,44 @@ def test_reproducing_page_has_the_execution_table():
         r"<td><p>[^<]*</p></td>\s*<td><p>(\w+)</p></td>\s*<td><p>([0-9.]+)</p></td>\s*<td><p>([^<]*)</p></td>",
         text,
     )
-    assert sorted(r[0] for r in rows) == NOTEBOOKS
+    assert sorted(r[0] for r in rows) == EXECUTED
     assert all(
         r[1] in ("cache", "force", "auto") and float(r[2]) > 0 and r[3] == "\u2705" for r in rows
     ), rows
     assert re.search(r"all \d+ pins of requirements.txt match the installed versions", text)
 
 
-def test_launch_buttons_point_at_the_repository_notebooks():
+def test_launch_buttons_and_install_cells_only_with_a_published_address():
+    """With ``repository: url:`` set, every notebook page's Binder and Colab buttons point at
+    that repository's notebook; while it is empty (not published), no page has a launch button
+    or shows an install cell (book/_ext/launch.py; tests/test_launch.py builds both ways)."""
     import yaml
+    from bs4 import BeautifulSoup
 
-    repo = yaml.safe_load((ROOT / "_config.yml").read_text())["repository"]["url"]
-    slug = repo.removeprefix("https://github.com/")
+    repo = yaml.safe_load((ROOT / "_config.yml").read_text())["repository"]["url"] or ""
     pages = _pages()
-    for name in NOTEBOOKS:
-        text = pages[name]
-        assert (
-            f'href="https://mybinder.org/v2/gh/{slug}/main?urlpath=tree/book/{name}.ipynb"' in text
-        ), name
-        assert (
-            f'href="https://colab.research.google.com/github/{slug}/blob/main/book/{name}.ipynb"'
-            in text
-        ), name
+    if repo:
+        slug = repo.removeprefix("https://github.com/")
+        for name in NOTEBOOKS:
+            text = pages[name]
+            assert (
+                f'href="https://mybinder.org/v2/gh/{slug}/main?urlpath=tree/book/{name}.ipynb"'
+                in text
+            ), name
+            assert (
+                f'href="https://colab.research.google.com/github/{slug}/blob/main/book/{name}.ipynb"'
+                in text
+            ), name
+        return
+    bad = []
+    for name, text in pages.items():
+        if "mybinder.org" in text or "colab.research.google.com" in text:
+            bad.append(f"{name}: a launch button")
+        soup = BeautifulSoup(text, "html.parser")
+        for pre in soup.select("div.cell_input pre"):
+            if re.search(r"^\s*[%!]\s*pip\s+install\b", pre.get_text(), re.MULTILINE):
+                bad.append(f"{name}: an install cell")
+    assert not bad, bad
 
 
 _ASSET = re.compile(
