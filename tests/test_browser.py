@@ -104,12 +104,9 @@ MAX_HEIGHT = 30_000
 #: everywhere.  (Measured on the bookinfra branch's build.)
 NOTEBOOK_BRANCH: dict[str, set[str]] = {
     "pageWide": set(),
-    # the toy names tests/test_toy_sim.py, test_toy_line.py, test_toy_pop_through.py in its
-    # prose; own_device names tests/test_general.py
-    "testNames": {"book/toy.html", "book/own_device.html"},
-    "findings": {"book/toy.html"},  # "(finding 4)", twice
-    # "## 1. The impedance display ..." .. "## 4. Colgate and Schenkel's ...": numbered by hand
-    "doubled": {"book/sampled_data.html"},
+    "testNames": set(),
+    "findings": set(),
+    "doubled": set(),
     "console": set(),
     "tall": set(),
 }
