@@ -199,7 +199,15 @@ def test_own_device_true_loop_is_a_few_per_cent_only_for_the_papers_loop(own_dev
     assert 0.96 < r[0, "ideal"] < 0.97  # "3 to 4 % below the bound"
     assert 0.6 < r[1, "ideal"] < 0.72  # the delay: about two thirds ("0.67")
     assert 0.55 < r[0, "backward_difference"] < 0.68  # the encoder ("0.62")
-    assert r[1, "backward_difference"] == 0.0  # both: no stable spring at the design's damping
+    # both: no stable spring at the design's damping (NaN: not even k_c = 0 is stable there),
+    # seen directly: the loop with a spring of 1e-6 k_c,max already has a pole outside the circle
+    assert np.isnan(r[1, "backward_difference"])
+    from twoport import general as g
+
+    device = g.two_mass_device(m_1=0.06, b_1=0.5, m_2=0.04, b_2=0.5, k_t=1e4, b_t=0.05)
+    d = g.max_stiffness_coupling(device, IMP["T"], 1, "backward_difference")
+    radius = g.worst_radius(device, IMP["T"], 1e-6 * d.k_c_max, d.b_c, 1, "backward_difference")[0]
+    assert radius > 1.0
     glued = _glued("own_device.ipynb")
     assert float(glued["own_true_paper"]) == pytest.approx(r[0, "ideal"], abs=0.006)
     assert float(glued["own_true_delay"]) == pytest.approx(r[1, "ideal"], abs=0.006)
