@@ -47,6 +47,7 @@ ORDER = [
     "sampled.controllers",
     "sampled.loop",
     "sampled.timeseries",
+    "sampled.passivity_control",
     "sampled.search",
     "sampled.devices",
     "sampled",

@@ -127,11 +127,13 @@ checks), ``plant`` (the continuous plant and its one exact ZOH
 discretisation, and the paper's Tustin model), ``controllers`` (the
 difference equations), ``loop`` (the closed-loop matrix and its poles),
 ``timeseries`` (simulation, passivity observer, the growth-rate fit),
+``passivity_control`` (Hannaford and Ryu's observer and controller, per sample),
 ``search`` (worst termination, stability limits) and ``devices`` (the
 device-first calls of :mod:`twoport.general`).
 """
 
 from . import controllers, interfaces, loop, plant, search, terminations, timeseries
+from . import passivity_control
 from . import devices  # noqa: F401  (device-first calls; twoport.general re-exports them)
 from .terminations import *  # noqa: F401,F403
 from .interfaces import *  # noqa: F401,F403
@@ -139,6 +141,7 @@ from .plant import *  # noqa: F401,F403
 from .controllers import *  # noqa: F401,F403
 from .loop import *  # noqa: F401,F403
 from .timeseries import *  # noqa: F401,F403
+from .passivity_control import *  # noqa: F401,F403
 from .search import *  # noqa: F401,F403
 
 __all__ = (
@@ -148,5 +151,6 @@ __all__ = (
     + controllers.__all__
     + loop.__all__
     + timeseries.__all__
+    + passivity_control.__all__
     + search.__all__
 )

@@ -306,7 +306,7 @@ def _result(iface, human, x, vel, F_h, F_d, v_e, D, E_act, XC, fine, h):
 
 def simulate_loop_per_sample(
     iface, human: Human, env: Environment, duration: float, x0: float = 0.0, v0: float = 0.0,
-    delay: int = 0, substeps: int = 1, xc0=None, F_prev0: float = 0.0,
+    delay: int = 0, substeps: int = 1, xc0=None, F_prev0: float = 0.0, hook=None,
 ) -> SimResult:
     """:func:`simulate_loop` one sample at a time: the reference of the fast path.
 
@@ -315,6 +315,13 @@ def simulate_loop_per_sample(
     substep, the energy flows accumulated as they go: the loop as a haptic
     program runs it, with nothing derived.  Same arguments (checked by the
     same :func:`_setup`) and result.
+
+    ``hook``, optional: ``hook(k, y, xc_next, u, v_e) -> (xc_next, u)``,
+    called once per sample after the controller's step with its sampled
+    inputs ``y = [x, v, F_h]``, its next state, force and environment-side
+    velocity; what it returns is
+    what the loop holds and keeps (the passivity controller of
+    :mod:`~twoport.sampled.passivity_control` acts through it).
     """
     delay, x0, v0, F_prev0, substeps, nsteps, xc, h, plant = _setup(
         iface, human, env, duration, x0, v0, delay, substeps, xc0, F_prev0
@@ -332,7 +339,10 @@ def simulate_loop_per_sample(
     D = E_act = 0.0
     for k in range(n1):
         F_h = Cy[2] @ p + Dy[2] * f_prev
-        xc_next, u_c, v_e = step(iface, env, xc, np.array([p[0], p[1], F_h]))
+        y = np.array([p[0], p[1], F_h])
+        xc_next, u_c, v_e = step(iface, env, xc, y)
+        if hook is not None:
+            xc_next, u_c = hook(k, y, xc_next, u_c, v_e)
         f = u_c if delay == 0 else f_next
         rec[k] = p[0], p[1], F_h, f, v_e, D, E_act
         XC[k] = xc
