@@ -226,3 +226,19 @@ def test_bad_arguments():
     with pytest.raises(ValueError, match="F_d and x"):
         sim.port_energy([1.0, 2.0], [0.0])
     np.testing.assert_array_equal(sim.port_energy([2.0, 1.0, 0.0], [0.0, 0.5, 0.25]), [0, 1, 0.75])
+
+
+def test_quantised_meter():
+    q = 1e-6
+    r = run(2, "light", "penalty", duration=0.5)
+    with np.errstate(all="ignore"):
+        rq = sim.simulate_passivity_control(
+            iface_at(2), sim.GRIPS["light"], WALLS["penalty"], 0.5, x0=X0, v0=V0, resolution=q
+        )
+    # the observer sums the held force times the quantised displacement; E_true stays exact
+    xq = q * np.round(rq.sim.x / q)
+    np.testing.assert_allclose(rq.E_obs, sim.port_energy(rq.sim.F_d, xq), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(rq.E_true, rq.sim.E_act, rtol=0, atol=1e-15)
+    assert np.array_equal(r.E_true, r.E_obs)
+    with pytest.raises(ValueError, match="resolution"):
+        sim.simulate_passivity_control(iface_at(1), sim.Human(), WALLS["rigid"], 0.1, resolution=-1)

@@ -106,12 +106,14 @@ class PassivityResult:
 
     ``sim``: the :class:`~twoport.sampled.timeseries.SimResult` (``F_d`` is the
     force actually held, the controller's damper included); ``E_obs``: the
-    observed port energy (impedance display: the exact :func:`port_energy`;
+    observed port energy (impedance display: :func:`port_energy` of the meter's positions;
     admittance display: ``W``); ``W``: the observer the controller acts on
     (``E_obs`` plus the coming period's estimate, module docstring);
     ``alpha``: the controller's added damping at each sample (N s/m;
     admittance display: ``beta``, m/(N s)); ``E_pc``: the energy the
-    controller has dissipated by each sample (J); ``acted``: where it acted.
+    controller has dissipated by each sample (J); ``acted``: where it acted;
+    ``E_true``: the exact port energy (``E_obs`` itself unless the meter is
+    quantised, ``resolution > 0``).
     """
 
     sim: SimResult
@@ -120,28 +122,34 @@ class PassivityResult:
     alpha: np.ndarray
     E_pc: np.ndarray
     acted: np.ndarray
+    E_true: np.ndarray
 
 
 class _Controller:
     """The hook of :func:`~twoport.sampled.timeseries.simulate_loop_per_sample`: observer and
     controller, one sample at a time (the arithmetic a haptic program would run)."""
 
-    def __init__(self, iface, on, cap):
+    def __init__(self, iface, on, cap, q):
         self.imp = isinstance(iface, ImpedanceInterface)
-        self.T, self.on, self.cap = iface.T, on, cap
+        self.T, self.on, self.cap, self.q = iface.T, on, cap, q
+        self.E_true = 0.0
         self.K_p = 0.0 if self.imp else iface.K_p
         self.E = 0.0  # impedance: exact port energy up to this sample; admittance: the observer
         self.E_pc = 0.0
         self.rec = []  # E_obs, W, alpha, E_pc at each sample
-        self.x_prev = self.u_prev = self.diss_prev = 0.0
+        self.x_prev = self.u_prev = self.diss_prev = self.xq_prev = 0.0
 
     def __call__(self, k, y, xc_next, u, v_e):
         x, v, F = y
         T = self.T
         if self.imp:
+            xq = x if self.q == 0.0 else self.q * round(x / self.q)  # the meter's position
             if k > 0:  # the period just ended: its exact work and the damper's share of it
                 dx = x - self.x_prev
-                self.E += self.u_prev * dx
+                self.E_true += self.u_prev * dx
+                self.E = (
+                    self.E_true if self.q == 0.0 else self.E + self.u_prev * (xq - self.xq_prev)
+                )
                 self.E_pc += self.diss_prev * dx
             W = self.E + u * v * T
             alpha = 0.0
@@ -149,8 +157,8 @@ class _Controller:
                 alpha = min(-W / (T * v * v), self.cap)
                 u = u + alpha * v
                 W = self.E + u * v * T
-            self.rec.append((self.E, W, alpha, self.E_pc))
-            self.x_prev, self.u_prev, self.diss_prev = x, u, alpha * v
+            self.rec.append((self.E, W, alpha, self.E_pc, self.E_true))
+            self.x_prev, self.u_prev, self.diss_prev, self.xq_prev = x, u, alpha * v, xq
             return xc_next, u
         # admittance display: the port of the coupling (force F in, velocity v_e out)
         W = self.E + F * v_e * T
@@ -164,7 +172,7 @@ class _Controller:
             self.E_pc += beta * F * F * T
             W = self.E + F * (v_e + dv) * T
         self.E = W
-        self.rec.append((W, W, beta, self.E_pc))
+        self.rec.append((W, W, beta, self.E_pc, W))
         return xc_next, u
 
 
@@ -180,6 +188,7 @@ def simulate_passivity_control(
     xc0=None,
     F_prev0: float = 0.0,
     alpha_max=None,
+    resolution: float = 0.0,
 ) -> PassivityResult:
     """Simulate the loop sample by sample with Hannaford and Ryu's passivity observer and, with
     ``passivity_control=True``, their passivity controller (module docstring).
@@ -209,6 +218,10 @@ def simulate_passivity_control(
         to the next samples (``W`` can then dip below zero) but keeps the
         damper from pushing energy in when ``v[n]`` is small and the
         displacement of the coming period has the other sign.
+    resolution : float >= 0
+        The meter's position resolution (m, an encoder's count; impedance
+        display): the observer sums ``u[k]`` times the quantised displacement.
+        ``0``: exact.  The coupling still reads the ideal velocity.
     substeps, xc0, F_prev0
         As in :func:`~twoport.sampled.timeseries.simulate_loop`.
 
@@ -237,9 +250,10 @@ def simulate_passivity_control(
         raise ValueError(f"passivity_control must be True or False, got {passivity_control!r}")
     check_iface(iface)
     cap = math.inf if alpha_max is None else check.positive("alpha_max", alpha_max, "N s/m")
-    ctl = _Controller(iface, bool(passivity_control), cap)
+    q = check.nonnegative("resolution", resolution, "m")
+    ctl = _Controller(iface, bool(passivity_control), cap, q)
     r = simulate_loop_per_sample(
         iface, human, env, duration, x0, v0, 0, substeps, xc0, F_prev0, hook=ctl
     )
-    E_obs, W, alpha, E_pc = np.array(ctl.rec).T.copy()
-    return PassivityResult(r, E_obs, W, alpha, E_pc, alpha != 0.0)
+    E_obs, W, alpha, E_pc, E_true = np.array(ctl.rec).T.copy()
+    return PassivityResult(r, E_obs, W, alpha, E_pc, alpha != 0.0, E_true)
