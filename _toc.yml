@@ -17,6 +17,7 @@ parts:
       - file: book/toy
       - file: book/push
       - file: book/own_device
+      - file: book/passivity_control
   - caption: Reference
     chapters:
       - file: book/errata
