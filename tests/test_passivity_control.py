@@ -242,3 +242,15 @@ def test_quantised_meter():
     assert np.array_equal(r.E_true, r.E_obs)
     with pytest.raises(ValueError, match="resolution"):
         sim.simulate_passivity_control(iface_at(1), sim.Human(), WALLS["rigid"], 0.1, resolution=-1)
+
+
+def test_sampled_damper_alone_limit_is_2m_over_T():
+    # the bound alpha_max = m/T is half of the damper at which a held damper alone puts the
+    # free handle's sampled velocity pole at -1: alpha* = b (1 + a)/(1 - a), a = exp(-b T/m)
+    a = np.exp(-b * T / m)
+    alpha_star = b * (1 + a) / (1 - a)
+    assert alpha_star == pytest.approx(2 * m / T, rel=1e-4)
+    for factor, stable in ((0.995, True), (1.005, False)):
+        iface = sim.ImpedanceInterface(m, b, T, 1e-6, factor * alpha_star)
+        radius = sim.closed_loop_poles(iface, sim.Human(), WALLS["rigid"]).radius
+        assert (radius < 1) == stable
