@@ -47,6 +47,24 @@ def w_grid(T: float, n: int = 2000, spacing: str = "log", w_min: float | None = 
         of ``(0, pi/T)``, so both ends are avoided by half a cell.
     w_min : float, 1e-15 pi/T <= w_min < pi/T, optional
         Lowest frequency of the 'log' grid (rad/s).
+
+    Returns
+    -------
+    ndarray of float
+        ``n`` increasing angular frequencies (rad/s) strictly inside ``(0, pi/T)``.
+
+    Raises
+    ------
+    ValueError
+        If ``T``, ``n``, ``spacing`` or ``w_min`` is outside its range (the message names it).
+
+    Examples
+    --------
+    >>> import math
+    >>> from twoport.discrete import w_grid
+    >>> w = w_grid(1e-3, n=4, spacing="linear")
+    >>> [round(float(x) * 1e-3 / math.pi, 4) for x in w]
+    [0.125, 0.375, 0.625, 0.875]
     """
     T = v.positive("T", T, "s")
     n = v.integer("n", n, 2, v.N_MAX)
@@ -59,7 +77,32 @@ def w_grid(T: float, n: int = 2000, spacing: str = "log", w_min: float | None = 
 
 
 def z_of_w(w, T: float) -> np.ndarray:
-    """``z = exp(j w T)`` for angular frequencies ``w`` (rad/s) in the open interval (0, pi/T)."""
+    """``z = exp(j w T)`` for angular frequencies ``w`` (rad/s) in the open interval (0, pi/T).
+
+    Parameters
+    ----------
+    w : array of float, in (0, pi/T)
+        Angular frequencies (rad/s).
+    T : float > 0
+        Sample period (s).
+
+    Returns
+    -------
+    ndarray of complex
+        The points on the unit circle.
+
+    Raises
+    ------
+    ValueError
+        If ``T`` or ``w`` is outside its range (the message names it).
+
+    Examples
+    --------
+    >>> import math
+    >>> from twoport.discrete import z_of_w
+    >>> bool(abs(z_of_w([math.pi / 2e-3], 1e-3)[0] - 1j) < 1e-15)
+    True
+    """
     T = v.positive("T", T, "s")
     w = v.frequencies(w, T)
     return np.exp(1j * w * T)
@@ -80,6 +123,26 @@ class UnitCircle:
     cancellation near DC or Nyquist); ``z``, ``z - 1``, ``z + 1`` and ``ZOH``
     are computed once, when first needed, ``s`` and the integrator (which
     callers scale in place) at each call.  ``np.asarray`` gives ``z``.
+
+    Parameters
+    ----------
+    w : array of float, in (0, pi/T)
+        Angular frequencies (rad/s).
+    T : float > 0
+        Sample period (s).
+
+    Raises
+    ------
+    ValueError
+        If ``T`` or ``w`` is outside its range (the message names it).
+
+    Examples
+    --------
+    >>> import math
+    >>> from twoport.discrete import UnitCircle
+    >>> c = UnitCircle([math.pi / 2e-3], 1e-3)
+    >>> len(c), round(float(c.tan_half[0]), 12), bool(abs(c.zoh[0] - (0.5 - 0.5j)) < 1e-15)
+    (1, 1.0, True)
     """
 
     def __init__(self, w, T):
@@ -124,7 +187,30 @@ class UnitCircle:
 
 
 def unit_circle(w, T: float) -> UnitCircle:
-    """The :class:`UnitCircle` of angular frequencies ``w`` (rad/s) in the open band (0, pi/T)."""
+    """The :class:`UnitCircle` of angular frequencies ``w`` (rad/s) in the open band (0, pi/T).
+
+    Parameters
+    ----------
+    w : array of float, in (0, pi/T)
+        Angular frequencies (rad/s).
+    T : float > 0
+        Sample period (s).
+
+    Returns
+    -------
+    UnitCircle
+
+    Raises
+    ------
+    ValueError
+        If ``T`` or ``w`` is outside its range (the message names it).
+
+    Examples
+    --------
+    >>> from twoport.discrete import unit_circle
+    >>> len(unit_circle([100.0, 200.0], 1e-3))
+    2
+    """
     return UnitCircle(w, T)
 
 
@@ -151,6 +237,30 @@ def z_minus_1(z):
     (``cos theta - 1 ~ -theta^2/2``) to rounding near DC; there it is
     computed as ``2 j sin(theta/2) exp(j theta/2)``.  Off the circle it is
     the plain difference.
+
+    Parameters
+    ----------
+    z : complex, array of complex or UnitCircle
+        Points of the z-plane, finite, ``|z| <= 1e20``.
+
+    Returns
+    -------
+    ndarray of complex
+
+    Raises
+    ------
+    ValueError
+        If ``z`` is not a finite complex array with ``|z| <= 1e20`` (the message names ``z``).
+
+    Examples
+    --------
+    Near DC the real part keeps its digits (``cos(1e-9) - 1 = -5e-19``):
+
+    >>> import numpy as np
+    >>> from twoport.discrete import z_minus_1
+    >>> d = z_minus_1(np.exp(1e-9j))
+    >>> float(d.real / -5e-19)
+    1.0
     """
     if isinstance(z, UnitCircle):
         return z.zm1
@@ -162,7 +272,28 @@ def z_minus_1(z):
 
 def z_plus_1(z):
     """``z + 1``, to full relative precision on the unit circle (near Nyquist: ``2 cos(theta/2)
-    exp(j theta/2)``)."""
+    exp(j theta/2)``).
+
+    Parameters
+    ----------
+    z : complex, array of complex or UnitCircle
+        Points of the z-plane, finite, ``|z| <= 1e20``.
+
+    Returns
+    -------
+    ndarray of complex
+
+    Raises
+    ------
+    ValueError
+        If ``z`` is not a finite complex array with ``|z| <= 1e20`` (the message names ``z``).
+
+    Examples
+    --------
+    >>> from twoport.discrete import z_plus_1
+    >>> complex(z_plus_1(0.5 + 0j))
+    (1.5+0j)
+    """
     if isinstance(z, UnitCircle):
         return z.zp1
     z = _points(z)
@@ -176,6 +307,30 @@ def tustin(z, T: float):
 
     On the unit circle this is ``j (2/T) tan(w T / 2)``; it maps the left
     half-plane onto the unit disc and so preserves passivity.
+
+    Parameters
+    ----------
+    z : complex, array of complex or UnitCircle
+        Points of the z-plane, finite, ``|z| <= 1e20``.
+    T : float > 0
+        Sample period (s).
+
+    Returns
+    -------
+    ndarray of complex
+        ``s`` (rad/s) at each ``z``.
+
+    Raises
+    ------
+    ValueError
+        If ``T`` or ``z`` is outside its range (the message names it), ``z = -1`` (the pole),
+        or ``T`` differs from a :class:`UnitCircle`'s period.
+
+    Examples
+    --------
+    >>> from twoport.discrete import tustin
+    >>> round(float(tustin(1j, 1e-3).imag), 9)
+    2000.0
     """
     T = v.positive("T", T, "s")
     if isinstance(z, UnitCircle):
@@ -198,6 +353,30 @@ def rectangular(z, T: float):
 
     An integrator ``1/s`` becomes ``T/(z - 1)``: the forward-Euler
     accumulator ``x[k+1] = x[k] + T u[k]``.
+
+    Parameters
+    ----------
+    z : complex, array of complex or UnitCircle
+        Points of the z-plane, finite, ``|z| <= 1e20``.
+    T : float > 0
+        Sample period (s).
+
+    Returns
+    -------
+    ndarray of complex
+        ``s`` (rad/s) at each ``z``.
+
+    Raises
+    ------
+    ValueError
+        If ``T`` or ``z`` is outside its range (the message names it), or ``T`` differs from a
+        :class:`UnitCircle`'s period.
+
+    Examples
+    --------
+    >>> from twoport.discrete import rectangular
+    >>> complex(rectangular(1.5 + 0j, 1e-3))
+    (500+0j)
     """
     T = v.positive("T", T, "s")
     if isinstance(z, UnitCircle):
@@ -209,6 +388,31 @@ def integrator(z, T: float):
     """The rectangular-rule integrator ``1/s -> T/(z - 1)`` of (8), (13) and (17).
 
     On the unit circle ``T/(z - 1) = -T/2 - j (T/2) cot(w T/2)``.
+
+    Parameters
+    ----------
+    z : complex, array of complex or UnitCircle
+        Points of the z-plane, finite, ``|z| <= 1e20``.
+    T : float > 0
+        Sample period (s).
+
+    Returns
+    -------
+    ndarray of complex
+        ``T/(z - 1)`` (s) at each ``z``.
+
+    Raises
+    ------
+    ValueError
+        If ``T`` or ``z`` is outside its range (the message names it), ``z = 1`` (the pole),
+        or ``T`` differs from a :class:`UnitCircle`'s period.
+
+    Examples
+    --------
+    >>> from twoport.discrete import integrator
+    >>> i = integrator(1j, 1e-3)
+    >>> round(float(i.real), 12), round(float(i.imag), 12)
+    (-0.0005, -0.0005)
     """
     T = v.positive("T", T, "s")
     if isinstance(z, UnitCircle):
@@ -227,6 +431,26 @@ def ZOH(z):
 
     Unity gain at DC and 90 degrees of phase lag at the Nyquist frequency;
     on the unit circle ``ZOH = cos(w T/2) exp(-j w T/2)``.
+
+    Parameters
+    ----------
+    z : complex, array of complex or UnitCircle
+        Points of the z-plane, finite, ``|z| <= 1e20``.
+
+    Returns
+    -------
+    ndarray of complex
+
+    Raises
+    ------
+    ValueError
+        If ``z`` is outside its range (the message names it) or ``z = 0`` (the pole).
+
+    Examples
+    --------
+    >>> from twoport.discrete import ZOH
+    >>> bool(abs(ZOH(1j) - (0.5 - 0.5j)) < 1e-15)
+    True
     """
     if isinstance(z, UnitCircle):
         return z.zoh
@@ -245,6 +469,31 @@ def zoh_exact(w, T: float):
     linear phase as (5) but magnitude ``sin(x)/x`` instead of ``cos(x)``
     (``x = w T/2``).  Valid for any ``w > 0`` (the hold is a continuous-time
     operator, so ``w`` is not limited to the Nyquist band).
+
+    Parameters
+    ----------
+    w : array of float >= 0, ``w T <= 1e20``
+        Angular frequencies (rad/s).
+    T : float > 0
+        Sample period (s).
+
+    Returns
+    -------
+    ndarray of complex
+
+    Raises
+    ------
+    ValueError
+        If ``T`` or ``w`` is outside its range (the message names it).
+
+    Examples
+    --------
+    At the Nyquist frequency the magnitude is ``sin(pi/2)/(pi/2) = 2/pi``:
+
+    >>> import math
+    >>> from twoport.discrete import zoh_exact
+    >>> round(float(abs(zoh_exact([math.pi / 1e-3], 1e-3)[0]) * math.pi / 2), 12)
+    1.0
     """
     T = v.positive("T", T, "s")
     w = v.real_array("w", w)

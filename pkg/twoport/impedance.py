@@ -44,6 +44,37 @@ def Z_cI(z, k_c: float, b_c: float, T: float):
     """Virtual coupling impedance, eq. (8): ``b_c + k_c/s`` with ``s = (z - 1)/T``.
 
     On the unit circle ``Z_cI = (b_c - k_c T/2) - j (k_c T/2) cot(w T/2)``.
+
+    Parameters
+    ----------
+    z : complex or array of complex
+        Points of the z-plane (on the unit circle for a frequency response).
+    k_c : float >= 0
+        Coupling spring (N/m).
+    b_c : float >= 0
+        Coupling damper (N s/m); ``k_c`` and ``b_c`` not both 0.
+    T : float > 0
+        Sample period (s).
+
+    Returns
+    -------
+    ndarray of complex
+        ``Z_cI(z)`` (N s/m), the shape of ``z``.
+
+    Raises
+    ------
+    ValueError
+        If ``k_c``, ``b_c`` or ``T`` is outside its range (the message names it), or
+        ``k_c = b_c = 0`` (a free end).
+
+    Examples
+    --------
+    At a quarter of the sampling rate, ``z = j`` and ``cot(pi/4) = 1``:
+
+    >>> import twoport as tp
+    >>> zc = tp.Z_cI(1j, 1000.0, 2.0, 1e-3)
+    >>> round(float(zc.real), 9), round(float(zc.imag), 9)
+    (1.5, -0.5)
     """
     k_c, b_c, T = v.parameters(k_c=k_c, b_c=b_c, T=T)
     _not_free(k_c, b_c)
@@ -54,7 +85,39 @@ def Z_cI(z, k_c: float, b_c: float, T: float):
 
 
 def coupling_conductance(w, k_c: float, b_c: float, T: float):
-    """``Re(1/Z_cI)`` on the grid ``w``: the left-hand side of (12)."""
+    """``Re(1/Z_cI)`` on the grid ``w``: the left-hand side of (12).
+
+    Parameters
+    ----------
+    w : array of float, in (0, pi/T)
+        Angular frequencies (rad/s).
+    k_c : float >= 0
+        Coupling spring (N/m).
+    b_c : float >= 0
+        Coupling damper (N s/m); ``k_c`` and ``b_c`` not both 0.
+    T : float > 0
+        Sample period (s).
+
+    Returns
+    -------
+    ndarray of float
+        The coupling conductance (m/(N s)) at each ``w``.
+
+    Raises
+    ------
+    ValueError
+        If a parameter or ``w`` is outside its range (the message names it), or
+        ``k_c = b_c = 0``.
+
+    Examples
+    --------
+    With ``Z_cI = 1.5 - 0.5j`` at ``w T/2 = pi/4``, ``Re(1/Z_cI) = 1.5/2.5``:
+
+    >>> import math
+    >>> import twoport as tp
+    >>> round(float(tp.coupling_conductance([math.pi / 2e-3], 1000.0, 2.0, 1e-3)[0]), 9)
+    0.6
+    """
     T = v.positive("T", T, "s")
     return (1.0 / Z_cI(unit_circle(w, T), k_c, b_c, T)).real
 
@@ -65,6 +128,41 @@ def impedance_interface_hybrid(w, m, b, T, k_c, b_c, sign: str = "corrected") ->
     ``[F_h, -v_e] = [[Z_dI, ZOH], [h21, 1/Z_cI]] [v_h, F_e]`` with
     ``h21 = -1`` (``sign='corrected'``, the default, derived by cascading (7)
     with the coupling) or ``h21 = +1`` (``sign='printed'``, as printed).
+
+    Parameters
+    ----------
+    w : array of float, in (0, pi/T)
+        Angular frequencies (rad/s).
+    m : float > 0
+        Device mass (kg).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    k_c, b_c : float >= 0, not both 0
+        Coupling spring (N/m) and damper (N s/m) of (8).
+    sign : {'corrected', 'printed'}
+        ``h21 = -1`` (derived, the default) or ``+1`` (as printed).
+
+    Returns
+    -------
+    TwoPort
+        The hybrid (``form='h'``) parameters, shape (2, 2, len(w)).
+
+    Raises
+    ------
+    ValueError
+        If a parameter, ``sign`` or ``w`` is outside its range (the message names it).
+
+    Examples
+    --------
+    >>> import math
+    >>> import twoport as tp
+    >>> H = tp.impedance_interface_hybrid([math.pi / 2e-3], 0.1, 1.0, 1e-3, 1000.0, 2.0)
+    >>> H.form, H.p.shape
+    ('h', (2, 2, 1))
+    >>> complex(H.p[1, 0, 0]), round(float(H.p[1, 1, 0].imag), 9)
+    ((-1+0j), 0.2)
     """
     v.choice("sign", sign, ("corrected", "printed"))
     T = v.positive("T", T, "s")
@@ -155,6 +253,32 @@ def conditions_10_11(w, m, b, T, k_c, b_c):
     dict
         ``re_Z_dI`` and ``re_Y_cI`` (both must be >= 0, eq. 10) and
         ``lhs_11 = cos(angle ZOH) + 2 Re(Z_dI) Re(1/Z_cI) / |ZOH|`` (must be >= 1, eq. 11).
+
+    Parameters
+    ----------
+    w : array of float, in (0, pi/T)
+        Angular frequencies (rad/s).
+    m : float > 0
+        Device mass (kg).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    k_c, b_c : float >= 0, not both 0
+        Coupling spring (N/m) and damper (N s/m).
+
+    Raises
+    ------
+    ValueError
+        If a parameter or ``w`` is outside its range (the message names it).
+
+    Examples
+    --------
+    >>> import math
+    >>> import twoport as tp
+    >>> c = tp.conditions_10_11([math.pi / 2e-3], 0.1, 1.0, 1e-3, 1000.0, 2.0)
+    >>> bool(c["re_Z_dI"][0] >= 0 and c["re_Y_cI"][0] >= 0 and c["lhs_11"][0] >= 1)
+    True
     """
     T = v.positive("T", T, "s")
     z = unit_circle(w, T)
@@ -174,6 +298,27 @@ def bound_12(w, m, b, T):
     The coupling conductance ``Re(1/Z_cI)`` must exceed this at every
     frequency.  ``+inf`` where ``Re Z_dI = 0`` (``b = 0``): unconditional
     stability is then impossible.
+
+    Parameters
+    ----------
+    w : array of float, in (0, pi/T)
+        Angular frequencies (rad/s).
+    m : float > 0
+        Device mass (kg).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+
+    Returns
+    -------
+    ndarray of float
+        The least coupling conductance (m/(N s)) at each ``w``; ``inf`` where ``b = 0``.
+
+    Raises
+    ------
+    ValueError
+        If a parameter or ``w`` is outside its range (the message names it).
 
     Examples
     --------
@@ -199,6 +344,35 @@ def bound_12_closed_form(w, b, T):
     """Closed form of (12) for the benchmark device: ``(1 - cos(w T/2)) cos(w T/2) / (2 b)``.
 
     Independent of the mass ``m``, because ``Re Z_dI = b`` exactly under Tustin's rule.
+
+    Parameters
+    ----------
+    w : array of float, in (0, pi/T)
+        Angular frequencies (rad/s).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+
+    Returns
+    -------
+    ndarray of float
+        The bound (m/(N s)) at each ``w``; ``inf`` everywhere when ``b = 0``.
+
+    Raises
+    ------
+    ValueError
+        If ``b``, ``T`` or ``w`` is outside its range (the message names it).
+
+    Examples
+    --------
+    It equals :func:`bound_12` for the benchmark device:
+
+    >>> import numpy as np
+    >>> import twoport as tp
+    >>> w = np.linspace(100.0, 3000.0, 5)
+    >>> bool(np.allclose(tp.bound_12_closed_form(w, 1.0, 1e-3), tp.bound_12(w, 0.1, 1.0, 1e-3)))
+    True
     """
     b = v.nonnegative("b", b, "N s/m")
     T = v.positive("T", T, "s")
