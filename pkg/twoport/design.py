@@ -89,6 +89,26 @@ class ImpedanceDesign:
     (12) at every frequency.  ``worst_w`` (rad/s) is where (12) is tight at
     ``k_c_max``; 0 when it is tight only in the limit ``w -> 0``.
     ``feasible`` is False with a ``reason`` when no ``k_c`` works.
+
+    Parameters
+    ----------
+    feasible : bool
+        Whether some ``k_c`` satisfies (12).
+    b_c : float >= 0
+        The coupling damper the interval is for (N s/m).
+    k_c_min, k_c_max : float >= 0
+        Ends of the admissible interval (N/m); NaN when infeasible.
+    worst_w : float, in [0, pi/T)
+        Where (12) is tight at ``k_c_max`` (rad/s); NaN when infeasible.
+    reason : str
+        Why no ``k_c`` works ('' when feasible).
+
+    Examples
+    --------
+    >>> import twoport as tp
+    >>> d = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
+    >>> d.feasible, round(d.k_c_max, 1), round(d.b_c, 4)
+    (True, 9350.6, 10.5176)
     """
 
     feasible: bool
@@ -106,6 +126,27 @@ class AdmittanceDesign:
     ``b_c_min <= b_c <= b_c_max`` (N s/m; ``b_c_max`` may be ``inf``) with the
     given ``m_c`` (kg, ``inf`` for a pure damper).  ``worst_w`` (rad/s) is
     where (21) is tight at ``b_c_min``; 0 when only as ``w -> 0``.
+
+    Parameters
+    ----------
+    feasible : bool
+        Whether some ``b_c`` satisfies (21).
+    m_c : float > 0 or inf
+        The coupling mass the interval is for (kg).
+    b_c_min, b_c_max : float > 0, b_c_max may be inf
+        Ends of the admissible interval (N s/m); NaN when infeasible.
+    worst_w : float, in [0, pi/T]
+        Where (21) is tight at ``b_c_min`` (rad/s); NaN when infeasible.
+    reason : str
+        Why no ``b_c`` works ('' when feasible).
+
+    Examples
+    --------
+    >>> import math
+    >>> import twoport as tp
+    >>> d = tp.design_admittance(0.1, 1.0, 1e-3, 20.0, 500.0, math.inf)
+    >>> d.feasible, round(d.b_c_min, 6), d.b_c_max
+    (True, 3950.0, inf)
     """
 
     feasible: bool
@@ -123,6 +164,26 @@ class CheckResult:
     ``ratio_min`` is the smallest ``2 Re p11 Re p22 / (|p12 p21| + Re p12 p21)``
     (>= 1 where the second condition of (1) holds); ``worst_w`` (rad/s) is
     where it is smallest, 0 when that is the low-frequency end of the grid.
+
+    Parameters
+    ----------
+    unconditionally_stable : bool
+        Whether both conditions of (1) hold on the grid (and the display's own checks pass).
+    eta_min : float
+        Smallest Llewellyn ``eta`` on the grid (>= 1 where (1) holds).
+    ratio_min : float >= 0
+        Smallest ratio of the second condition of (1).
+    worst_w : float, in [0, pi/T)
+        Where ``ratio_min`` is reached (rad/s).
+    reason : str
+        Why the interface fails, where it fails for a reason beyond the grid ('' otherwise).
+
+    Examples
+    --------
+    >>> import twoport as tp
+    >>> r = tp.check_impedance(0.1, 1.0, 1e-3, 9000.0, 10.5176)
+    >>> r.unconditionally_stable, bool(r.ratio_min >= 1)
+    (True, True)
     """
 
     unconditionally_stable: bool
@@ -156,6 +217,39 @@ def impedance_margin_u(u, b, k_c, b_c, T):
     """``2 b a - a^2 u(1 - u) - K^2 u^3/(1 + u)``: (12) holds at ``u = cos(w T/2)`` iff it is >= 0.
 
     ``u`` must lie in [0, 1]; ``K = k_c T/2``, ``a = b_c - K``.
+
+    Parameters
+    ----------
+    u : array of float, in [0, 1]
+        ``cos(w T/2)`` (dimensionless).
+    b : float >= 0
+        Device damping (N s/m).
+    k_c : float >= 0
+        Coupling spring (N/m).
+    b_c : float >= 0
+        Coupling damper (N s/m).
+    T : float > 0
+        Sample period (s).
+
+    Returns
+    -------
+    ndarray of float
+        The margin ((N s/m)^2) at each ``u``; >= 0 where (12) holds.
+
+    Raises
+    ------
+    ValueError
+        If a parameter or ``u`` is outside its range (the message names it).
+
+    Examples
+    --------
+    The stiffest coupling is tight at ``u = U_STAR`` and has room elsewhere:
+
+    >>> import twoport as tp
+    >>> d = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
+    >>> g = tp.impedance_margin_u([0.5, tp.U_STAR], 1.0, d.k_c_max, d.b_c, 1e-3)
+    >>> bool(g[0] > 1), bool(abs(g[1]) < 1e-12)
+    (True, True)
     """
     b = v.nonnegative("b", b, "N s/m")
     k_c = v.nonnegative("k_c", k_c, "N/m")
@@ -202,13 +296,13 @@ def design_impedance(m: float, b: float, T: float, b_c: float) -> ImpedanceDesig
 
     Parameters
     ----------
-    m : float, 1e-20 <= m <= 1e20
+    m : float > 0
         Device mass (kg).  (It does not enter (12); validated for consistency.)
-    b : float, b = 0 or 1e-20 <= b <= 1e20
+    b : float >= 0
         Device damping (N s/m).  ``b = 0`` is infeasible (Re Z_dI = 0).
-    T : float, 1e-20 <= T <= 1e20
+    T : float > 0
         Sample period (s).
-    b_c : float, b_c = 0 or 1e-20 <= b_c <= 1e20
+    b_c : float >= 0
         Coupling damping (N s/m).
 
     Returns
@@ -216,6 +310,11 @@ def design_impedance(m: float, b: float, T: float, b_c: float) -> ImpedanceDesig
     ImpedanceDesign
         Accurate to about 1e-9 relative (grid of 4001 points in ``u``
         refined by Brent's method; the ``w -> 0`` end is the exact limit).
+
+    Raises
+    ------
+    ValueError
+        If ``m``, ``b``, ``T`` or ``b_c`` is outside its range (the message names it).
 
     Examples
     --------
@@ -271,6 +370,31 @@ def max_stiffness_coupling(m: float, b: float, T: float) -> ImpedanceDesign:
     ``b_c = (ALPHA_STAR + KAPPA_STAR) b`` (about ``10.52 b``), tight at
     ``w* = (2/T) arccos(U_STAR)`` (about ``0.2148/T`` Hz).  The returned
     ``k_c_min`` is the lower end of the interval at that ``b_c``.
+
+    Parameters
+    ----------
+    m : float > 0
+        Device mass (kg; validated, it does not enter (12)).
+    b : float >= 0
+        Device damping (N s/m); ``b = 0`` is infeasible.
+    T : float > 0
+        Sample period (s).
+
+    Returns
+    -------
+    ImpedanceDesign
+
+    Raises
+    ------
+    ValueError
+        If ``m``, ``b`` or ``T`` is outside its range (the message names it).
+
+    Examples
+    --------
+    >>> import twoport as tp
+    >>> d = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
+    >>> round(d.k_c_max * 1e-3 / 1.0, 4), round(d.b_c / 1.0, 4)
+    (9.3506, 10.5176)
     """
     v.positive("m", m, "kg")
     b = v.nonnegative("b", b, "N s/m")
@@ -319,11 +443,17 @@ def design_admittance(
 
     Parameters
     ----------
-    m, b, T : float, m and T in [1e-20, 1e20], b = 0 or in [1e-20, 1e20]
-        Device mass (kg), damping (N s/m), sample period (s).
-    K_p, K_i : float, each 0 or in [1e-20, 1e20]
-        PI velocity-loop gains (N s/m and N/m).
-    m_c : float, m_c = inf or 1e-20 <= m_c <= 1e20
+    m : float > 0
+        Device mass (kg).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    K_p : float >= 0
+        Proportional gain of the PI velocity loop (N s/m).
+    K_i : float >= 0
+        Integral gain of the PI velocity loop (N/m).
+    m_c : float > 0 or inf
         Coupling mass (kg); ``inf`` is a pure damper.
 
     Returns
@@ -332,6 +462,23 @@ def design_admittance(
         Infeasible, with the reason, when the inner loop is unstable, when
         ``Re(1/Z_dA) < 0``, or when the mass-damper cannot meet (21) near
         DC (finite ``m_c`` with ``b > 0`` and ``K_i > 0``).
+
+    Raises
+    ------
+    ValueError
+        If a parameter is outside its range (the message names it).
+
+    Examples
+    --------
+    The benchmark's PI loop with a pure damper, and a small coupling mass that fails:
+
+    >>> import math
+    >>> import twoport as tp
+    >>> d = tp.design_admittance(0.1, 1.0, 1e-3, 20.0, 500.0, math.inf)
+    >>> d.feasible, round(d.b_c_min, 6)
+    (True, 3950.0)
+    >>> tp.design_admittance(0.1, 1.0, 1e-3, 20.0, 0.0, 0.01).feasible
+    False
     """
     m, b, T, K_p, K_i, m_c = v.parameters(m=m, b=b, T=T, K_p=K_p, K_i=K_i, m_c=m_c)
     why = _admittance_checks(m, b, T, K_p, K_i)
@@ -439,8 +586,42 @@ def min_impedance_admittance_coupling(m, b, T, K_p, K_i, m_c_grid=None) -> Admit
     ``m_c_grid`` (default: 60 values from ``1e-3 T`` to ``1e4 m`` kg) and
     ``m_c = inf``, then a bisection to the smallest feasible mass (where
     ``b_c_min``, which grows with ``m_c``, is least).  With ``b > 0`` and
-    ``K_i > 0`` only ``m_c = inf`` is feasible.  ``m_c_grid`` : array of
-    float, each in [1e-20, 1e20] kg (the domain of ``m_c``; ``inf`` is always tried).
+    ``K_i > 0`` only ``m_c = inf`` is feasible.
+
+    Parameters
+    ----------
+    m : float > 0
+        Device mass (kg).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    K_p : float >= 0
+        Proportional gain (N s/m).
+    K_i : float >= 0
+        Integral gain (N/m).
+    m_c_grid : array of float, each in [1e-20, 1e20], optional
+        Coupling masses to try (kg); ``inf`` is always tried.
+
+    Returns
+    -------
+    AdmittanceDesign
+        The feasible coupling with the least ``b_c_min``, or the infeasible design at
+        ``m_c = inf`` with its reason.
+
+    Raises
+    ------
+    ValueError
+        If a parameter or ``m_c_grid`` is outside its range (the message names it).
+
+    Examples
+    --------
+    With ``b > 0`` and ``K_i > 0`` the pure damper is the answer:
+
+    >>> import twoport as tp
+    >>> d = tp.min_impedance_admittance_coupling(0.1, 1.0, 1e-3, 20.0, 500.0)
+    >>> d.m_c, round(d.b_c_min, 6)
+    (inf, 3950.0)
     """
     m = v.positive("m", m, "kg")
     b = v.nonnegative("b", b, "N s/m")
@@ -565,8 +746,38 @@ def check_impedance(m, b, T, k_c, b_c, n: int = _N_GRID) -> CheckResult:
     """Llewellyn's criteria (1) for the impedance interface (9) on a dense log grid from ``1e-7
     pi/T``, refined at the worst point.
 
-    ``m, T`` : float in [1e-20, 1e20]; ``b, k_c, b_c`` : float, 0 or in [1e-20, 1e20]
-    (not both ``k_c`` and ``b_c`` zero); ``n`` : int, 2 <= n <= 10**7.
+    Parameters
+    ----------
+    m : float > 0
+        Device mass (kg).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    k_c, b_c : float >= 0, not both 0
+        Coupling spring (N/m) and damper (N s/m).
+    n : int, 2 <= n <= 10**7
+        Grid points.
+
+    Returns
+    -------
+    CheckResult
+
+    Raises
+    ------
+    ValueError
+        If a parameter is outside its range (the message names it).
+
+    Examples
+    --------
+    Inside and just beyond the stiffest coupling (12):
+
+    >>> import twoport as tp
+    >>> d = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
+    >>> tp.check_impedance(0.1, 1.0, 1e-3, 0.99 * d.k_c_max, d.b_c).unconditionally_stable
+    True
+    >>> tp.check_impedance(0.1, 1.0, 1e-3, 1.05 * d.k_c_max, d.b_c).unconditionally_stable
+    False
     """
     m, b, T = v.positive("m", m, "kg"), v.nonnegative("b", b, "N s/m"), v.positive("T", T, "s")
     k_c, b_c = v.nonnegative("k_c", k_c, "N/m"), v.nonnegative("b_c", b_c, "N s/m")
@@ -585,8 +796,44 @@ def check_admittance(m, b, T, K_p, K_i, m_c, b_c, n: int = _N_GRID) -> CheckResu
     """Llewellyn's criteria (1) for the admittance interface (18), plus the stability of the inner
     loop.
 
-    ``m, T, b_c`` : float in [1e-20, 1e20]; ``b, K_p, K_i`` : float, 0 or in [1e-20, 1e20];
-    ``m_c`` : float, inf or in [1e-20, 1e20]; ``n`` : int, 2 <= n <= 10**7.
+    Parameters
+    ----------
+    m : float > 0
+        Device mass (kg).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    K_p : float >= 0
+        Proportional gain (N s/m).
+    K_i : float >= 0
+        Integral gain (N/m).
+    m_c : float > 0 or inf
+        Coupling mass (kg); ``inf`` is a pure damper.
+    b_c : float > 0
+        Coupling damper (N s/m).
+    n : int, 2 <= n <= 10**7
+        Grid points.
+
+    Returns
+    -------
+    CheckResult
+
+    Raises
+    ------
+    ValueError
+        If a parameter is outside its range (the message names it).
+
+    Examples
+    --------
+    Above and below the design's ``b_c_min = 3950`` N s/m:
+
+    >>> import math
+    >>> import twoport as tp
+    >>> tp.check_admittance(0.1, 1.0, 1e-3, 20.0, 500.0, math.inf, 4000.0).unconditionally_stable
+    True
+    >>> tp.check_admittance(0.1, 1.0, 1e-3, 20.0, 500.0, math.inf, 3000.0).unconditionally_stable
+    False
     """
     m, b, T = v.positive("m", m, "kg"), v.nonnegative("b", b, "N s/m"), v.positive("T", T, "s")
     K_p, K_i = v.nonnegative("K_p", K_p, "N s/m"), v.nonnegative("K_i", K_i, "N/m")

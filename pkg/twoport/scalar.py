@@ -208,12 +208,30 @@ def verdict_boundary(
     (good, bad) : tuple of float
         The final bracket: ``holds(good)`` is True, ``holds(bad)`` is False.
 
+    Raises
+    ------
+    TypeError
+        If ``holds`` is not callable.
+    ValueError
+        If ``good``, ``bad``, ``n`` or ``rtol`` is outside its range, ``good == bad``, ``log``
+        with an end <= 0, or (unless ``ends_checked``) the verdict does not hold at ``good``
+        or holds at ``bad`` (the message names the parameter).
+
     Why a helper: the book's chapters asked the same question (where does an
     interval close, where does a design become infeasible) with hand-written
     loops; one helper checks both ends before it starts, so a bracket that does
     not bracket raises instead of silently returning one of its ends.  The
     verdict is assumed to turn once between the ends; if it turns several
     times, the bracket returned encloses one of the turns.
+
+    Examples
+    --------
+    Where ``x**2 < 2`` turns, to 40 halvings of ``[1, 2]``:
+
+    >>> from twoport.scalar import verdict_boundary
+    >>> good, bad = verdict_boundary(lambda x: x * x < 2.0, 1.0, 2.0, n=40)
+    >>> round(good, 9), round(bad, 9), good < 2**0.5 < bad
+    (1.414213562, 1.414213562, True)
     """
     if not callable(holds):
         raise TypeError(f"holds must be callable, got {type(holds).__name__}")
