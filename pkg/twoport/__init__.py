@@ -4,22 +4,14 @@
 Interfaces", IROS 1998.  Every numbered equation of the paper is a named
 function here; see the book's equation index for the map.
 
-Layout.  The core is flat, one module per step of the paper, numpy only
-for the algebra: :mod:`~twoport.immittance` and :mod:`~twoport.llewellyn`
-(two-port algebra, criterion (1)), :mod:`~twoport.discrete` (the z-domain),
-:mod:`~twoport.device`, :mod:`~twoport.impedance`, :mod:`~twoport.admittance`,
-:mod:`~twoport.duality`, :mod:`~twoport.design`, :mod:`~twoport.zwidth`,
-:mod:`~twoport.passivity` (one function per equation), :mod:`~twoport.scalar`
-(the one-dimensional searches the designs share), :mod:`~twoport.defaults`
-and :mod:`~twoport.cli`.  The wings are subpackages: :mod:`twoport.sampled`
-(the true sampled-data loop: terminations, plant, controllers, closed loop,
-time series, worst-case search; numpy, and scipy for the search, imported
-when a search runs), :mod:`twoport.general` (the design for any linear
-device, measured data, delay and encoder; scipy), :mod:`twoport.figures`
-(style, schematics of Figs. 1-6, design plots, file output; needs the
-``figures`` extra) and the toy (pymunk; the ``toy`` extra).  The order in
-which the modules may import each other is written once, in
-``tests/test_layering.py``.
+Layout.  The core is flat, one module per step of the paper, numpy only for
+the algebra (``import twoport`` loads nothing else); the wings are
+subpackages: :mod:`twoport.sampled` (the true sampled-data loop),
+:mod:`twoport.general` (any linear device), :mod:`twoport.atlas`,
+:mod:`twoport.figures` (the ``figures`` extra) and :mod:`twoport.toy` (the
+``toy`` extra).  Which module may import which is written once, in ``ORDER``
+of ``tests/test_layering.py``; the README's "What is where" gives each
+folder a line.
 """
 
 from .immittance import *  # noqa: F401,F403

@@ -34,7 +34,8 @@ pixels and the helpers a new figure module reuses: ``plot_figure``,
 ``legend_above``, ``pt``, :func:`text_sizes_px`), ``schematics``
 (Figs. 1-6), ``plots`` (the design plots), ``atlas_map`` (the atlas figure) and
 ``output`` (:func:`write_all`,
-:func:`write_if_changed`: a file is written only when its bytes change).
+:func:`write_if_changed`: a file is written only when its bytes change); which may import
+which is ``ORDER`` of ``tests/test_layering.py``.
 """
 
 from .._optional import require

@@ -119,9 +119,11 @@ interface from the operator): for a passive interface started at rest it
 cannot fall below zero; a growing negative ``po`` is energy the interface
 generates.
 
-Modules, in the order of their imports
---------------------------------------
-``terminations`` (:class:`Human`, :class:`Environment`), ``interfaces``
+Modules
+-------
+The order in which they may import each other is ``ORDER`` of
+``tests/test_layering.py`` (written once, there).  ``terminations``
+(:class:`Human`, :class:`Environment`), ``interfaces``
 (:class:`ImpedanceInterface`, :class:`AdmittanceInterface`, the argument
 checks), ``plant`` (the continuous plant and its one exact ZOH
 discretisation, and the paper's Tustin model), ``controllers`` (the

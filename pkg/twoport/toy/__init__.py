@@ -1,7 +1,8 @@
 """The pymunk toy: push a simulated haptic device against virtual walls through the paper's
 couplings.
 
-One folder, one step per file (each imports only from those before it):
+One folder, one step per file; which may import which is written once, in ``ORDER`` of
+``tests/test_layering.py``:
 
 ``chipmunk``
     pymunk, imported through :func:`~twoport.toy.chipmunk.checked_pymunk`
