@@ -159,10 +159,32 @@ def controller_ss(iface, env: Environment):
     ``y = [x, v, F_meas]``.  Obtained from the controller's difference
     equations (the code :func:`simulate_loop` runs) by linearity.
 
+    Parameters
+    ----------
+    iface : ImpedanceInterface or AdmittanceInterface
+        The interface (its coupling and gains).
+    env : Environment
+        The virtual environment the interface can render.
+
     Returns
     -------
     dict
         ``Ac (n, n)``, ``Bc (n, 3)``, ``Cc (n,)``, ``Dc (3,)``, ``states`` (names).
+
+    Raises
+    ------
+    ValueError
+        If ``iface`` or ``env`` is not one the loop takes (the message names it).
+
+    Examples
+    --------
+    The coupling (8) against a rigid environment: one state, the spring's extension:
+
+    >>> from twoport.sampled import Environment, ImpedanceInterface
+    >>> from twoport.sampled.controllers import controller_ss
+    >>> c = controller_ss(ImpedanceInterface(0.1, 1.0, 1e-3, 1000.0, 2.0), Environment.rigid())
+    >>> c["states"], c["Cc"].tolist(), c["Dc"].tolist()
+    (['s'], [1000.0], [0.0, 2.0, 0.0])
     """
     check_iface(iface)
     check_env(iface, env)
@@ -259,6 +281,41 @@ def controller_frequency_response(iface, env: Environment, w, signal: str = "v")
     the sampled velocity, e.g. ``Z_cI`` for a rigid environment);
     ``signal='F'``: ``F_d / F_meas`` (admittance display).  For checking the
     difference equations against the paper's transfer functions.
+
+    Parameters
+    ----------
+    iface : ImpedanceInterface or AdmittanceInterface
+        The interface.
+    env : Environment
+        The virtual environment.
+    w : array of float
+        Angular frequencies (rad/s).
+    signal : {'v', 'F'}
+        The controller input the response is to.
+
+    Returns
+    -------
+    ndarray of complex
+        ``F_d/v`` (N s/m) or ``F_d/F_meas`` (dimensionless) at each ``w``.
+
+    Raises
+    ------
+    ValueError
+        If ``signal``, ``iface`` or ``env`` is not one the loop takes, or ``signal='v'`` with
+        ``sensing='position'`` (the message names it).
+
+    Examples
+    --------
+    Against a rigid environment the controller is ``Z_cI``:
+
+    >>> import math
+    >>> import twoport as tp
+    >>> from twoport.sampled import Environment, ImpedanceInterface
+    >>> from twoport.sampled.controllers import controller_frequency_response
+    >>> i = ImpedanceInterface(0.1, 1.0, 1e-3, 1000.0, 2.0)
+    >>> r = controller_frequency_response(i, Environment.rigid(), [math.pi / 2e-3])
+    >>> bool(abs(r[0] - tp.Z_cI(1j, 1000.0, 2.0, 1e-3)) < 1e-12)
+    True
     """
     if signal not in ("v", "F"):
         raise ValueError(f"signal must be 'v' or 'F', got {signal!r}")

@@ -83,6 +83,38 @@ class ImpedanceInterface:
     (:class:`twoport.general.Device`, transfer function or state space,
     strictly proper) in place of the mass-damper (3); then ``m = b = None``
     and they are set to its handle mass ``1/(C B)`` and static damping.
+
+    Parameters
+    ----------
+    m : float > 0, or None with ``device``
+        Device mass (kg).
+    b : float >= 0, or None with ``device``
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    k_c : float >= 0
+        Coupling spring (N/m).
+    b_c : float > 0 (``sensing='velocity'``), float >= 0 (``'position'``)
+        Coupling damper (N s/m).
+    sensing : {'velocity', 'position'}
+        The coupling (8) or Colgate and Schenkel's wall.
+    velocity : {'ideal', 'backward_difference'}
+        How the controller gets the velocity (``'ideal'`` with ``sensing='position'``).
+    device : twoport.general.Device, optional
+        A strictly proper linear device with at least one state, in place of ``m`` and ``b``.
+
+    Raises
+    ------
+    ValueError
+        If a parameter is outside its range, or ``m``, ``b`` are given with a ``device`` that
+        disagrees (the message names it).
+
+    Examples
+    --------
+    >>> from twoport.sampled import ImpedanceInterface
+    >>> i = ImpedanceInterface(0.1, 1.0, 1e-3, 1000.0, 2.0)
+    >>> i.display, i.sensing, i.velocity
+    ('impedance', 'velocity', 'ideal')
     """
 
     m: float | None
@@ -121,6 +153,40 @@ class AdmittanceInterface:
     ``v(kT)`` or (``velocity='backward_difference'``) the encoder's backward
     difference.  ``device``: a general linear device, as for
     :class:`ImpedanceInterface` (``m = b = None``).
+
+    Parameters
+    ----------
+    m : float > 0, or None with ``device``
+        Device mass (kg).
+    b : float >= 0, or None with ``device``
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    K_p : float >= 0
+        Proportional gain of the PI velocity loop (N s/m).
+    K_i : float >= 0
+        Integral gain of the PI velocity loop (N/m).
+    m_c : float > 0 or inf
+        Coupling mass (kg); ``inf`` is a pure damper.
+    b_c : float > 0
+        Coupling damper (N s/m).
+    velocity : {'ideal', 'backward_difference'}
+        How the PI loop gets the velocity.
+    device : twoport.general.Device, optional
+        A strictly proper linear device, in place of ``m`` and ``b``.
+
+    Raises
+    ------
+    ValueError
+        If a parameter is outside its range (the message names it).
+
+    Examples
+    --------
+    >>> import math
+    >>> from twoport.sampled import AdmittanceInterface
+    >>> a = AdmittanceInterface(0.1, 1.0, 1e-3, 20.0, 500.0, math.inf, 4000.0)
+    >>> a.display, a.m_c
+    ('admittance', inf)
     """
 
     m: float | None

@@ -134,9 +134,40 @@ def closed_loop_matrix(iface, human: Human, env: Environment, delay: int = 0, mo
     ``[x, v]``), fed through ``ZOH(z) = (z + 1)/(2 z)`` of (5), and
     ``F_prev`` is the previous command.
 
+    Parameters
+    ----------
+    iface : ImpedanceInterface or AdmittanceInterface
+        The interface.
+    human : Human
+        The operator's grip.
+    env : Environment
+        The virtual environment.
+    delay : int, 0 <= delay <= 10
+        Computation delay (samples).
+    model : {'exact', 'paper'}
+        The true sampled-data loop or the paper's model of it.
+
     Returns
     -------
-    (Phi, names)
+    Phi : ndarray of float, shape (n, n)
+        The loop matrix (SI units per state).
+    names : list of str
+        The state names, in the order of ``xi``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is not one the loop takes or ``delay`` is outside its range (the message
+        names it).
+
+    Examples
+    --------
+    >>> from twoport.sampled import GRIPS, Environment, ImpedanceInterface
+    >>> from twoport.sampled.loop import closed_loop_matrix
+    >>> i = ImpedanceInterface(0.1, 1.0, 1e-3, 1000.0, 2.0)
+    >>> Phi, names = closed_loop_matrix(i, GRIPS["firm"], Environment.rigid())
+    >>> Phi.shape, names
+    ((4, 4), ['x', 'v', 'F_prev', 's'])
     """
     delay, model = check_loop(iface, human, env, delay, model)
     Phi = phi_batch(iface, env, human.m_h, human.b_h, human.k_h, delay, model)[0]
@@ -197,6 +228,29 @@ class ClosedLoopPoles:
     ``radius < 1``; ``rate`` (1/s): ``log(radius)/T``, the exponential growth
     (> 0) or decay rate of the slowest mode; ``zeta``: the smallest damping
     ratio ``-Re(s)/|s|`` (``s = log(z)/T``) of the others, negative iff unstable.
+
+    Parameters
+    ----------
+    poles : ndarray of complex
+        Every eigenvalue of ``Phi``, sorted.
+    n_equilibria : int >= 0
+        Eigenvalues at ``z = 1`` set aside as lines of equilibria.
+    radius : float >= 0
+        Largest modulus of the other poles.
+    stable : bool
+        ``radius < 1``.
+    rate : float
+        ``log(radius)/T`` (1/s); ``-inf`` for ``radius = 0``.
+    zeta : float
+        Smallest damping ratio of the other poles.
+
+    Examples
+    --------
+    >>> from twoport.sampled import GRIPS, Environment, ImpedanceInterface, closed_loop_poles
+    >>> p = closed_loop_poles(ImpedanceInterface(0.1, 1.0, 1e-3, 1000.0, 2.0), GRIPS["firm"],
+    ...                       Environment.rigid())
+    >>> p.stable, p.n_equilibria, round(p.radius, 6)
+    (True, 1, 0.985094)
     """
 
     poles: np.ndarray
@@ -214,6 +268,43 @@ def closed_loop_poles(
 
     ``model='exact'``: the true sampled-data loop; ``model='paper'``: the
     paper's model of it (Tustin device and operator, ZOH (5)), for comparison.
+
+    Parameters
+    ----------
+    iface : ImpedanceInterface or AdmittanceInterface
+        The interface.
+    human : Human
+        The operator's grip.
+    env : Environment
+        The virtual environment.
+    delay : int, 0 <= delay <= 10
+        Computation delay (samples).
+    model : {'exact', 'paper'}
+        The true sampled-data loop or the paper's model of it.
+
+    Returns
+    -------
+    ClosedLoopPoles
+
+    Raises
+    ------
+    ValueError
+        If an argument is not one the loop takes or ``delay`` is outside its range (the message
+        names it).
+
+    Examples
+    --------
+    The stiffest coupling of (12) is stable on a rigid wall; three times as stiff is not:
+
+    >>> import twoport as tp
+    >>> from twoport.sampled import Environment, Human, ImpedanceInterface, closed_loop_poles
+    >>> d = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
+    >>> for k_c in (d.k_c_max, 3 * d.k_c_max):
+    ...     p = closed_loop_poles(ImpedanceInterface(0.1, 1.0, 1e-3, k_c, d.b_c), Human(),
+    ...                           Environment.rigid())
+    ...     print(p.stable, round(p.radius, 4))
+    True 0.9892
+    False 1.0791
     """
     delay, model = check_loop(iface, human, env, delay, model)
     Phi, scale, drop = phi_batch(iface, env, human.m_h, human.b_h, human.k_h, delay, model)

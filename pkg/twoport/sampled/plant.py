@@ -235,10 +235,37 @@ def plant_zoh(m: float, b: float, T: float, human: Human = Human()):
     ``p[k+1] = Ad p[k] + Bd F_d[k]`` exactly.  The sampled outputs are
     ``y[k] = [x, v, F_h(kT^-)] = Cy p[k] + Dy F_d[k-1]``.
 
+    Parameters
+    ----------
+    m : float > 0
+        Device mass (kg).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    human : Human
+        The operator's grip (default: no contact).
+
     Returns
     -------
     dict
         ``Ad (2, 2)``, ``Bd (2,)``, ``Cy (3, 2)``, ``Dy (3,)``, ``M`` (total mass, kg).
+
+    Raises
+    ------
+    ValueError
+        If ``m``, ``b``, ``T`` is outside its range or ``human`` is not a :class:`Human` (the
+        message names it).
+
+    Examples
+    --------
+    Without a grip the velocity decays by ``exp(-b T/m)`` per sample:
+
+    >>> import math
+    >>> from twoport.sampled.plant import plant_zoh
+    >>> p = plant_zoh(0.1, 1.0, 1e-3)
+    >>> bool(abs(p["Ad"][1, 1] - math.exp(-1e-2)) < 1e-15), p["M"]
+    (True, 0.1)
     """
     m, b, T = _device(m, b, T, human)
     Ad, Bd, Cy, Dy, M = zoh_plant(m, b, T, human.m_h, human.b_h, human.k_h)
@@ -256,6 +283,42 @@ def device_response(w, m: float, b: float, T: float, human: Human = Human(), mod
     rule.  For ``b_h = k_h = m_h = 0`` and ``b -> 0`` their ratio
     (paper/exact) is ``cos^2(w T/2)``: the same phase, a gain that vanishes at
     the Nyquist frequency.
+
+    Parameters
+    ----------
+    w : array of float, in (0, pi/T)
+        Angular frequencies (rad/s).
+    m : float > 0
+        Device mass (kg).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    human : Human
+        The operator's grip (default: no contact).
+    model : {'exact', 'paper'}
+        The zero-order-hold equivalent or the paper's model.
+
+    Returns
+    -------
+    ndarray of complex
+        ``Y`` (m/(N s)) at each ``w``.
+
+    Raises
+    ------
+    ValueError
+        If a parameter, ``w`` or ``model`` is outside its range (the message names it).
+
+    Examples
+    --------
+    At a quarter of the sampling rate, with ``b = 0``, the ratio is ``cos^2(pi/4) = 1/2``:
+
+    >>> import math
+    >>> from twoport.sampled.plant import device_response
+    >>> w = [math.pi / 2e-3]
+    >>> r = device_response(w, 0.1, 0.0, 1e-3, model="paper") / device_response(w, 0.1, 0.0, 1e-3)
+    >>> bool(abs(r[0] - 0.5) < 1e-12)
+    True
     """
     m, b, T = _device(m, b, T, human)
     check_model(model)

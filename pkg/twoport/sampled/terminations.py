@@ -20,6 +20,28 @@ class Human:
     spring ``k_h`` (N/m) to a fixed hand anchor.
 
     All three are >= 0 and finite; ``Human()`` is no contact.
+
+    Parameters
+    ----------
+    m_h : float >= 0
+        Hand mass on the handle (kg).
+    b_h : float >= 0
+        Damper from the handle to the hand anchor (N s/m).
+    k_h : float >= 0
+        Spring from the handle to the hand anchor (N/m).
+
+    Raises
+    ------
+    ValueError
+        If a parameter is outside its range (the message names it).
+
+    Examples
+    --------
+    >>> from twoport.sampled import GRIPS, Human
+    >>> Human().label()
+    'no contact'
+    >>> GRIPS["firm"].label()
+    'm_h=0.3 kg, b_h=10 N s/m, k_h=2e+03 N/m'
     """
 
     m_h: float = 0.0
@@ -63,6 +85,31 @@ class Environment:
     virtual mass ``m_e`` kg, trapezoidal rule, an admittance-type
     environment).  Use the constructors :meth:`free`, :meth:`rigid`,
     :meth:`wall`, :meth:`mass`.
+
+    Parameters
+    ----------
+    kind : {'free', 'rigid', 'wall', 'mass'}
+        The environment.
+    K_e : float >= 0
+        Wall spring (N/m); only for ``kind='wall'``.
+    B_e : float >= 0
+        Wall damper (N s/m); only for ``kind='wall'``.
+    m_e : float > 0 (``kind='mass'``), else inf
+        Virtual mass (kg); only for ``kind='mass'``.
+
+    Raises
+    ------
+    ValueError
+        If ``kind`` is not one of the four, a parameter is outside its range, or given for
+        another kind (the message names it).
+
+    Examples
+    --------
+    >>> from twoport.sampled import Environment
+    >>> Environment.wall(1000.0, 2.0).label()
+    'wall K_e=1e+03 N/m, B_e=2 N s/m'
+    >>> Environment.rigid().kind
+    'rigid'
     """
 
     kind: str
