@@ -69,6 +69,42 @@ class TerminationFamily:
     points for masses, ``n_spring`` for stiffnesses and ``n_damper`` for
     dampers.  Then (``refine``) a bounded Nelder-Mead search from the worst
     grid point of each environment kind, over all parameters.
+
+    Parameters
+    ----------
+    m_h_max : float > 0
+        Largest hand mass (kg).
+    b_h_max : float > 0
+        Largest hand damper (N s/m).
+    k_h_max : float > 0
+        Largest hand spring (N/m).
+    environments : tuple of {'free', 'rigid', 'wall', 'mass'}, not empty
+        The environment kinds searched.
+    K_e_max : float > 0
+        Largest wall spring (N/m).
+    B_e_max : float > 0
+        Largest wall damper (N s/m).
+    m_e_min, m_e_max : float > 0, m_e_min < m_e_max
+        Range of virtual masses (kg).
+    n_mass, n_spring, n_damper : int >= 2
+        Grid points per mass, stiffness and damper.
+    refine : bool
+        Refine the worst grid point by Nelder-Mead (scipy, imported when it runs).
+
+    Raises
+    ------
+    ValueError
+        If a parameter is outside its range (the message names it).
+
+    Examples
+    --------
+    The corners of the unit cube are the ends of the ranges:
+
+    >>> from twoport.sampled import DEFAULT_FAMILY
+    >>> DEFAULT_FAMILY.human((1, 1, 1))
+    Human(m_h=1.0, b_h=50.0, k_h=100000.0)
+    >>> DEFAULT_FAMILY.env("mass", (0,)).m_e
+    0.001
     """
 
     m_h_max: float = 1.0
@@ -146,6 +182,27 @@ class TerminationSet:
     ratio, as for a :class:`TerminationFamily`; ``refine`` is there for the
     stability-limit searches and changes nothing (there is nothing between
     the points of a set to refine).
+
+    Parameters
+    ----------
+    humans : sequence of Human, not empty
+        The grips.
+    envs : sequence of Environment, not empty
+        The environments.
+    refine : bool
+        Ignored (kept for the limit searches).
+
+    Raises
+    ------
+    ValueError
+        If ``humans`` or ``envs`` is empty or holds another type (the message names it).
+
+    Examples
+    --------
+    >>> from twoport.sampled import GRIPS, Environment, Human, TerminationSet
+    >>> S = TerminationSet((Human(), GRIPS["firm"]), (Environment.rigid(), Environment.free()))
+    >>> len(S.humans) * len(S.envs)
+    4
     """
 
     humans: tuple
@@ -174,6 +231,23 @@ class WorstCase:
     ``zeta``: its smallest closed-loop damping ratio (the search minimises
     it; negative iff unstable); ``radius``: its spectral radius (equilibria
     set aside); ``rate = log(radius)/T`` (1/s); ``human``, ``env``.
+
+    Parameters
+    ----------
+    zeta : float
+        Smallest closed-loop damping ratio (negative iff unstable).
+    radius : float >= 0
+        Spectral radius, equilibria set aside.
+    rate : float
+        ``log(radius)/T`` (1/s).
+    human : Human
+        The grip found.
+    env : Environment
+        The environment found.
+
+    Examples
+    --------
+    See :func:`worst_termination`.
     """
 
     zeta: float
@@ -284,6 +358,41 @@ def worst_termination(
     minimised: slow, heavily loaded modes have radii close to 1 without
     being close to instability, and would mislead the search.  A search,
     not a proof: it returns the least stable termination *found*.
+
+    Parameters
+    ----------
+    iface : ImpedanceInterface or AdmittanceInterface
+        The interface.
+    family : TerminationFamily or TerminationSet
+        The terminations searched (default :data:`DEFAULT_FAMILY`).
+    delay : int, 0 <= delay <= 10
+        Computation delay (samples).
+    model : {'exact', 'paper'}
+        The true sampled-data loop or the paper's model of it.
+
+    Returns
+    -------
+    WorstCase
+
+    Raises
+    ------
+    ValueError
+        If an argument is not one the loop takes or is outside its range (the message names
+        it).
+
+    Examples
+    --------
+    The stiffest coupling of (12) over four terminations: the rigid wall without a hand is
+    the least damped:
+
+    >>> import twoport as tp
+    >>> from twoport.sampled import (GRIPS, Environment, Human, ImpedanceInterface,
+    ...                              TerminationSet, worst_termination)
+    >>> d = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
+    >>> S = TerminationSet((Human(), GRIPS["firm"]), (Environment.rigid(), Environment.free()))
+    >>> w = worst_termination(ImpedanceInterface(0.1, 1.0, 1e-3, d.k_c_max, d.b_c), S)
+    >>> w.stable, w.env.kind, w.human.label(), round(w.radius, 4)
+    (True, 'rigid', 'no contact', 0.9892)
     """
     check_iface(iface)
     if not isinstance(family, (TerminationFamily, TerminationSet)):
@@ -343,6 +452,19 @@ class StableRange:
     :func:`min_stable_b_c`); ``worst``: the least stable termination just
     beyond the limit (the one that sets it); ``reason``: non-empty when no
     stable value was found in the searched range.
+
+    Parameters
+    ----------
+    value : float
+        The limit (N/m or N s/m).
+    worst : WorstCase or None
+        The termination that sets it.
+    reason : str
+        Why no limit was found ('' otherwise).
+
+    Examples
+    --------
+    See :func:`max_stable_k_c`.
     """
 
     value: float
@@ -479,6 +601,55 @@ def max_stable_k_c(
     device with ``m = b = None``; its default range is that of
     :func:`twoport.general.design_impedance` with this ``delay`` and
     ``velocity``).  ``family`` may also be a :class:`TerminationSet`.
+
+    Parameters
+    ----------
+    m : float > 0, or None with ``device``
+        Device mass (kg).
+    b : float >= 0, or None with ``device``
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    b_c : float > 0 (``sensing='velocity'``), float >= 0 (``'position'``)
+        Coupling damper (N s/m).
+    k_c_start, k_c_stop : float > 0, k_c_start < k_c_stop, optional
+        The search range (N/m).
+    family : TerminationFamily or TerminationSet
+        The terminations (default :data:`DEFAULT_FAMILY`).
+    delay : int, 0 <= delay <= 10
+        Computation delay (samples).
+    rtol : float > 0
+        Relative width of the final bracket.
+    model : {'exact', 'paper'}
+        The true loop or the paper's model.
+    sensing : {'velocity', 'position'}
+        As for :class:`ImpedanceInterface`.
+    velocity : {'ideal', 'backward_difference'}
+        As for :class:`ImpedanceInterface`.
+    device : twoport.general.Device, optional
+        A general linear device in place of ``m`` and ``b``.
+
+    Returns
+    -------
+    StableRange
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range or ``k_c_start >= k_c_stop`` (the message names
+        it).
+
+    Examples
+    --------
+    On a rigid wall without a hand the true loop tolerates about 23 % more than (12) allows:
+
+    >>> import twoport as tp
+    >>> from twoport.sampled import Environment, Human, TerminationSet, max_stable_k_c
+    >>> d = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
+    >>> r = max_stable_k_c(0.1, 1.0, 1e-3, d.b_c,
+    ...                    family=TerminationSet((Human(),), (Environment.rigid(),)))
+    >>> round(r.value / d.k_c_max, 3), r.worst.stable, r.reason
+    (1.232, False, '')
     """
     # validates m, b, T, b_c, sensing, velocity and the device
     probe = ImpedanceInterface(m, b, T, 0.0, b_c, sensing, velocity, device)
@@ -540,6 +711,56 @@ def min_stable_b_c(
     ``velocity``, ``device``: as for :class:`AdmittanceInterface` (a general
     device with ``m = b = None``; the default ``b_c_stop`` is then that of
     its handle mass and static damping in (21)).
+
+    Parameters
+    ----------
+    m : float > 0, or None with ``device``
+        Device mass (kg).
+    b : float >= 0, or None with ``device``
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    K_p : float >= 0
+        Proportional gain (N s/m).
+    K_i : float >= 0
+        Integral gain (N/m).
+    m_c : float > 0 or inf
+        Coupling mass (kg); ``inf`` is a pure damper.
+    b_c_start, b_c_stop : float > 0, b_c_start < b_c_stop, optional
+        The search range (N s/m).
+    family : TerminationFamily or TerminationSet
+        The terminations (default :data:`DEFAULT_FAMILY`).
+    delay : int, 0 <= delay <= 10
+        Computation delay (samples).
+    rtol : float > 0
+        Relative width of the final bracket.
+    model : {'exact', 'paper'}
+        The true loop or the paper's model.
+    velocity : {'ideal', 'backward_difference'}
+        As for :class:`AdmittanceInterface`.
+    device : twoport.general.Device, optional
+        A general linear device in place of ``m`` and ``b``.
+
+    Returns
+    -------
+    StableRange
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range or ``b_c_start >= b_c_stop`` (the message names
+        it).
+
+    Examples
+    --------
+    Against the rigid and free environments alone no ``b_c`` down to ``1e-6`` times the
+    bound's is unstable, and the result says so:
+
+    >>> from twoport.sampled import Environment, Human, TerminationSet, min_stable_b_c
+    >>> S = TerminationSet((Human(),), (Environment.rigid(), Environment.free()))
+    >>> r = min_stable_b_c(0.1, 1.0, 1e-3, 20.0, 500.0, family=S)
+    >>> round(r.value, 8), r.reason
+    (0.00395, 'no instability found in the searched range')
     """
     # validates m, b, T, K_p, K_i, m_c, velocity and the device
     probe = AdmittanceInterface(m, b, T, K_p, K_i, m_c, 1.0, velocity, device)
