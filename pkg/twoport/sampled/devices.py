@@ -44,6 +44,39 @@ def device_interface(
     """The impedance display (8) of ``device`` (:class:`ImpedanceInterface` with ``device`` set).
 
     ``velocity``: ``'ideal'`` or ``'backward_difference'`` (:data:`twoport.general.VELOCITY`).
+
+    Parameters
+    ----------
+    device : twoport.general.Device
+        A strictly proper linear device model (transfer function or state space).
+    T : float > 0
+        Sample period (s).
+    k_c : float >= 0
+        Coupling spring (N/m).
+    b_c : float > 0
+        Coupling damper (N s/m).
+    velocity : {'ideal', 'backward_difference'}
+        How the controller gets the velocity.
+
+    Returns
+    -------
+    ImpedanceInterface
+        With ``m`` and ``b`` the device's handle mass and static damping.
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range or the device has no model the loop takes (the
+        message names it).
+
+    Examples
+    --------
+    >>> from twoport.general.device import benchmark_device
+    >>> dev = benchmark_device(0.1, 1.0)
+    >>> from twoport.sampled.devices import device_interface
+    >>> i = device_interface(dev, 1e-3, 1000.0, 2.0)
+    >>> round(i.m, 12), round(i.b, 12)
+    (0.1, 1.0)
     """
     return ImpedanceInterface(None, None, T, k_c, b_c, velocity=velocity, device=device)
 
@@ -55,6 +88,39 @@ def Y_zoh(device: Device, w, T: float) -> np.ndarray:
     ``Bd = int_0^T exp(A t) dt B`` (:func:`twoport.sampled.plant.exact_zoh`).
     This is what the true loop sees; the paper's model of it is
     ``ZOH(z) Y_dI(z)`` with (5) and (4).  Rational devices only.
+
+    Parameters
+    ----------
+    device : twoport.general.Device
+        A rational device model.
+    w : array of float, in (0, pi/T)
+        Angular frequencies (rad/s).
+    T : float > 0
+        Sample period (s).
+
+    Returns
+    -------
+    ndarray of complex
+        The sampled admittance (m/(N s)) at each ``w``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range or the device has no model the loop takes (the
+        message names it).
+
+    Examples
+    --------
+    For the benchmark device it is :func:`twoport.sampled.plant.device_response`:
+
+    >>> import math
+    >>> from twoport.general.device import benchmark_device
+    >>> dev = benchmark_device(0.1, 1.0)
+    >>> from twoport.sampled.devices import Y_zoh
+    >>> from twoport.sampled.plant import device_response
+    >>> w = [math.pi / 2e-3]
+    >>> bool(abs(Y_zoh(dev, w, 1e-3)[0] - device_response(w, 0.1, 1.0, 1e-3)[0]) < 1e-12)
+    True
     """
     device = as_device(device)
     T = v.positive("T", T, "s")
@@ -101,6 +167,46 @@ def closed_loop_matrix(
     The state (``names``): the handle position ``x``, the device's states,
     the force held, the forces waiting in the delay line, the controller's
     states (:func:`twoport.sampled.closed_loop_matrix`, whose loop this is).
+
+    Parameters
+    ----------
+    device : twoport.general.Device
+        A strictly proper linear device model (transfer function or state space).
+    T : float > 0
+        Sample period (s).
+    k_c : float >= 0
+        Coupling spring (N/m).
+    b_c : float > 0
+        Coupling damper (N s/m).
+    human : Human
+        The operator's grip (default: no contact).
+    env : Environment
+        The environment (default: rigid).
+    delay : int, 0 <= delay <= 10
+        Computation delay (samples).
+    velocity : {'ideal', 'backward_difference'}
+        How the controller gets the velocity.
+
+    Returns
+    -------
+    Phi : ndarray of float, shape (n, n)
+    E : ndarray of float, shape (n,)
+    names : list of str
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range or the device has no model the loop takes (the
+        message names it).
+
+    Examples
+    --------
+    >>> from twoport.general.device import benchmark_device
+    >>> dev = benchmark_device(0.1, 1.0)
+    >>> from twoport.sampled.devices import closed_loop_matrix
+    >>> Phi, E, names = closed_loop_matrix(dev, 1e-3, 1000.0, 2.0)
+    >>> Phi.shape, names
+    ((4, 4), ['x', 'x_d0', 'F_prev', 's'])
     """
     iface, delay = _iface(device, T, k_c, b_c, delay, velocity)
     Phi, E, _, names = _loop(iface, human, env, delay)
@@ -117,7 +223,53 @@ def closed_loop_poles(
     delay: int = 0,
     velocity: str = "ideal",
 ) -> ClosedLoopPoles:
-    """:func:`twoport.sampled.closed_loop_poles` of the device's impedance display."""
+    """:func:`twoport.sampled.closed_loop_poles` of the device's impedance display.
+
+    Parameters
+    ----------
+    device : twoport.general.Device
+        A strictly proper linear device model (transfer function or state space).
+    T : float > 0
+        Sample period (s).
+    k_c : float >= 0
+        Coupling spring (N/m).
+    b_c : float > 0
+        Coupling damper (N s/m).
+    human : Human
+        The operator's grip (default: no contact).
+    env : Environment
+        The environment (default: rigid).
+    delay : int, 0 <= delay <= 10
+        Computation delay (samples).
+    velocity : {'ideal', 'backward_difference'}
+        How the controller gets the velocity.
+
+    Returns
+    -------
+    ClosedLoopPoles
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range or the device has no model the loop takes (the
+        message names it).
+
+    Examples
+    --------
+    The benchmark as a device gives the benchmark's poles:
+
+    >>> import twoport as tp
+    >>> from twoport.general.device import benchmark_device
+    >>> dev = benchmark_device(0.1, 1.0)
+    >>> from twoport.sampled import Environment, Human, ImpedanceInterface
+    >>> from twoport.sampled import closed_loop_poles as benchmark_poles
+    >>> from twoport.sampled.devices import closed_loop_poles
+    >>> d = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
+    >>> r = closed_loop_poles(dev, 1e-3, d.k_c_max, d.b_c).radius
+    >>> i = ImpedanceInterface(0.1, 1.0, 1e-3, d.k_c_max, d.b_c)
+    >>> bool(abs(r - benchmark_poles(i, Human(), Environment.rigid()).radius) < 1e-12)
+    True
+    """
     iface, delay = _iface(device, T, k_c, b_c, delay, velocity)
     return _poles(iface, human, env, delay)
 
@@ -130,6 +282,20 @@ def termination_grid():
     x stiffness ``{0, 100, 2000, 1e5}`` N/m (64, including :data:`twoport.sampled.GRIPS`);
     environments: free, rigid, walls ``K_e in {1e2, 1e3, 1e4, 1e5, 1e6}`` N/m and
     virtual masses ``{0.01, 0.1, 1}`` kg.
+
+    Returns
+    -------
+    humans : list of Human
+        64 grips.
+    envs : list of Environment
+        10 environments.
+
+    Examples
+    --------
+    >>> from twoport.sampled.devices import termination_grid
+    >>> humans, envs = termination_grid()
+    >>> len(humans), len(envs)
+    (64, 10)
     """
     humans = [
         Human(m_h, b_h, k_h)
@@ -163,6 +329,48 @@ def worst_radius(
     termination of the set is unstable.
 
     ``terminations``: ``(humans, envs)``, default :func:`termination_grid`.
+
+    Parameters
+    ----------
+    device : twoport.general.Device
+        A strictly proper linear device model (transfer function or state space).
+    T : float > 0
+        Sample period (s).
+    k_c : float >= 0
+        Coupling spring (N/m).
+    b_c : float > 0
+        Coupling damper (N s/m).
+    delay : int, 0 <= delay <= 10
+        Computation delay (samples).
+    velocity : {'ideal', 'backward_difference'}
+        How the controller gets the velocity.
+    terminations : (sequence of Human, sequence of Environment), optional
+        The set searched (default :func:`termination_grid`).
+
+    Returns
+    -------
+    radius : float >= 0
+    human : Human
+    env : Environment
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range or the device has no model the loop takes (the
+        message names it).
+
+    Examples
+    --------
+    >>> import twoport as tp
+    >>> from twoport.general.device import benchmark_device
+    >>> dev = benchmark_device(0.1, 1.0)
+    >>> from twoport.sampled import Environment, Human
+    >>> from twoport.sampled.devices import worst_radius
+    >>> d = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
+    >>> S = ([Human()], [Environment.rigid(), Environment.free()])
+    >>> r, human, env = worst_radius(dev, 1e-3, d.k_c_max, d.b_c, terminations=S)
+    >>> round(r, 4), env.kind
+    (0.9892, 'rigid')
     """
     iface, delay = _iface(device, T, k_c, b_c, delay, velocity)
     w = worst_termination(iface, _set(terminations), delay)
@@ -184,6 +392,49 @@ def max_stable_k_c(
 
     ``terminations``: ``(humans, envs)``, default :func:`termination_grid`.
     ``rtol``: relative accuracy of the limit, in (0, 1).
+
+    Parameters
+    ----------
+    device : twoport.general.Device
+        A strictly proper linear device model (transfer function or state space).
+    T : float > 0
+        Sample period (s).
+    b_c : float > 0
+        Coupling damper (N s/m).
+    delay : int, 0 <= delay <= 10
+        Computation delay (samples).
+    velocity : {'ideal', 'backward_difference'}
+        How the controller gets the velocity.
+    terminations : (sequence of Human, sequence of Environment), optional
+        The set searched (default :func:`termination_grid`).
+    rtol : float in [0, 1)
+        Relative accuracy of the limit.
+
+    Returns
+    -------
+    float
+        The limit (N/m).
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range or the device has no model the loop takes (the
+        message names it).
+
+    Examples
+    --------
+    The benchmark as a device, on the rigid wall alone: the limit of
+    :func:`twoport.sampled.max_stable_k_c` for the same set:
+
+    >>> import twoport as tp
+    >>> from twoport.general.device import benchmark_device
+    >>> dev = benchmark_device(0.1, 1.0)
+    >>> from twoport.sampled import Environment, Human
+    >>> from twoport.sampled.devices import max_stable_k_c
+    >>> d = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
+    >>> k = max_stable_k_c(dev, 1e-3, d.b_c, terminations=([Human()], [Environment.rigid()]))
+    >>> round(k / d.k_c_max, 3)
+    1.232
     """
     delay, velocity = check_sensing(delay, velocity)
     rtol = v.tolerance("rtol", rtol)
@@ -222,6 +473,51 @@ def simulate_quantised(
     quantiser is the only nonlinearity, entering as the bounded error
     ``round(x counts_per_m)/counts_per_m - x`` (the column ``E`` of
     :func:`closed_loop_matrix`).
+
+    Parameters
+    ----------
+    device : twoport.general.Device
+        A strictly proper linear device model (transfer function or state space).
+    T : float > 0
+        Sample period (s).
+    k_c : float >= 0
+        Coupling spring (N/m).
+    b_c : float > 0
+        Coupling damper (N s/m).
+    counts_per_m : float > 0
+        Encoder resolution (1/m).
+    human : Human
+        The operator's grip (default: no contact).
+    env : Environment
+        The environment (default: rigid).
+    delay : int, 0 <= delay <= 10
+        Computation delay (samples).
+    n_steps : int, 1 <= n_steps <= 10**7
+        Samples simulated.
+    x0 : float, finite
+        Initial handle position (m).
+
+    Returns
+    -------
+    t, x, F : ndarray of float
+        Times (s), handle positions (m), commanded forces (N), each of length ``n_steps``.
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range or the device has no model the loop takes (the
+        message names it).
+
+    Examples
+    --------
+    Pressed 1 mm into a rigid wall with a 1000 N/m spring, 1e4 counts per metre:
+
+    >>> from twoport.general.device import benchmark_device
+    >>> dev = benchmark_device(0.1, 1.0)
+    >>> from twoport.sampled.devices import simulate_quantised
+    >>> t, x, F = simulate_quantised(dev, 1e-3, 1000.0, 2.0, 1e4, n_steps=3)
+    >>> [round(float(f), 6) for f in F]
+    [1.0, 1.0, 1.0]
     """
     iface, delay = _iface(device, T, k_c, b_c, delay, "backward_difference")
     q = v.positive("counts_per_m", counts_per_m, "1/m")
