@@ -34,6 +34,23 @@ def atlas_slice(atlas: Atlas, index: dict | None = None) -> dict:
     for every axis).  Returns ``{'params': {axis: value}, 'x', 'y', field:
     2-d array (len(x), len(y)) ...}`` where ``x`` is the first coupling axis
     (``k_c`` or ``m_c``) and ``y`` is ``b_c``.
+
+    Parameters
+    ----------
+    atlas : Atlas
+        From :func:`twoport.atlas.run_atlas` or :func:`twoport.atlas.load_atlas`.
+    index : dict {axis name: int in [0, len(values))}, optional
+        Position on each swept axis; default 0 on every axis.
+
+    Returns
+    -------
+    dict
+
+    Raises
+    ------
+    ValueError
+        If ``index`` names an axis that is not swept or a position outside its range (the
+        message names it).
     """
     spec = atlas.spec
     index = {} if index is None else dict(index)

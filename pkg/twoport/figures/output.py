@@ -44,6 +44,28 @@ def write_if_changed(path, data: bytes) -> bool:
     whose images are newer than its last read, so rewriting identical
     figures would turn a no-change rebuild of the book into a partial one.
     Returns whether the file was written.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    data : bytes
+        Its new contents.
+
+    Returns
+    -------
+    bool
+        True if the file was written.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> from twoport.figures import write_if_changed
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     p = Path(d) / "a.png"
+    ...     print(write_if_changed(p, b"x"), write_if_changed(p, b"x"), write_if_changed(p, b"y"))
+    True False True
     """
     path = Path(path)
     if path.is_file() and path.read_bytes() == data:

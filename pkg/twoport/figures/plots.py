@@ -57,13 +57,13 @@ def bound12_plot(m: float, b: float, T: float, n: int = 1200) -> Figure:
 
     Parameters
     ----------
-    m : float
-        Device mass (kg), > 0.
-    b : float
-        Device damping (N s/m), > 0 (``b = 0`` admits no coupling).
-    T : float
-        Sample period (s), > 0.
-    n : int
+    m : float > 0
+        Device mass (kg).
+    b : float > 0
+        Device damping (N s/m) (``b = 0`` admits no coupling).
+    T : float > 0
+        Sample period (s).
+    n : int >= 2
         Number of frequencies (log grid from ``1e-3 pi/T`` to just below ``pi/T``).
 
     Returns
@@ -84,6 +84,12 @@ def bound12_plot(m: float, b: float, T: float, n: int = 1200) -> Figure:
     ------
     ValueError
         For parameters out of range, or when no coupling exists (``b = 0``).
+
+    Examples
+    --------
+    >>> from twoport.figures import bound12_plot
+    >>> len(bound12_plot(0.1, 1.0, 1e-3, n=50).axes)
+    2
     """
     des = max_stiffness_coupling(m, b, T)
     if not des.feasible:
@@ -203,14 +209,18 @@ def bound21_plot(
 
     Parameters
     ----------
-    m, b, T : float
-        Device mass (kg, > 0), damping (N s/m, > 0) and sample period (s, > 0).
-    K_p, K_i : float
-        PI velocity-loop gains (N s/m and N/m, >= 0).
-    n : int
+    m : float > 0
+        Device mass (kg).
+    b : float > 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    K_p, K_i : float >= 0
+        PI velocity-loop gains (N s/m and N/m).
+    n : int >= 2
         Number of frequencies (log grid from ``1e-6 pi/T`` to just below ``pi/T``:
         low enough that each finite mass's violation of (21) is on the plot).
-    m_c_example : float, sequence of float, or None
+    m_c_example : float > 0, sequence of float > 0, or None
         Finite coupling masses (kg) drawn with the same ``b_c`` to show that
         their ``Re(Z_cA)`` falls below the bound near DC (``None``: omit).
         Each should exceed ``b_c T/2``, else ``Re(Z_cA) < 0`` (a non-passive
@@ -231,6 +241,12 @@ def bound21_plot(
     ValueError
         For parameters out of range, or when no pure-damper coupling exists
         (unstable PI loop, ``b + K_p - K_i T <= 0``, ...).
+
+    Examples
+    --------
+    >>> from twoport.figures import bound21_plot
+    >>> len(bound21_plot(0.1, 1.0, 1e-3, 20.0, 500.0, n=50).axes)
+    1
     """
     des = design_admittance(m, b, T, K_p, K_i, math.inf)
     if not des.feasible:
@@ -303,11 +319,15 @@ def zwidth_plot(m: float, b: float, T: float, K_p: float, K_i: float, n: int = 1
 
     Parameters
     ----------
-    m, b, T : float
-        Device mass (kg, > 0), damping (N s/m, > 0) and sample period (s, > 0).
-    K_p, K_i : float
-        PI velocity-loop gains of the admittance display (N s/m and N/m, >= 0).
-    n : int
+    m : float > 0
+        Device mass (kg).
+    b : float > 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    K_p, K_i : float >= 0
+        PI velocity-loop gains of the admittance display (N s/m and N/m).
+    n : int >= 2
         Number of frequencies (log grid from ``1e-4 pi/T`` to just below ``pi/T``).
 
     Returns
@@ -325,6 +345,12 @@ def zwidth_plot(m: float, b: float, T: float, K_p: float, K_i: float, n: int = 1
     ------
     ValueError
         For parameters out of range or when either design is infeasible.
+
+    Examples
+    --------
+    >>> from twoport.figures import zwidth_plot
+    >>> len(zwidth_plot(0.1, 1.0, 1e-3, 20.0, 500.0, n=50).axes)
+    2
     """
     di = max_stiffness_coupling(m, b, T)
     if not di.feasible:
@@ -410,9 +436,9 @@ def zoh_comparison_plot(T: float, n: int = 600) -> Figure:
 
     Parameters
     ----------
-    T : float
-        Sample period (s), > 0.
-    n : int
+    T : float > 0
+        Sample period (s).
+    n : int >= 2
         Number of frequencies (linear grid, :func:`twoport.w_grid`).
 
     Returns
@@ -428,6 +454,12 @@ def zoh_comparison_plot(T: float, n: int = 600) -> Figure:
     ------
     ValueError
         For ``T`` out of range.
+
+    Examples
+    --------
+    >>> from twoport.figures import zoh_comparison_plot
+    >>> len(zoh_comparison_plot(1e-3, n=50).axes)
+    2
     """
     w = w_grid(T, n, spacing="linear")
     f = hz(w)

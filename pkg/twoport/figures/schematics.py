@@ -241,6 +241,14 @@ def fig1_haptic_simulation() -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
+        :data:`~twoport.figures.COLUMN_PX` pixels wide at most.
+
+    Examples
+    --------
+    >>> from twoport.figures import COLUMN_PX, fig1_haptic_simulation
+    >>> fig = fig1_haptic_simulation()
+    >>> bool(fig.get_figwidth() * fig.dpi <= COLUMN_PX)
+    True
     """
     # 20 drawing units over the column: 33 px a unit, room for 16 px labels in every box
     s = _Sketch((-0.1, 19.9), (-2.75, 2.75))
@@ -275,6 +283,14 @@ def fig2_benchmark_device() -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
+        :data:`~twoport.figures.COLUMN_PX` pixels wide at most.
+
+    Examples
+    --------
+    >>> from twoport.figures import COLUMN_PX, fig2_benchmark_device
+    >>> fig = fig2_benchmark_device()
+    >>> bool(fig.get_figwidth() * fig.dpi <= COLUMN_PX)
+    True
     """
     s = _Sketch((0.2, 10.8), (-0.6, 4.3), size=20.0)
     x0, x1, y0, y1 = 3.0, 6.6, 0.45, 2.85  # the mass
@@ -344,6 +360,14 @@ def fig3_impedance_interface() -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
+        :data:`~twoport.figures.COLUMN_PX` pixels wide at most.
+
+    Examples
+    --------
+    >>> from twoport.figures import COLUMN_PX, fig3_impedance_interface
+    >>> fig = fig3_impedance_interface()
+    >>> bool(fig.get_figwidth() * fig.dpi <= COLUMN_PX)
+    True
     """
     return _interface_chain(
         "Impedance\ndisplay (7)\n$Z_{d_I}(z),\\ ZOH(z)$",
@@ -366,6 +390,14 @@ def fig5_admittance_interface() -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
+        :data:`~twoport.figures.COLUMN_PX` pixels wide at most.
+
+    Examples
+    --------
+    >>> from twoport.figures import COLUMN_PX, fig5_admittance_interface
+    >>> fig = fig5_admittance_interface()
+    >>> bool(fig.get_figwidth() * fig.dpi <= COLUMN_PX)
+    True
     """
     return _interface_chain(
         "Admittance\ndisplay (16)\n$Z_{d_A}(z),\\ T(z)$",
@@ -387,6 +419,14 @@ def fig4_spring_damper_coupling() -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
+        :data:`~twoport.figures.COLUMN_PX` pixels wide at most.
+
+    Examples
+    --------
+    >>> from twoport.figures import COLUMN_PX, fig4_spring_damper_coupling
+    >>> fig = fig4_spring_damper_coupling()
+    >>> bool(fig.get_figwidth() * fig.dpi <= COLUMN_PX)
+    True
     """
     s = _Sketch((-0.1, 10.5), (-2.4, 2.9), size=20.0)
     xl, xr = 2.4, 8.0
@@ -423,6 +463,14 @@ def fig6_mass_damper_coupling() -> Figure:
     Returns
     -------
     matplotlib.figure.Figure
+        :data:`~twoport.figures.COLUMN_PX` pixels wide at most.
+
+    Examples
+    --------
+    >>> from twoport.figures import COLUMN_PX, fig6_mass_damper_coupling
+    >>> fig = fig6_mass_damper_coupling()
+    >>> bool(fig.get_figwidth() * fig.dpi <= COLUMN_PX)
+    True
     """
     s = _Sketch((-0.3, 10.3), (-2.1, 2.8), size=20.0)
     xn = 4.2  # the coupling point (a massless bar)

@@ -51,12 +51,46 @@ MIN_TEXT_PX = 14.0
 
 
 def pt(size_px: float) -> float:
-    """A size in pixels on screen (at :data:`DPI`) as matplotlib points."""
+    """A size in pixels on screen (at :data:`DPI`) as matplotlib points.
+
+    Parameters
+    ----------
+    size_px : float
+        A size (pixels).
+
+    Returns
+    -------
+    float
+        The size (points, 1/72 inch).
+
+    Examples
+    --------
+    >>> from twoport.figures.style import pt, px
+    >>> pt(20.0), px(pt(20.0))
+    (14.4, 20.0)
+    """
     return size_px * 72.0 / DPI
 
 
 def px(size_pt: float) -> float:
-    """A size in matplotlib points as pixels on screen (at :data:`DPI`)."""
+    """A size in matplotlib points as pixels on screen (at :data:`DPI`).
+
+    Parameters
+    ----------
+    size_pt : float
+        A size (points).
+
+    Returns
+    -------
+    float
+        The size (pixels).
+
+    Examples
+    --------
+    >>> from twoport.figures.style import px
+    >>> px(7.2)
+    10.0
+    """
     return size_pt * DPI / 72.0
 
 
@@ -124,6 +158,15 @@ def style():
     None
         Inside the block, ``matplotlib.rcParams`` hold the figure style;
         they are restored on exit.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> from twoport.figures import style
+    >>> with style():
+    ...     inside = matplotlib.rcParams["svg.hashsalt"]
+    >>> inside is not None
+    True
     """
     with matplotlib.style.context("default"), matplotlib.rc_context(_RC):
         yield
@@ -154,6 +197,29 @@ def plot_figure(height_px: float, width_px: float = COLUMN_PX) -> Figure:
     The width defaults to the column (:data:`COLUMN_PX`) and may not exceed it: a wider PNG is
     shrunk by the browser, and its text with it.  The layout is matplotlib's constrained
     layout, which also makes room for a legend outside the axes (:func:`legend_above`).
+
+    Parameters
+    ----------
+    height_px : float > 0
+        Height (pixels).
+    width_px : float, 0 < width_px <= COLUMN_PX
+        Width (pixels), default :data:`COLUMN_PX`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    ValueError
+        If ``width_px`` is outside ``(0, COLUMN_PX]`` (the message names it).
+
+    Examples
+    --------
+    >>> from twoport.figures import COLUMN_PX, plot_figure
+    >>> fig = plot_figure(300)
+    >>> round(fig.get_figwidth() * fig.dpi) == COLUMN_PX, round(fig.get_figheight() * fig.dpi)
+    (True, 300)
     """
     if not 0 < width_px <= COLUMN_PX:
         raise ValueError(f"width_px must be in (0, {COLUMN_PX}], got {width_px!r}")
@@ -166,6 +232,31 @@ def legend_above(fig, handles, labels, title=None, ncol=1, **kwargs):
     Labels that carry parameter values are long: at the column's width and a readable size
     they would cover the curves inside the axes.  ``title`` is the figure's title, written as
     the legend's (a ``suptitle`` would overlap an outside legend).  Returns the Legend.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure (from :func:`plot_figure`: constrained layout).
+    handles, labels : sequence
+        The artists and their labels.
+    title : str, optional
+        The figure's title.
+    ncol : int >= 1
+        Legend columns.
+    **kwargs
+        Passed to :meth:`matplotlib.figure.Figure.legend`.
+
+    Returns
+    -------
+    matplotlib.legend.Legend
+
+    Examples
+    --------
+    >>> from twoport.figures import legend_above, plot_figure
+    >>> fig = plot_figure(300)
+    >>> line, = fig.add_subplot().plot([0, 1], [0, 1])
+    >>> legend_above(fig, [line], ["a line"], title="A title").get_title().get_text()
+    'A title'
     """
     return fig.legend(
         handles,
@@ -186,6 +277,20 @@ def text_sizes_px(fig) -> list[tuple[float, str]]:
     Draws the figure first (tick labels exist only after a draw).  Used by the tests to hold
     every figure to :data:`MIN_TEXT_PX`; mathtext sub- and superscripts are drawn smaller
     than their text's size and are not counted.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+
+    Returns
+    -------
+    list of (float, str)
+
+    Examples
+    --------
+    >>> from twoport.figures import MIN_TEXT_PX, fig2_benchmark_device, text_sizes_px
+    >>> min(size for size, _ in text_sizes_px(fig2_benchmark_device())) >= MIN_TEXT_PX
+    True
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.text import Text
@@ -233,6 +338,13 @@ class Table:
         The formatted cell texts, one list per row.
     numeric : list of bool
         Whether each column holds numbers (right-aligned).
+
+    Examples
+    --------
+    >>> from twoport.figures import table
+    >>> t = table([["stiffest", 9350.56]], ["coupling", "$k_c$ (N/m)"], formats=[None, ".0f"])
+    >>> t.cells, t.numeric
+    ([['stiffest', '9351']], [False, True])
     """
 
     def __init__(self, columns, cells, numeric):
