@@ -58,6 +58,38 @@ def couplings_at_fractions(
     (``k_c_bound ~ 9.35 b/T`` at ``b_c ~ 10.52 b``).  Otherwise the upper end
     of the interval :func:`twoport.design_impedance` gives for that ``b_c``.
     Returns a tuple of :class:`BoundCoupling`.
+
+    Parameters
+    ----------
+    m : float > 0
+        Device mass (kg).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    fractions : sequence of float > 0
+        Multiples of the bound's stiffest ``k_c``.
+    b_c : float >= 0, optional
+        Coupling damper (N s/m).
+
+    Returns
+    -------
+    tuple of BoundCoupling
+
+    Raises
+    ------
+    ValueError
+        If a parameter is outside its range or no coupling satisfies (12) (the message names
+        it).
+
+    Examples
+    --------
+    The interval of (12) has a lower end too: half the stiffest spring, with its damper, is
+    below it:
+
+    >>> from twoport.toy.line import couplings_at_fractions
+    >>> [c.unconditionally_stable for c in couplings_at_fractions(0.1, 1.0, 1e-3, (0.5, 1.0, 1.05))]
+    [False, True, False]
     """
     from ..design import check_impedance, design_impedance, max_stiffness_coupling
 
@@ -87,6 +119,28 @@ def contact_poles(s: Scenario):
     wall in contact (rigid: ``v_e = 0``; penalty: the trapezoidal wall
     ``K_e = k_w``, ``B_e = b_w - k_w T/2``: for ``b_w < k_w T/2`` the active wall, as simulated).
     Returns :class:`twoport.sampled.ClosedLoopPoles` (``radius``, ``rate``).
+
+    Parameters
+    ----------
+    s : Scenario
+        An impedance-display scenario.
+
+    Returns
+    -------
+    ClosedLoopPoles
+
+    Raises
+    ------
+    ValueError
+        If ``s`` is not an impedance-display :class:`Scenario`.
+
+    Examples
+    --------
+    >>> from twoport.toy import push_scenario
+    >>> from twoport.toy.line import contact_poles
+    >>> p = contact_poles(push_scenario("impedance", "firm", "rigid"))
+    >>> p.stable, round(p.radius, 4)
+    (True, 0.9849)
     """
     from .. import sampled as sim
 
@@ -114,6 +168,33 @@ def released_hand_rigid_limit(m: float, b: float, T: float, b_c: float) -> float
     radius 8.07 with no grip at all).  This function returns the first
     limit and raises when ``b_c`` is so large that the second condition
     fails at it.
+
+    Parameters
+    ----------
+    m : float > 0
+        Moving mass (kg).
+    b : float >= 0
+        Device damping (N s/m).
+    T : float > 0
+        Sample period (s).
+    b_c : float > 0
+        Coupling damper (N s/m).
+
+    Returns
+    -------
+    float
+        ``(b + b_c)/T`` (N/m).
+
+    Raises
+    ------
+    ValueError
+        If a parameter is outside its range or the second condition fails at the limit.
+
+    Examples
+    --------
+    >>> from twoport.toy.line import released_hand_rigid_limit
+    >>> round(released_hand_rigid_limit(0.1, 1.0, 1e-3, 10.0), 6)
+    11000.0
     """
     m = v.positive("m", m, "kg")
     b = v.nonnegative("b", b, "N s/m")
@@ -144,6 +225,33 @@ def expected_contact_stiffness(
     mass ``M = m + m_h`` (kg) for a push whose force builds up continuously
     from zero (the scripted grip push); leave ``T = 0`` for a force applied
     as a step at a sample instant, where the term vanishes.
+
+    Parameters
+    ----------
+    k_c : float > 0
+        Coupling spring (N/m).
+    k_w : float > 0 or inf
+        Wall stiffness (N/m); ``inf`` is rigid.
+    T : float >= 0
+        Sample period (s), 0 to leave the second-order term out.
+    M : float > 0 or inf
+        Moving mass (kg).
+
+    Returns
+    -------
+    float
+        The stiffness (N/m).
+
+    Raises
+    ------
+    ValueError
+        If a parameter is outside its range (the message names it).
+
+    Examples
+    --------
+    >>> from twoport.toy.line import expected_contact_stiffness
+    >>> expected_contact_stiffness(1000.0), expected_contact_stiffness(1000.0, 1000.0)
+    (1000.0, 500.0)
     """
     k_c = v.positive("k_c", k_c, "N/m")
     k_w = v.positive_or_inf("k_w", k_w, "N/m")
@@ -160,6 +268,37 @@ def contact_growth_rate(
 
     :func:`twoport.sampled.growth_rate` of the device's velocity along x;
     compare ``contact_poles(s).rate``.
+
+    Parameters
+    ----------
+    s : Scenario
+        An impedance-display scenario.
+    push_force : float > 0
+        Static force of the contact (N).
+    kick : float, finite
+        Initial velocity along x (m/s).
+    duration : float > 0
+        Simulated time (s).
+
+    Returns
+    -------
+    float
+        The rate (1/s).
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range or the run stopped (the message names it).
+
+    Examples
+    --------
+    The engine's decay agrees with the exact poles' rate to 1 %:
+
+    >>> from twoport.toy import push_scenario
+    >>> from twoport.toy.line import contact_growth_rate, contact_poles
+    >>> s = push_scenario("impedance", "firm", "rigid")
+    >>> bool(abs(contact_growth_rate(s) / contact_poles(s).rate - 1) < 0.01)
+    True
     """
     tr = contact_run(s, push_force, kick, duration)
     if tr.verdict == "diverged" and tr.reason.startswith("the state"):
@@ -182,6 +321,41 @@ def instability_threshold(
     engine); ``method='poles'``: whether ``contact_poles(...).radius >= 1``
     (exact).  ``k_lo`` must be stable and ``k_hi`` unstable; assumes one
     crossing in between.
+
+    Parameters
+    ----------
+    s : Scenario
+        An impedance-display scenario.
+    k_lo, k_hi : float > 0, k_lo < k_hi
+        A stable and an unstable coupling spring (N/m).
+    rel_tol : float > 0
+        Relative width of the final bracket.
+    method : {'simulation', 'poles'}
+        The engine's growth rate or the exact poles.
+    **contact_kw
+        Passed to :func:`contact_growth_rate` (``method='simulation'``).
+
+    Returns
+    -------
+    float
+        The threshold (N/m).
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range, or ``k_lo`` is unstable or ``k_hi`` stable (the
+        message names it).
+
+    Examples
+    --------
+    With the hand released, the exact threshold is :func:`released_hand_rigid_limit`:
+
+    >>> from twoport.toy import Scenario
+    >>> from twoport.toy.line import instability_threshold, released_hand_rigid_limit
+    >>> s = Scenario(k_c=9000.0, b_c=10.0, m_h=0.0, b_h=0.0, k_h=0.0)
+    >>> k = instability_threshold(s, 5000.0, 20000.0, rel_tol=1e-9, method="poles")
+    >>> bool(abs(k / released_hand_rigid_limit(s.m, s.b, s.T, s.b_c) - 1) < 1e-8)
+    True
     """
     if not isinstance(s, Scenario):
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")

@@ -99,6 +99,30 @@ def grip_force(k_h, b_h, dx, dy, dvx, dvy):
     ``(dx, dy)``: hand minus device position (m); ``(dvx, dvy)``: hand minus
     device velocity (m/s).  The grip of :class:`~twoport.sampled.Human` on
     each axis, which :class:`~twoport.toy.Engine` integrates exactly.
+
+    Parameters
+    ----------
+    k_h : float >= 0
+        Grip spring (N/m).
+    b_h : float >= 0
+        Grip damper (N s/m).
+    dx, dy : float
+        Hand minus device position (m).
+    dvx, dvy : float
+        Hand minus device velocity (m/s).
+
+    Returns
+    -------
+    (float, float)
+        The force (N) along x and y.  Not validated: the engine calls it every substep.
+
+    Examples
+    --------
+    The firm grip, the hand 1 mm ahead and 0.1 m/s faster along y:
+
+    >>> from twoport.toy.scene import grip_force
+    >>> grip_force(2000.0, 10.0, 0.001, 0.0, 0.0, 0.1)
+    (2.0, 1.0)
     """
     return k_h * dx + b_h * dvx, k_h * dy + b_h * dvy
 
@@ -447,6 +471,43 @@ def push_scenario(
     'none': nothing would push) or is a :class:`~twoport.sampled.Human`.  Other keyword arguments
     are
     :class:`Scenario` fields.
+
+    Parameters
+    ----------
+    display : {'impedance', 'admittance'}
+        The display.
+    grip : str or Human
+        A name of :data:`GRIPS` other than 'none', or a grip.
+    environment : {'rigid', 'penalty'}
+        The walls.
+    push_force : float > 0
+        Static force of the push (N).
+    speed : float > 0, optional
+        Approach speed (m/s).
+    gap : float, 0 < gap <= 0.05, optional
+        Start in front of the face (m).
+    hold : float > 0
+        Time held still after the approach (s).
+    **params
+        Other :class:`Scenario` fields.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range (the message names it).
+
+    Examples
+    --------
+    The firm grip pushing 2 N into the rigid face with the stiffest coupling:
+
+    >>> from twoport.toy import push_scenario
+    >>> s = push_scenario("impedance", "firm", "rigid")
+    >>> round(s.k_c, 1), round(s.duration, 3)
+    (9350.6, 2.425)
     """
     if isinstance(grip, Human):
         g = grip
@@ -534,6 +595,19 @@ def wall_is_active(s: Scenario) -> bool:
     """Whether the scenario's wall is active: a penalty wall with ``b_w < k_w T/2``
     (:func:`penalty_wall`).
 
+    Parameters
+    ----------
+    s : Scenario
+
+    Returns
+    -------
+    bool
+
+    Raises
+    ------
+    ValueError
+        If ``s`` is not a :class:`Scenario`.
+
     Examples
     --------
     >>> wall_is_active(Scenario(environment="penalty", k_w=76.3e3, b_w=20.0))
@@ -550,6 +624,26 @@ def exact_environment(s: Scenario) -> Environment:
 
     ``'rigid'``: :meth:`twoport.sampled.Environment.rigid`.  ``'penalty'``:
     :func:`penalty_wall` (an active wall for ``b_w < k_w T/2``, as simulated).
+
+    Parameters
+    ----------
+    s : Scenario
+
+    Returns
+    -------
+    Environment
+
+    Raises
+    ------
+    ValueError
+        If ``s`` is not a :class:`Scenario`.
+
+    Examples
+    --------
+    >>> from twoport.toy.scene import Scenario, exact_environment
+    >>> env = exact_environment(Scenario(environment="penalty", k_w=2e4, b_w=20.0))
+    >>> env.kind, env.K_e, env.B_e
+    ('wall', 20000.0, 10.0)
     """
     if not isinstance(s, Scenario):
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
@@ -566,6 +660,31 @@ def contact_stiffness(s: Scenario) -> float:
     the PI loop holds the device ``F/K_i`` from the proxy, ``1/k = 1/k_h +
     1/K_i (+ 1/k_w)`` (a rigid wall adds nothing).  Static force balance, to
     leading order (the rectangular rule's ``T^2/(12 M)`` is left out).
+
+    Parameters
+    ----------
+    s : Scenario
+        With ``k_h > 0`` and a rendered stiffness (``k_c`` or ``K_i``) > 0.
+
+    Returns
+    -------
+    float
+        The stiffness (N/m).
+
+    Raises
+    ------
+    ValueError
+        If ``s`` is not a :class:`Scenario`, or ``k_h`` or the rendered stiffness is 0.
+
+    Examples
+    --------
+    The firm grip (2000 N/m) in series with the stiffest coupling on a rigid wall:
+
+    >>> from twoport.toy import push_scenario
+    >>> from twoport.toy.scene import contact_stiffness
+    >>> s = push_scenario("impedance", "firm", "rigid")
+    >>> bool(abs(contact_stiffness(s) - 1 / (1 / 2000 + 1 / s.k_c)) < 1e-9)
+    True
     """
     if not isinstance(s, Scenario):
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")

@@ -51,7 +51,26 @@ def default_coupling(s: Scenario) -> dict:
     """The toy's default coupling for the display of ``s``: the bound's stiffest coupling of (12)
     for the impedance display; for the admittance display 1.25 times the smallest ``b_c`` the
     true loop holds for every grip and wall of the default family
-    (:func:`twoport.sampled.min_stable_b_c`), at the scenario's ``m_c``."""
+    (:func:`twoport.sampled.min_stable_b_c`), at the scenario's ``m_c``.
+
+    Parameters
+    ----------
+    s : Scenario
+
+    Returns
+    -------
+    dict
+        The coupling's fields: ``{'k_c', 'b_c'}`` (impedance display; ``None`` values: the
+        bound's design, made when the scenario runs) or ``{'b_c', 'm_c'}`` (admittance
+        display).
+
+    Examples
+    --------
+    >>> from twoport.toy import Scenario
+    >>> from twoport.toy.session import default_coupling
+    >>> default_coupling(Scenario())
+    {'k_c': None, 'b_c': None}
+    """
     if s.display == "impedance":
         return bound_coupling("impedance")
     return {"b_c": _true_loop_b_c(s.m, s.b, s.T, s.K_p, s.K_i, s.m_c), "m_c": s.m_c}

@@ -148,6 +148,27 @@ def run(scenario: Scenario) -> Trace:
     """Run ``scenario`` headless and return its :class:`Trace` (with the verdict).  Deterministic;
 
     never raises for an unstable setting.
+
+    Parameters
+    ----------
+    scenario : Scenario
+
+    Returns
+    -------
+    Trace
+
+    Raises
+    ------
+    ValueError
+        If ``scenario`` is not a :class:`Scenario`.
+    ImportError
+        If pymunk is not installed (the message names the ``toy`` extra).
+
+    Examples
+    --------
+    >>> from twoport.toy import push_scenario, run
+    >>> run(push_scenario("impedance", "firm", "rigid", hold=0.5)).verdict
+    'stable'
     """
     if not isinstance(scenario, Scenario):
         raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
@@ -177,6 +198,33 @@ def contact_run(
     ``scenario`` with ``duration`` and one waypoint 2 cm in front of the
     face (where the engine is built; the hand is then moved to hold the
     push); its verdict looks from 0.1 s.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        An impedance-display scenario.
+    push_force : float > 0
+        Static force of the contact (N).
+    kick : float, finite
+        Initial velocity along x (m/s).
+    duration : float > 0
+        Simulated time (s).
+
+    Returns
+    -------
+    Trace
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range or the scenario is not one this run takes (the
+        message names it).
+
+    Examples
+    --------
+    >>> from twoport.toy import contact_run, push_scenario
+    >>> contact_run(push_scenario("impedance", "firm", "rigid"), 2.0, 0.01, 0.5).verdict
+    'stable'
     """
     if not isinstance(scenario, Scenario):
         raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")

@@ -49,6 +49,38 @@ def judge(s: Scenario, t, vel, contact, saturated, failed=None):
     state) or None.  ``growth`` (1/s) is the fitted rate of the device's
     speed over the later half of the windows (``nan`` when undetermined,
     ``-inf`` when the device is exactly at rest).
+
+    Parameters
+    ----------
+    s : Scenario
+        The run's scenario (its ``T``, the hand's last waypoint).
+    t : array of float, shape (n,)
+        Sample times (s).
+    vel : array of float, shape (n, 2)
+        Device velocity (m/s).
+    contact, saturated : array of bool, shape (n,)
+        Whether the proxy touched a wall, a limiter engaged, per sample.
+    failed : str or None
+        The engine's reason for stopping.
+
+    Returns
+    -------
+    verdict : str
+        One of :data:`VERDICTS`.
+    growth : float
+        The fitted rate (1/s).
+    reason : str
+
+    Examples
+    --------
+    A device that never moves has come to rest:
+
+    >>> import numpy as np
+    >>> from twoport.toy import Scenario, judge
+    >>> t = np.arange(0.0, 1.0, 1e-3)
+    >>> z = np.zeros(len(t), dtype=bool)
+    >>> judge(Scenario(), t, np.zeros((len(t), 2)), z, z)[:2]
+    ('stable', -inf)
     """
     if failed is not None:
         return "diverged", math.nan, failed
@@ -136,6 +168,21 @@ class LibraryVerdict:
     ``active_wall``: the penalty wall has ``b_w < k_w T/2``
     (:func:`twoport.toy.wall_is_active`); the exact verdict is then for that
     active wall, as the engine simulates it.
+
+    Parameters
+    ----------
+    bound : bool
+    bound_reason : str
+    exact : bool
+    contact_radius, free_radius : float >= 0
+    exact_rate : float
+        1/s.
+    worst : WorstCase or None
+    active_wall : bool
+
+    Examples
+    --------
+    See :func:`library_verdict`.
     """
 
     bound: bool
@@ -157,6 +204,31 @@ def library_verdict(s: Scenario, worst: bool = False) -> LibraryVerdict:
     (:func:`twoport.toy.penalty_wall`), analysed as simulated: for
     ``b_w < k_w T/2`` an active wall (``active_wall``).  ``worst=True`` adds the worst
     termination of the default family (a search, about 0.1-1 s).
+
+    Parameters
+    ----------
+    s : Scenario
+    worst : bool
+        Also search the default family's worst termination.
+
+    Returns
+    -------
+    LibraryVerdict
+
+    Raises
+    ------
+    ValueError
+        If ``s`` is not a :class:`Scenario`.
+
+    Examples
+    --------
+    The firm grip on the rigid wall with the stiffest coupling: the bound and the exact loop
+    agree:
+
+    >>> from twoport.toy import library_verdict, push_scenario
+    >>> lv = library_verdict(push_scenario("impedance", "firm", "rigid"))
+    >>> lv.bound, lv.exact, lv.active_wall, round(lv.contact_radius, 4)
+    (True, True, False, 0.9849)
     """
     from .. import sampled as sim
     from ..design import check_admittance, check_impedance
