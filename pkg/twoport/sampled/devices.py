@@ -423,8 +423,8 @@ def max_stable_k_c(
 
     Examples
     --------
-    The benchmark as a device, on the rigid wall alone: the limit of
-    :func:`twoport.sampled.max_stable_k_c` for the same set:
+    The benchmark as a device, on the rigid wall alone: Jury's ``(b + b_c)/T``, as for
+    :func:`twoport.sampled.max_stable_k_c` on the same set:
 
     >>> import twoport as tp
     >>> from twoport.general.device import benchmark_device
@@ -433,8 +433,8 @@ def max_stable_k_c(
     >>> from twoport.sampled.devices import max_stable_k_c
     >>> d = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
     >>> k = max_stable_k_c(dev, 1e-3, d.b_c, terminations=([Human()], [Environment.rigid()]))
-    >>> round(k / d.k_c_max, 3)
-    1.232
+    >>> bool(abs(k / ((1.0 + d.b_c) / 1e-3) - 1) < 1e-6)
+    True
     """
     delay, velocity = check_sensing(delay, velocity)
     rtol = v.tolerance("rtol", rtol)

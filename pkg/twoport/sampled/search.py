@@ -641,15 +641,18 @@ def max_stable_k_c(
 
     Examples
     --------
-    On a rigid wall without a hand the true loop tolerates about 23 % more than (12) allows:
+    On a rigid wall without a hand the limit is Jury's ``(b + b_c)/T``
+    (:func:`twoport.toy.line.released_hand_rigid_limit`), about 23 % above what (12) allows:
 
     >>> import twoport as tp
     >>> from twoport.sampled import Environment, Human, TerminationSet, max_stable_k_c
     >>> d = tp.max_stiffness_coupling(0.1, 1.0, 1e-3)
     >>> r = max_stable_k_c(0.1, 1.0, 1e-3, d.b_c,
     ...                    family=TerminationSet((Human(),), (Environment.rigid(),)))
-    >>> round(r.value / d.k_c_max, 3), r.worst.stable, r.reason
-    (1.232, False, '')
+    >>> bool(abs(r.value / ((1.0 + d.b_c) / 1e-3) - 1) < 1e-6), round(r.value / d.k_c_max, 3)
+    (True, 1.232)
+    >>> r.worst.stable, r.reason
+    (False, '')
     """
     # validates m, b, T, b_c, sensing, velocity and the device
     probe = ImpedanceInterface(m, b, T, 0.0, b_c, sensing, velocity, device)
