@@ -213,6 +213,25 @@ def llewellyn_terms_9(w, m, b, T, k_c, b_c, sign: str = "corrected"):
     -------
     re11, re22, lhs_minus_rhs : ndarray
         As :func:`~twoport.llewellyn.llewellyn_terms`.
+
+    Raises
+    ------
+    ValueError
+        If a parameter, ``sign`` or ``w`` is outside its range (the message names it), or
+        ``k_c = b_c = 0``.
+
+    Examples
+    --------
+    The closed form equals the general path:
+
+    >>> import numpy as np
+    >>> import twoport as tp
+    >>> from twoport.llewellyn import llewellyn_terms
+    >>> w = np.linspace(100.0, 3000.0, 5)
+    >>> fast = tp.llewellyn_terms_9(w, 0.1, 1.0, 1e-3, 9000.0, 10.5)
+    >>> slow = llewellyn_terms(tp.impedance_interface_hybrid(w, 0.1, 1.0, 1e-3, 9000.0, 10.5).p)
+    >>> all(np.allclose(a, b, rtol=1e-9, atol=0) for a, b in zip(fast, slow))
+    True
     """
     v.choice("sign", sign, ("corrected", "printed"))
     _, b, T, k_c, b_c = v.parameters(m=m, b=b, T=T, k_c=k_c, b_c=b_c)

@@ -40,6 +40,26 @@ class BoundCoupling:
 
     ``k_c = fraction * k_c_bound`` (N/m) with damping ``b_c`` (N s/m);
     ``unconditionally_stable`` is the verdict of :func:`twoport.check_impedance`.
+
+    Parameters
+    ----------
+    fraction : float > 0
+        Multiple of the bound's ``k_c,max``.
+    k_c : float > 0
+        Coupling spring (N/m).
+    b_c : float >= 0
+        Coupling damper (N s/m).
+    k_c_bound : float > 0
+        The bound's ``k_c,max`` at this ``b_c`` (N/m).
+    unconditionally_stable : bool
+        :func:`twoport.check_impedance`'s verdict.
+
+    Examples
+    --------
+    >>> from twoport.toy.line import couplings_at_fractions
+    >>> c = couplings_at_fractions(0.1, 1.0, 1e-3, (1.0,))[0]
+    >>> round(c.k_c_bound, 1), c.unconditionally_stable
+    (9350.6, True)
     """
 
     fraction: float  # multiple of the bound's k_c,max

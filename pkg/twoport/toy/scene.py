@@ -216,6 +216,15 @@ class Scenario:
         so the dynamics do not depend on it; the limit on the grips is kept.
     F_max : float
         Actuator force limit (N).
+
+    Examples
+    --------
+    Plain data: the coupling is designed when the scenario runs (:meth:`designed`):
+
+    >>> from twoport.toy import Scenario
+    >>> s = Scenario()
+    >>> s.k_c is None, round(s.designed().k_c, 1)
+    (True, 9350.6)
     """
 
     display: str = "impedance"

@@ -97,6 +97,17 @@ class Session:
     ------
     ValueError
         ``scenario`` not a Scenario, ``hand_speed`` out of range.
+
+    Examples
+    --------
+    Changing the grip updates the library's verdict:
+
+    >>> from twoport.toy import push_scenario
+    >>> from twoport.toy.session import Session
+    >>> s = Session(push_scenario("impedance", "firm", "rigid"))
+    >>> s.set_grip("stiff")
+    >>> s.grip, s.scenario.k_h, s.verdict.exact
+    ('stiff', 100000.0, True)
     """
 
     def __init__(self, scenario: Scenario, hand_speed: float = 0.5):

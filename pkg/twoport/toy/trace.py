@@ -34,6 +34,33 @@ class Trace:
 
     ``verdict`` is one of :data:`twoport.toy.VERDICTS` (:func:`twoport.toy.judge`),
     with the fitted ``growth`` (1/s) and the ``reason``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The run's scenario.
+    t : ndarray of float, shape (n+1,)
+        Sample times (s).
+    x_device, v_device, x_proxy, x_hand : ndarray of float, shape (n+1, 2)
+        Positions (m) and the device's velocity (m/s).
+    F_device, F_hand : ndarray of float, shape (n+1, 2)
+        Actuator and grip forces (N).
+    energy : ndarray of float, shape (n+1,)
+        The energy meter (J).
+    contact, saturated : ndarray of bool, shape (n+1,)
+        Per period.
+    verdict : str
+        One of :data:`twoport.toy.VERDICTS`.
+    growth : float
+        Fitted rate (1/s).
+    reason : str
+
+    Examples
+    --------
+    >>> from twoport.toy import push_scenario, run
+    >>> tr = run(push_scenario("impedance", "firm", "rigid", hold=0.5))
+    >>> tr.stable, tr.x_device.shape == (len(tr.t), 2)
+    (True, True)
     """
 
     scenario: Scenario
