@@ -178,10 +178,10 @@ class Scenario:
     display : {'impedance', 'admittance'}
         The impedance display with the spring-damper coupling (8), or the
         admittance display (13) with the mass-damper coupling (17).
-    m, b, T : float
+    m, b, T : float, m > 0, b >= 0, T > 0
         Device mass (kg), damping (N s/m), sample period (s); default
         :data:`twoport.defaults.IMPEDANCE`.
-    k_c, b_c : float or None
+    k_c, b_c : float (k_c >= 0, b_c > 0) or None
         Coupling spring (N/m, impedance display only) and damper (N s/m) of
         the chosen display.  ``None``: the library's design, made when the
         scenario runs (:meth:`designed`; the constructor designs nothing) -- the stiffest
@@ -191,31 +191,40 @@ class Scenario:
         3950 N s/m at the defaults, finding E7) or, when (21) is infeasible
         for ``m_c`` (finding E6), the pure damper's value.  Give ``b_c``
         again when switching display with :func:`dataclasses.replace`.
-    m_c : float
+    m_c : float > 0 or inf
         Coupling mass of (17) (kg, ``inf``: a pure damper).
-    K_p, K_i : float
+    K_p, K_i : float >= 0
         PI velocity loop (13), N s/m and N/m; default :data:`twoport.defaults.ADMITTANCE`.
-    m_h, b_h, k_h : float
+    m_h, b_h, k_h : float >= 0
         The grip: hand mass (kg), damper (N s/m), spring (N/m); see :data:`GRIPS`.
     environment : {'rigid', 'penalty'}
         Rigid walls (a constraint on the proxy) or penalty walls ``k_w`` (N/m), ``b_w`` (N s/m).
+    k_w : float > 0
+        Penalty wall stiffness (N/m).
+    b_w : float >= 0
+        Penalty wall damping (N s/m).
     hand : tuple of (t, x, y)
         The hand's waypoints (s, m, m), ``t`` strictly increasing from 0;
         the hand moves linearly between them and holds the last.  The device
         and the proxy start at rest at the first.
-    duration : float
+    duration : float > 0
         Simulated time (s), a whole number of periods (at most
         :data:`MAX_PERIODS`), not before the last waypoint.  The verdict looks
         at how the run settles after the hand has stopped; a run with too
         little of that is 'undetermined' (:func:`twoport.toy.judge`).
-    substeps : int
+    substeps : int, 1 <= substeps <= MAX_SUBSTEPS
         Substeps per period, 1 to :data:`MAX_SUBSTEPS`; the substep
         ``h = T/substeps`` must resolve the grip's resonance,
         ``sqrt(k_h/(m + m_h)) h <= 1``.  The engine integrates the device and
         the grip exactly over the whole period (:class:`~twoport.toy.Engine`),
         so the dynamics do not depend on it; the limit on the grips is kept.
-    F_max : float
+    F_max : float > 0
         Actuator force limit (N).
+
+    Raises
+    ------
+    ValueError
+        If a field is outside its range (the message names it).
 
     Examples
     --------
