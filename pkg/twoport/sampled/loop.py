@@ -125,14 +125,13 @@ def closed_loop_matrix(iface, human: Human, env: Environment, delay: int = 0, mo
     """The discrete closed loop ``xi[k+1] = Phi xi[k]``: the true sampled-data loop
     (``model='exact'``) or the paper's model of it (``model='paper'``).
 
-    State ``xi = [x, v, F_prev, (F_next if delay = 1), controller states]``:
+    State ``xi = [x, v, F_prev, (F_next, F_next2, ... for delay >= 1), controller states]``:
     handle position and velocity, the force held on the previous interval
-    (the force sensor sees it through the hand mass), the force computed
-    but not yet applied (one-sample delay), then the states listed by
-    :func:`controller_ss`.  With ``model='paper'`` the plant is the Tustin
-    model (4) of device and operator (whose state only approximates
-    ``[x, v]``), fed through ``ZOH(z) = (z + 1)/(2 z)`` of (5), and
-    ``F_prev`` is the previous command.
+    (the force sensor sees it through the hand mass), the ``delay`` forces computed
+    but not yet applied, then the states listed by :func:`controller_ss`.
+    With ``model='paper'`` the plant is the Tustin model (4) of device and
+    operator (whose state only approximates ``[x, v]``), fed through
+    ``ZOH(z) = (z + 1)/(2 z)`` of (5), and ``F_prev`` is the previous command.
 
     Parameters
     ----------
@@ -168,6 +167,8 @@ def closed_loop_matrix(iface, human: Human, env: Environment, delay: int = 0, mo
     >>> Phi, names = closed_loop_matrix(i, GRIPS["firm"], Environment.rigid())
     >>> Phi.shape, names
     ((4, 4), ['x', 'v', 'F_prev', 's'])
+    >>> closed_loop_matrix(i, GRIPS["firm"], Environment.rigid(), delay=2)[1]
+    ['x', 'v', 'F_prev', 'F_next', 'F_next2', 's']
     """
     delay, model = check_loop(iface, human, env, delay, model)
     Phi = phi_batch(iface, env, human.m_h, human.b_h, human.k_h, delay, model)[0]
