@@ -5,7 +5,7 @@ Interfaces", IROS 1998.  Every numbered equation of the paper is a named
 function here; see the book's equation index for the map.
 
 Layout.  The core is flat, one module per step of the paper, numpy only for
-the algebra (``import twoport`` loads nothing else); the wings are
+the algebra (``import twoport`` loads numpy and the standard library only); the wings are
 subpackages: :mod:`twoport.sampled` (the true sampled-data loop),
 :mod:`twoport.general` (any linear device), :mod:`twoport.atlas`,
 :mod:`twoport.figures` (the ``figures`` extra) and :mod:`twoport.toy` (the
