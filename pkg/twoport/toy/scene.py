@@ -99,6 +99,30 @@ def grip_force(k_h, b_h, dx, dy, dvx, dvy):
     ``(dx, dy)``: hand minus device position (m); ``(dvx, dvy)``: hand minus
     device velocity (m/s).  The grip of :class:`~twoport.sampled.Human` on
     each axis, which :class:`~twoport.toy.Engine` integrates exactly.
+
+    Parameters
+    ----------
+    k_h : float >= 0
+        Grip spring (N/m).
+    b_h : float >= 0
+        Grip damper (N s/m).
+    dx, dy : float
+        Hand minus device position (m).
+    dvx, dvy : float
+        Hand minus device velocity (m/s).
+
+    Returns
+    -------
+    (float, float)
+        The force (N) along x and y.  Not validated: the engine calls it every substep.
+
+    Examples
+    --------
+    The firm grip, the hand 1 mm ahead and 0.1 m/s faster along y:
+
+    >>> from twoport.toy.scene import grip_force
+    >>> grip_force(2000.0, 10.0, 0.001, 0.0, 0.0, 0.1)
+    (2.0, 1.0)
     """
     return k_h * dx + b_h * dvx, k_h * dy + b_h * dvy
 
@@ -154,10 +178,10 @@ class Scenario:
     display : {'impedance', 'admittance'}
         The impedance display with the spring-damper coupling (8), or the
         admittance display (13) with the mass-damper coupling (17).
-    m, b, T : float
+    m, b, T : float, m > 0, b >= 0, T > 0
         Device mass (kg), damping (N s/m), sample period (s); default
         :data:`twoport.defaults.IMPEDANCE`.
-    k_c, b_c : float or None
+    k_c, b_c : float (k_c >= 0, b_c > 0) or None
         Coupling spring (N/m, impedance display only) and damper (N s/m) of
         the chosen display.  ``None``: the library's design, made when the
         scenario runs (:meth:`designed`; the constructor designs nothing) -- the stiffest
@@ -167,31 +191,49 @@ class Scenario:
         3950 N s/m at the defaults, finding E7) or, when (21) is infeasible
         for ``m_c`` (finding E6), the pure damper's value.  Give ``b_c``
         again when switching display with :func:`dataclasses.replace`.
-    m_c : float
+    m_c : float > 0 or inf
         Coupling mass of (17) (kg, ``inf``: a pure damper).
-    K_p, K_i : float
+    K_p, K_i : float >= 0
         PI velocity loop (13), N s/m and N/m; default :data:`twoport.defaults.ADMITTANCE`.
-    m_h, b_h, k_h : float
+    m_h, b_h, k_h : float >= 0
         The grip: hand mass (kg), damper (N s/m), spring (N/m); see :data:`GRIPS`.
     environment : {'rigid', 'penalty'}
         Rigid walls (a constraint on the proxy) or penalty walls ``k_w`` (N/m), ``b_w`` (N s/m).
+    k_w : float > 0
+        Penalty wall stiffness (N/m).
+    b_w : float >= 0
+        Penalty wall damping (N s/m).
     hand : tuple of (t, x, y)
         The hand's waypoints (s, m, m), ``t`` strictly increasing from 0;
         the hand moves linearly between them and holds the last.  The device
         and the proxy start at rest at the first.
-    duration : float
+    duration : float > 0
         Simulated time (s), a whole number of periods (at most
         :data:`MAX_PERIODS`), not before the last waypoint.  The verdict looks
         at how the run settles after the hand has stopped; a run with too
         little of that is 'undetermined' (:func:`twoport.toy.judge`).
-    substeps : int
+    substeps : int, 1 <= substeps <= MAX_SUBSTEPS
         Substeps per period, 1 to :data:`MAX_SUBSTEPS`; the substep
         ``h = T/substeps`` must resolve the grip's resonance,
         ``sqrt(k_h/(m + m_h)) h <= 1``.  The engine integrates the device and
         the grip exactly over the whole period (:class:`~twoport.toy.Engine`),
         so the dynamics do not depend on it; the limit on the grips is kept.
-    F_max : float
+    F_max : float > 0
         Actuator force limit (N).
+
+    Raises
+    ------
+    ValueError
+        If a field is outside its range (the message names it).
+
+    Examples
+    --------
+    Plain data: the coupling is designed when the scenario runs (:meth:`designed`):
+
+    >>> from twoport.toy import Scenario
+    >>> s = Scenario()
+    >>> s.k_c is None, round(s.designed().k_c, 1)
+    (True, 9350.6)
     """
 
     display: str = "impedance"
@@ -447,6 +489,43 @@ def push_scenario(
     'none': nothing would push) or is a :class:`~twoport.sampled.Human`.  Other keyword arguments
     are
     :class:`Scenario` fields.
+
+    Parameters
+    ----------
+    display : {'impedance', 'admittance'}
+        The display.
+    grip : str or Human
+        A name of :data:`GRIPS` other than 'none', or a grip.
+    environment : {'rigid', 'penalty'}
+        The walls.
+    push_force : float > 0
+        Static force of the push (N).
+    speed : float > 0, optional
+        Approach speed (m/s).
+    gap : float, 0 < gap <= 0.05, optional
+        Start in front of the face (m).
+    hold : float > 0
+        Time held still after the approach (s).
+    **params
+        Other :class:`Scenario` fields.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ValueError
+        If an argument is outside its range (the message names it).
+
+    Examples
+    --------
+    The firm grip pushing 2 N into the rigid face with the stiffest coupling:
+
+    >>> from twoport.toy import push_scenario
+    >>> s = push_scenario("impedance", "firm", "rigid")
+    >>> round(s.k_c, 1), round(s.duration, 3)
+    (9350.6, 2.425)
     """
     if isinstance(grip, Human):
         g = grip
@@ -534,6 +613,19 @@ def wall_is_active(s: Scenario) -> bool:
     """Whether the scenario's wall is active: a penalty wall with ``b_w < k_w T/2``
     (:func:`penalty_wall`).
 
+    Parameters
+    ----------
+    s : Scenario
+
+    Returns
+    -------
+    bool
+
+    Raises
+    ------
+    ValueError
+        If ``s`` is not a :class:`Scenario`.
+
     Examples
     --------
     >>> wall_is_active(Scenario(environment="penalty", k_w=76.3e3, b_w=20.0))
@@ -550,6 +642,26 @@ def exact_environment(s: Scenario) -> Environment:
 
     ``'rigid'``: :meth:`twoport.sampled.Environment.rigid`.  ``'penalty'``:
     :func:`penalty_wall` (an active wall for ``b_w < k_w T/2``, as simulated).
+
+    Parameters
+    ----------
+    s : Scenario
+
+    Returns
+    -------
+    Environment
+
+    Raises
+    ------
+    ValueError
+        If ``s`` is not a :class:`Scenario`.
+
+    Examples
+    --------
+    >>> from twoport.toy.scene import Scenario, exact_environment
+    >>> env = exact_environment(Scenario(environment="penalty", k_w=2e4, b_w=20.0))
+    >>> env.kind, env.K_e, env.B_e
+    ('wall', 20000.0, 10.0)
     """
     if not isinstance(s, Scenario):
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
@@ -566,6 +678,31 @@ def contact_stiffness(s: Scenario) -> float:
     the PI loop holds the device ``F/K_i`` from the proxy, ``1/k = 1/k_h +
     1/K_i (+ 1/k_w)`` (a rigid wall adds nothing).  Static force balance, to
     leading order (the rectangular rule's ``T^2/(12 M)`` is left out).
+
+    Parameters
+    ----------
+    s : Scenario
+        With ``k_h > 0`` and a rendered stiffness (``k_c`` or ``K_i``) > 0.
+
+    Returns
+    -------
+    float
+        The stiffness (N/m).
+
+    Raises
+    ------
+    ValueError
+        If ``s`` is not a :class:`Scenario`, or ``k_h`` or the rendered stiffness is 0.
+
+    Examples
+    --------
+    The firm grip (2000 N/m) in series with the stiffest coupling on a rigid wall:
+
+    >>> from twoport.toy import push_scenario
+    >>> from twoport.toy.scene import contact_stiffness
+    >>> s = push_scenario("impedance", "firm", "rigid")
+    >>> bool(abs(contact_stiffness(s) - 1 / (1 / 2000 + 1 / s.k_c)) < 1e-9)
+    True
     """
     if not isinstance(s, Scenario):
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
