@@ -6,7 +6,11 @@ and ``pytest --nbval-lax`` re-executes the notebook and compares those
 outputs with the stored ones.  That comparison is only worth something if
 it fails when a number changes, so here a copy of a chapter with one
 stored digit changed is run through nbval in a subprocess and must fail,
-while the unmodified copy must pass.
+while the unmodified copy must pass.  CI compares the executions the book build stored instead
+of executing each notebook a second time (tests/_nbval_replay.py, ``TWOPORT_NBVAL_REPLAY``):
+the same copies go through nbval with that plugin, over a jupyter-cache holding an execution of
+the unmodified copy, and the changed digit must fail there too, as must a notebook whose code
+has no execution in the cache and one whose execution is older than the library.
 
 The remaining tests inspect every committed notebook in ``book/``: at least
 one checked cell (each with an output), no error or stderr outputs, every
@@ -72,12 +76,15 @@ def _change_one_digit(nb) -> tuple[str, int]:
     raise AssertionError("no digit found in the stdout of any checked cell")
 
 
-def _run_nbval(notebooks: list[Path], workdir: Path) -> subprocess.CompletedProcess:
+def _run_nbval(notebooks: list[Path], workdir: Path, replay: Path | None = None
+               ) -> subprocess.CompletedProcess:
     """Run nbval on ``notebooks`` (in one folder) with an explicit, minimal configuration.
 
     An empty ini file passed with ``-c`` keeps the repository's pyproject
     addopts out; the options that matter are given explicitly (the same as
-    the repository's, with the sanitizer file by absolute path).
+    the repository's, with the sanitizer file by absolute path).  With ``replay`` (a
+    jupyter-cache folder), as ``make test`` runs in CI: the plugin tests/_nbval_replay.py, which
+    replays the executions stored there instead of executing the notebooks.
     """
     ini = workdir / "pytest.ini"
     ini.write_text("[pytest]\n", encoding="utf-8")
@@ -98,10 +105,16 @@ def _run_nbval(notebooks: list[Path], workdir: Path) -> subprocess.CompletedProc
         "-W",
         "error::RuntimeWarning",
         "-q",
-        "-rf",
+        "-rfE",
         *[str(nb) for nb in notebooks],
     ]
     env = dict(os.environ, MPLBACKEND="Agg")
+    env.pop("TWOPORT_NBVAL_REPLAY", None)
+    if replay is not None:
+        # as the Makefile's test target loads it (tests/ is a folder of the repository's root)
+        cmd[3:3] = ["-p", "tests._nbval_replay"]
+        paths = [str(ROOT), *filter(None, [env.get("PYTHONPATH")])]
+        env.update(TWOPORT_NBVAL_REPLAY=str(replay), PYTHONPATH=os.pathsep.join(paths))
     return subprocess.run(
         cmd, cwd=notebooks[0].parent, env=env, capture_output=True, text=True, timeout=600
     )
@@ -141,7 +154,7 @@ def bite_run(tmp_path_factory):
 
 
 def _failed(report: str) -> list[str]:
-    """The node ids nbval reports as failed (``-rf``'s short summary)."""
+    """The node ids nbval reports as failed (``-rfE``'s short summary; errors are ERROR lines)."""
     return re.findall(r"^FAILED (\S+)", report, flags=re.M)
 
 
@@ -164,6 +177,88 @@ def test_one_changed_digit_fails_nbval(chapter, bite_run):
     assert len(failed) == len(BITE_CHAPTERS), f"{change}\n{report}"
     assert [f for f in failed if f"{chapter.stem}_bitten.ipynb::" in f], f"{change}\n{report}"
     assert "Cell outputs differ" in report, f"{change}\n{report}"
+
+
+@pytest.fixture(scope="module")
+def replay_run(tmp_path_factory):
+    """The copies of :func:`bite_run` (as ``<name>.ipynb`` and ``<name>_bitten.ipynb``) and a
+    third, ``<name>_other_code.ipynb``, with one code cell changed, through nbval with the replay
+    plugin, as ``make test`` runs in CI, over a jupyter-cache holding one execution: the
+    unmodified copy's (its committed outputs; that they are what an execution gives is what
+    :func:`bite_run`'s fresh kernel shows, and in CI the cache holds the book build's own).
+    Returns (process, {chapter: description of the change})."""
+    from jupyter_cache import get_cache
+
+    tmp_path = tmp_path_factory.mktemp("replay")
+    cache = get_cache(tmp_path / "cache")
+    changes, paths = {}, []
+    for chapter in BITE_CHAPTERS:
+        nb = _read(chapter)
+        changes[chapter], index = _change_one_digit(nb)
+        same, other = _read(chapter), _read(chapter)
+        same.cells, nb.cells, other.cells = (x.cells[: index + 1] for x in (same, nb, other))
+        other.cells[index].source += "\n# another line of code"
+        paths.append(_copy(chapter, tmp_path, same))
+        cache.cache_notebook_file(paths[-1], check_validity=False)
+        paths.append(_copy(chapter, tmp_path, nb, name=f"{chapter.stem}_bitten.ipynb"))
+        paths.append(_copy(chapter, tmp_path, other, name=f"{chapter.stem}_other_code.ipynb"))
+    return _run_nbval(paths, tmp_path, replay=tmp_path / "cache"), changes
+
+
+@pytest.mark.parametrize("chapter", BITE_CHAPTERS, ids=lambda p: p.stem)
+def test_one_changed_digit_fails_nbval_over_the_stored_execution(chapter, replay_run):
+    """In CI's way of running nbval, the unmodified copy passes, the copy with a changed digit
+    fails in its cell, and the copy whose code has no stored execution fails in every cell."""
+    result, changes = replay_run
+    change = changes[chapter]
+    report = result.stdout + result.stderr
+    assert result.returncode == 1, f"{change}\n{report}"
+    failed = _failed(report)
+    assert not [f for f in failed if f"{chapter.name}::" in f], report
+    bitten = [f for f in failed if f"{chapter.stem}_bitten.ipynb::" in f]
+    assert len(bitten) == 1 and "Cell outputs differ" in report, f"{change}\n{report}"
+    n_code = sum(c.cell_type == "code" for c in _read(chapter).cells[: changes_index(chapter) + 1])
+    other = [f for f in failed if f"{chapter.stem}_other_code.ipynb::" in f]
+    errors = re.findall(rf"^ERROR \S*{chapter.stem}_other_code\.ipynb::", report, flags=re.M)
+    assert len(other) + len(errors) == n_code, report
+    # the plugin's refusal: it was active, and no kernel executed the copy with other code
+    assert "no execution in" in report and "matches its code cells" in report, report
+
+
+def changes_index(chapter: Path) -> int:
+    """The index of the cell whose digit :func:`_change_one_digit` changes."""
+    return _change_one_digit(_read(chapter))[1]
+
+
+def test_an_execution_older_than_the_library_is_refused(tmp_path):
+    """The replay takes an execution only when it is newer than every source of the library:
+    jupyter-cache does not execute a notebook again when only the library changed."""
+    import _nbval_replay as replay
+    from jupyter_cache import get_cache
+
+    chapter = BITE_CHAPTERS[0]
+    path = _copy(chapter, tmp_path)
+    get_cache(tmp_path / "cache").cache_notebook_file(path, check_validity=False)
+    library = tmp_path / "pkg"
+    (library / "twoport").mkdir(parents=True)
+    (library / "twoport" / "a.py").write_text("")
+    (library / "twoport" / "b.json").write_text("{}")
+    (library / "twoport" / "__pycache__").mkdir()
+    (library / "twoport" / "__pycache__" / "a.pyc").write_bytes(b"")  # not a source
+    old, future = 1_000_000_000, 4_000_000_000
+    for name in ("a.py", "b.json"):
+        os.utime(library / "twoport" / name, (old, old))
+    os.utime(library / "twoport" / "__pycache__" / "a.pyc", (future, future))
+    nb = _read(path)
+    cells = replay.stored_execution(nb, path, tmp_path / "cache", library)
+    assert [c.source for c in cells] == [c.source for c in nb.cells if c.cell_type == "code"]
+    assert [c.outputs for c in cells] == [c.outputs for c in nb.cells if c.cell_type == "code"]
+    os.utime(library / "twoport" / "b.json", (future, future))
+    with pytest.raises(replay.ReplayError, match=r"^reproducing\.ipynb: its execution in .* is "
+                                                 r"older than the library"):
+        replay.stored_execution(nb, path, tmp_path / "cache", library)
+    with pytest.raises(replay.ReplayError, match="no jupyter-cache there"):
+        replay.stored_execution(nb, path, tmp_path / "nothing", library)
 
 
 def test_there_are_notebooks():
