@@ -54,7 +54,11 @@ atlas: $(STAMP)
 # Build the book (HTML in _build/html), warnings as errors.  Incremental: Sphinx
 # re-reads only changed pages and jupyter-cache re-executes only changed notebooks;
 # `make book-clean` (what CI does, on a fresh clone) builds from nothing.
-book: $(STAMP) $(FIGSTAMP)
+# figures/ first, when the library changed ($(FIGSTAMP)).  .ci/run builds with BOOK_FIGURES= (the
+# committed figures as they are): its make test renders every figure once, over a copy of
+# figures/, and fails when a file's bytes differ from the committed ones.
+BOOK_FIGURES := $(FIGSTAMP)
+book: $(STAMP) $(BOOK_FIGURES)
 	$(BIN)/jupyter-book build . -W -n --keep-going
 
 book-clean: $(STAMP)

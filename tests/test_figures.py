@@ -47,32 +47,16 @@ OLD = 1_000_000_000  # an mtime in 2001: any rewrite moves it to now
 
 
 @pytest.fixture(scope="module")
-def generated(tmp_path_factory):
-    """Every figure rendered once, by ``python -m twoport figures --out DIR`` in a process of its
-    own, over a copy of the committed files whose mtimes are set to 2001 and one of which is
-    stale (other bytes).  Shared by the tests below: a full render costs seconds.
+def generated(figure_render):
+    """Every figure rendered once per run (tests/conftest.py, shared with
+    tests/test_toy_figures.py), by ``python -m twoport figures --out DIR`` in a process of its
+    own, over a copy of the committed files whose mtimes are set to 2001 (OLD) and one of which,
+    ``EXPECTED_NAMES[3]``, is stale (other bytes).
 
     Returns ``(DIR, the process, the stale file)``.
     """
-    import os
-    import shutil
-    import subprocess
-    import sys
-
-    out = tmp_path_factory.mktemp("figs")
-    for name in EXPECTED_NAMES + TOY_NAMES:
-        shutil.copy(COMMITTED / name, out / name)
-        os.utime(out / name, (OLD, OLD))
-    stale = out / EXPECTED_NAMES[3]
-    stale.write_bytes(b"not a figure")
-    os.utime(stale, (OLD, OLD))
-    p = subprocess.run(
-        [sys.executable, "-m", "twoport", "figures", "--out", str(out)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        env=dict(os.environ, MPLBACKEND="Agg"),
-    )
+    out, p, stale = figure_render
+    assert stale == out / EXPECTED_NAMES[3]
     return out, p, stale
 
 

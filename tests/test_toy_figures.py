@@ -1,10 +1,10 @@
 """The toy chapter's figure files (twoport.toy.figure_files), written by `twoport figures`:
 byte-stable and equal to the committed figures/toy_push.gif and figures/toy_window.png.
 
-One render, over a copy of the committed files: the same bytes, so neither file is rewritten
-(its mtime stays).  The committed files were made by another process, at another time, so this
-is the determinism check too (tests/test_figures.py renders them once more, in the CLI's
-process)."""
+The render of tests/test_figures.py (``python -m twoport figures``, which writes them with
+``write_toy_figures`` after the ten), made once per run (tests/conftest.py), over a copy of the
+committed files: the same bytes, so neither file is rewritten (its mtime stays).  The committed
+files were made by another process, at another time, so this is the determinism check too."""
 
 import json
 import os
@@ -26,15 +26,12 @@ OLD = 1_000_000_000  # an mtime in 2001: a rewrite moves it to now
 
 
 @pytest.fixture(scope="module")
-def written(tmp_path_factory):
-    """``write_toy_figures`` once, into a copy of the committed files with their mtimes in 2001."""
-    import shutil
-
-    out = tmp_path_factory.mktemp("toyfigs")
-    for name in ff.FILENAMES:
-        shutil.copy(ROOT / "figures" / name, out / name)
-        os.utime(out / name, (OLD, OLD))
-    return out, ff.write_toy_figures(out)
+def written(figure_render):
+    """The folder of the run's figure render (tests/conftest.py: the committed files copied, their
+    mtimes set to 2001) and the last two paths the CLI says it wrote: ``write_toy_figures``'s."""
+    out, p, _ = figure_render
+    assert p.returncode == 0, p.stderr
+    return out, [Path(w) for w in json.loads(p.stdout)["written"][-len(ff.FILENAMES):]]
 
 
 def test_written_with_the_committed_bytes_and_the_files_kept(written):
