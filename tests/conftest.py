@@ -86,3 +86,55 @@ def figure_render(tmp_path_factory):
                                     stderr)
     return out, p, out / stale_name
 
+
+
+#: The LocalCluster ``twoport.atlas.run_atlas(..., n_workers=2)`` starts (twoport.atlas.run): two
+#: worker processes of one thread each, the dashboard on a free port.
+CLUSTER_ARGS = {
+    "n_workers": 2, "threads_per_worker": 1, "processes": True, "dashboard_address": ":0"
+}
+
+
+@pytest.fixture(scope="session")
+def dask_cluster():
+    """One dask LocalCluster of :data:`CLUSTER_ARGS` for the whole session (under xdist: per
+    worker, and with ``--dist loadfile`` the cluster tests are all in tests/test_atlas.py):
+    starting one costs two worker processes, each importing numpy, scipy and twoport."""
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(**CLUSTER_ARGS) as cluster:
+        yield cluster
+
+
+class LentCluster:
+    """What :func:`lent_cluster` recorded: the arguments of each ``LocalCluster(...)`` call and
+    the number of ``close()`` calls of the cluster it lent."""
+
+    def __init__(self):
+        self.calls, self.closed = [], 0
+
+
+@pytest.fixture
+def lent_cluster(dask_cluster, monkeypatch):
+    """The session's cluster lent to code that starts its own (``run_atlas`` without a
+    scheduler): ``distributed.LocalCluster(**kwargs)`` checks ``kwargs`` against LocalCluster's
+    signature, records them and returns :func:`dask_cluster`, whose ``close()`` is recorded
+    instead of done until the test ends.  A test then asserts the arguments are
+    :data:`CLUSTER_ARGS` (the cluster that did the work is the cluster asked for) and that the
+    cluster was closed."""
+    import inspect
+
+    import distributed
+
+    lent, signature = LentCluster(), inspect.signature(distributed.LocalCluster)
+
+    def local_cluster(*args, **kwargs):
+        signature.bind(*args, **kwargs)  # TypeError for an argument LocalCluster does not take
+        lent.calls.append(dict(kwargs) if not args else (args, kwargs))
+        return dask_cluster
+
+    def close(*args, **kwargs):
+        lent.closed += 1
+
+    monkeypatch.setattr(distributed, "LocalCluster", local_cluster)
+    monkeypatch.setattr(dask_cluster, "close", close)
+    return lent

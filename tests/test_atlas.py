@@ -17,6 +17,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import CLUSTER_ARGS
 
 from twoport import atlas as A
 from twoport import cli
@@ -107,9 +108,13 @@ def test_chunks_cover_the_cells_once_in_c_order():
 # ------------------------------------------------------------ Dask
 
 
-def test_local_cluster_of_two_workers_equals_serial_and_resumes(serial, tmp_path, monkeypatch):
+def test_local_cluster_of_two_workers_equals_serial_and_resumes(
+    serial, tmp_path, monkeypatch, lent_cluster
+):
     """A serial run interrupted by a failing chunk, resumed on a LocalCluster of 2 workers:
-    only the missing chunks run there, and the atlas equals the serial one exactly (bytes)."""
+    only the missing chunks run there, and the atlas equals the serial one exactly (bytes).  The
+    cluster run_atlas starts is the session's (tests/conftest.py, lent_cluster), started with the
+    arguments run_atlas asks for, and run_atlas closes it."""
     spec = small_spec()
     out = tmp_path / "a.npz"
     real = A.compute.cell
@@ -125,6 +130,7 @@ def test_local_cluster_of_two_workers_equals_serial_and_resumes(serial, tmp_path
     monkeypatch.setattr(A.compute, "cell", real)
     assert A.finished_chunks(spec, out) == {0, 1} and not out.exists()
     r = A.run_atlas(spec, out, n_workers=2, progress=False)
+    assert lent_cluster.calls == [CLUSTER_ARGS] and lent_cluster.closed == 1
     assert sorted(r.computed) == [2, 3] and r.skipped == (0, 1)
     _assert_equal(r.atlas, serial.atlas)
     ref = tmp_path / "serial.npz"
@@ -133,12 +139,8 @@ def test_local_cluster_of_two_workers_equals_serial_and_resumes(serial, tmp_path
     assert not A.parts_dir(out).exists()  # the store is removed once the atlas is saved
 
 
-def test_scheduler_address_runs_on_an_existing_cluster(serial):
-    distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(
-        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0"
-    ) as cluster:
-        r = A.run_atlas(small_spec(), scheduler=cluster.scheduler_address, progress=False)
+def test_scheduler_address_runs_on_an_existing_cluster(serial, dask_cluster):
+    r = A.run_atlas(small_spec(), scheduler=dask_cluster.scheduler_address, progress=False)
     _assert_equal(r.atlas, serial.atlas)
 
 
