@@ -99,10 +99,12 @@ benchmarks: $(STAMP)
 	$(BIN)/python benchmarks/bench_toy.py
 	$(BIN)/python benchmarks/bench_atlas.py
 
-# Issue 13's table, every row in one run: the rows above plus make book-clean, make test and
-# .ci/run on a fresh clone (about ten minutes; removes and rebuilds _build).
+# Issues 13 and 28's table, every row in one run: the rows above plus make book-clean, make test
+# and .ci/run on a fresh clone, each against commit PEER (make benchmarks-speed PEER=REV), five
+# times interleaved (about two hours; removes and rebuilds _build).
+PEER ?= main
 benchmarks-speed: $(STAMP)
-	$(BIN)/python benchmarks/bench_speed.py
+	$(BIN)/python benchmarks/bench_speed.py --peer $(PEER) --venv $(VENV)
 
 # Times make book-clean, a no-change make book, the browser checks and make test
 # (several minutes; removes and rebuilds _build).

@@ -1,6 +1,7 @@
-"""Issue 13's table, every row side by side in one run: twoport against its peer, as ratios.
+"""Issues 13 and 28's table, every row side by side in one run: twoport against its peer, as ratios.
 
-    .venv/bin/python benchmarks/bench_speed.py [--fast] [--runs N] [--markdown FILE] [--peer REV]
+    .venv/bin/python benchmarks/bench_speed.py [--fast] [--runs N] [--markdown FILE]
+        [--peer REV [--heavy-runs N] [--no-alone] [--venv DIR]]
 
 (``make benchmarks-speed``; ``make benchmarks`` runs it with ``--fast``).  Rows:
 
@@ -15,24 +16,27 @@
 4. the per-termination stability limit (``_per_termination_limit``, brentq on
    ``log(radius)``) against the geometric bisection it replaced: pole
    evaluations and time (goal: brentq or better);
-5. ``make book-clean`` (goal: under 45 s on 2 cores), ``make test`` (under
-   60 s) and ``.ci/run`` on a fresh clone after the venv install (under
-   3 min): measured once each (minutes per run; ``--fast`` skips them).  With
-   ``--peer REV`` the book and test rows also time commit ``REV`` just before
-   ours, in this venv (:func:`peer_checkout`): the machine's speed drifts
-   within a day, and only a ratio measured in the same run says whether a
-   change made them faster.
+5. issue 28's rows, against commit ``--peer REV`` (a clone of it, run in the same venv,
+   interleaved with ours: the peer first in each repetition), ``--heavy-runs`` repetitions
+   (default 5; minutes each): ``make book-clean`` (wall time, goal <= 0.7x the peer's);
+   ``make test`` as ``.ci/run`` runs it, right after that book build (CPU time, user + system
+   of the children: goal <= 0.5x the peer's with as many tests; ours reads the build's
+   executions, ``TWOPORT_NBVAL_REPLAY``); ``make test`` alone (CPU time, for reference; skipped
+   with ``--no-alone``); ``.ci/run`` on fresh clones of this branch and of the peer, after the
+   venv (wall time, goal <= 0.6x the peer's).  Every make step runs in the venv ``--venv``
+   (default ``.venv``), named by ``MAKEFLAGS`` with a stamp touched before each step, so that
+   none creates or rebuilds a venv; ``PYTHONPATH`` is each checkout's ``pkg``.
 
 Rows 1-4: ``--runs`` (default 9, at least 7; row 1 at least 15) repetitions,
 the two sides interleaved so that both see the same load; min and median of
-each side and the ratio of the mins and of the medians.  The machine may be
+each side and the ratio of the mins and of the medians (rows 5 the same, over their
+repetitions).  The machine may be
 shared, so absolute times are noisy; the ratios measured in the same run are
-what counts.  Row 1 is judged on the processes' CPU time (user + system):
-their wall time on a loaded machine is mostly waiting for a core (both ratios
-are printed).  Times with ``time.perf_counter``; nothing here is a test.
+what counts.  Row 1 and the ``make test`` rows are judged on the processes' CPU time
+(user + system): their wall time on a loaded machine is mostly waiting for a core.
+Times with ``time.perf_counter``; nothing here is a test.
 The header and the last line give a speed probe (:func:`speed_probe`) taken
-at the start and at the end: the absolute rows are only comparable between
-runs at similar probes.
+at the start and at the end, and the load average.
 """
 
 from __future__ import annotations
@@ -42,6 +46,7 @@ import datetime
 import math
 import os
 import platform
+import re
 import resource
 import shutil
 import statistics
@@ -305,166 +310,141 @@ def row_limit(runs):
     )
 
 
-# --------------------------------------------------- 5. book, tests, CI (once each)
+# ------------------------------------- 5. book, tests, CI (issue 28: against the peer)
 
 
-def _run(cmd, cwd=ROOT, env=None):
-    t0 = time.perf_counter()
-    proc = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, env=env)
-    return time.perf_counter() - t0, proc
+class Checkout:
+    """A checkout that ``make`` runs in: its folder, its environment (``PYTHONPATH`` its own
+    ``pkg``, ahead of the venv's editable install, in every kernel and subprocess too; ``MAKEFLAGS``
+    naming the venv and a stamp, so that no make step creates or rebuilds a venv) and a name."""
 
-
-def _pytest_line():
-    return [
-        str(ROOT / ".venv/bin/python"),
-        "-m",
-        "pytest",
-        "-m",
-        "not built_book",
-        "-n",
-        "auto",
-        "--dist",
-        "loadfile",
-        "-q",
-    ]
-
-
-def peer_checkout(rev, tmp):
-    """A clone of this repository at ``rev`` that runs in this checkout's venv: ``.venv`` a link
-    to ours, ``PYTHONPATH`` its own ``pkg`` (ahead of our editable install, in every kernel and
-    subprocess too), and the venv's stamp touched after the clone, so that the clone's make
-    does not rebuild it.  The same machine, packages and load, other code: the peer of rows 5
-    when ``--peer`` is given."""
-    clone = tmp / "peer"
-    subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
-    subprocess.run(["git", "checkout", "-q", rev], cwd=clone, check=True)
-    (clone / ".venv").symlink_to(ROOT / ".venv", target_is_directory=True)
-    os.utime(ROOT / ".venv" / ".installed")  # newer than the clone's requirements.txt
-    return clone, dict(os.environ, PYTHONPATH=str(clone / "pkg")), rev
-
-
-def _peer_run(target, peer):
-    """``make target`` in the peer checkout (run just before ours): ``([seconds], name)``, or
-    ``([], "")`` without a peer."""
-    if peer is None:
-        return [], ""
-    clone, env, rev = peer
-    dt_peer, proc = _run(["make", target], cwd=clone, env=env)
-    if proc.returncode != 0:
-        return [dt_peer], f"{rev}, FAILED (exit {proc.returncode})"
-    return [dt_peer], rev
-
-
-def _peer_note(dt, peer_times, peer_name):
-    """The ratio to the peer, when there is one and it passed."""
-    if not peer_times or "FAILED" in peer_name:
-        return ""
-    return f"; {dt / peer_times[0]:.2f}x the peer's time in the same run"
-
-
-def row_book(peer=None):
-    peer_times, peer_name = _peer_run("book-clean", peer)
-    dt, proc = _run(["make", "book-clean"])
-    ok = proc.returncode == 0
-    note = "" if ok else f"FAILED (exit {proc.returncode})"
-    note += _peer_note(dt, peer_times, peer_name)
-    return Row(
-        "clean book build (`make book-clean`)",
-        [dt],
-        peer_times,
-        peer_name,
-        "< 45 s on 2 cores",
-        ok and dt < 45.0,
-        note.lstrip("; "),
-        unit="s",
-    )
-
-
-def _make_test(cwd):
-    """``make test``; when its first step (ruff) fails, the two steps timed apart."""
-    dt, proc = _run(["make", "test"], cwd=cwd)
-    if proc.returncode == 0:
-        return dt, ""
-    ruff = [str(Path(cwd) / ".venv/bin/ruff"), "check", "pkg", "tests", "benchmarks"]
-    t_ruff, p_ruff = _run(ruff, cwd=cwd)
-    if p_ruff.returncode == 0:
-        return dt, f"FAILED (exit {proc.returncode})"
-    env = dict(os.environ, MPLBACKEND="Agg")
-    line = [str(Path(cwd) / ".venv/bin/python")] + _pytest_line()[1:]
-    t_py, p_py = _run(line, cwd=cwd, env=env)
-    status = "passed" if p_py.returncode == 0 else f"FAILED (exit {p_py.returncode})"
-    return t_ruff + t_py, (
-        f"`ruff check` fails (files of other branches), so ruff ({t_ruff:.1f} s) and "
-        f"pytest ({t_py:.1f} s, {status}) timed apart"
-    )
-
-
-def row_test(peer=None):
-    peer_times, peer_name = _peer_run("test", peer)
-    dt, note = _make_test(ROOT)
-    note += _peer_note(dt, peer_times, peer_name)
-    return Row(
-        "`make test`",
-        [dt],
-        peer_times,
-        peer_name,
-        "< 60 s",
-        dt < 60.0 and "FAILED" not in note,
-        note.lstrip("; "),
-        unit="s",
-    )
-
-
-def row_ci():
-    tmp = Path(tempfile.mkdtemp(prefix="twoport-ci-"))
-    try:
-        clone = tmp / "clone"
-        branch = subprocess.run(
-            ["git", "rev-parse", "--abbrev-ref", "HEAD"],
-            cwd=ROOT,
-            check=True,
-            capture_output=True,
-            text=True,
-        ).stdout.strip()  # the branch checked out here (ROOT may be a worktree)
-        subprocess.run(["git", "clone", "-q", "-b", branch, str(ROOT), str(clone)], check=True)
-        t_venv, proc = _run(["make", "venv"], cwd=clone)
-        if proc.returncode != 0:
-            return Row(
-                "`.ci/run` on a fresh clone",
-                [math.nan],
-                [],
-                "",
-                "< 3 min",
-                False,
-                "venv install failed",
-                unit="s",
-            )
-        dt, proc = _run([str(clone / ".ci/run")], cwd=clone)
-        note = f"venv install {t_venv:.0f} s, not counted"
-        if proc.returncode != 0:
-            # CI stops at make test's ruff: time its steps as .ci/run runs them
-            t_test, test_note = _make_test(clone)
-            shutil.rmtree(clone / "_build", ignore_errors=True)
-            t_book, p_book = _run(["make", "check-book"], cwd=clone)
-            dt = t_test + t_book
-            book = "passed" if p_book.returncode == 0 else f"FAILED (exit {p_book.returncode})"
-            note += (
-                f"; .ci/run exits {proc.returncode}: its steps timed apart, make test "
-                f"{t_test:.0f} s ({test_note}), make check-book {t_book:.0f} s ({book})"
-            )
-            ok = "FAILED" not in note
-        else:
-            ok = True
-        return Row(
-            "`.ci/run` on a fresh clone, after the venv install",
-            [dt],
-            [],
-            "",
-            "< 180 s",
-            ok and dt < 180.0,
-            note,
-            unit="s",
+    def __init__(self, path, venv, stamp, name):
+        self.path, self.stamp, self.name = Path(path), Path(stamp), name
+        self.env = dict(
+            os.environ,
+            PYTHONPATH=str(self.path / "pkg"),
+            MAKEFLAGS=f"BIN={Path(venv) / 'bin'} STAMP={self.stamp}",
         )
+
+    def run(self, cmd, **env):
+        """``(wall s, CPU s, process)`` of ``cmd`` here; CPU: user + system of the children
+        (every process they waited for), which a loaded machine moves less than wall time.  The
+        stamp is touched first: newer than any file of a fresh clone, it keeps the venv as it is."""
+        self.stamp.touch()
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t0 = time.perf_counter()
+        proc = subprocess.run(cmd, cwd=self.path, capture_output=True, text=True,
+                              env={**self.env, **env})
+        wall = time.perf_counter() - t0
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return wall, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime), proc
+
+
+def clone(rev, folder):
+    """A fresh clone of this repository at ``rev`` (a commit or a branch) in ``folder``."""
+    subprocess.run(["git", "clone", "-q", str(ROOT), str(folder)], check=True)
+    subprocess.run(["git", "checkout", "-q", rev], cwd=folder, check=True)
+    return folder
+
+
+def _branch():
+    """The branch checked out here (ROOT may be a worktree)."""
+    return subprocess.run(["git", "rev-parse", "--abbrev-ref", "HEAD"], cwd=ROOT, check=True,
+                          capture_output=True, text=True).stdout.strip()
+
+
+def _tests(proc):
+    """``(passed, skipped)`` from pytest's last summary line in ``proc``'s output."""
+    text = proc.stdout + proc.stderr
+    lines = [ln for ln in text.splitlines() if re.search(r"\d+ passed", ln)]
+    if not lines:
+        return 0, 0
+    found = dict((k, int(n)) for n, k in re.findall(r"(\d+) (passed|skipped)", lines[-1]))
+    return found.get("passed", 0), found.get("skipped", 0)
+
+
+def _keep(times, value, proc, name, notes):
+    """``value`` into ``times`` when ``proc`` passed, else a note naming the failure (a failed
+    run is not a time)."""
+    if proc.returncode == 0:
+        times.append(value)
+        return
+    tail = (proc.stdout + proc.stderr).strip().splitlines()[-3:]
+    notes.append(f"{name} FAILED (exit {proc.returncode}: {' / '.join(tail)[:300]})")
+
+
+def _load():
+    return os.getloadavg()[0] if hasattr(os, "getloadavg") else math.nan
+
+
+def at_most(what, ours, peer, peer_name, goal, factor, note, unit="s"):
+    """The row of a goal "ours at most ``factor`` times the peer's", met when it is so by the
+    mins and by the medians; the note begins with the two ratios."""
+    if not ours or not peer:
+        return Row(what, ours, peer, peer_name, goal, False, note, unit=unit)
+    r_min, r_med = ratios(ours, peer)
+    note = f"{r_min:.2f}x (min), {r_med:.2f}x (median); {note}"
+    return Row(what, ours, peer, peer_name, goal, r_min <= factor and r_med <= factor, note, unit)
+
+
+def rows_heavy(peer_rev, runs, venv, alone=True):
+    """Issue 28's rows, ``runs`` repetitions each, ours and the peer's interleaved (the peer
+    first): ``make book-clean`` (wall), ``make test`` as ``.ci/run`` runs it, right after that
+    build (CPU; ours with ``TWOPORT_NBVAL_REPLAY``, which the peer's make test does not read),
+    ``make test`` alone (CPU; with ``alone``) and ``.ci/run`` on fresh clones of this branch and
+    of the peer, after the venv (wall; every make step in the venv ``venv``, none creating one)."""
+    tmp = Path(tempfile.mkdtemp(prefix="twoport-speed-"))
+    stamp = tmp / "venv-stamp"
+    try:
+        ours = Checkout(ROOT, venv, stamp, "ours")
+        peer = Checkout(clone(peer_rev, tmp / "peer"), venv, stamp, peer_rev)
+        book, test, test_alone, ci = ([], []), ([], []), ([], []), ([], [])
+        counts, notes, loads = {}, [], [_load()]
+        replay = {"TWOPORT_NBVAL_REPLAY": "_build/.jupyter_cache"}
+        for k in range(runs):
+            for side, co in ((1, peer), (0, ours)):
+                wall, _, proc = co.run(["make", "book-clean"])
+                _keep(book[side], wall, proc, f"{co.name} make book-clean", notes)
+            for side, co in ((1, peer), (0, ours)):
+                _, cpu, proc = co.run(["make", "test"], **replay)
+                counts.setdefault(co.name, _tests(proc))
+                _keep(test[side], cpu, proc, f"{co.name} make test", notes)
+            if alone:
+                for side, co in ((1, peer), (0, ours)):
+                    _, cpu, proc = co.run(["make", "test"])
+                    _keep(test_alone[side], cpu, proc, f"{co.name} make test alone", notes)
+            for side, rev in ((1, peer_rev), (0, _branch())):
+                folder = tmp / f"ci-{k}-{side}"
+                co = Checkout(clone(rev, folder), venv, stamp, rev)
+                wall, _, proc = co.run([str(folder / ".ci" / "run")])
+                _keep(ci[side], wall, proc, f"{rev} .ci/run", notes)
+                shutil.rmtree(folder, ignore_errors=True)
+            loads.append(_load())
+            print(f"  heavy rows: repetition {k + 1} of {runs} done, load average {loads[-1]:.1f}",
+                  flush=True)
+        load = f"load average {min(loads):.1f}-{max(loads):.1f} between repetitions"
+        fail = "; ".join(notes[:4])
+        o_pass, o_skip = counts.get("ours", (0, 0))
+        p_pass, p_skip = counts.get(peer_rev, (0, 0))
+        tests = f"tests: {o_pass} passed, {o_skip} skipped; the peer's {p_pass} and {p_skip}"
+        rows = [
+            at_most("clean book build (`make book-clean`), wall", book[0], book[1], peer_rev,
+                    "<= 0.7x the peer's", 0.7, f"{len(book[0])} runs; {load}"),
+            at_most("`make test` as `.ci/run` runs it, after the book build: CPU s (user + sys)",
+                    test[0], test[1], peer_rev, "<= 0.5x the peer's, same or more tests", 0.5,
+                    f"{tests}; ours compares the build's executions (TWOPORT_NBVAL_REPLAY); "
+                    f"{len(test[0])} runs"),
+        ]
+        if rows[-1].met and o_pass < p_pass:
+            rows[-1].met = False
+        if alone:
+            rows.append(at_most("`make test` alone (nbval executes the notebooks): CPU s",
+                                test_alone[0], test_alone[1], peer_rev, "(for reference)",
+                                math.inf, f"{len(test_alone[0])} runs"))
+        rows.append(at_most("`.ci/run` on a fresh clone, after the venv: wall", ci[0], ci[1],
+                            peer_rev, "<= 0.6x the peer's", 0.6,
+                            f"{len(ci[0])} runs; {load}" + (f"; {fail}" if fail else "")))
+        return rows
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
@@ -522,16 +502,28 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--fast", action="store_true", help="skip the book, test and CI rows")
     ap.add_argument("--runs", type=int, default=9, help="repetitions of rows 1-4 (>= 7)")
+    ap.add_argument("--heavy-runs", type=int, default=5,
+                    help="repetitions of the book, test and CI rows (>= 1; default 5)")
+    ap.add_argument("--no-alone", action="store_true",
+                    help="skip the row of make test alone (the notebooks executed by nbval)")
+    ap.add_argument("--venv", default=str(ROOT / ".venv"),
+                    help="the venv every make step uses (default: .venv here); none is created")
     ap.add_argument("--markdown", help="also write the table to this file")
     ap.add_argument(
         "--peer",
         metavar="REV",
-        help="also time make book-clean and make test of this commit, just before ours, in this "
-        "venv: the machine's speed drifts within a day, a ratio in the same run does not",
+        help="the commit the book, test and CI rows are measured against, interleaved with ours "
+        "in this venv: the machine's speed drifts within a day, a ratio in the same run does not",
     )
     args = ap.parse_args(argv)
     if args.runs < 7:
         ap.error(f"--runs must be >= 7, got {args.runs}")
+    if args.heavy_runs < 1:
+        ap.error(f"--heavy-runs must be >= 1, got {args.heavy_runs}")
+    if not args.fast and not args.peer:
+        ap.error("the book, test and CI rows need --peer REV (or --fast)")
+    if not args.fast and not (Path(args.venv) / "bin" / "python").exists():
+        ap.error(f"--venv {args.venv}: no bin/python there (make venv first)")
     head = machine()
     print(head)
     rows = []
@@ -542,22 +534,12 @@ def main(argv=None):
             flush=True,
         )
     if not args.fast:
-        tmp = Path(tempfile.mkdtemp(prefix="twoport-peer-"))
-        try:
-            peer = peer_checkout(args.peer, tmp) if args.peer else None
-            if peer:
-                print(f"  peer: {args.peer} in {peer[0]}", flush=True)
-            for fn in (lambda: row_book(peer), lambda: row_test(peer), row_ci):
-                rows.append(fn())
-                print(
-                    f"  {rows[-1].what}: {rows[-1].ours[0]:.1f} s {rows[-1].note}: "
-                    f"{'met' if rows[-1].met else 'NOT MET'}",
-                    flush=True,
-                )
-        finally:
-            shutil.rmtree(tmp, ignore_errors=True)
+        print(f"  peer: {args.peer}; {args.heavy_runs} repetitions of the heavy rows", flush=True)
+        for row in rows_heavy(args.peer, args.heavy_runs, args.venv, alone=not args.no_alone):
+            rows.append(row)
+            print(f"  {row.what}: {row.note}: {'met' if row.met else 'NOT MET'}", flush=True)
     text = table(rows)
-    tail = f"speed probe at the end: {speed_probe() * 1e3:.0f} ms"
+    tail = f"speed probe at the end: {speed_probe() * 1e3:.0f} ms; load average {_load():.1f}"
     print()
     print(text)
     print(tail)
