@@ -1,7 +1,7 @@
 """Issues 13 and 28's table, every row side by side in one run: twoport against its peer, as ratios.
 
     .venv/bin/python benchmarks/bench_speed.py [--fast] [--runs N] [--markdown FILE]
-        [--peer REV [--heavy-runs N] [--no-alone] [--venv DIR]]
+        [--peer REV [--heavy-runs N] [--heavy ROWS] [--venv DIR]]
 
 (``make benchmarks-speed``; ``make benchmarks`` runs it with ``--fast``).  Rows:
 
@@ -21,8 +21,8 @@
    (default 5; minutes each): ``make book-clean`` (wall time, goal <= 0.7x the peer's);
    ``make test`` as ``.ci/run`` runs it, right after that book build (CPU time, user + system
    of the children: goal <= 0.5x the peer's with as many tests; ours reads the build's
-   executions, ``TWOPORT_NBVAL_REPLAY``); ``make test`` alone (CPU time, for reference; skipped
-   with ``--no-alone``); ``.ci/run`` on fresh clones of this branch and of the peer, after the
+   executions, ``TWOPORT_NBVAL_REPLAY``); ``make test`` alone (CPU time, for reference);
+   ``.ci/run`` on fresh clones of this branch and of the peer, after the
    venv (wall time, goal <= 0.6x the peer's).  Every make step runs in the venv ``--venv``
    (default ``.venv``), named by ``MAKEFLAGS`` with a stamp touched before each step, so that
    none creates or rebuilds a venv; ``PYTHONPATH`` is each checkout's ``pkg``.
@@ -368,6 +368,7 @@ def _keep(times, value, proc, name, notes):
     run is not a time)."""
     if proc.returncode == 0:
         times.append(value)
+        print(f"    {name}: {value:.1f} s, load average {_load():.1f}", flush=True)
         return
     tail = (proc.stdout + proc.stderr).strip().splitlines()[-3:]
     notes.append(f"{name} FAILED (exit {proc.returncode}: {' / '.join(tail)[:300]})")
@@ -387,12 +388,17 @@ def at_most(what, ours, peer, peer_name, goal, factor, note, unit="s"):
     return Row(what, ours, peer, peer_name, goal, r_min <= factor and r_med <= factor, note, unit)
 
 
-def rows_heavy(peer_rev, runs, venv, alone=True):
+HEAVY = ("book", "test", "alone", "ci")
+
+
+def rows_heavy(peer_rev, runs, venv, which=HEAVY):
     """Issue 28's rows, ``runs`` repetitions each, ours and the peer's interleaved (the peer
     first): ``make book-clean`` (wall), ``make test`` as ``.ci/run`` runs it, right after that
     build (CPU; ours with ``TWOPORT_NBVAL_REPLAY``, which the peer's make test does not read),
-    ``make test`` alone (CPU; with ``alone``) and ``.ci/run`` on fresh clones of this branch and
-    of the peer, after the venv (wall; every make step in the venv ``venv``, none creating one)."""
+    ``make test`` alone (CPU) and ``.ci/run`` on fresh clones of this branch and of the peer,
+    after the venv (wall; every make step in the venv ``venv``, none creating one); ``which``:
+    the rows to measure (of :data:`HEAVY`).  Each time is printed as soon as it is measured.
+    ``make test`` as CI runs it needs the book build before it: ``test`` implies ``book``."""
     tmp = Path(tempfile.mkdtemp(prefix="twoport-speed-"))
     stamp = tmp / "venv-stamp"
     try:
@@ -402,23 +408,27 @@ def rows_heavy(peer_rev, runs, venv, alone=True):
         counts, notes, loads = {}, [], [_load()]
         replay = {"TWOPORT_NBVAL_REPLAY": "_build/.jupyter_cache"}
         for k in range(runs):
-            for side, co in ((1, peer), (0, ours)):
-                wall, _, proc = co.run(["make", "book-clean"])
-                _keep(book[side], wall, proc, f"{co.name} make book-clean", notes)
-            for side, co in ((1, peer), (0, ours)):
-                _, cpu, proc = co.run(["make", "test"], **replay)
-                counts.setdefault(co.name, _tests(proc))
-                _keep(test[side], cpu, proc, f"{co.name} make test", notes)
-            if alone:
+            if "book" in which or "test" in which:
+                for side, co in ((1, peer), (0, ours)):
+                    wall, _, proc = co.run(["make", "book-clean"])
+                    _keep(book[side], wall, proc, f"{co.name} make book-clean (wall)", notes)
+            if "test" in which:
+                for side, co in ((1, peer), (0, ours)):
+                    _, cpu, proc = co.run(["make", "test"], **replay)
+                    counts.setdefault(co.name, _tests(proc))
+                    _keep(test[side], cpu, proc, f"{co.name} make test after the build (CPU)",
+                          notes)
+            if "alone" in which:
                 for side, co in ((1, peer), (0, ours)):
                     _, cpu, proc = co.run(["make", "test"])
-                    _keep(test_alone[side], cpu, proc, f"{co.name} make test alone", notes)
-            for side, rev in ((1, peer_rev), (0, _branch())):
-                folder = tmp / f"ci-{k}-{side}"
-                co = Checkout(clone(rev, folder), venv, stamp, rev)
-                wall, _, proc = co.run([str(folder / ".ci" / "run")])
-                _keep(ci[side], wall, proc, f"{rev} .ci/run", notes)
-                shutil.rmtree(folder, ignore_errors=True)
+                    _keep(test_alone[side], cpu, proc, f"{co.name} make test alone (CPU)", notes)
+            if "ci" in which:
+                for side, rev in ((1, peer_rev), (0, _branch())):
+                    folder = tmp / f"ci-{k}-{side}"
+                    co = Checkout(clone(rev, folder), venv, stamp, rev)
+                    wall, _, proc = co.run([str(folder / ".ci" / "run")])
+                    _keep(ci[side], wall, proc, f"{rev} .ci/run (wall)", notes)
+                    shutil.rmtree(folder, ignore_errors=True)
             loads.append(_load())
             print(f"  heavy rows: repetition {k + 1} of {runs} done, load average {loads[-1]:.1f}",
                   flush=True)
@@ -427,23 +437,27 @@ def rows_heavy(peer_rev, runs, venv, alone=True):
         o_pass, o_skip = counts.get("ours", (0, 0))
         p_pass, p_skip = counts.get(peer_rev, (0, 0))
         tests = f"tests: {o_pass} passed, {o_skip} skipped; the peer's {p_pass} and {p_skip}"
-        rows = [
-            at_most("clean book build (`make book-clean`), wall", book[0], book[1], peer_rev,
-                    "<= 0.7x the peer's", 0.7, f"{len(book[0])} runs; {load}"),
-            at_most("`make test` as `.ci/run` runs it, after the book build: CPU s (user + sys)",
-                    test[0], test[1], peer_rev, "<= 0.5x the peer's, same or more tests", 0.5,
-                    f"{tests}; ours compares the build's executions (TWOPORT_NBVAL_REPLAY); "
-                    f"{len(test[0])} runs"),
-        ]
-        if rows[-1].met and o_pass < p_pass:
-            rows[-1].met = False
-        if alone:
+        rows = []
+        if book[0] or book[1]:
+            rows.append(at_most("clean book build (`make book-clean`), wall", book[0], book[1],
+                                peer_rev, "<= 0.7x the peer's", 0.7,
+                                f"{len(book[0])} runs; {load}"))
+        if "test" in which:
+            rows.append(at_most(
+                "`make test` as `.ci/run` runs it, after the book build: CPU s (user + sys)",
+                test[0], test[1], peer_rev, "<= 0.5x the peer's, same or more tests", 0.5,
+                f"{tests}; ours compares the build's executions (TWOPORT_NBVAL_REPLAY); "
+                f"{len(test[0])} runs"))
+            rows[-1].met = rows[-1].met and o_pass >= p_pass
+        if "alone" in which:
             rows.append(at_most("`make test` alone (nbval executes the notebooks): CPU s",
                                 test_alone[0], test_alone[1], peer_rev, "(for reference)",
                                 math.inf, f"{len(test_alone[0])} runs"))
-        rows.append(at_most("`.ci/run` on a fresh clone, after the venv: wall", ci[0], ci[1],
-                            peer_rev, "<= 0.6x the peer's", 0.6,
-                            f"{len(ci[0])} runs; {load}" + (f"; {fail}" if fail else "")))
+        if "ci" in which:
+            rows.append(at_most("`.ci/run` on a fresh clone, after the venv: wall", ci[0], ci[1],
+                                peer_rev, "<= 0.6x the peer's", 0.6, f"{len(ci[0])} runs; {load}"))
+        if fail:
+            rows[-1].note += f"; {fail}"
         return rows
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
@@ -504,8 +518,9 @@ def main(argv=None):
     ap.add_argument("--runs", type=int, default=9, help="repetitions of rows 1-4 (>= 7)")
     ap.add_argument("--heavy-runs", type=int, default=5,
                     help="repetitions of the book, test and CI rows (>= 1; default 5)")
-    ap.add_argument("--no-alone", action="store_true",
-                    help="skip the row of make test alone (the notebooks executed by nbval)")
+    ap.add_argument("--heavy", default=",".join(HEAVY),
+                    help=f"the heavy rows to measure, of {','.join(HEAVY)} (default: all; test "
+                    "needs the book build before it and times that too)")
     ap.add_argument("--venv", default=str(ROOT / ".venv"),
                     help="the venv every make step uses (default: .venv here); none is created")
     ap.add_argument("--markdown", help="also write the table to this file")
@@ -520,6 +535,9 @@ def main(argv=None):
         ap.error(f"--runs must be >= 7, got {args.runs}")
     if args.heavy_runs < 1:
         ap.error(f"--heavy-runs must be >= 1, got {args.heavy_runs}")
+    which = tuple(w for w in args.heavy.split(",") if w)
+    if set(which) - set(HEAVY):
+        ap.error(f"--heavy must name rows of {','.join(HEAVY)}, got {args.heavy!r}")
     if not args.fast and not args.peer:
         ap.error("the book, test and CI rows need --peer REV (or --fast)")
     if not args.fast and not (Path(args.venv) / "bin" / "python").exists():
@@ -535,7 +553,7 @@ def main(argv=None):
         )
     if not args.fast:
         print(f"  peer: {args.peer}; {args.heavy_runs} repetitions of the heavy rows", flush=True)
-        for row in rows_heavy(args.peer, args.heavy_runs, args.venv, alone=not args.no_alone):
+        for row in rows_heavy(args.peer, args.heavy_runs, args.venv, which):
             rows.append(row)
             print(f"  {row.what}: {row.note}: {'met' if row.met else 'NOT MET'}", flush=True)
     text = table(rows)
