@@ -83,11 +83,12 @@ screenshots: book
 # The linter (ruff, configured in pyproject.toml), then everything but the built-book checks:
 # library, CLI, figures, notebooks (nbval),
 # on every core (pytest-xdist; each file stays on one worker, so a notebook keeps its kernel).
-# The notebooks: nbval (--nbval-lax, tests/sanitize.cfg) compares each one's checked outputs with
-# the committed ones, executing it in a fresh kernel.  With TWOPORT_NBVAL_REPLAY=_build/.jupyter_cache
-# (.ci/run, right after building the book from nothing) it executes none: the plugin
-# tests/_nbval_replay.py hands nbval the executions the book build stored there (a notebook
-# without one, or with one older than the library, fails), so CI executes each notebook once.
+# The notebooks: nbval (--nbval-lax, tests/sanitize.cfg) compares each one's checked outputs
+# with the committed ones, executing it in a fresh kernel.  With
+# TWOPORT_NBVAL_REPLAY=_build/.jupyter_cache (.ci/run, right after building the book from
+# nothing) it executes none: the plugin tests/_nbval_replay.py hands nbval the executions the
+# book build stored there (a notebook without one, or with one older than the library, fails),
+# so CI executes each notebook once.
 test: $(STAMP)
 	$(BIN)/ruff check pkg tests benchmarks book/_ext
 	MPLBACKEND=Agg $(BIN)/python -m pytest -p tests._nbval_replay -m "not built_book" -n auto --dist loadfile
@@ -104,7 +105,7 @@ benchmarks: $(STAMP)
 # times interleaved (about two hours; removes and rebuilds _build).
 PEER ?= main
 benchmarks-speed: $(STAMP)
-	$(BIN)/python benchmarks/bench_speed.py --peer $(PEER) --venv $(VENV)
+	$(BIN)/python benchmarks/bench_speed.py --peer $(PEER) --venv $(abspath $(BIN)/..)
 
 # Times make book-clean, a no-change make book, the browser checks and make test
 # (several minutes; removes and rebuilds _build).
