@@ -54,7 +54,11 @@ atlas: $(STAMP)
 # Build the book (HTML in _build/html), warnings as errors.  Incremental: Sphinx
 # re-reads only changed pages and jupyter-cache re-executes only changed notebooks;
 # `make book-clean` (what CI does, on a fresh clone) builds from nothing.
-book: $(STAMP) $(FIGSTAMP)
+# figures/ first, when the library changed ($(FIGSTAMP)).  .ci/run builds with BOOK_FIGURES= (the
+# committed figures as they are): its make test renders every figure once, over a copy of
+# figures/, and fails when a file's bytes differ from the committed ones.
+BOOK_FIGURES := $(FIGSTAMP)
+book: $(STAMP) $(BOOK_FIGURES)
 	$(BIN)/jupyter-book build . -W -n --keep-going
 
 book-clean: $(STAMP)
@@ -79,9 +83,15 @@ screenshots: book
 # The linter (ruff, configured in pyproject.toml), then everything but the built-book checks:
 # library, CLI, figures, notebooks (nbval),
 # on every core (pytest-xdist; each file stays on one worker, so a notebook keeps its kernel).
+# The notebooks: nbval (--nbval-lax, tests/sanitize.cfg) compares each one's checked outputs
+# with the committed ones, executing it in a fresh kernel.  With
+# TWOPORT_NBVAL_REPLAY=_build/.jupyter_cache (.ci/run, right after building the book from
+# nothing) it executes none: the plugin tests/_nbval_replay.py hands nbval the executions the
+# book build stored there (a notebook without one, or with one older than the library, fails),
+# so CI executes each notebook once.
 test: $(STAMP)
 	$(BIN)/ruff check pkg tests benchmarks book/_ext
-	MPLBACKEND=Agg $(BIN)/python -m pytest -m "not built_book" -n auto --dist loadfile
+	MPLBACKEND=Agg $(BIN)/python -m pytest -p tests._nbval_replay -m "not built_book" -n auto --dist loadfile
 
 benchmarks: $(STAMP)
 	$(BIN)/python benchmarks/bench_speed.py --fast
@@ -90,10 +100,12 @@ benchmarks: $(STAMP)
 	$(BIN)/python benchmarks/bench_toy.py
 	$(BIN)/python benchmarks/bench_atlas.py
 
-# Issue 13's table, every row in one run: the rows above plus make book-clean, make test and
-# .ci/run on a fresh clone (about ten minutes; removes and rebuilds _build).
+# Issues 13 and 28's table, every row in one run: the rows above plus make book-clean, make test
+# and .ci/run on a fresh clone, each against commit PEER (make benchmarks-speed PEER=REV), five
+# times interleaved (about two hours; removes and rebuilds _build).
+PEER ?= main
 benchmarks-speed: $(STAMP)
-	$(BIN)/python benchmarks/bench_speed.py
+	$(BIN)/python benchmarks/bench_speed.py --peer $(PEER) --venv $(abspath $(BIN)/..)
 
 # Times make book-clean, a no-change make book, the browser checks and make test
 # (several minutes; removes and rebuilds _build).
