@@ -420,3 +420,85 @@ def test_sound_toggles_under_the_dummy_driver_and_without_a_mixer(monkeypatch):
     snd = Sound(pygame)
     assert snd.toggle() == "no sound: no mixer here" and not snd.on
     snd.feed([1.0, -1.0], 1e-3)  # a no-op, not an error
+
+
+class _FakeClock:
+    """A wall clock the test moves: ``now`` seconds, advanced by ``step`` at every reading."""
+
+    def __init__(self, step=0.0):
+        self.now, self.step, self.readings = 100.0, step, []
+
+    def __call__(self):
+        self.now += self.step
+        self.readings.append(self.now)
+        return self.now
+
+
+def test_simulated_time_follows_the_clock_at_any_frame_rate():
+    """Issue 28: N seconds of clock give N seconds of simulated time (to one period), whatever the
+    frames' lengths (irregular, between 5 and 100 ms: 10-200 fps), in the one session rule."""
+    from twoport.toy.session import Session
+
+    clock = _FakeClock()
+    s = Session(ts.Scenario(hand=((0.0, -0.02, 0.0),), duration=0.5), clock=clock)
+    s.target = (0.03, 0.0)
+    rng = np.random.default_rng(28)
+    start = clock()
+    assert s.due(start) == 0.0  # the first reading starts the count
+    for dt in rng.uniform(0.005, 0.1, 120):
+        clock.now += dt
+        s.realtime_frame()
+        assert not s.slowed
+    elapsed = clock.now - start
+    assert elapsed > 5.0
+    T = s.scenario.T
+    assert abs(s.engine.t - elapsed) < T and s.dropped == 0.0
+
+
+def test_a_frame_longer_than_the_cap_is_capped_and_marked_slowed_down():
+    from twoport.toy.session import REALTIME_MAX_PERIODS, SLOWED_SPAN, Session
+
+    clock = _FakeClock()
+    s = Session(ts.Scenario(hand=((0.0, -0.02, 0.0),), duration=0.5), clock=clock)
+    T = s.scenario.T
+    s.due()
+    clock.now += 1 / 60
+    s.realtime_frame()
+    t1 = s.engine.t
+    clock.now += 1.0  # a frame of 1 s: more than the cap (250 periods = 0.25 s)
+    s.realtime_frame()
+    assert round((s.engine.t - t1) / T) == REALTIME_MAX_PERIODS
+    assert s.slowed and math.isclose(s.dropped, 1.0 - (s.engine.t - t1), abs_tol=T)
+    lines = tw.readout_lines(s_as_toy(s), s.engine.state())
+    assert "SLOWED DOWN" in lines[3]
+    for _ in range(round(SLOWED_SPAN * 60) + 1):  # regular frames again: the mark goes
+        clock.now += 1 / 60
+        s.realtime_frame()
+    assert not s.slowed and "SLOWED DOWN" not in tw.readout_lines(s_as_toy(s), s.engine.state())[3]
+    clock.now -= 5.0  # a clock that goes back simulates nothing
+    t2 = s.engine.t
+    assert s.due() == 0.0 and s.engine.t == t2
+
+
+def s_as_toy(s):
+    """A Session with the window's status line (all readout_lines reads besides the session)."""
+    s.status = ""
+    return s
+
+
+def test_the_window_in_real_time_simulates_the_clock_and_replays_identically(tmp_path):
+    """run_window(realtime=True) with a fake clock (60 ms between readings: frames far slower than
+    60 fps): the simulated time is the clock's time between the first and the last frame's readings
+    (to one period), not frames/fps; the recording logs each frame's time and replays exactly."""
+    clock = _FakeClock(step=0.02)
+    rec = tmp_path / "rt.json"
+    out = tw.run_window(max_frames=40, events=PUSH[:1], clock=clock, record=rec)
+    assert out["frames"] == 40 and out["dropped"] == 0.0 and not out["slowed"]
+    # the clock is read 3 times a frame (the session's due, the pacing, the fps stamp): 60 ms a
+    # frame; the simulated time is the clock's from the start to the last frame's due, to one
+    # period, i.e. within one frame (60 ms) of the run's clock seconds, and 3.6x frames / fps
+    T = out["scenario"].T
+    assert out["seconds"] - 0.06 - T <= out["sim_time"] <= out["seconds"]
+    assert out["sim_time"] > 3 * 40 / 60
+    back = replay(rec)
+    assert back["identical"] and back["sim_time"] == out["sim_time"]

@@ -1,9 +1,10 @@
 """A window session as a file: the scenario, the frame rate and the actions per frame (JSON).
 
 The window is deterministic frame by frame: each frame simulates ``1/fps``
-s whatever the wall clock does, so the starting scenario, ``fps``,
-``hand_speed`` and the list of actions (mouse motion and clicks in window
-pixels, keys) replay the session exactly.  The file also holds the final
+s, or the seconds of its ``"dt"`` action (a real-time frame's, which follow
+the wall clock), so the starting scenario, ``fps``, ``hand_speed`` and the
+list of actions (mouse motion and clicks in window pixels, keys, frame
+times) replay the session exactly.  The file also holds the final
 engine state, which :func:`twoport.toy.window.replay` compares with the
 replay's own.
 
@@ -12,7 +13,8 @@ Format (version 1)::
     {"format": "twoport.toy recording", "version": 1,
      "scenario": {...Scenario fields; inf as "inf"; hand as [[t, x, y], ...]},
      "fps": 60, "hand_speed": 0.5, "frames": N,
-     "actions": [[frame, "motion", px, py], [frame, "key", "K"], [frame, "click", px, py], ...],
+     "actions": [[frame, "motion", px, py], [frame, "key", "K"], [frame, "click", px, py],
+                 [frame, "dt", seconds], ...],
      "final": {"t": ..., "x_device": [x, y], "v_device": [vx, vy], "energy": ...}}
 
 Floats are written with Python's shortest round-tripping repr (JSON numbers),
@@ -31,7 +33,7 @@ __all__ = ["FORMAT", "encode_scenario", "decode_scenario", "save_recording", "lo
 
 #: The ``format`` field of a recording.
 FORMAT = "twoport.toy recording"
-_ACTIONS = {"motion": 2, "click": 2, "key": 1, "quit": 0}
+_ACTIONS = {"motion": 2, "click": 2, "key": 1, "quit": 0, "dt": 1}
 
 
 def _enc(x):

@@ -17,12 +17,25 @@ one waypoint (where the hand started) and a duration of one period, for
 every ``T`` (a valid :class:`~twoport.toy.Scenario`; nothing reads it), and
 a change of ``T`` does not rescale the elapsed time (the engine counts the
 new periods from the time reached).
+
+Real time (the one rule of both front ends): :meth:`Session.due` reads the
+session's clock (``clock``, a callable returning seconds, by default
+:func:`time.perf_counter`; a test passes a fake one) and returns the
+seconds elapsed since the previous call, which the frame then simulates
+(:meth:`Session.realtime_frame`), so simulated time follows the wall clock
+whatever the frame rate.  A frame simulates at most
+:data:`REALTIME_MAX_PERIODS` periods (0.25 s at the default ``T = 1`` ms: a
+machine drawing 4 frames per second still keeps up); clock time beyond it
+is dropped, counted in :attr:`Session.dropped`, and :attr:`Session.slowed`
+(the "slowed down" mark both front ends show) stays on for
+:data:`SLOWED_SPAN` s of clock after the last frame that dropped time.
 """
 
 from __future__ import annotations
 
 import functools
 import math
+import time
 import types
 from collections import deque
 from dataclasses import replace
@@ -33,10 +46,21 @@ from .engine import Engine, record_array
 from .scene import GRIPS, PROXY_RADIUS, Scenario, bound_coupling, hand_step
 from .verdict import judge, library_verdict
 
-__all__ = ["Session", "default_coupling", "MAX_FRAME_PERIODS"]
+__all__ = [
+    "Session",
+    "default_coupling",
+    "MAX_FRAME_PERIODS",
+    "REALTIME_MAX_PERIODS",
+    "SLOWED_SPAN",
+]
 
 #: Most sample periods one frame advances (a tiny ``T`` slows the toy instead of freezing it).
 MAX_FRAME_PERIODS = 2000
+#: Most periods one real-time frame (:meth:`Session.due`) simulates; the clock's time beyond is
+#: dropped and the session marked slowed down.
+REALTIME_MAX_PERIODS = 250
+#: Seconds of clock the "slowed down" mark stays on after the last frame that dropped time.
+SLOWED_SPAN = 1.0
 _JUDGE_SPAN = 1.0  # s of the run the live verdict looks at
 
 
@@ -73,14 +97,21 @@ class Session:
         (the others are not used: the front end moves the hand).
     hand_speed : float in (0, inf)
         Largest speed (m/s) at which the hand follows its target.
+    clock : callable, optional
+        The wall clock of :meth:`due` (no arguments, seconds; default
+        :func:`time.perf_counter`).
 
     Raises
     ------
     ValueError
-        ``scenario`` not a Scenario, ``hand_speed`` out of range.
+        ``scenario`` not a Scenario, ``hand_speed`` out of range, ``clock`` not callable.
     """
 
-    def __init__(self, scenario: Scenario, hand_speed: float = 0.5):
+    def __init__(self, scenario: Scenario, hand_speed: float = 0.5, clock=None):
+        if clock is not None and not callable(clock):
+            raise ValueError(f"clock must be a callable returning seconds, got {clock!r}")
+        self.clock = time.perf_counter if clock is None else clock
+        self.resync()
         if not isinstance(scenario, Scenario):
             raise ValueError(f"scenario must be a Scenario, got {type(scenario).__name__}")
         if not (
@@ -193,6 +224,37 @@ class Session:
         self._start(start)
 
     # -- time ---------------------------------------------------------------------------------
+    def resync(self):
+        """Forget the clock's last reading (after a pause): the next :meth:`due` is 0 and starts
+        the count again; the mark and the dropped time are cleared."""
+        self._clock_last = None
+        self._slowed_at = -math.inf
+        self.slowed = False
+        self.dropped = 0.0
+
+    def due(self, now=None):
+        """The seconds of simulated time this frame owes the wall clock: the clock's time since the
+        previous call (``now``, or the session's clock when None; the first call gives 0), at most
+        what brings the frame to :data:`REALTIME_MAX_PERIODS` periods.  Time beyond the cap is
+        added to :attr:`dropped` and turns :attr:`slowed` on for :data:`SLOWED_SPAN` s of clock.
+        A clock that goes back gives 0."""
+        now = float(self.clock() if now is None else now)
+        last, self._clock_last = self._clock_last, now
+        if last is None:
+            return 0.0
+        elapsed = max(now - last, 0.0)
+        cap = (REALTIME_MAX_PERIODS - self.carry) * self.scenario.T
+        if elapsed > cap:
+            self.dropped += elapsed - cap
+            self._slowed_at = now
+            elapsed = cap
+        self.slowed = now - self._slowed_at < SLOWED_SPAN
+        return elapsed
+
+    def realtime_frame(self):
+        """One frame in real time: :meth:`advance` by :meth:`due` (same return)."""
+        return self.advance(self.due())
+
     def advance(self, dt):
         """Simulate ``dt`` s (the fraction of a period carried to the next call; at most
         :data:`MAX_FRAME_PERIODS` periods): the hand moves toward :attr:`target` at most

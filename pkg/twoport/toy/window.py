@@ -5,11 +5,16 @@ code :func:`twoport.toy.run` runs headless, in the toy's one interactive
 session :class:`twoport.toy.session.Session` (the notebook toy's too); this
 module turns the mouse and the keys into the session's input and draws
 (pixels exist only here and in :mod:`twoport.toy.panels`).  Each frame
-simulates ``1/fps`` s of the 1 kHz loop (about 17 periods) and then draws
-the scene and the panels.  A frame always simulates ``1/fps`` s, however
-long it took to draw, so a session is a deterministic function of its
-actions per frame: it can be recorded (``--record FILE``) and replayed headless (``--replay FILE``,
-:func:`twoport.toy.replay.replay`).
+simulates the wall-clock time since the previous frame (the session's real-time rule,
+:meth:`twoport.toy.session.Session.due`: about 17 periods of the 1 kHz loop
+at 60 fps, more when frames come slower, at most
+:data:`~twoport.toy.session.REALTIME_MAX_PERIODS`; beyond it the readout's
+meter line says ``SLOWED DOWN``) and then draws the scene and the panels.
+A recording (``--record FILE``) logs each frame's simulated time that
+differs from ``1/fps`` as a ``("dt", seconds)`` action, so a replay
+(``--replay FILE``, :func:`twoport.toy.replay.replay`) is identical.  With
+``realtime=False`` (tests, replays, benchmarks) a frame simulates
+``1/fps`` s, however long it took to draw.
 
 Keys (the help lines at the bottom list them)
     ``k``/``K`` ``k_c``, ``c``/``C`` ``b_c``, ``p``/``P`` ``K_p``, ``i``/``I`` ``K_i``,
@@ -98,8 +103,9 @@ class _Toy(Session):
     """State of the window: the toy's one session (:class:`~twoport.toy.session.Session`), and the
     window's own panels, maps, sound and status line."""
 
-    def __init__(self, scenario, pygame, map_wait=False, hand_speed=0.5):
-        super().__init__(scenario, hand_speed)
+    def __init__(self, scenario, pygame, map_wait=False, hand_speed=0.5, clock=None):
+        super().__init__(scenario, hand_speed, clock)
+        self.next_dt = None  # a replayed frame's simulated time (the ("dt", s) action)
         self.panels = dict.fromkeys(P.PANELS, True)
         self.hist = P.History()
         self.maps = MapWorker()
@@ -138,6 +144,8 @@ class _Toy(Session):
             px, py = action[1:]
             if px < P.SCENE[2] and py < P.SCENE[3]:  # over a panel the hand stays where it is
                 self.target = clamp_to_room(*to_metres(px, py))
+        elif kind == "dt":
+            self.next_dt = float(action[1])
         elif kind == "click":
             self.click(action[1:])
         elif kind == "key":
@@ -187,10 +195,14 @@ class _Toy(Session):
         elif ch == "s":
             self.status = self.sound.toggle()
 
-    def frame(self, fps, trace=None):
-        """Simulate one frame (1/fps s): the hand moves toward the mouse; the frame's periods go
-        to the panels (and to ``trace``, a list, if given)."""
-        out = self.advance(1.0 / fps)
+    def frame(self, fps, trace=None, dt=None):
+        """Simulate one frame (``dt`` s; default: a replayed ``("dt", s)`` action's, else 1/fps):
+        the hand moves toward the mouse; the frame's periods go to the panels (and to ``trace``, a
+        list, if given)."""
+        if dt is None:
+            dt = self.next_dt if self.next_dt is not None else 1.0 / fps
+        self.next_dt = None
+        out = self.advance(dt)
         if out is None:
             return
         t0, a = out
@@ -316,7 +328,9 @@ def readout_lines(toy, st, fps_now=None):
     meter = (
         f"energy into the controller {E * 1e3:+8.3f} mJ | |F_d| = "
         f"{math.hypot(*st['F_device']):5.2f} N{' SATURATED' if st['saturated'] else ''} | "
-        f"t = {st['t']:6.2f} s" + (f" | {fps_now:4.0f} fps" if fps_now is not None else "")
+        f"t = {st['t']:6.2f} s"
+        + (f" | {fps_now:4.0f} fps" if fps_now is not None else "")
+        + (" | SLOWED DOWN (the machine cannot keep up)" if toy.slowed else "")
     )
     return (coupling + " | " + walls, grip, lib, meter, toy.status)
 
@@ -352,6 +366,7 @@ def run_window(
     actions=(),
     record=None,
     trace=None,
+    clock=None,
 ) -> dict:
     """Open the toy's window and run its loop (needs pygame).
 
@@ -369,11 +384,13 @@ def run_window(
     screenshot : path, optional
         Save the window to this PNG file when the loop ends.
     fps : int in [1, 1000]
-        Frames per second; each frame simulates ``1/fps`` s.
+        Frames per second asked for.
     realtime : bool
-        Wait for the frame clock and compute the coupling map in the
-        background (``False``: as fast as possible, each map computed when
-        asked for; for tests, replays and benchmarks).
+        Simulated time follows ``clock`` (each frame simulates the time since
+        the previous one, :meth:`~twoport.toy.session.Session.due`), wait for
+        the frame clock and compute the coupling map in the background
+        (``False``: each frame simulates ``1/fps`` s, as fast as possible,
+        each map computed when asked for; for tests, replays and benchmarks).
     hand_speed : float > 0
         Largest speed (m/s) at which the hand follows the mouse.
     actions : iterable of (frame, kind, *args)
@@ -383,14 +400,19 @@ def run_window(
         Write the session to this JSON file at the end (:mod:`twoport.toy.recording`).
     trace : path, optional
         Write every period's engine sample to this CSV file at the end.
+    clock : callable, optional
+        The wall clock (seconds) of pacing and of simulated time when
+        ``realtime`` (default :func:`time.perf_counter`; tests pass a fake
+        one).
 
     Returns
     -------
     dict
         ``frames``, ``seconds`` (wall-clock), ``fps`` (frames per wall-clock second),
-        ``sim_time`` (s simulated), ``scenario`` (the final parameters), ``state`` (the engine's
-        last sample), ``panels`` (which are on), ``status`` (the last message: a refused
-        parameter, the sound), ``readout`` (the readout's lines at the end).
+        ``sim_time`` (s simulated), ``dropped`` (clock seconds not simulated: the frames that
+        hit the cap), ``slowed`` (the mark at the end), ``scenario`` (the final parameters),
+        ``state`` (the engine's last sample), ``panels`` (which are on), ``status`` (the last
+        message: a refused parameter, the sound), ``readout`` (the readout's lines at the end).
     """
     os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
     # twoport.toy.run runs without pygame; the window does not
@@ -422,7 +444,10 @@ def run_window(
         scheduled.setdefault(int(frame), []).append(ev)
     for a in actions:
         planned.setdefault(int(a[0]), []).append(tuple(a[1:]))
-    toy = _Toy(scenario, pygame, map_wait=not realtime, hand_speed=hand_speed)
+    if clock is not None and not callable(clock):
+        raise ValueError(f"clock must be a callable returning seconds, got {clock!r}")
+    clock = time.perf_counter if clock is None else clock
+    toy = _Toy(scenario, pygame, map_wait=not realtime, hand_speed=hand_speed, clock=clock)
     log, periods = [], ([] if trace is not None else None)
     try:
         try:
@@ -441,8 +466,10 @@ def run_window(
         # Pacing by deadlines, not pygame's Clock.tick: tick waits 1/fps after the previous tick,
         # so every late wake-up of a busy machine's scheduler is lost for good and the rate
         # drifts below fps; a deadline schedule makes up a late frame with a shorter wait.
-        deadline, stamps = time.perf_counter(), []
-        frames, t_start = 0, time.perf_counter()
+        deadline, stamps = clock(), []
+        frames, t_start = 0, clock()
+        if realtime:
+            toy.due(t_start)  # the real-time count starts here
         fps_now = float(fps) if realtime else None
         while toy.running and (max_frames is None or frames < max_frames):
             for ev in scheduled.get(frames, ()):
@@ -452,23 +479,28 @@ def run_window(
             for a in todo:
                 log.append((frames,) + a)
                 toy.act(a)
-            toy.frame(fps, periods)
+            dt = None
+            if realtime:
+                dt = toy.due()
+                if dt != 1.0 / fps:  # logged so that a replay simulates the same time
+                    log.append((frames, "dt", dt))
+            toy.frame(fps, periods, dt)
             _draw(screen, font, toy, pygame, fps_now, background)
             pygame.display.flip()
             frames += 1
             if realtime:
                 deadline += 1.0 / fps
-                now = time.perf_counter()
+                now = clock()
                 if deadline > now:
                     time.sleep(deadline - now)
                 elif now - deadline > 0.1:  # far behind (a pause, a slow frame): do not race
                     deadline = now
-                stamps = (stamps + [time.perf_counter()])[-31:]
+                stamps = (stamps + [clock()])[-31:]
                 if len(stamps) > 1:
                     fps_now = (len(stamps) - 1) / (stamps[-1] - stamps[0])
             else:
                 fps_now = None  # not paced: the drawing is the same whatever the machine
-        seconds = time.perf_counter() - t_start
+        seconds = clock() - t_start
         if screenshot is not None:
             pygame.image.save(screen, os.fspath(screenshot))
         st = toy.engine.state()
@@ -482,6 +514,8 @@ def run_window(
             "seconds": seconds,
             "fps": frames / seconds if seconds > 0 else math.inf,
             "sim_time": toy.engine.t,
+            "dropped": toy.dropped,
+            "slowed": toy.slowed,
             "scenario": toy.scenario,
             "state": st,
             "panels": dict(toy.panels),
