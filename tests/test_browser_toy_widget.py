@@ -5,7 +5,7 @@ stand-in for anywidget's model whose ``send`` calls a
 :class:`twoport.toy.ToySession` in this process (Playwright's exposed
 function) and hands the reply back as a ``msg:custom`` event, as the comm
 would.  So the whole loop runs for real: the mouse moves over the canvas,
-the module sends frame messages, the kernel's engine advances, the canvas
+the module sends the pointer's path, the kernel's engine advances, the canvas
 draws what came back.  Checked: it draws (the scene's pixels change where the
 device went), the hand follows the mouse to where the session says, a
 control typed in a field reaches the session and a bad one comes back as its
@@ -127,13 +127,27 @@ def test_the_mouse_is_the_hand_and_the_canvas_draws_what_the_engine_computed(pag
         p.mouse.move(box["x"] + 250 + 2 * k, box["y"] + 200)
         p.wait_for_timeout(20)
     p.wait_for_timeout(600)  # the hand reaches the pointer (0.5 m/s), the frames go on
-    frames = [m for m in received if m["type"] == "frame"]
-    assert len(frames) > 30
-    assert all(0 <= m["dt"] <= 0.1 for m in frames)
-    assert frames[-1]["pointer"] == [368, 200]
+    paths = [m for m in received if m["type"] == "path"]
+    assert len(paths) > 30
+    samples = [q for m in paths for q in m["path"]]
+    assert all(q[0] <= m["until"] for m in paths for q in m["path"])
+    assert samples[-1][1:] == [368, 200]
     # the session's hand went where the pointer is: (368 - 300)/2500 m
     assert session.hand == pytest.approx((68 / 2500, 0.0), abs=1e-12)
+    # simulated time is the front end's clock since its first path message (to one period and
+    # what the cap dropped)
+    T = session.scenario.T
+    clock = paths[-1]["until"] - paths[0]["until"]
+    assert abs(session.engine.t + session.dropped - clock) < 2 * T
     assert session.engine.t > 1.0
+    # the module plays the periods out behind the clock by its stated latency: the period shown
+    # is at most the latency old (and at most one frame more) and not from the future
+    fps, latency, shown, now = p.evaluate(
+        "() => { const d = document.querySelector('.twoport-toy').dataset;"
+        " return [+d.fps, +d.latency, +d.shown, performance.now() / 1000]; }"
+    )
+    assert fps > 0 and 0 < latency < 5.0
+    assert now - latency - 0.1 <= shown <= now - latency + T
     after = p.locator("canvas").screenshot()
     assert after != scene
     SHOTS.mkdir(parents=True, exist_ok=True)

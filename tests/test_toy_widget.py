@@ -354,10 +354,113 @@ def test_the_front_end_is_an_es_module_with_render_that_fetches_nothing():
     assert not re.search(r"https?://", src)
     # every message type it sends is one the session answers
     sent = set(re.findall(r'type: "(\w+)"', src))
-    assert sent == {"frame", "set", "coupling", "reset", "hello"}
+    assert sent == {"path", "resync", "set", "coupling", "reset", "hello"}
     for kind in sent:
         assert f"'{kind}'" in toy.ToySession().handle({"type": "?"})["error"]
     pytest.importorskip("anywidget")
     w = toy.notebook_toy()
     assert w._esm == src
     w.close()
+
+
+# ------------------------------------------------------------------ real time: path messages
+def _path_session():
+    s = toy.ToySession()
+    first = s.handle({"type": "path", "path": [], "until": 100.0})  # starts the count
+    assert first["batch"] is None and first["t"] == 0.0 and first["reply_to"] == "path"
+    return s
+
+
+def test_path_messages_simulate_the_front_ends_clock_and_batch_every_period():
+    """Issue 28: path messages every 20 ms of the front end's clock, each with one pointer sample
+    at the span's start, equal (float for float, every period of the batch) an Engine driven
+    independently along the documented hand path; the batches tile the clock (t0 + n T is the next
+    t0) and N s of clock are N s simulated to one period."""
+    s = _path_session()
+    eng = toy.Engine(s.base)
+    x, y = s.base.hand[0][1:]
+    f = np.linspace(0.0, 1.0, 21)
+    ends = []
+    for k, (px, py) in enumerate(PUSH, start=1):
+        t_prev, until = 100.0 + 0.02 * (k - 1), 100.0 + 0.02 * k
+        reply = s.handle({"type": "path", "path": [[t_prev, px, py]], "until": until})
+        json.dumps(reply, allow_nan=False)  # plain JSON
+        tx, ty = _metres(px, py)
+        rec = []
+        assert eng.advance((x + f * (tx - x)).tolist(), (y + f * (ty - y)).tolist(), rec) == 20
+        x, y = x + (tx - x), y + (ty - y)  # where the session's hand ends (to the last bit)
+        a = toy.record_array(rec)
+        b = reply["batch"]
+        assert b["n"] == 20 and b["T"] == T and not reply["slowed"]
+        for name in ("x_device", "x_proxy", "x_hand", "F_device"):
+            assert b[name] == a[name].ravel().tolist(), name
+        assert b["saturated"] == a["saturated"].astype(int).tolist()
+        assert b["t0"] == pytest.approx(t_prev, abs=1e-9)
+        ends.append((b["t0"], b["t0"] + b["n"] * b["T"]))
+        _same_state(reply, eng)
+    for (_, end), (start, _) in zip(ends, ends[1:]):
+        assert start == pytest.approx(end, abs=1e-9)
+    assert abs(s.engine.t - 0.02 * len(PUSH)) < T
+
+
+def test_a_pointer_sample_moves_the_target_at_its_own_time():
+    """The hand holds still until the sample's time (to one period) and then moves at most
+    hand_speed: the pointer's time is kept inside a batch, not rounded to the message."""
+    s = _path_session()
+    start = s.hand
+    reply = s.handle({"type": "path", "path": [[100.0123, 320, 200]], "until": 100.05})
+    b = reply["batch"]
+    hand = np.array(b["x_hand"]).reshape(-1, 2)
+    t = b["t0"] + T * np.arange(b["n"])
+    moved = np.flatnonzero(np.hypot(*(hand - start).T) > 1e-12)
+    assert b["n"] == 50 and abs(t[moved[0]] - 100.0123) <= T + 1e-9
+    assert np.all(np.hypot(*np.diff(hand, axis=0).T) <= 0.5 * T * (1 + 1e-9))
+
+
+def test_a_path_span_beyond_the_cap_is_capped_and_marked_slowed_down():
+    from twoport.toy.session import REALTIME_MAX_PERIODS
+
+    s = _path_session()
+    s.handle({"type": "path", "path": [], "until": 100.02})
+    reply = s.handle({"type": "path", "path": [[100.5, 320, 200]], "until": 101.02})  # 1 s
+    assert reply["batch"]["n"] == REALTIME_MAX_PERIODS and reply["slowed"]
+    assert reply["dropped"] == pytest.approx(1.0 - REALTIME_MAX_PERIODS * T, abs=T)
+    assert reply["batch"]["t0"] == pytest.approx(101.02 - REALTIME_MAX_PERIODS * T, abs=1e-9)
+    assert s.target == pytest.approx(_metres(320, 200))  # the dropped time's sample still aims
+    for k in range(1, 32):  # 1 s of regular messages: the mark goes
+        reply = s.handle({"type": "path", "path": [], "until": 101.02 + k / 30})
+    assert not reply["slowed"]
+    # a resync (after a pause) starts the count again: 10 s later nothing is dropped
+    assert s.handle({"type": "resync"})["error"] is None
+    t = s.engine.t
+    assert s.handle({"type": "path", "path": [], "until": 112.0})["batch"] is None
+    assert s.engine.t == t
+    reply = s.handle({"type": "path", "path": [], "until": 112.03})
+    assert reply["batch"]["n"] == 30 and reply["dropped"] == 0.0 and not reply["slowed"]
+
+
+@pytest.mark.parametrize(
+    "msg, error",
+    [
+        ({"type": "path", "path": [], "until": "soon"}, r"^until must be a number, got 'soon'$"),
+        ({"type": "path", "path": [], "until": "inf"}, r"^until must be a finite number"),
+        ({"type": "path", "path": "here", "until": 100.1}, r"^path must be a list of at most"),
+        ({"type": "path", "path": [[100.01, 1]], "until": 100.1}, r"^path must hold \[t, px, py\]"),
+        ({"type": "path", "path": [[100.0, "nan", 1]], "until": 100.1}, r"^path must hold "),
+        (
+            {"type": "path", "path": [[100.05, 1, 1], [100.01, 1, 1]], "until": 100.1},
+            r"^path's times must increase",
+        ),
+        ({"type": "path", "path": [[100.2, 1, 1]], "until": 100.1}, r"^path's times must be <= "),
+        ({"type": "path", "path": [], "until": 99.0}, r"^until must not go back"),
+        ({"type": "path", "path": [[100.01, 1, 1]] * 1001, "until": 100.1}, r"^path must be a "),
+    ],
+)
+def test_a_refused_path_message_names_what_and_changes_nothing(msg, error):
+    s = _path_session()
+    s.handle({"type": "path", "path": [[100.0, 260, 200]], "until": 100.02})
+    scenario, state, target, carry = s.scenario, s.engine.state(), s.target, s.carry
+    reply = s.handle(msg)
+    assert re.search(error, reply["error"]), reply["error"]
+    assert s.scenario is scenario and s.engine.state() == state and s.target == target
+    assert s.carry == carry and s._clock_last == 100.02

@@ -18,9 +18,44 @@ listens.
   to scale, the readouts and a strip chart, and sends the pointer and the
   controls.
 
+Real time: the front end draws at the display's rate from batches
+    The front end does not wait for a reply per frame (a round trip to the
+    kernel takes about 150 ms in JupyterLab).  Every ``1/30`` s, with at
+    most 4 messages in flight, it sends a ``path`` message: the pointer's
+    timestamped samples since the previous one and ``until``, the time of
+    the send, on the front end's clock (``performance.now()``).  The kernel
+    simulates the clock's time since the previous ``path`` message (the
+    session's one real-time rule, :meth:`twoport.toy.session.Session.due`:
+    at most :data:`~twoport.toy.session.REALTIME_MAX_PERIODS` periods, the
+    time beyond dropped and the reply's ``slowed`` on), the hand's target
+    taking each sample at its own time, and replies with every period of
+    that span (``batch``: the front-end time of its first period ``t0``,
+    ``T``, and per period the device, proxy and hand positions and the
+    force).  The front end plays the periods out at the display's rate,
+    each shown at its own time plus a latency ``L``: the device drawn at
+    wall time ``t`` is the simulated device of pointer time ``t - L``.
+    ``L`` is measured and shown in the readout: over the last 2 s, the
+    largest age of the newest period when a batch arrives (the time since
+    the previous batch's last period), plus one frame (17 ms), so that the
+    drawing never runs out of periods.  That is one round trip plus the
+    send interval (33 ms) plus a frame: about 200 ms with JupyterLab's
+    150 ms round trips, 60-80 ms on a kernel that answers at once.
+
 Messages from the browser (``model.send``), one reply each (``send``)
+    ``{"type": "path", "path": [[t, px, py], ...], "until": t}``
+        a span of real time (above): ``t`` in seconds on the front end's
+        clock, increasing, the samples' ``t <= until``; ``px, py`` scene
+        pixels as for ``frame`` (a sample off the scene leaves the target).
+        The first ``path`` message, and the first after ``resync``, starts
+        the count and simulates nothing.  The reply's ``batch`` (None when no
+        period ran) holds ``t0``, ``T``, ``n`` and the flat lists
+        ``x_device``, ``x_proxy``, ``x_hand``, ``F_device``
+        (``[x_0, y_0, x_1, y_1, ...]``, one pair per period) and
+        ``saturated`` (0/1 per period).
+    ``{"type": "resync"}``
+        forget the front end's clock (after a pause).
     ``{"type": "frame", "pointer": [px, py] or None, "dt": s}``
-        one animation frame: ``pointer`` is the mouse in scene pixels
+        one frame of ``dt`` s (tests, scripted sessions): ``pointer`` is the mouse in scene pixels
         (:func:`to_metres`, ``None``: off the scene, the hand keeps its
         target), ``dt`` the frame's wall-clock time in ``[0, 0.25]`` s.  The
         hand moves toward the pointer at most ``hand_speed`` m/s, linearly
@@ -39,9 +74,10 @@ Messages from the browser (``model.send``), one reply each (``send``)
     ``{"type": "reset"}``, ``{"type": "hello"}``
         a new engine at the hand's position; the state without advancing.
 
-A refused message changes nothing and the reply's ``error`` names the
-parameter and says why (never a traceback).  Every reply is plain JSON
-(infinities as the strings ``"inf"``/``"-inf"``, a NaN as ``"nan"``).
+Every reply says which message type it answers (``reply_to``).  A refused
+message changes nothing and the reply's ``error`` names the parameter and
+says why (never a traceback).  Every reply is plain JSON (infinities as
+the strings ``"inf"``/``"-inf"``, a NaN as ``"nan"``).
 
 The verdict readout is twofold, as in the window: what the library says
 of the coupling for this grip and these walls
@@ -81,6 +117,7 @@ _INSET_SCALE = 100000.0  # px/m of the contact inset (2 mm across its 200 px)
 _ARROW_PX_PER_N = 6.0  # the force arrow
 _STRIP_FRAMES = 240  # frames the strip chart keeps (4 s at 60 fps)
 _MAX_DT = 0.25  # s: the longest frame a message may ask for
+_MAX_PATH = 1000  # pointer samples a path message may carry
 _TRAIL_POINTS = 64  # device positions per frame sent for the trail (every k-th period)
 _SET_NAMES = CONTROLS + ("grip", "display", "environment")
 
@@ -174,23 +211,29 @@ class ToySession(Session):
     def _start(self, s):
         super()._start(s)
         self._frame = None  # the last frame's strip envelopes and trail
+        self._batch = None  # the last path message's periods
 
     # -- messages -----------------------------------------------------------------------------
     def handle(self, content) -> dict:
         """Answer one message from the front end: the reply, a plain dict (never an exception for a
         bad message: its ``error`` says what was refused)."""
-        error = None
+        error, kind = None, None
         try:
             if not isinstance(content, dict):
                 raise ValueError(f"a message must be a JSON object, got {type(content).__name__}")
             kind = content.get("type")
             if not isinstance(kind, str):
                 raise ValueError(
-                    f"message type must be one of 'frame', 'set', 'coupling', 'reset', 'hello', "
+                    f"message type must be one of 'frame', 'path', 'resync', 'set', 'coupling', "
+                    "'reset', 'hello', "
                     f"got {_short(kind)}"
                 )
             if kind == "frame":
                 self.frame(content.get("pointer"), content.get("dt", 1 / 60))
+            elif kind == "path":
+                self.path(content.get("path", []), content.get("until"))
+            elif kind == "resync":
+                self.resync()
             elif kind == "set":
                 self.set_control(content.get("name"), content.get("value"))
             elif kind == "coupling":
@@ -202,12 +245,19 @@ class ToySession(Session):
                 self.reset()
             elif kind != "hello":
                 raise ValueError(
-                    f"message type must be one of 'frame', 'set', 'coupling', 'reset', 'hello', "
+                    f"message type must be one of 'frame', 'path', 'resync', 'set', 'coupling', "
+                    "'reset', 'hello', "
                     f"got {_short(kind)}"
                 )
         except ValueError as exc:
             error = str(exc)
-        return self.reply(error)
+        out = self.reply(error)
+        out["reply_to"] = kind if isinstance(kind, str) and len(kind) <= 20 else None
+        return out
+
+    def _aim(self, px, py):
+        if 0 <= px <= _SCENE[0] and 0 <= py <= _SCENE[1]:
+            self.target = clamp_to_room(*to_metres(px, py))
 
     def frame(self, pointer, dt):
         """Move the hand toward ``pointer`` (scene px, or None) and simulate ``dt`` s."""
@@ -221,13 +271,68 @@ class ToySession(Session):
                 px, py = (_number("pointer", c, finite=True) for c in pointer)
             except ValueError:
                 raise ValueError(f"pointer must be finite pixels, got {_short(pointer)}") from None
-            if 0 <= px <= _SCENE[0] and 0 <= py <= _SCENE[1]:
-                self.target = clamp_to_room(*to_metres(px, py))
-        self._frame = None
+            self._aim(px, py)
+        self._frame = self._batch = None
         out = self.advance(dt)
-        if out is None:
+        if out is not None:
+            self._summarise(out[1])
+
+    def path(self, path, until):
+        """Simulate the front end's clock time up to ``until`` (s) since the previous call (the
+        session's real-time rule, :meth:`~twoport.toy.session.Session.due`), the hand's target
+        taking each pointer sample ``[t, px, py]`` of ``path`` at its time; the periods go to the
+        reply's ``batch`` (module docstring)."""
+        until = _number("until", until, finite=True)
+        if not isinstance(path, (list, tuple)) or len(path) > _MAX_PATH:
+            raise ValueError(
+                f"path must be a list of at most {_MAX_PATH} [t, px, py] samples, got "
+                f"{_short(path)}"
+            )
+        samples = []
+        for item in path:
+            try:
+                if not isinstance(item, (list, tuple)) or len(item) != 3:
+                    raise ValueError
+                t, px, py = (_number("path", c, finite=True) for c in item)
+            except ValueError:
+                raise ValueError(
+                    f"path must hold [t, px, py] samples of finite numbers, got {_short(item)}"
+                ) from None
+            if samples and t < samples[-1][0]:
+                raise ValueError(f"path's times must increase, got {t!r} after {samples[-1][0]!r}")
+            if t > until:
+                raise ValueError(f"path's times must be <= until = {until!r}, got {t!r}")
+            samples.append((t, px, py))
+        if self._clock_last is not None and until < self._clock_last:
+            raise ValueError(f"until must not go back: {until!r} < {self._clock_last!r}")
+        self._frame = self._batch = None
+        span = self.due(until)
+        cursor, parts = until - span, []  # the span simulated ends at until
+        for t, px, py in samples:
+            if t > cursor:
+                out = self.advance(t - cursor)
+                if out is not None:
+                    parts.append(out[1])
+                cursor = t
+            self._aim(px, py)
+        out = self.advance(until - cursor) if until > cursor else None
+        if out is not None:
+            parts.append(out[1])
+        if not parts:
             return
-        _, a = out
+        a = np.concatenate(parts)
+        self._summarise(a)
+        T = self.scenario.T
+        self._batch = {
+            "t0": until - self.carry * T - len(a) * T,
+            "T": T,
+            "n": len(a),
+            **{k: a[k].ravel().tolist() for k in ("x_device", "x_proxy", "x_hand", "F_device")},
+            "saturated": a["saturated"].astype(int).tolist(),
+        }
+
+    def _summarise(self, a):
+        """The strip's envelopes and the trail of the periods ``a`` (engine records)."""
         pen = np.array([self.penetration(xd, yd) for xd, yd in a["x_device"]])
         F = np.hypot(*a["F_device"].T)
         step = max(1, -(-len(a) // _TRAIL_POINTS))
@@ -309,6 +414,9 @@ class ToySession(Session):
                 else None
             ),
             "frame": self._frame,
+            "batch": self._batch,
+            "slowed": self.slowed,
+            "dropped": self.dropped,
             "verdict": verdict,
             "verdict_reason": reason,
             "library": library,

@@ -61,8 +61,17 @@ function render({ model, el }) {
   el.append(root);
   const ctx = canvas.getContext("2d");
 
-  let state = null, pointer = null, lastError = null;
-  let running = true, alive = true, waiting = false, sentAt = 0, last = performance.now();
+  let state = null, lastError = null;
+  let running = true, alive = true;
+  // real time (twoport.toy.widget's docstring): the pointer's path goes to the kernel every SEND s
+  // (at most MAX_IN_FLIGHT messages unanswered); the periods that come back are played out at the
+  // display's rate, each at its own time plus the latency L (measured: over the last LATE_SPAN s,
+  // the largest age of the newest period at a batch's arrival, plus one frame)
+  const SEND = 1 / 30, MAX_IN_FLIGHT = 4, LATE_SPAN = 2;
+  let path = [], inFlight = 0, lastSend = -Infinity, lastReply = 0, latency = 0.1, prevEnd = null;
+  const lates = [];                           // [arrival time, its age of the newest period] (s)
+  const queue = [];                           // periods: {t, te, xd, xp, xh, F, sat}
+  let shown = null, trail = [], fps = 0, frames = [];
   const strip = [];                           // per frame: [penetration, force, energy], each [lo, hi]
 
   // -- the controls: each change is one message; the kernel validates, the reply shows the values
@@ -98,7 +107,10 @@ function render({ model, el }) {
   button("bound's coupling", { type: "coupling", which: "bound" });
   button("default coupling", { type: "coupling", which: "default" });
   button("reset", () => { strip.length = 0; send({ type: "reset" }); });
-  button("pause", (b) => { running = !running; b.textContent = running ? "pause" : "run"; });
+  button("pause", (b) => {
+    running = !running; b.textContent = running ? "pause" : "run";
+    if (running) resync();
+  });
 
   function syncControls(p) {
     for (const [name, node] of Object.entries(inputs)) {
@@ -109,41 +121,85 @@ function render({ model, el }) {
     inputs.m_c.disabled = p.display !== "admittance";
   }
 
-  // -- the pointer, in canvas pixels (the canvas may be shown smaller than its size)
+  // -- the pointer, in canvas pixels (the canvas may be shown smaller than its size), timestamped
   canvas.addEventListener("pointermove", (e) => {
     const r = canvas.getBoundingClientRect();
-    pointer = [(e.clientX - r.left) * W / r.width, (e.clientY - r.top) * H / r.height];
+    const px = (e.clientX - r.left) * W / r.width, py = (e.clientY - r.top) * H / r.height;
+    if (path.length < 1000) path.push([performance.now() / 1000, px, py]);
   });
-  canvas.addEventListener("pointerleave", () => { pointer = null; });
 
-  // -- one frame message at a time: the next is sent when the reply has come (or after 1 s)
+  const resync = () => {                      // after a pause: the kernel forgets the clock
+    path = []; queue.length = 0; shown = null; trail = []; prevEnd = null; lates.length = 0;
+    model.send({ type: "resync" });
+  };
+
   let raf = requestAnimationFrame(function tick(now) {
     if (!alive) return;
     raf = requestAnimationFrame(tick);
-    if (!running) { last = now; return; }
-    if (waiting && now - sentAt < 1000) return;
-    // rAF's time stamp is the frame's start, which may precede the performance.now() of the first
-    // `last`: never a negative frame
-    const dt = Math.max(0, Math.min((now - last) / 1000, 0.1));
-    last = now; sentAt = now; waiting = true;
-    model.send({ type: "frame", pointer, dt });
+    if (!running) return;
+    if (inFlight > 0 && now - lastReply > 2000) inFlight = 0;  // a reply lost: go on
+    if (now - lastSend >= SEND * 1000 && inFlight < MAX_IN_FLIGHT) {
+      const until = performance.now() / 1000; // the samples are stamped on this clock
+      model.send({ type: "path", path, until });
+      path = []; inFlight++; lastSend = now;
+    }
+    frames = (frames.length > 30 ? frames.slice(1) : frames).concat([now]);
+    if (frames.length > 1) fps = 1000 * (frames.length - 1) / (frames[frames.length - 1] - frames[0]);
+    // the period of pointer time now - L, and the ones since the last frame (the trail)
+    const td = performance.now() / 1000 - latency;
+    trail = shown ? [shown.xd] : [];
+    while (queue.length && queue[0].t <= td) { shown = queue.shift(); trail.push(shown.xd); }
+    if (state) draw();
+    root.dataset.fps = fps.toFixed(1);          // for the page's tests and benchmarks
+    root.dataset.latency = latency.toFixed(4);
+    root.dataset.shown = shown ? String(shown.t) : "";
   });
 
   function onMessage(msg) {
     if (!msg || msg.type !== "state") return;
-    waiting = false;
+    lastReply = performance.now();
+    if (msg.reply_to === "path") inFlight = Math.max(0, inFlight - 1);
     state = msg;
     if (msg.error) lastError = msg.error;
+    const b = msg.batch;
+    if (b) {
+      const end = b.t0 + b.n * b.T, nowS = lastReply / 1000;
+      // the drawing must not run out before this batch came: L >= now - the previous batch's end
+      if (prevEnd !== null) lates.push([nowS, nowS - prevEnd]);
+      prevEnd = end;
+      for (let k = 0; k < b.n; k++) {
+        const t = b.t0 + k * b.T;
+        queue.push({
+          t, te: msg.t - (end - t),
+          xd: [b.x_device[2 * k], b.x_device[2 * k + 1]], xp: [b.x_proxy[2 * k], b.x_proxy[2 * k + 1]],
+          xh: [b.x_hand[2 * k], b.x_hand[2 * k + 1]], F: [b.F_device[2 * k], b.F_device[2 * k + 1]],
+          sat: b.saturated[k],
+        });
+      }
+      if (queue.length > 5000) queue.splice(0, queue.length - 5000);
+      while (lates.length && lates[0][0] < nowS - LATE_SPAN) lates.shift();
+      const want = lates.length ? Math.max(...lates.map((e) => e[1])) + 1 / 60 : latency;
+      // up at once (no gap in the drawing), down slowly (no jump back in time)
+      latency = want > latency ? want : latency + 0.02 * (want - latency);
+    }
     if (msg.frame) {
       strip.push([msg.frame.penetration, msg.frame.force, msg.frame.energy]);
       if (strip.length > v.strip_frames) strip.shift();
     }
-    draw();
+    if (!b) draw();                           // a control's reply: shown at once
     syncControls(msg.params);
   }
   model.on("msg:custom", onMessage);
   model.send({ type: "hello" });
   draw();
+
+  // what is drawn: the last reply, with the device, proxy, hand and force of the period shown
+  function shownState() {
+    if (!state || !shown) return state;
+    return { ...state, x_device: shown.xd, x_proxy: shown.xp, x_hand: shown.xh, F_device: shown.F,
+      saturated: shown.sat, t: shown.te, force: Math.hypot(...shown.F),
+      frame: trail.length > 1 ? { ...(state.frame || {}), trail } : null };
+  }
 
   function drawScene(s) {
     ctx.fillStyle = C.wall;
@@ -207,7 +263,9 @@ function render({ model, el }) {
   function drawReadout(s) {
     const lib = s.library, p = s.params, bound = p.display === "impedance" ? "(12)" : "(21)";
     const lines = [
-      [`t = ${s.t.toFixed(2)} s`, C.ink],
+      [`t = ${s.t.toFixed(2)} s | ${fps.toFixed(0)} fps`, C.ink],
+      [`latency ${(latency * 1e3).toFixed(0)} ms${s.slowed ? " | SLOWED DOWN" : ""}`,
+        s.slowed ? C.coupling : C.ink],
       [`penetration ${fmt(s.penetration * 1e3, 3)} mm`, C.ink],
       [`|F_d| = ${s.force.toFixed(2)} N${s.saturated ? " SATURATED" : ""}`, C.ink],
       [`energy into the controller`, C.ink],
@@ -251,6 +309,7 @@ function render({ model, el }) {
 
   function draw() {
     ctx.fillStyle = C.bg; ctx.fillRect(0, 0, W, H);
+    const state = shownState();
     drawScene(state);
     if (!state) {
       ctx.fillStyle = C.ink; ctx.font = "14px sans-serif";
