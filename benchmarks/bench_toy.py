@@ -1,26 +1,37 @@
-"""Speed of the 2-D pymunk toy (twoport.toy.run, twoport.toy.window): issue 17's two goals.
+"""Speed of the 2-D toy (twoport.toy.run, the window, the notebook toy's kernel side): issue 17's
+goals and issue 28's real time.
 
-1. Headless, ``twoport.toy.run`` of 10 simulated seconds at T = 1 ms with
-   the default 8 substeps (a scripted push into the block, then holding it;
-   and free space): the real-time factor, simulated seconds per wall-clock
-   second, min and median of ``--runs`` runs.  Goal: the median at least 50x.
+1. Headless, ``twoport.toy.run`` of 10 simulated seconds at T = 1 ms (the
+   engine integrates the device and the grip exactly over each period: the
+   Scenario's substeps no longer change the dynamics; a scripted push into
+   the block, then holding it; and free space): the real-time factor,
+   simulated seconds per wall-clock second, min and median of ``--runs``
+   runs.  Goal: the median at least 50x.
 2. The window (SDL_VIDEODRIVER=dummy, SDL_AUDIODRIVER=dummy) with every
    panel on (strip chart, force-penetration plot, contact inset, coupling
-   map, force arrow, buzz band), pushed into the block; each frame
-   simulates 1/60 s of the 1 kHz loop and draws everything:
-   * paced at 60 fps: frames per wall-clock second over ``--frames``
-     frames; goal 60 fps (met when the median is within 1 % of 60: the
-     deadline schedule ends each run on the last frame's deadline);
-   * unpaced (not waiting for the clock): the wall-clock cost of a frame
-     (ms) and its ratio to the 60 fps budget of 16.7 ms; goal: below the
-     budget.
+   map, force arrow, buzz band), pushed into the block, drawing everything:
+   * paced at 60 fps in real time (each frame simulates the wall-clock time
+     since the previous one, ``Session.due``): frames per wall-clock second
+     over ``--frames`` frames, goal 60 fps (met when the median is within
+     1 % of 60: the deadline schedule ends each run on the last frame's
+     deadline); and simulated time / wall time, goal within 5 % of 1;
+   * unpaced (each frame simulates 1/60 s, not waiting for the clock): the
+     wall-clock cost of a frame (ms) and its ratio to the 60 fps budget of
+     16.7 ms; goal: below the budget.
+3. The notebook toy's kernel side (``ToySession``) at the front end's rate:
+   a ``path`` message every 1/30 s of wall clock (pointer samples at 60 Hz,
+   pushing into the block), each reply encoded as the comm does (JSON), for
+   ``--seconds`` s: simulated time / wall time (goal within 5 % of 1) and
+   the kernel's cost of a message (ms; goal below the 33 ms between
+   messages).  The front end's frame rate and the comm's round trip are
+   the browser's (tests/test_browser_toy_widget.py), not measured here.
 
 Every row is min and median of ``--runs`` runs (at least 7), printed as a
 table with the goal and whether it is met, with the load average before
 and after (the machine is shared: a load above the number of cores makes
 every wall-clock time longer than on an idle machine).
 
-Run: .venv/bin/python benchmarks/bench_toy.py [--runs N] [--frames N]
+Run: .venv/bin/python benchmarks/bench_toy.py [--runs N] [--frames N] [--seconds S]
 """
 
 import argparse
@@ -127,16 +138,50 @@ def window(runs, frames):
     for name, s in settings.items():
         coupling_map(s)  # the map the window shows, cached
         tw.run_window(s, max_frames=10, events=[(0, push)], realtime=False)  # warm-up
-        paced, cost = [], []
+        paced, cost, ratio = [], [], []
         for _ in range(runs):
             for realtime in (False, True):
                 r = tw.run_window(s, max_frames=frames, events=[(0, push)], realtime=realtime)
                 assert all(r["panels"].values()), r["panels"]
-                (paced if realtime else cost).append(
-                    r["fps"] if realtime else r["seconds"] / frames
-                )
-        out.append((name, paced, cost))
+                if realtime:
+                    paced.append(r["fps"])
+                    ratio.append(r["sim_time"] / r["seconds"])
+                else:
+                    cost.append(r["seconds"] / frames)
+        out.append((name, paced, cost, ratio))
     return out
+
+
+def notebook(runs, seconds):
+    """The notebook toy's kernel side: per run, simulated / wall time and the cost of a message."""
+    import json
+
+    send, sample = 1 / 30, 1 / 60
+    out_ratio, out_cost = [], []
+    for _ in range(runs):
+        s = ts.ToySession()
+        clock = time.perf_counter
+        t_first = clock()
+        s.handle({"type": "path", "path": [], "until": t_first})
+        deadline, next_sample, costs = t_first, t_first, []
+        until = t_first
+        while until - t_first < seconds:
+            deadline += send
+            pause = deadline - clock()
+            if pause > 0:
+                time.sleep(pause)
+            until = clock()
+            path = []
+            while next_sample <= until:  # the pointer: 250 -> 368 px over the first 2 s
+                px = 250 + min(1.0, (next_sample - t_first) / 2.0) * 118
+                path.append([next_sample, px, 200.0])
+                next_sample += sample
+            t0 = clock()
+            json.dumps(s.handle({"type": "path", "path": path, "until": until}), allow_nan=False)
+            costs.append(clock() - t0)
+        out_ratio.append(s.engine.t / (until - t_first))
+        out_cost.append(statistics.median(costs))
+    return out_ratio, out_cost
 
 
 def _row(what, lo_med, ratio, goal, met):
@@ -147,13 +192,14 @@ def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("--runs", type=int, default=7, help="runs per row (at least 7)")
     p.add_argument("--frames", type=int, default=180, help="frames per window run")
+    p.add_argument("--seconds", type=float, default=3.0, help="seconds per notebook-toy run")
     a = p.parse_args(argv)
     if a.runs < 7:
         p.error("--runs must be at least 7")
     print(f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; {_machine()}")
     print(
-        f"python {sys.version.split()[0]}; T = 1 ms, {ts.Scenario().substeps} pymunk substeps "
-        f"per period; {a.runs} runs per row; before: {_load()}"
+        f"python {sys.version.split()[0]}; T = 1 ms, the device integrated exactly over each "
+        f"period; {a.runs} runs per row; before: {_load()}"
     )
     print()
     print("| what | min / median | ratio (min / median) | goal | met |")
@@ -169,7 +215,7 @@ def main(argv=None):
                 SIMULATED / med >= HEADLESS_GOAL,
             )
         )
-    for name, paced, cost in window(a.runs, a.frames):
+    for name, paced, cost, ratio in window(a.runs, a.frames):
         lo, med = min(paced), statistics.median(paced)
         print(
             _row(
@@ -178,6 +224,16 @@ def main(argv=None):
                 f"{lo / FPS:.3f} / {med / FPS:.3f} x {FPS} fps",
                 f"{FPS} fps (median within 1 %)",
                 med >= 0.99 * FPS,
+            )
+        )
+        lo, med = min(ratio), statistics.median(ratio)
+        print(
+            _row(
+                f"window paced at {FPS} fps in real time: simulated / wall time, {name}",
+                f"{lo:.3f} / {med:.3f}",
+                f"{lo:.3f} / {med:.3f} x real time",
+                "within 5 % of 1 (median)",
+                abs(med - 1) <= 0.05,
             )
         )
         lo, med = min(cost) * 1e3, statistics.median(cost) * 1e3
@@ -191,6 +247,28 @@ def main(argv=None):
                 med < BUDGET_MS,
             )
         )
+    ratio, cost = notebook(a.runs, a.seconds)
+    lo, med = min(ratio), statistics.median(ratio)
+    print(
+        _row(
+            f"notebook toy's kernel, a path message every 1/30 s, {a.seconds:g} s: "
+            "simulated / wall time",
+            f"{lo:.3f} / {med:.3f}",
+            f"{lo:.3f} / {med:.3f} x real time",
+            "within 5 % of 1 (median)",
+            abs(med - 1) <= 0.05,
+        )
+    )
+    lo, med = min(cost) * 1e3, statistics.median(cost) * 1e3
+    print(
+        _row(
+            "notebook toy's kernel: cost of a path message (33 periods, JSON reply)",
+            f"{lo:.2f} / {med:.2f} ms",
+            f"{lo / (1e3 / 30):.3f} / {med / (1e3 / 30):.3f} of the 33.3 ms between messages",
+            "< 33.3 ms (median)",
+            med < 1e3 / 30,
+        )
+    )
     print()
     print(f"after: {_load()}")
 
