@@ -23,8 +23,14 @@ goals and issue 28's real time.
    pushing into the block), each reply encoded as the comm does (JSON), for
    ``--seconds`` s: simulated time / wall time (goal within 5 % of 1) and
    the kernel's cost of a message (ms; goal below the 33 ms between
-   messages).  The front end's frame rate and the comm's round trip are
-   the browser's (tests/test_browser_toy_widget.py), not measured here.
+   messages).
+4. With ``--browser``: the notebook toy's front end (``widget.js``) in
+   headless Chromium, the page of tests/test_browser_toy_widget.py (the
+   kernel is a ``ToySession`` in this process, called through Playwright:
+   not JupyterLab's comm), the mouse pushing for ``--seconds`` s: the frames
+   the module draws per second and the latency it measures and shows
+   (pointer to drawn device), and simulated / wall time.  Goals (issue 28):
+   >= 30 fps, <= 150 ms, within 5 % of 1.
 
 Every row is min and median of ``--runs`` runs (at least 7), printed as a
 table with the goal and whether it is met, with the load average before
@@ -184,6 +190,71 @@ def notebook(runs, seconds):
     return out_ratio, out_cost
 
 
+def browser(runs, seconds):
+    """The front end in headless Chromium: per run, (fps, latency s, simulated / wall time)."""
+    import functools
+    import http.server
+    import json
+    import tempfile
+    import threading
+    from pathlib import Path
+
+    from playwright.sync_api import sync_playwright
+
+    tests = Path(__file__).resolve().parents[1] / "tests"
+    sys.path.insert(0, str(tests))
+    from _browser import CHROMIUM, CHROMIUM_ARGS, QuietHandler
+    from test_browser_toy_widget import _HTML
+
+    from twoport.toy import widget as W
+
+    out = []
+    with tempfile.TemporaryDirectory() as folder, sync_playwright() as pw:
+        (Path(folder) / "widget.js").write_text(W.esm_source(), encoding="utf-8")
+        (Path(folder) / "index.html").write_text(
+            _HTML.replace("VIEW", json.dumps(W._view())), encoding="utf-8"
+        )
+        server = http.server.ThreadingHTTPServer(
+            ("127.0.0.1", 0), functools.partial(QuietHandler, directory=folder)
+        )
+        threading.Thread(target=server.serve_forever, daemon=True).start()
+        b = pw.chromium.launch(executable_path=CHROMIUM, headless=True, args=CHROMIUM_ARGS)
+        try:
+            for _ in range(runs):
+                session, paths = ts.ToySession(), []
+
+                def kernel(msg, session=session, paths=paths):
+                    if msg.get("type") == "path":
+                        paths.append(msg["until"])
+                    return session.handle(msg)
+
+                p = b.new_page(viewport={"width": 900, "height": 820})
+                p.expose_function("kernel", kernel)
+                p.goto(f"http://127.0.0.1:{server.server_address[1]}/index.html")
+                p.wait_for_function("window.sent > 2", timeout=20_000)
+                box = p.locator("canvas").bounding_box()
+                t_end = time.perf_counter() + seconds
+                k = 0
+                while time.perf_counter() < t_end:
+                    p.mouse.move(box["x"] + 250 + (k % 120), box["y"] + 200)
+                    p.wait_for_timeout(20)
+                    k += 1
+                fps, latency, draw_ms = p.evaluate(
+                    "() => { const d = document.querySelector('.twoport-toy').dataset;"
+                    " return [+d.fps, +d.latency, +d.drawms]; }"
+                )
+                print(
+                    f"  browser run: {fps:.1f} fps, latency {latency * 1e3:.0f} ms, "
+                    f"draw {draw_ms:.2f} ms a frame"
+                )
+                out.append((fps, latency, session.engine.t / (paths[-1] - paths[0])))
+                p.close()
+        finally:
+            b.close()
+            server.shutdown()
+    return out
+
+
 def _row(what, lo_med, ratio, goal, met):
     return f"| {what} | {lo_med} | {ratio} | {goal} | {'met' if met else 'not met'} |"
 
@@ -193,6 +264,8 @@ def main(argv=None):
     p.add_argument("--runs", type=int, default=7, help="runs per row (at least 7)")
     p.add_argument("--frames", type=int, default=180, help="frames per window run")
     p.add_argument("--seconds", type=float, default=3.0, help="seconds per notebook-toy run")
+    p.add_argument("--browser", action="store_true", help="also the front end in Chromium")
+    p.add_argument("--only-notebook", action="store_true", help="only the notebook-toy rows")
     a = p.parse_args(argv)
     if a.runs < 7:
         p.error("--runs must be at least 7")
@@ -204,7 +277,7 @@ def main(argv=None):
     print()
     print("| what | min / median | ratio (min / median) | goal | met |")
     print("|---|---|---|---|---|")
-    for name, times in headless(a.runs):
+    for name, times in [] if a.only_notebook else headless(a.runs):
         lo, med = min(times), statistics.median(times)
         print(
             _row(
@@ -215,7 +288,7 @@ def main(argv=None):
                 SIMULATED / med >= HEADLESS_GOAL,
             )
         )
-    for name, paced, cost, ratio in window(a.runs, a.frames):
+    for name, paced, cost, ratio in [] if a.only_notebook else window(a.runs, a.frames):
         lo, med = min(paced), statistics.median(paced)
         print(
             _row(
@@ -269,6 +342,36 @@ def main(argv=None):
             med < 1e3 / 30,
         )
     )
+    if a.browser:
+        rows = browser(a.runs, a.seconds)
+        for i, (what, unit, goal, ok) in enumerate(
+            [
+                ("frames drawn per second", "fps", ">= 30 fps (median)", lambda m: m >= 30),
+                (
+                    "latency, pointer to drawn device",
+                    "s",
+                    "<= 0.150 s (median)",
+                    lambda m: m <= 0.15,
+                ),
+                (
+                    "simulated / wall time",
+                    "",
+                    "within 5 % of 1 (median)",
+                    lambda m: abs(m - 1) <= 0.05,
+                ),
+            ]
+        ):
+            v = [r[i] for r in rows]
+            lo, med = min(v), statistics.median(v)
+            print(
+                _row(
+                    f"notebook toy's front end, headless Chromium, in-process kernel: {what}",
+                    f"{lo:.3f} / {med:.3f} {unit}",
+                    "-",
+                    goal,
+                    ok(med),
+                )
+            )
     print()
     print(f"after: {_load()}")
 

@@ -71,7 +71,7 @@ function render({ model, el }) {
   let path = [], inFlight = 0, lastSend = -Infinity, lastReply = 0, latency = 0.1, prevEnd = null;
   const lates = [];                           // [arrival time, its age of the newest period] (s)
   const queue = [];                           // periods: {t, te, xd, xp, xh, F, sat}
-  let shown = null, trail = [], fps = 0, frames = [];
+  let shown = null, trail = [], fps = 0, frames = [], statusKey = "", drawMs = 0;
   const strip = [];                           // per frame: [penetration, force, energy], each [lo, hi]
 
   // -- the controls: each change is one message; the kernel validates, the reply shows the values
@@ -149,8 +149,13 @@ function render({ model, el }) {
     const td = performance.now() / 1000 - latency;
     trail = shown ? [shown.xd] : [];
     while (queue.length && queue[0].t <= td) { shown = queue.shift(); trail.push(shown.xd); }
-    if (state) draw();
+    if (state) {
+      const t0 = performance.now();
+      draw();
+      drawMs += 0.05 * (performance.now() - t0 - drawMs);
+    }
     root.dataset.fps = fps.toFixed(1);          // for the page's tests and benchmarks
+    root.dataset.drawms = drawMs.toFixed(2);
     root.dataset.latency = latency.toFixed(4);
     root.dataset.shown = shown ? String(shown.t) : "";
   });
@@ -319,15 +324,18 @@ function render({ model, el }) {
     drawInset(state);
     drawReadout(state);
     drawStrip(state);
+    const lines = [[`the run: ${state.verdict_reason}`, C.ink]];
+    if (state.failed) lines.push([state.failed, C.coupling]);
+    if (lastError) lines.push([lastError, C.coupling]);
+    const key = JSON.stringify(lines);
+    if (key === statusKey) return;             // the page's layout only when the text changes
+    statusKey = key;
     status.textContent = "";
-    const line = (text, colour) => {
+    for (const [text, colour] of lines) {
       const d = document.createElement("div");
       d.textContent = text; d.style.color = colour;
       status.append(d);
-    };
-    line(`the run: ${state.verdict_reason}`, C.ink);
-    if (state.failed) line(state.failed, C.coupling);
-    if (lastError) line(lastError, C.coupling);
+    }
   }
 
   return () => {                                  // the view is removed: stop the loop
