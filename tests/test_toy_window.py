@@ -502,3 +502,13 @@ def test_the_window_in_real_time_simulates_the_clock_and_replays_identically(tmp
     assert out["sim_time"] > 3 * 40 / 60
     back = replay(rec)
     assert back["identical"] and back["sim_time"] == out["sim_time"]
+
+
+def test_a_clock_that_is_not_callable_is_named():
+    from twoport.toy.session import Session
+
+    s0 = ts.Scenario(hand=((0.0, -0.02, 0.0),), duration=0.5)
+    with pytest.raises(ValueError, match=r"^clock must be a callable returning seconds, got 3$"):
+        Session(s0, clock=3)
+    with pytest.raises(ValueError, match=r"^clock must be a callable returning seconds"):
+        tw.run_window(s0, max_frames=1, clock="now")
