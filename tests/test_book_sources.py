@@ -195,3 +195,48 @@ def test_notebooks_are_scheduled_by_their_stored_cell_timings(tmp_path):
     assert stored_seconds(untimed) == float("inf")
     for path in NOTEBOOKS:  # every chapter has been timed
         assert 0 < stored_seconds(path) < 600, path.name
+
+
+def _numbered_chapters():
+    toc = yaml.safe_load((ROOT / "_toc.yml").read_text(encoding="utf-8"))
+    return [c["file"] for p in toc["parts"] if p.get("numbered") for c in p["chapters"]]
+
+
+_HIDDEN = {"hide-input", "remove-input", "remove-cell"}
+# a call of the library as a reader would write it: tp.design_impedance(...), sim.closed_loop_poles(
+_LIBRARY_CALL = re.compile(r"\b(tp|sim|g|toy|general|sampled)\.[A-Za-z_][\w.]*\(|\bline_trace\(")
+
+
+@pytest.mark.parametrize("chapter", _numbered_chapters())
+def test_every_numbered_chapter_shows_three_cells_that_call_the_library(chapter):
+    """The code that teaches is shown: at least 3 visible code cells of each numbered chapter call
+    the library (plotting and checking may be folded or removed)."""
+    nb = json.loads((ROOT / f"{chapter}.ipynb").read_text(encoding="utf-8"))
+    shown = [
+        c for c in nb["cells"]
+        if c["cell_type"] == "code"
+        and not _HIDDEN & set(c.get("metadata", {}).get("tags", []))
+        and _LIBRARY_CALL.search("".join(c["source"]))
+    ]
+    assert len(shown) >= 3, f"{chapter}: {len(shown)} shown code cells call the library"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
+def test_every_figure_is_a_glued_numbered_figure(path):
+    """No figure is shown bare (without number and caption): a cell that draws one glues it
+    (``glue(name, fig, display=False)``, shown by a ``{glue:figure}`` with ``:name:`` and caption)
+    or its output is removed from the page."""
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    names = set(re.findall(r"```\{glue:figure\}\s+(\S+)\s*\n:name:", "\n".join(
+        "".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "markdown")))
+    for i, c in enumerate(nb["cells"]):
+        if c["cell_type"] != "code" or {"remove-output", "remove-cell"} & set(
+            c.get("metadata", {}).get("tags", [])
+        ):
+            continue
+        for o in c.get("outputs", []):
+            assert "image/png" not in o.get("data", {}), f"cell {i} shows a bare figure"
+    glued = set(re.findall(r'glue\(\s*"([^"]+)"\s*,\s*fig', "\n".join(
+        "".join(c["source"]) for c in nb["cells"] if c["cell_type"] == "code")))
+    assert glued <= names | {n for n in glued if "{" in n}, (
+        f"glued figures without a numbered {{glue:figure}}: {sorted(glued - names)}")

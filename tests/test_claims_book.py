@@ -212,3 +212,34 @@ def test_own_device_true_loop_is_a_few_per_cent_only_for_the_papers_loop(own_dev
     assert float(glued["own_true_paper"]) == pytest.approx(r[0, "ideal"], abs=0.006)
     assert float(glued["own_true_delay"]) == pytest.approx(r[1, "ideal"], abs=0.006)
     assert float(glued["own_true_encoder"]) == pytest.approx(r[0, "backward_difference"], abs=0.006)
+
+
+# ------------------------------------------- toy: the released hand's ratio, and where it stops
+
+
+def _released_radius(bT_over_m, just_below=1e-9):
+    """Spectral radius of the rigid-wall contact with the hand released, under the exact hold of
+    the device alone (``a = exp(-bT/m)``, ``g = (1 - a)/b``), at the bound's coupling with the
+    spring just below ``(b + b_c)/T``: the second-order loop written out from the physics."""
+    T, b = 1e-3, 1.0
+    m = b * T / bT_over_m
+    d = tp.max_stiffness_coupling(m, b, T)
+    k = (b + d.b_c) / T * (1.0 - just_below)
+    a = math.exp(-b * T / m)
+    g = (1.0 - a) / b
+    poles = np.roots([1.0, -(1.0 + a - g * d.b_c), a - g * d.b_c + g * k * T])
+    return float(np.max(np.abs(poles))), k / d.k_c_max, d.b_c / b
+
+
+def test_released_hand_ratio_is_device_independent_only_below_bT_over_m_043():
+    """The toy chapter: the released hand's limit over k_c,max is the same for every device on
+    which the mass-free Jury condition binds, up to bT/m = 2 artanh(2b/(b_c - b)) (about 0.427 at
+    the bound's b_c); beyond it the loop is unstable below (b + b_c)/T."""
+    r_small, ratio_small, alpha = _released_radius(0.01)
+    r_edge, ratio_edge, _ = _released_radius(0.42)
+    r_past, _, _ = _released_radius(0.44)
+    edge = 2.0 * math.atanh(2.0 / (alpha - 1.0))
+    assert 0.42 < edge < 0.43
+    assert r_small < 1.0 and r_edge < 1.0 and r_past > 1.0
+    assert ratio_small == pytest.approx(ratio_edge, rel=1e-12)  # the same ratio up to the edge
+    assert ratio_small == pytest.approx(1.2318, abs=1e-4)  # "about 23 % more spring"
