@@ -30,8 +30,10 @@ parts:
           - file: book/api_core
           - file: book/api_displays
           - file: book/api_sampled
+          - file: book/api_sampled_search
           - file: book/api_general
           - file: book/api_toy
+          - file: book/api_toy_runs
           - file: book/api_atlas
           - file: book/api_figures
           - file: book/api_cli

@@ -22,12 +22,13 @@ pytestmark = [
     pytest.mark.skipif(not _BUILT, reason="book not built: run `make book` first"),
 ]
 
-#: Each part of the library and the API page that documents it (the core spans two pages).
+#: Each part of the library and the API pages that document it (the core, sampled and the toy
+#: span two pages each).
 PARTS = {
     "twoport": ("api_core", "api_displays"),
-    "twoport.sampled": ("api_sampled",),
+    "twoport.sampled": ("api_sampled", "api_sampled_search"),
     "twoport.general": ("api_general",),
-    "twoport.toy": ("api_toy",),
+    "twoport.toy": ("api_toy", "api_toy_runs"),
     "twoport.atlas": ("api_atlas",),
     "twoport.figures": ("api_figures",),
     "twoport.cli": ("api_cli",),
