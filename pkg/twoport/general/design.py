@@ -188,12 +188,12 @@ def design_grid(device: Device, T: float, n: int = _N_GRID) -> np.ndarray:
     n = v.integer("n", n, 2, v.N_MAX)
     if device.kind == "frd":  # dense over the measured band (general/device.py)
         return frd_design_u(device, T, n)
-    u = [np.linspace(0.0, 1.0, n)[1:]]
+    parts = [np.linspace(0.0, 1.0, n)[1:]]
     t = np.linspace(-30.0, 30.0, 241)
     for Om, zeta in resonances(device):
         if Om * T < 1e12:
-            u.append(_u_of_Omega(Om * np.exp(max(zeta, 1e-9) * t), T))
-    u = np.unique(np.concatenate(u))
+            parts.append(_u_of_Omega(Om * np.exp(max(zeta, 1e-9) * t), T))
+    u = np.unique(np.concatenate(parts))
     return u[(u > 0) & (u <= 1)]
 
 

@@ -119,6 +119,27 @@ class Device:
         return self.kind in ("tf", "ss")
 
 
+# The fields of one kind, typed: its constructor sets them (the assert never fires; it narrows
+# ``ndarray | None`` for the type checker).
+def _tf(device: Device) -> tuple[np.ndarray, np.ndarray]:
+    """``(num, den)`` of a 'tf' device."""
+    assert device.num is not None and device.den is not None, device.kind
+    return device.num, device.den
+
+
+def _ss(device: Device) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """``(A, B, C, D)`` of an 'ss' device."""
+    A, B, C, D = device.A, device.B, device.C, device.D
+    assert A is not None and B is not None and C is not None and D is not None, device.kind
+    return A, B, C, D
+
+
+def _frd(device: Device) -> tuple[np.ndarray, np.ndarray]:
+    """``(f_hz, Y)`` of an 'frd' device."""
+    assert device.f_hz is not None and device.Y is not None, device.kind
+    return device.f_hz, device.Y
+
+
 def _coefficients(name, c):
     a = v.real_array(name, c)
     if a.ndim != 1:
@@ -487,7 +508,7 @@ class _Number(str):
 def _json_too_deep(text: str, limit: int):
     """``(offset, field)`` where ``text`` nests deeper than ``limit`` brackets (None if it never
     does); ``field`` is the path there (``admittance.num[0][0]``), read without parsing."""
-    stack = []  # per open bracket: [kind, key or index]
+    stack: list[list[Any]] = []  # per open bracket: [kind, key or index]
     depth, in_str, esc, start, last = 0, False, False, 0, None
     for i, ch in enumerate(text):
         if in_str:
@@ -638,7 +659,7 @@ def write_frd_csv(path: str | Path, f_hz, Y, header: str = "") -> Path:
     dev = admittance_frd(f_hz, Y)
     path = Path(path)
     lines = [f"# {ln}" for ln in header.splitlines()] + ["f_hz,re,im"]
-    lines += [f"{f:.17g},{y.real:.17g},{y.imag:.17g}" for f, y in zip(dev.f_hz, dev.Y)]
+    lines += [f"{f:.17g},{y.real:.17g},{y.imag:.17g}" for f, y in zip(*_frd(dev))]
     path.write_text("\n".join(lines) + "\n", encoding="utf-8")
     return path
 
@@ -649,12 +670,13 @@ def state_space(device: Device):
     Raises ValueError for measured data, which has no state space.
     """
     if device.kind == "ss":
-        return device.A, device.B, device.C, device.D
+        return _ss(device)
     if device.kind != "tf":
         raise ValueError(f"device {device.name!r}: measured data (frd) has no state space")
-    den = device.den / device.den[0]
+    tnum, tden = _tf(device)
+    den = tden / tden[0]
     num = np.zeros(len(den))
-    num[len(den) - len(device.num) :] = device.num / device.den[0]
+    num[len(den) - len(tnum) :] = tnum / tden[0]
     n = len(den) - 1
     D = np.array([[num[0]]])
     if n == 0:
@@ -781,8 +803,8 @@ def frd_re_Z(device: Device, u, T: float) -> np.ndarray:
     lo, hi = un[0], un[-1]
     if np.any(u < lo * (1 - 1e-12)) or np.any(u > hi * (1 + 1e-12)):
         raise ValueError(
-            f"u must lie in the measured band of device {device.name!r} ({device.f_hz[0]:.6g} to "
-            f"{device.f_hz[-1]:.6g} Hz)"
+            f"u must lie in the measured band of device {device.name!r} ({_frd(device)[0][0]:.6g} "
+            f"to {_frd(device)[0][-1]:.6g} Hz)"
         )
     uc = np.clip(u, lo, hi)
     j = np.clip(np.searchsorted(un, uc, side="right") - 1, 0, len(un) - 2)  # interval [j, j+1]
@@ -875,9 +897,9 @@ def resonances(device: Device) -> np.ndarray:
     if device.kind == "frd":
         return np.zeros((0, 2))
     if device.kind == "tf":
-        roots = np.concatenate([np.roots(device.num), np.roots(device.den)])
+        roots = np.concatenate([np.roots(r) for r in _tf(device)])
     else:
-        A, B, C, D = device.A, device.B, device.C, device.D
+        A, B, C, D = _ss(device)
         # SISO: C (sI - A)^-1 B = (det(sI - A + B C) - det(sI - A))/det(sI - A)
         den = np.poly(A)
         num = np.poly(A - B @ C) - den + D[0, 0] * den
@@ -902,9 +924,10 @@ def poles(device: Device) -> np.ndarray:
     ``A`` (ss, every mode, observable or not).  Empty for measured data (no model)."""
     device = as_device(device)
     if device.kind == "tf":
-        return np.roots(device.den) if len(device.den) > 1 else np.zeros(0, complex)
+        den = _tf(device)[1]
+        return np.roots(den) if len(den) > 1 else np.zeros(0, complex)
     if device.kind == "ss":
-        return np.linalg.eigvals(device.A)
+        return np.linalg.eigvals(_ss(device)[0])
     return np.zeros(0, complex)
 
 
@@ -951,7 +974,7 @@ def frd_band(device: Device, T: float) -> tuple:
     T = v.positive("T", T, "s")
     if device.kind != "frd":
         raise ValueError(f"frd_band needs measured data, got a {device.kind} device")
-    lo, hi = unwarped_frequency(2 * math.pi * device.f_hz[[0, -1]], T) / (2 * math.pi)
+    lo, hi = unwarped_frequency(2 * math.pi * _frd(device)[0][[0, -1]], T) / (2 * math.pi)
     return float(lo), float(hi), 0.5 / T
 
 
@@ -967,13 +990,14 @@ def check_device(device: Device, T: float) -> str:
     device = as_device(device)
     T = v.positive("T", T, "s")
     if device.kind == "frd":
-        w = unwarped_frequency(2 * math.pi * device.f_hz, T)
+        f_hz = _frd(device)[0]
+        w = unwarped_frequency(2 * math.pi * f_hz, T)
         u = np.cos(0.5 * w * T)
         if np.any(u >= 1.0) or np.any(np.diff(u) >= 0):
             i = int(np.argmax((u >= 1.0) | np.append(np.diff(u) >= 0, False)))
             raise ValueError(
-                f"frd f_hz: the measured frequency {device.f_hz[i]:.6g} Hz is indistinguishable "
-                f"from 0 Hz or from its neighbour at T = {T:g} s (f T = {device.f_hz[i] * T:.3g});"
+                f"frd f_hz: the measured frequency {f_hz[i]:.6g} Hz is indistinguishable "
+                f"from 0 Hz or from its neighbour at T = {T:g} s (f T = {f_hz[i] * T:.3g});"
                 " measure at f T above 1e-8"
             )
         return ""
