@@ -334,7 +334,7 @@ def run_atlas(
     if atlas is not None:
         return AtlasRun(atlas, (), all_chunks, time.monotonic() - t0)
 
-    results = {}
+    results: dict[int, dict[str, np.ndarray]] = {}  # chunk index -> its arrays (FIELDS)
     store = ChunkStore(parts_dir(out), spec, lock=True) if out is not None else None
     try:
         return _run(spec, out, serial, scheduler, n_workers, progress, stream, store, results, t0)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from matplotlib.artist import Artist
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
@@ -137,7 +138,7 @@ def atlas_plot(atlas: Atlas, index: dict | None = None, n: int = 300) -> Figure:
     ax.contourf(X, Y, R, levels=[0.0, 1.0, np.inf], colors=[_C_TRUE_FILL, _C_UNSTABLE_FILL])
     cs = ax.contour(X, Y, R, levels=[1.0], colors=[_C_TRUE], linewidths=2.0)
     cs.set_gid("true_boundary")
-    handles = [
+    handles: list[Artist] = [
         Patch(
             facecolor=_C_TRUE_FILL,
             edgecolor=_C_TRUE,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -203,7 +204,7 @@ def bound21_plot(
     K_p: float,
     K_i: float,
     n: int = 1200,
-    m_c_example: float | tuple | None = (10.0, 100.0, 1000.0),
+    m_c_example: float | Sequence[float] | None = (10.0, 100.0, 1000.0),
 ) -> Figure:
     """The design procedure of the admittance display: the bound (21) and the pure-damper coupling.
 
@@ -258,12 +259,9 @@ def bound21_plot(
     z = z_of_w(w, T)
     rhs = bound_21(w, m, b, T, K_p, K_i)
     re_zc = Z_cA(z, math.inf, des.b_c_min, T).real
-    if m_c_example is None:
-        masses = ()
-    elif np.ndim(m_c_example) == 0:
-        masses = (m_c_example,)
-    else:
-        masses = tuple(m_c_example)
+    masses: tuple[float, ...] = (
+        () if m_c_example is None else tuple(float(m) for m in np.atleast_1d(m_c_example))
+    )
     finite = [(m_c, Z_cA(z, m_c, des.b_c_min, T).real) for m_c in masses]
 
     fig = plot_figure(height_px=640)
@@ -406,7 +404,7 @@ def zwidth_plot(m: float, b: float, T: float, K_p: float, K_i: float, n: int = 1
         ax.set_ylim(lo / 3.0, hi * 30.0)
         ax.set_title(title, loc="left")
         ax.set_ylabel("$|Z|$ felt (N s/m)")
-        ax.yaxis.set_minor_locator(LogLocator(subs=np.arange(2, 10), numticks=100))
+        ax.yaxis.set_minor_locator(LogLocator(subs=[float(k) for k in range(2, 10)], numticks=100))
         ax.yaxis.set_minor_formatter(NullFormatter())
     axes[1].set_xlabel("frequency (Hz)")
     from matplotlib.lines import Line2D

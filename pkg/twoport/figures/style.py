@@ -10,6 +10,7 @@ import html
 import math
 
 import matplotlib
+import matplotlib.rcsetup
 import matplotlib.style
 import numpy as np
 from matplotlib.figure import Figure
@@ -131,7 +132,7 @@ _RC = {
     "lines.antialiased": True,
     "patch.antialiased": True,
     "axes.formatter.use_mathtext": True,
-    "axes.prop_cycle": matplotlib.cycler(
+    "axes.prop_cycle": matplotlib.rcsetup.cycler(  # matplotlib.cycler, as its stubs name it
         color=["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#7f7f7f"]
     ),
 }
