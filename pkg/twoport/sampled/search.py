@@ -567,8 +567,8 @@ def _worst_limit(
 
 
 def max_stable_k_c(
-    m: float,
-    b: float,
+    m: float | None,
+    b: float | None,
     T: float,
     b_c: float,
     k_c_start: float | None = None,
@@ -656,6 +656,7 @@ def max_stable_k_c(
     """
     # validates m, b, T, b_c, sensing, velocity and the device
     probe = ImpedanceInterface(m, b, T, 0.0, b_c, sensing, velocity, device)
+    assert probe.m is not None and probe.b is not None  # set (from the device when it is given)
     m, b, T, b_c, device = probe.m, probe.b, probe.T, probe.b_c, probe.device
     rtol = check.positive("rtol", rtol)
     delay = check_delay(delay)
@@ -684,8 +685,8 @@ def max_stable_k_c(
 
 
 def min_stable_b_c(
-    m: float,
-    b: float,
+    m: float | None,
+    b: float | None,
     T: float,
     K_p: float,
     K_i: float,
@@ -767,14 +768,14 @@ def min_stable_b_c(
     """
     # validates m, b, T, K_p, K_i, m_c, velocity and the device
     probe = AdmittanceInterface(m, b, T, K_p, K_i, m_c, 1.0, velocity, device)
+    assert probe.m is not None and probe.b is not None  # set (from the device when it is given)
     m, b, T, K_p, K_i, m_c = probe.m, probe.b, probe.T, probe.K_p, probe.K_i, probe.m_c
     rtol = check.positive("rtol", rtol)
     if b_c_stop is not None:
         hi = check.positive("b_c_stop", b_c_stop, "N s/m")
     else:
         d = design_admittance(m, b, T, K_p, K_i, m_c) if b > 0 or device is None else None
-        feasible = d is not None and d.feasible
-        hi = d.b_c_min if feasible else (m_c / T if math.isfinite(m_c) else 1e6)
+        hi = d.b_c_min if d is not None and d.feasible else (m_c / T if math.isfinite(m_c) else 1e6)
     lo = check.positive("b_c_start", b_c_start, "N s/m") if b_c_start is not None else 1e-6 * hi
     if lo >= hi:
         raise ValueError(f"b_c_start must be < b_c_stop, got {lo} and {hi}")
