@@ -194,8 +194,8 @@ class MapWorker:
     def __init__(self, n_x: int = 40, n_b: int = 32):
         self.n_x, self.n_b = n_x, n_b
         self._lock = threading.Lock()
-        self._thread = None
-        self._pending = None
+        self._thread: threading.Thread | None = None
+        self._pending: Scenario | None = None
         self.error = None
 
     def get(self, s: Scenario, wait: bool = False):

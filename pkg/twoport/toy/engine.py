@@ -194,7 +194,7 @@ class Engine:
             ffi.NULL,
         )
         self._point_info = ffi.new("cpPointQueryInfo *")
-        self._hits = []
+        self._hits: list[tuple] = []  # filled by the query callback (_hits_cb)
         self._hits_data = ffi.new_handle(self._hits)
         self.t = 0.0
         self.k = 0
@@ -210,7 +210,7 @@ class Engine:
         self.failed = None  # why the engine stopped (a non-finite state), or None
         self._clear = 0.0
         self._reset_controller()
-        self.scenario = None
+        self.scenario: Scenario | None = None  # set by configure, before any use
         self.configure(scenario)
 
     def _reset_controller(self):
@@ -241,7 +241,10 @@ class Engine:
         if old is not None and old.T != s.T:  # elapsed time is kept, not rescaled by the new T
             self._t_base, self._k_base = self.t, self.k
         self.scenario = s
+        self._iface: ImpedanceInterface | AdmittanceInterface
+        assert s.b_c is not None  # designed(): the coupling is set (k_c for the impedance display)
         if s.display == "impedance":
+            assert s.k_c is not None
             self._iface = ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c)
         else:
             self._iface = AdmittanceInterface(s.m, s.b, s.T, s.K_p, s.K_i, s.m_c, s.b_c)

@@ -169,6 +169,7 @@ def contact_poles(s: Scenario):
     if s.display != "impedance":
         raise ValueError(f"s.display must be 'impedance' for the contact poles, got {s.display!r}")
     s = s.designed()
+    assert s.k_c is not None and s.b_c is not None  # designed(): the coupling is set
     env = exact_environment(s)
     return sim.closed_loop_poles(sim.ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c), s.grip, env)
 

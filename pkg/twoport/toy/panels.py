@@ -149,7 +149,7 @@ class CachedFont:
     def __init__(self, font, most: int = 512):
         self.font = font  # the pygame font that renders
         self.most = most  # entries kept at most
-        self._kept = {}
+        self._kept: dict[tuple, object] = {}  # key -> the rendered pygame surface
 
     def render(self, text, antialias, colour):
         """:meth:`pygame.font.Font.render`, rendered once per ``(text, antialias, colour)``."""

@@ -10,6 +10,7 @@ against time.  Metres are drawn as millimetres; the geometry is
 from __future__ import annotations
 
 import io
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
@@ -17,6 +18,9 @@ from .. import _validate as v
 from .._optional import require
 from .scene import PROXY_RADIUS, PUSH_FACE_X, WALLS
 from .trace import Trace
+
+if TYPE_CHECKING:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
 
 require("matplotlib", "twoport.toy.plots", "figures")  # one ImportError naming the extra
 
@@ -143,7 +147,9 @@ def push_animation(
     moving += [(axes[1, j], c) for j, c in enumerate(cursors)]
     for _, artist in moving:
         artist.set_animated(True)
-    canvas = fig.canvas
+    # the blitting and buffer calls are the Agg canvas's (every raster backend derives from it;
+    # the stubs type fig.canvas as the base class, which has neither)
+    canvas = cast("FigureCanvasAgg", fig.canvas)
     canvas.draw()
     background = canvas.copy_from_bbox(fig.bbox)
     frames = []

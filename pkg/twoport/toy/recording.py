@@ -49,7 +49,7 @@ def encode_scenario(s: Scenario) -> dict:
     return {k: _enc(val) for k, val in s.to_dict().items()}
 
 
-def decode_scenario(d: dict) -> Scenario:
+def decode_scenario(d: object) -> Scenario:
     """The inverse of :func:`encode_scenario` (validated by :class:`Scenario`)."""
     if not isinstance(d, dict):
         raise ValueError(f"scenario must be a JSON object, got {type(d).__name__}")

@@ -421,12 +421,12 @@ class Scenario:
             return replace(self, k_c=float(d.k_c_max), b_c=float(d.b_c))
         from ..design import design_admittance
 
-        d = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, self.m_c)
-        if not d.feasible:
-            d = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, math.inf)
-        if not d.feasible:
-            raise ValueError(f"b_c must be given: (21) is infeasible here ({d.reason})")
-        return replace(self, b_c=float(d.b_c_min))
+        da = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, self.m_c)
+        if not da.feasible:
+            da = design_admittance(self.m, self.b, self.T, self.K_p, self.K_i, math.inf)
+        if not da.feasible:
+            raise ValueError(f"b_c must be given: (21) is infeasible here ({da.reason})")
+        return replace(self, b_c=float(da.b_c_min))
 
 
 _WALL_SPACE = None
@@ -542,6 +542,7 @@ def push_scenario(
     base = Scenario(
         display=display, environment=environment, m_h=m_h, b_h=b_h, k_h=k_h, **params
     ).designed()
+    assert base.b_c is not None  # designed(): the coupling is set
     imp = base.display == "impedance"
     if speed is None:
         speed = 0.05 if imp else min(0.05, 2.0 * F0 / base.b_c)
@@ -708,6 +709,7 @@ def contact_stiffness(s: Scenario) -> float:
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
     s = s.designed()
     k_r = s.k_c if s.display == "impedance" else s.K_i
+    assert k_r is not None  # designed(): the impedance display's k_c is set
     if s.k_h == 0 or k_r == 0:
         raise ValueError(
             "k_h and the rendered stiffness (k_c or K_i) must be > 0 for a static push"

@@ -203,7 +203,7 @@ def run(scenario: Scenario) -> Trace:
     t = np.arange(s.n_periods + 1) * s.T
     hand = s.hand_at(t)
     eng = Engine(s)
-    rec = []
+    rec: list[tuple] = []
     eng.advance(hand[:, 0].tolist(), hand[:, 1].tolist(), rec)
     return _trace(s, eng, rec)
 
@@ -271,6 +271,7 @@ def contact_run(
         scenario, hand=((0.0, x_touch - 0.02, 0.0),), duration=duration
     )  # Engine starts in free space
     xp = x_touch - 1e-7 if s.environment == "rigid" else x_touch + F0 / s.k_w
+    assert s.k_c is not None  # scenario.designed() above: the coupling is set
     xd = xp + F0 / s.k_c
     xh = xd + F0 / s.k_h
     eng = Engine(s)
@@ -278,6 +279,6 @@ def contact_run(
         (xd, 0.0), (xp, 0.0), (xh, 0.0), v_device=(kick, 0.0), s=(F0 / s.k_c, 0.0), F=(F0, 0.0)
     )
     n = s.n_periods
-    rec = []
+    rec: list[tuple] = []
     eng.advance([xh] * (n + 1), [0.0] * (n + 1), rec)
     return _trace(s, eng, rec)

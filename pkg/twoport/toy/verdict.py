@@ -236,7 +236,10 @@ def library_verdict(s: Scenario, worst: bool = False) -> LibraryVerdict:
     if not isinstance(s, Scenario):
         raise ValueError(f"s must be a Scenario, got {type(s).__name__}")
     s = s.designed()
+    iface: sim.ImpedanceInterface | sim.AdmittanceInterface
+    assert s.b_c is not None  # designed(): the coupling is set (k_c for the impedance display)
     if s.display == "impedance":
+        assert s.k_c is not None
         chk = check_impedance(s.m, s.b, s.T, s.k_c, s.b_c)
         iface = sim.ImpedanceInterface(s.m, s.b, s.T, s.k_c, s.b_c)
     else:
@@ -247,6 +250,7 @@ def library_verdict(s: Scenario, worst: bool = False) -> LibraryVerdict:
     r_contact = float(sim.closed_loop_poles(iface, human, env).radius)
     r_free = float(sim.closed_loop_poles(iface, human, sim.Environment.free()).radius)
     if s.display == "impedance":
+        assert s.k_c is not None
         r_free = max(r_free, abs(1.0 - s.k_c * s.T / s.b_c))
     r = max(r_contact, r_free)
     rate = math.log(r) / s.T if r > 0 else -math.inf

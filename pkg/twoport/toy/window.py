@@ -433,7 +433,8 @@ def run_window(
         # checked before the first frame: a run of many frames must not end in a bad path
         if path is not None and not Path(path).resolve().parent.is_dir():
             raise ValueError(f"{name} must be a file in an existing folder, got {str(path)!r}")
-    scheduled, planned = {}, {}
+    scheduled: dict[int, list] = {}  # frame -> its pygame events
+    planned: dict[int, list[tuple]] = {}  # frame -> its actions
     for item in events:
         try:
             frame, ev = item
@@ -448,7 +449,8 @@ def run_window(
         raise ValueError(f"clock must be a callable returning seconds, got {clock!r}")
     clock = time.perf_counter if clock is None else clock
     toy = _Toy(scenario, pygame, map_wait=not realtime, hand_speed=hand_speed, clock=clock)
-    log, periods = [], ([] if trace is not None else None)
+    periods: list | None = [] if trace is not None else None  # the engine's records
+    log: list = []
     try:
         try:
             pygame.display.init()
@@ -466,7 +468,8 @@ def run_window(
         # Pacing by deadlines, not pygame's Clock.tick: tick waits 1/fps after the previous tick,
         # so every late wake-up of a busy machine's scheduler is lost for good and the rate
         # drifts below fps; a deadline schedule makes up a late frame with a shorter wait.
-        deadline, stamps = clock(), []
+        deadline = clock()
+        stamps: list[float] = []
         frames, t_start = 0, clock()
         if realtime:
             toy.due(t_start)  # the real-time count starts here
