@@ -80,7 +80,8 @@ check-book: book
 screenshots: book
 	TWOPORT_SCREENSHOTS=1 TWOPORT_REQUIRE_BOOK=1 $(BIN)/python -m pytest -p no:xdist -m built_book $(BUILT_BOOK_TESTS)
 
-# The linter (ruff, configured in pyproject.toml), then everything but the built-book checks:
+# The linter (ruff) and the type checker (mypy on pkg/twoport, both configured in pyproject.toml),
+# then everything but the built-book checks:
 # library, CLI, figures, notebooks (nbval),
 # on every core (pytest-xdist; each file stays on one worker, so a notebook keeps its kernel).
 # The notebooks: nbval (--nbval-lax, tests/sanitize.cfg) compares each one's checked outputs
@@ -91,6 +92,7 @@ screenshots: book
 # so CI executes each notebook once.
 test: $(STAMP)
 	$(BIN)/ruff check pkg tests benchmarks book/_ext
+	$(BIN)/python -m mypy
 	MPLBACKEND=Agg $(BIN)/python -m pytest -p tests._nbval_replay -m "not built_book" -n auto --dist loadfile
 
 benchmarks: $(STAMP)
