@@ -11,6 +11,7 @@ from __future__ import annotations
 import contextlib
 import fcntl
 import json
+import logging
 import os
 import shutil
 import subprocess
@@ -91,7 +92,11 @@ def figure_render(tmp_path_factory):
 #: The LocalCluster ``twoport.atlas.run_atlas(..., n_workers=2)`` starts (twoport.atlas.run): two
 #: worker processes of one thread each, the dashboard on a free port.
 CLUSTER_ARGS = {
-    "n_workers": 2, "threads_per_worker": 1, "processes": True, "dashboard_address": ":0"
+    "n_workers": 2,
+    "threads_per_worker": 1,
+    "processes": True,
+    "dashboard_address": ":0",
+    "silence_logs": logging.ERROR,
 }
 
 
