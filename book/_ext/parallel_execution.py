@@ -18,13 +18,20 @@ notebooks to ``Pool.map`` in pairs, in name order, so the longest chapter could 
 Here each notebook is one task (``imap_unordered``, ``chunksize=1``), the longest first
 (longest-processing-time scheduling), its length read from the cell timings nbclient stored
 in the committed notebook (a notebook without them counts as longest: it has never been timed).
+
+Ctrl-C (SIGINT) or SIGTERM while the pool runs stops it: the workers are out of the terminal's
+reach, the main process terminates them and the kernels they started, and the build exits
+non-zero (issue 25).
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import math
 import multiprocessing
 import os
+import signal
+import threading
 import time
 from datetime import datetime
 from pathlib import Path
@@ -52,15 +59,107 @@ def stored_seconds(path) -> float:
     return total if timed else math.inf
 
 
+def _worker_init():
+    """A worker's initializer: a process group of its own, which a terminal's Ctrl-C does not
+    reach (nbclient would shut the kernel down and jupyter-cache report the notebook as failed,
+    and the worker would take the next one): the main process alone decides, and stops the pool
+    and the kernels."""
+    os.setpgrp()
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+@contextlib.contextmanager
+def _interruptible():
+    """SIGINT and SIGTERM raise ``KeyboardInterrupt`` in the main process while the pool runs
+    (SIGTERM would otherwise kill the main process alone and leave the workers and their kernels
+    running); the previous handlers come back afterwards.  Outside the main thread: nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        raise KeyboardInterrupt(f"signal {signal.Signals(signum).name}")
+
+    previous = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for s, h in previous.items():
+            signal.signal(s, h)
+
+
 def _run_longest_first(cache, records, timeout, allow_errors):
     """Execute and cache ``records`` on a pool of one process per core, the longest first; returns
-    the ``(status, uri)`` of each (0 cached, 1 excepted, 2 failed), as jupyter-cache's workers."""
+    the ``(status, uri)`` of each (0 cached, 1 excepted, 2 failed), as jupyter-cache's workers.
+
+    An interrupt (SIGINT, SIGTERM) stops the workers and their kernels and raises
+    ``KeyboardInterrupt`` (the build then exits non-zero, "Interrupted!")."""
     from jupyter_cache.executors.basic import ExecutionWorkerLocalMProc, ProcessData
 
     records = sorted(records, key=lambda r: stored_seconds(r.uri), reverse=True)
     data = [ProcessData(r.pk, r.uri, cache, timeout, allow_errors) for r in records]
-    with multiprocessing.Pool(min(len(data), os.cpu_count() or 1)) as pool:
-        return list(pool.imap_unordered(ExecutionWorkerLocalMProc(), data, chunksize=1))
+    results = []
+    with _interruptible():
+        pool = multiprocessing.Pool(min(len(data), os.cpu_count() or 1), _worker_init)
+        try:
+            tasks = pool.imap_unordered(ExecutionWorkerLocalMProc(), data, chunksize=1)
+            while len(results) < len(data):
+                try:  # a bounded wait: the signal handler runs between two waits at the latest
+                    results.append(tasks.next(timeout=0.5))
+                except multiprocessing.TimeoutError:
+                    continue
+        except BaseException:
+            _stop(pool)
+            raise
+        pool.close()
+        pool.join()
+    return results
+
+
+def _stop(pool, grace=1.0):
+    """Stop ``pool``, its workers and their kernels, a second Ctrl-C notwithstanding.
+
+    A worker survives SIGTERM (nbclient catches it, shuts its kernel down and the worker takes
+    the next notebook), so ``Pool.terminate`` alone would wait for it forever: it runs in a thread
+    (it stops the worker handler, so that no worker is replaced any more), while this one stops
+    every process the main one started: the workers get SIGKILL, their kernels (in sessions of
+    their own, out of a terminal's reach) SIGTERM and ``grace`` seconds, then whatever is left
+    SIGKILL, until ``terminate`` returns or, if it waits for a lock a killed worker held, for
+    ``3 grace`` seconds (the thread is left behind; the pool's exit handler is spent: the
+    interpreter exits without it).  SIGINT is ignored meanwhile."""
+    import psutil
+
+    def descendants():
+        return psutil.Process().children(recursive=True)
+
+    main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, signal.SIG_IGN) if main else None
+    try:
+        everything = descendants()  # the workers and their kernels
+        workers = [p for p in everything if p.ppid() == os.getpid()]
+        for p in workers:  # at once: a worker would log its kernel's death as a failure
+            with contextlib.suppress(psutil.NoSuchProcess):
+                p.kill()
+        for p in everything:
+            if p not in workers:
+                with contextlib.suppress(psutil.NoSuchProcess):
+                    p.terminate()
+        psutil.wait_procs(everything, timeout=grace)
+        stopper = threading.Thread(target=pool.terminate, daemon=True)
+        stopper.start()
+        deadline = time.monotonic() + 3 * grace
+        while True:
+            stopper.join(0.2)
+            left = descendants()  # a worker the handler started before it stopped
+            for p in left:
+                with contextlib.suppress(psutil.NoSuchProcess):
+                    p.kill()
+            psutil.wait_procs(left, timeout=grace)
+            if not left and (not stopper.is_alive() or time.monotonic() > deadline):
+                break
+    finally:
+        if main:
+            signal.signal(signal.SIGINT, previous)
 
 
 def _pre_execute(app, env, docnames):
