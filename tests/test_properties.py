@@ -9,10 +9,10 @@ AttributeError), never a RuntimeWarning (pytest turns those into errors).
 The CLI, called in-process, exits 0 with one strict JSON line, or 2 with one
 line on stderr and nothing on stdout.
 
-A fixed profile (derandomize, bounded examples): the module runs in about
-30 s on one core.  The domain band of :mod:`twoport._validate` is sampled at
-its edges too (``MAG_MIN``, ``MAG_MAX``), where the arithmetic must still be
-exact to rounding.
+A fixed profile (derandomize, bounded examples, tests/_hypothesis_profiles.py): the module runs
+in about 30 s on one core; ``make hypothesis`` gives it the big budget.  The domain band of
+:mod:`twoport._validate` is sampled at its edges too (``MAG_MIN``, ``MAG_MAX``), where the
+arithmetic must still be exact to rounding.
 """
 
 import contextlib
@@ -23,19 +23,15 @@ import re
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+import _hypothesis_profiles
+from hypothesis import given
 from hypothesis import strategies as st
 
 import twoport as tp
 from twoport import _validate, cli
 
-PROFILE = settings(
-    derandomize=True,
-    max_examples=250,
-    deadline=None,
-    database=None,
-    suppress_health_check=[HealthCheck.too_slow],
-)
+#: 250 examples per property under ``make test``, 6,000 under ``make hypothesis``.
+PROFILE = _hypothesis_profiles.PROFILE
 
 EDGES = [
     0.0,
@@ -133,6 +129,20 @@ NAMES = (
     "vary",
     "Z_L",
     "Y_L",
+    # twoport.general (tests/test_properties_general.py)
+    "device",
+    "delay",
+    "velocity",
+    "num",
+    "den",
+    "A",
+    "C",
+    "D",
+    "f_hz",
+    "Y",
+    "admittance",
+    "state_space",
+    "frd",
 )
 _NAMED = re.compile(r"(?<![A-Za-z0-9_])(" + "|".join(map(re.escape, NAMES)) + r")(?![A-Za-z0-9_])")
 
