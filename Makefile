@@ -17,7 +17,7 @@ LIBRARY  := $(shell find pkg/twoport -name '*.py' -o -name '*.json')
 # The stored atlas of the true sampled-data loop (twoport.atlas), drawn by `make figures`.
 ATLAS    := figures/atlas_impedance.npz
 
-.PHONY: book book-clean check-book screenshots test figures atlas benchmarks benchmarks-book benchmarks-speed clean venv
+.PHONY: book book-clean check-book screenshots test figures atlas benchmarks benchmarks-book benchmarks-speed hypothesis mutants clean venv
 
 venv: $(STAMP)
 
@@ -99,6 +99,20 @@ benchmarks: $(STAMP)
 	$(BIN)/python benchmarks/bench_design.py
 	$(BIN)/python benchmarks/bench_toy.py
 	$(BIN)/python benchmarks/bench_atlas.py
+
+# Issue 25's big property run: every hypothesis property of tests/test_properties.py and
+# tests/test_properties_general.py (the public API, twoport.general included) with the big budget
+# of tests/_hypothesis_profiles.py, 6,000 examples each, 120,000 in all (hours on one core;
+# `make test` keeps 250 each).  TWOPORT_HYPOTHESIS_EXAMPLES=N sets another count per property.
+hypothesis: $(STAMP)
+	TWOPORT_HYPOTHESIS=big MPLBACKEND=Agg $(BIN)/python -m pytest -p no:cacheprovider -n auto \
+	  --hypothesis-show-statistics tests/test_properties.py tests/test_properties_general.py
+
+# Issue 25's mutation run: each hand-made mutant of benchmarks/mutants.py applied to a temporary
+# copy of pkg/ (never to the tracked files), its listed tests run against the copy; prints the
+# killed/survived table (minutes; benchmarks/README.md has the last one).
+mutants: $(STAMP)
+	MPLBACKEND=Agg $(BIN)/python benchmarks/mutants.py
 
 # Issues 13 and 28's table, every row in one run: the rows above plus make book-clean, make test
 # and .ci/run on a fresh clone, each against commit PEER (make benchmarks-speed PEER=REV), five
