@@ -638,7 +638,11 @@ def test_an_interrupted_cli_run_keeps_its_chunks_and_says_how_to_resume(
     if mode != "--serial":
         pytest.importorskip("distributed")
     out = tmp_path / "a.npz"
-    argv = shlex.split(ARGS.format(out=out)) + [mode, "--quiet", "--chunk", "1"]
+    # 24 one-cell chunks: a loaded machine cannot finish them all between the first stored chunk
+    # and the signal (with ARGS' 6 cells, two workers sometimes did)
+    argv = shlex.split(ARGS.format(out=out).replace("0:20000:3", "0:20000:12")) + [
+        mode, "--quiet", "--chunk", "1"
+    ]
     proc = subprocess.Popen(
         [sys.executable, "-m", "twoport", *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
         text=True,
@@ -650,15 +654,15 @@ def test_an_interrupted_cli_run_keeps_its_chunks_and_says_how_to_resume(
     assert stdout == "" and "Traceback" not in stderr
     (line,) = stderr.splitlines()
     stored = len(list(A.parts_dir(out).glob("chunk_*.npz")))
-    assert 1 <= stored < 6
+    assert 1 <= stored < 24
     assert line == (
-        f"interrupted by {signame}: {stored} of 6 chunks are stored in "
+        f"interrupted by {signame}: {stored} of 24 chunks are stored in "
         f"{str(A.parts_dir(out))!r}; run the same command again to resume"
     )
     run = subprocess.run([sys.executable, "-m", "twoport", *argv], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     summary = json.loads(run.stdout)
-    assert summary["computed"] == 6 - stored and summary["skipped"] == stored
+    assert summary["computed"] == 24 - stored and summary["skipped"] == stored
 
 
 def test_plan_refuses_an_oversized_grid_from_the_axis_lengths():
